@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(hotbed VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HOTBED_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HOTBED_BUILD_BENCH "Build the Google Benchmark kernels" ON)
+option(HOTBED_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+
+# All dependencies are Debian packages (scripts/setup installs them); nothing is fetched at build time.
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(HOTBED_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# The library: every .cpp under src/hotbed (one file per concept, see docs/architecture.md).
+file(GLOB_RECURSE HOTBED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/hotbed/*.cpp)
+add_library(hotbed_lib STATIC ${HOTBED_SOURCES})
+target_include_directories(hotbed_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(hotbed_lib PUBLIC HOTBED_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hotbed_lib PUBLIC fmt::fmt tomlplusplus::tomlplusplus Eigen3::Eigen
+                                        OpenMP::OpenMP_CXX PkgConfig::CAIRO)
+
+add_executable(hotbed ${PROJECT_SOURCE_DIR}/app/main.cpp)
+target_link_libraries(hotbed PRIVATE hotbed_lib CLI11::CLI11)
+
+if(HOTBED_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # One executable per CTest label: tests/unit, tests/verification, tests/slow.
+  foreach(label unit verification slow)
+    file(GLOB test_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${label}/*.cpp)
+    if(test_sources)
+      add_executable(hotbed_${label}_tests ${test_sources})
+      target_include_directories(hotbed_${label}_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+      target_link_libraries(hotbed_${label}_tests PRIVATE hotbed_lib GTest::gtest GTest::gtest_main)
+      target_compile_definitions(hotbed_${label}_tests PRIVATE
+        HOTBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOTBED_BINARY="$<TARGET_FILE:hotbed>")
+      add_dependencies(hotbed_${label}_tests hotbed)
+      gtest_discover_tests(hotbed_${label}_tests PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    endif()
+  endforeach()
+endif()
+
+if(HOTBED_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+  foreach(src ${bench_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE hotbed_lib benchmark::benchmark)
+    target_compile_definitions(${name} PRIVATE HOTBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
