@@ -1,0 +1,78 @@
+// The `hotbed` command line: run, validate.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <exception>
+#include <iostream>
+
+#include "hotbed/core/case_checks.hpp"
+#include "hotbed/core/error.hpp"
+#include "hotbed/io/case_file.hpp"
+#include "hotbed/run.hpp"
+
+namespace {
+
+// Exit statuses: 0 success, 1 bad input (case file, options, output directory), 2 usage error,
+// 3 the run went unstable and stopped, 4 an unexpected internal error.
+constexpr int kExitBadInput = 1;
+constexpr int kExitRunFailed = 3;
+constexpr int kExitInternal = 4;
+
+int run_main(int argc, char** argv) {
+    CLI::App app{"hotbed: CFD-DEM of gas-phase polyolefin fluidized-bed reactors (Kaneko, Shiojima & Horio 1999)"};
+    app.set_version_flag("--version", std::string("hotbed ") + HOTBED_VERSION);
+    app.require_subcommand(1);
+
+    std::string case_path;
+    std::vector<std::string> overrides;
+    hotbed::RunOptions options;
+    std::string out_dir = "runs/out";
+
+    CLI::App* run = app.add_subcommand("run", "Run a case and write its output directory");
+    run->add_option("case", case_path, "Case file (TOML)")->required();
+    run->add_option("--out,-o", out_dir, "Output directory")->capture_default_str();
+    run->add_option("--set", overrides, "Override a case key: section.key=value (repeatable)");
+    run->add_flag("--quiet,-q", options.quiet, "No progress line");
+    run->add_flag("--force", options.force, "Overwrite a directory that holds another run");
+    run->add_flag("--profile", options.profile, "Print the time spent in each stage of the step");
+    run->add_option("--threads", options.threads, "Threads (default: OpenMP's, OMP_NUM_THREADS)");
+
+    CLI::App* validate = app.add_subcommand("validate", "Check a case file and print its derived numbers");
+    validate->add_option("case", case_path, "Case file (TOML)")->required();
+    validate->add_option("--set", overrides, "Override a case key: section.key=value (repeatable)");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+
+    const hotbed::Case c = hotbed::load_case(case_path, overrides);
+    if (*validate) {
+        const auto warnings = hotbed::check_case_physics(c);
+        std::cout << hotbed::describe_case(c);
+        for (const auto& w : warnings) std::cout << "warning: " << w << "\n";
+        std::cout << "ok: " << case_path << " is a valid case\n";
+        return 0;
+    }
+    options.out_dir = out_dir;
+    const hotbed::RunResult r = hotbed::run_case(c, options, std::cout);
+    return r.ok ? 0 : kExitRunFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run_main(argc, argv);
+    } catch (const hotbed::Error& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const std::exception& e) {
+        std::cerr << "internal error: " << e.what() << "\n";
+        return kExitInternal;
+    } catch (...) {
+        std::cerr << "internal error: unknown exception\n";
+        return kExitInternal;
+    }
+}

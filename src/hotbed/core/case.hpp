@@ -1,0 +1,112 @@
+#pragma once
+// The Case: every parameter of a run, in SI units, as plain structs with documented defaults.
+// Parsed from TOML by io/case_file (the physics never sees TOML). Defaults are the paper's
+// polypropylene (PP) case of Tables 1-2 (Kaneko, Shiojima & Horio 1999) unless said otherwise.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hotbed {
+
+struct BedSpec {
+    double width = 0.154;    // m (x), Table 1
+    double height = 0.3825;  // m (y), Table 1, 14,000 particles
+    double depth = 0.0;      // m, slab depth; 0 = one particle diameter (assumption 3)
+};
+
+struct ParticleSpec {
+    int count = 14000;                   // n_t, Table 1
+    double diameter = 1.0e-3;            // d_p, m
+    double density = 667.0;              // rho_p, kg/m^3 (PP)
+    double restitution = 0.9;            // e, particle-particle
+    double friction = 0.3;               // mu, particle-particle
+    double spring_constant = 800.0;      // k, N/m (normal and tangential)
+    double wall_restitution = 0.9;       // e against walls
+    double wall_friction = 0.3;          // mu against walls
+    double specific_heat = 1.67e3;       // c_p,p, J/kg/K
+    double initial_temperature = 343.0;  // T_p,0, K
+};
+
+struct GasSpec {
+    bool enabled = true;                   // false = particles only (no gas phase, no drag, no buoyancy)
+    double density = 74.84;                // rho_g, kg/m^3 (propylene at 343 K, 3.1 MPa)
+    double viscosity = 1.0e-5;             // mu_g, Pa s
+    double thermal_conductivity = 2.09e-2; // lambda_g, W/m/K
+    double specific_heat = 1.67e3;         // c_p,g, J/kg/K
+    double pressure = 3.1e6;               // p (= p_r of Eq. 5), Pa
+    double inlet_temperature = 343.0;      // T_g,i, K
+    double initial_temperature = 0.0;      // K; 0 = the inlet temperature
+    std::string drag_law = "gidaspow";     // "gidaspow" (Ergun-consistent) or "paper" (Eqs. A.9-A.10 as printed)
+    int step_interval = 1;                 // solve the gas every n-th particle step
+};
+
+struct GridSpec {
+    int nx = 41;   // fluid cells across, Table 1
+    int ny = 105;  // fluid cells up, Table 1
+};
+
+struct DistributorSpec {
+    std::string type = "porous";  // "none", "porous", "perforated", "profile"
+    // Mean superficial velocity over the whole bottom, m/s; or, when set, a multiple of u_mf (Wen-Yu).
+    double superficial_velocity = 0.0;
+    std::optional<double> superficial_velocity_umf = 3.0;
+    // perforated: hole centres (m from the left wall); empty = `holes` holes evenly spaced, half a pitch
+    // from each wall. Each hole is `hole_width` wide (0 = one bottom cell) and the holes carry the same total
+    // flow as a porous plate at the mean superficial velocity.
+    int holes = 5;
+    std::vector<double> hole_positions;
+    double hole_width = 0.0;
+    // profile: superficial velocity per bottom cell, m/s, or multiples of u_mf (exactly nx values).
+    std::vector<double> profile;
+    std::vector<double> profile_umf;
+};
+
+struct ReactionSpec {
+    bool enabled = false;
+    double rate_constant = 8.948e-6;         // k_p0, kg-polymer/s/Pa/kg-cat, Table 2
+    double activation_energy = 10585.0;      // E, J/mol
+    double heat_of_polymerization = 2.51e6;  // -dH_r, J/kg (Table 2 prints 2.51e3: read as kJ/kg)
+    std::optional<double> catalyst_mass;     // w_c, kg per particle; unset = Eq. (6)
+    double design_outlet_temperature = 345.0;  // T_g,o of Eq. (6), K
+    double softening_temperature = 430.0;      // K (PP; 400 K for HDPE)
+};
+
+struct InitialSpec {
+    double settle_time = 0.0;     // s of gas-free DEM settling before t = 0
+    double lattice_spacing = 1.1;  // placement lattice pitch, in particle diameters (>= 1)
+    double jitter = 0.04;          // random offset of each lattice site, in particle diameters
+};
+
+struct TimeSpec {
+    std::optional<double> step;   // dt, s; unset = Eq. (8) times step_fraction
+    double step_fraction = 0.494;  // Table 1's step is 0.494 of Eq. (8)
+    double end = 1.0;              // s of simulated time
+};
+
+struct OutputSpec {
+    double interval = 0.01;            // s between time-series rows
+    double snapshot_interval = 0.0;    // s between snapshots (VTK/PNG); 0 = none
+    double progress_interval = 1.0;    // wall seconds between progress lines
+};
+
+struct RandomSpec {
+    std::uint64_t seed = 1;
+};
+
+struct Case {
+    std::string name = "case";      // for titles; defaults to the file's stem
+    std::string source = "<defaults>";  // the file it came from
+    BedSpec bed;
+    ParticleSpec particles;
+    GasSpec gas;
+    GridSpec grid;
+    DistributorSpec distributor;
+    ReactionSpec reaction;
+    InitialSpec initial;
+    TimeSpec time;
+    OutputSpec output;
+    RandomSpec random;
+};
+
+}  // namespace hotbed

@@ -1,0 +1,47 @@
+#include "hotbed/core/case_checks.hpp"
+
+#include <fmt/format.h>
+
+#include "hotbed/core/derived.hpp"
+#include "hotbed/core/error.hpp"
+#include "hotbed/dem/contact_model.hpp"
+#include "hotbed/dem/packing.hpp"
+
+namespace hotbed {
+
+std::vector<std::string> check_case_physics(const Case& c) {
+    std::vector<std::string> warnings;
+    const double d = c.particles.diameter;
+    if (d <= 0) throw Error(fmt::format("{}: particles.diameter must be > 0 m (got {})", c.source, d));
+    if (c.bed.width <= d || c.bed.height <= d)
+        throw Error(fmt::format("{}: the bed ({} x {} m) must be larger than a particle ({} m)", c.source,
+                                c.bed.width, c.bed.height, d));
+    fit_lattice(c);  // throws if the particles do not fit
+
+    const double dt = time_step(c);
+    const double m = particle_mass(c);
+    const double t_pair = contact_duration(c.particles.restitution, 0.5 * m, c.particles.spring_constant);
+    const double per_contact = t_pair / dt;
+    if (per_contact < 2.0)
+        throw Error(fmt::format(
+            "{}: the time step {:.4g} s cannot resolve a contact: a particle-particle collision lasts {:.4g} s, "
+            "{:.2f} steps (at least 2 needed, 10 or more advised); lower time.step or time.step_fraction",
+            c.source, dt, t_pair, per_contact));
+    if (per_contact < 10.0)
+        warnings.push_back(fmt::format(
+            "time step {:.4g} s resolves a collision ({:.4g} s) with only {:.2f} steps (< 10): restitution and "
+            "friction are not accurate (the paper's Table 1 step gives about 3.6)",
+            dt, t_pair, per_contact));
+    if (c.gas.enabled) {
+        const double dx = c.bed.width / c.grid.nx, dy = c.bed.height / c.grid.ny;
+        if (dx < d || dy < d)
+            throw Error(fmt::format("{}: a grid cell ({:.4g} x {:.4g} m from grid.nx = {}, grid.ny = {}) is smaller "
+                                    "than a particle ({} m); the voidage needs cells of at least one diameter",
+                                    c.source, dx, dy, c.grid.nx, c.grid.ny, d));
+    }
+    if (c.time.end < dt)
+        throw Error(fmt::format("{}: time.end = {} s is shorter than one time step ({:.4g} s)", c.source, c.time.end, dt));
+    return warnings;
+}
+
+}  // namespace hotbed

@@ -1,0 +1,311 @@
+#include "hotbed/dem/dem_solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hotbed/core/error.hpp"
+
+namespace hotbed {
+
+DemSolver::DemSolver(const ContactLaw& law, const Box& box, double dt, double gravity, double skin, int threads)
+    : law_(law), box_(box), dt_(dt), gravity_(gravity), skin_(skin), cutoff_(2.0 * law.radius + skin),
+      threads_(threads > 0 ? threads : omp_get_max_threads()) {
+    ncx_ = std::max(1, int(std::floor(box_.width / cutoff_)));
+    ncy_ = std::max(1, int(std::floor(box_.height / cutoff_)));
+    cell_w_ = box_.width / ncx_;
+    cell_h_ = box_.height / ncy_;
+    cell_start_.assign(std::size_t(ncx_) * ncy_ + 1, 0);
+    cell_cursor_.assign(std::size_t(ncx_) * ncy_, 0);
+}
+
+void DemSolver::initialise(Particles& p) {
+    const std::size_t n = p.size();
+    cell_of_.resize(n);
+    order_.resize(n);
+    row_start_.assign(n + 1, 0);
+    row_count_.assign(n, 0);
+    x_built_.assign(n, 0.0);
+    y_built_.assign(n, 0.0);
+    scratch_.assign(n, 0.0);
+    scratch_int_.assign(n, 0);
+    index_of_id_.assign(n, 0);
+    // Room for ~8 half-list partners per particle before the first rebuild grows it.
+    partner_.reserve(8 * n);
+    spring_.reserve(8 * n);
+    saved_.reserve(4 * n);
+    col_start_.assign(n + 1, 0);
+    pair_fx_.reserve(8 * n);
+    pair_fy_.reserve(8 * n);
+    pair_torque_.reserve(8 * n);
+    col_pair_.reserve(8 * n);
+    rebuild(p);
+    compute_forces(p);
+}
+
+void DemSolver::bin(const Particles& p) {
+    const std::size_t n = p.size();
+    const double inv_w = 1.0 / cell_w_, inv_h = 1.0 / cell_h_;
+    std::fill(cell_start_.begin(), cell_start_.end(), 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const int cx = std::clamp(int(p.x[i] * inv_w), 0, ncx_ - 1);
+        const int cy = std::clamp(int(p.y[i] * inv_h), 0, ncy_ - 1);
+        const int c = cx + ncx_ * cy;
+        cell_of_[i] = c;
+        ++cell_start_[c + 1];
+    }
+    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+}
+
+bool DemSolver::needs_rebuild(const Particles& p) const {
+    const std::size_t n = p.size();
+    const double limit2 = 0.25 * skin_ * skin_;
+    const double* x = p.x.data();
+    const double* y = p.y.data();
+    const double* x0 = x_built_.data();
+    const double* y0 = y_built_.data();
+    double worst = 0.0;
+#pragma omp parallel for simd num_threads(threads_) schedule(static) reduction(max : worst)
+    for (std::size_t i = 0; i < n; ++i) {
+        const double dx = x[i] - x0[i], dy = y[i] - y0[i];
+        worst = std::max(worst, dx * dx + dy * dy);
+    }
+    return worst > limit2;
+}
+
+void DemSolver::save_history(const Particles& p, std::vector<SavedSpring>& out) const {
+    out.clear();
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k)
+            if (spring_[k] != 0.0) out.push_back({p.id[i], p.id[partner_[k]], spring_[k]});
+}
+
+void DemSolver::restore_history(const Particles& p, std::span<const SavedSpring> saved) {
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) index_of_id_[p.id[i]] = std::int32_t(i);
+    for (const SavedSpring& s : saved) {
+        std::int32_t i = index_of_id_[s.id_a], j = index_of_id_[s.id_b];
+        if (i > j) std::swap(i, j);
+        for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k)
+            if (partner_[k] == j) {
+                spring_[k] = s.spring;
+                break;
+            }
+    }
+}
+
+void DemSolver::rebuild(Particles& p) {
+    const std::size_t n = p.size();
+    if (!partner_.empty()) save_history(p, saved_);
+    else saved_.clear();
+
+    // Sort by cell (counting sort, stable): order_[k] = old index of the particle that goes to k.
+    bin(p);
+    std::copy(cell_start_.begin(), cell_start_.end() - 1, cell_cursor_.begin());
+    for (std::size_t i = 0; i < n; ++i) order_[cell_cursor_[cell_of_[i]]++] = std::int32_t(i);
+    p.permute(order_, scratch_, scratch_int_);
+    for (std::size_t k = 0; k < n; ++k) scratch_int_[k] = cell_of_[order_[k]];
+    std::copy(scratch_int_.begin(), scratch_int_.begin() + n, cell_of_.begin());
+
+    // Half list: scan the own cell (j > i), the right neighbour and the three cells of the row above.
+    const double cut2 = cutoff_ * cutoff_;
+    const double* x = p.x.data();
+    const double* y = p.y.data();
+    auto scan = [&](std::size_t i, auto&& emit) {
+        const int c = cell_of_[i], cx = c % ncx_, cy = c / ncx_;
+        auto visit_cell = [&](int qx, int qy, std::int32_t from) {
+            if (qx < 0 || qx >= ncx_ || qy >= ncy_) return;
+            const int q = qx + ncx_ * qy;
+            for (std::int32_t j = std::max(from, cell_start_[q]); j < cell_start_[q + 1]; ++j) {
+                const double dx = x[j] - x[i], dy = y[j] - y[i];
+                if (dx * dx + dy * dy < cut2) emit(j);
+            }
+        };
+        visit_cell(cx, cy, std::int32_t(i) + 1);
+        visit_cell(cx + 1, cy, 0);
+        visit_cell(cx - 1, cy + 1, 0);
+        visit_cell(cx, cy + 1, 0);
+        visit_cell(cx + 1, cy + 1, 0);
+    };
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        std::int32_t count = 0;
+        scan(i, [&](std::int32_t) { ++count; });
+        row_count_[i] = count;
+    }
+    row_start_[0] = 0;
+    for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] = row_start_[i] + row_count_[i];
+    partner_.resize(row_start_[n]);
+    spring_.assign(row_start_[n], 0.0);
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        std::int32_t k = row_start_[i];
+        scan(i, [&](std::int32_t j) { partner_[k++] = j; });
+    }
+    restore_history(p, saved_);
+
+    std::copy(p.x.begin(), p.x.end(), x_built_.begin());
+    std::copy(p.y.begin(), p.y.end(), y_built_.begin());
+
+    // Transposed list (counting sort of the pairs by partner; pairs are visited in increasing i).
+    const std::size_t pairs = partner_.size();
+    pair_fx_.resize(pairs);
+    pair_fy_.resize(pairs);
+    pair_torque_.resize(pairs);
+    col_pair_.resize(pairs);
+    std::fill(col_start_.begin(), col_start_.end(), 0);
+    for (std::size_t m = 0; m < pairs; ++m) ++col_start_[partner_[m] + 1];
+    for (std::size_t i = 0; i < n; ++i) col_start_[i + 1] += col_start_[i];
+    std::copy(col_start_.begin(), col_start_.end() - 1, row_count_.begin());  // insertion cursors
+    for (std::size_t m = 0; m < pairs; ++m) col_pair_[row_count_[partner_[m]]++] = std::int32_t(m);
+    ++rebuild_count_;
+    ++stats_.rebuilds;
+}
+
+std::size_t DemSolver::contact_count() const {
+    return std::size_t(std::count_if(spring_.begin(), spring_.end(), [](double s) { return s != 0.0; }));
+}
+
+void DemSolver::begin_step(Particles& p) {
+    stats_.rebuilds = 0;
+    const std::size_t n = p.size();
+    const double h = 0.5 * dt_, inv_m = 1.0 / law_.mass, inv_i = 1.0 / law_.inertia;
+    double* __restrict x = p.x.data();
+    double* __restrict y = p.y.data();
+    double* __restrict vx = p.vx.data();
+    double* __restrict vy = p.vy.data();
+    double* __restrict w = p.omega.data();
+    const double* __restrict fx = p.fx.data();
+    const double* __restrict fy = p.fy.data();
+    const double* __restrict tq = p.torque.data();
+    const double dt = dt_;
+#pragma omp parallel for simd num_threads(threads_) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        vx[i] += h * fx[i] * inv_m;
+        vy[i] += h * fy[i] * inv_m;
+        w[i] += h * tq[i] * inv_i;
+        x[i] += dt * vx[i];
+        y[i] += dt * vy[i];
+    }
+    if (needs_rebuild(p)) rebuild(p);
+}
+
+void DemSolver::end_step(Particles& p) {
+    const std::size_t n = p.size();
+    const double h = 0.5 * dt_, inv_m = 1.0 / law_.mass, inv_i = 1.0 / law_.inertia;
+    double* __restrict vx = p.vx.data();
+    double* __restrict vy = p.vy.data();
+    double* __restrict w = p.omega.data();
+    const double* __restrict fx = p.fx.data();
+    const double* __restrict fy = p.fy.data();
+    const double* __restrict tq = p.torque.data();
+#pragma omp parallel for simd num_threads(threads_) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        vx[i] += h * fx[i] * inv_m;
+        vy[i] += h * fy[i] * inv_m;
+        w[i] += h * tq[i] * inv_i;
+    }
+}
+
+void DemSolver::compute_forces(Particles& p) {
+    const std::size_t n = p.size();
+    const double r = law_.radius, k = law_.stiffness, c = law_.damping_pair, mu = law_.friction_pair;
+    const double cw = law_.damping_wall, muw = law_.friction_wall, dt = dt_;
+    const double contact2 = 4.0 * r * r, weight = law_.mass * gravity_;
+    const double width = box_.width, height = box_.height;
+    const double* __restrict x = p.x.data();
+    const double* __restrict y = p.y.data();
+    const double* __restrict vx = p.vx.data();
+    const double* __restrict vy = p.vy.data();
+    const double* __restrict w = p.omega.data();
+    double* __restrict fx = p.fx.data();
+    double* __restrict fy = p.fy.data();
+    double* __restrict tq = p.torque.data();
+    const std::int32_t* __restrict row = row_start_.data();
+    const std::int32_t* __restrict partner = partner_.data();
+    const std::int32_t* __restrict col = col_start_.data();
+    const std::int32_t* __restrict col_pair = col_pair_.data();
+    double* __restrict spring = spring_.data();
+    double* __restrict pfx = pair_fx_.data();
+    double* __restrict pfy = pair_fy_.data();
+    double* __restrict ptq = pair_torque_.data();
+    double max_overlap = 0.0;
+
+#pragma omp parallel num_threads(threads_) reduction(max : max_overlap)
+    {
+        // Pass 1: the force of every pair of the half list, on its row particle i.
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
+            for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
+                const std::int32_t j = partner[m];
+                const double dx = x[j] - xi, dy = y[j] - yi;
+                const double d2 = dx * dx + dy * dy;
+                if (d2 >= contact2) {
+                    spring[m] = 0.0;
+                    pfx[m] = pfy[m] = ptq[m] = 0.0;
+                    continue;
+                }
+                const double d = std::sqrt(d2), inv_d = 1.0 / d;
+                const double nx = dx * inv_d, ny = dy * inv_d;
+                const double overlap = 2.0 * r - d;
+                max_overlap = std::max(max_overlap, overlap);
+                const double dvx = vxi - vx[j], dvy = vyi - vy[j];
+                const double v_n = dvx * nx + dvy * ny;
+                const double v_t = -dvx * ny + dvy * nx + (wi + w[j]) * r;
+                const double f_n = k * overlap + c * v_n;                              // Eq. (A.5)
+                const double f_t = tangential_force(spring[m], v_t, f_n, k, c, mu, dt);  // Eqs. (A.6-A.7)
+                // force on i: -f_n n + f_t t with t = (-ny, nx); torque r f_t on both particles
+                pfx[m] = -f_n * nx - f_t * ny;
+                pfy[m] = -f_n * ny + f_t * nx;
+                ptq[m] = r * f_t;
+            }
+        }
+        // Pass 2: each particle sums its pairs in a fixed order, then walls (same law, wall of infinite
+        // mass) and gravity.
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            double fxi = 0.0, fyi = 0.0, tqi = 0.0;
+            for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
+                fxi += pfx[m];
+                fyi += pfy[m];
+                tqi += ptq[m];
+            }
+            for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
+                const std::int32_t m = col_pair[q];
+                fxi -= pfx[m];
+                fyi -= pfy[m];
+                tqi += ptq[m];
+            }
+            const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
+            fyi -= weight;
+            auto wall = [&](int which, double overlap, double nx, double ny) {
+                double& xi_t = p.wall_spring[which][i];
+                if (overlap <= 0.0) {
+                    xi_t = 0.0;
+                    return;
+                }
+                max_overlap = std::max(max_overlap, overlap);
+                const double v_n = vxi * nx + vyi * ny;
+                const double v_t = -vxi * ny + vyi * nx + wi * r;
+                const double f_n = k * overlap + cw * v_n;
+                const double f_t = tangential_force(xi_t, v_t, f_n, k, cw, muw, dt);
+                fxi += -f_n * nx - f_t * ny;
+                fyi += -f_n * ny + f_t * nx;
+                tqi += r * f_t;
+            };
+            wall(kWallLeft, r - xi, -1.0, 0.0);
+            wall(kWallRight, xi + r - width, 1.0, 0.0);
+            wall(kWallBottom, r - yi, 0.0, -1.0);
+            wall(kWallTop, yi + r - height, 0.0, 1.0);
+            fx[i] = fxi;
+            fy[i] = fyi;
+            tq[i] = tqi;
+        }
+    }
+    stats_.max_overlap = max_overlap;
+}
+
+}  // namespace hotbed

@@ -1,0 +1,104 @@
+#pragma once
+// The particle phase's step: neighbour list (cell list + Verlet skin), contact forces, walls, gravity, and
+// velocity-Verlet integration of translation and rotation (Eqs. A.3-A.4).
+//
+// Neighbour search. Particles are binned into square cells no smaller than the list cutoff 2 r + skin and
+// sorted by cell (row by row, y-major), so neighbours sit together in memory and each thread's contiguous
+// range of particles is a horizontal strip of the bed. A half list (partners j > i) with the tangential
+// spring history of each pair is kept until some particle has moved more than skin/2; then the particles
+// are re-sorted, the list rebuilt and the history of pairs in contact carried over (by persistent id).
+//
+// Threads, and determinism. Each pair's force is computed once (Newton's third law) and stored per pair;
+// a second pass gives every particle the sum of its pairs' forces in a fixed order (its own row of the
+// half list, then the pairs where it is the partner, through a transposed index). Nothing is written by two
+// threads and the summation order does not depend on the number of threads: results are bit-identical for
+// 1, 2 or N threads.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "hotbed/dem/contact_model.hpp"
+#include "hotbed/dem/particles.hpp"
+
+namespace hotbed {
+
+struct Box {
+    double width = 0;   // m, walls at x = 0 and x = width
+    double height = 0;  // m, bottom plate at y = 0, top at y = height
+};
+
+struct DemStepStats {
+    double max_overlap = 0;  // largest overlap this step (pairs and walls), m
+    int rebuilds = 0;        // neighbour-list rebuilds this step (0 or 1)
+};
+
+class DemSolver {
+public:
+    // skin: Verlet skin, m (the list keeps pairs closer than 2 r + skin).
+    DemSolver(const ContactLaw& law, const Box& box, double dt, double gravity, double skin, int threads = 0);
+
+    // Prepare the list for these particles (sorts them). Call once before stepping and after any external
+    // change of positions.
+    void initialise(Particles& p);
+
+    // First half of velocity Verlet: half kick with the stored forces, drift; rebuild the list if needed
+    // (which may reorder the particles). After this, positions are at the new time.
+    void begin_step(Particles& p);
+    // Forces at the new positions: contacts, walls, gravity (overwrites fx, fy, torque).
+    void compute_forces(Particles& p);
+    // Second half kick with the forces now in fx, fy, torque (contacts plus whatever was added).
+    void end_step(Particles& p);
+    // All three, for a particle-only step.
+    void step(Particles& p) {
+        begin_step(p);
+        compute_forces(p);
+        end_step(p);
+    }
+
+    const DemStepStats& stats() const { return stats_; }
+    std::int64_t rebuild_count() const { return rebuild_count_; }
+    std::size_t pair_count() const { return partner_.size(); }
+    std::size_t contact_count() const;  // pairs with nonzero spring history or overlap
+    int threads() const { return threads_; }
+    double dt() const { return dt_; }
+    const ContactLaw& law() const { return law_; }
+
+    // Contact history access for checkpoints: (id_i, id_j, xi) of every pair with nonzero history.
+    struct SavedSpring {
+        std::int32_t id_a, id_b;
+        double spring;
+    };
+    void save_history(const Particles& p, std::vector<SavedSpring>& out) const;
+    void restore_history(const Particles& p, std::span<const SavedSpring> saved);
+
+private:
+    void rebuild(Particles& p);
+    bool needs_rebuild(const Particles& p) const;
+    void bin(const Particles& p);
+
+    ContactLaw law_;
+    Box box_;
+    double dt_, gravity_, skin_, cutoff_;
+    int threads_;
+    DemStepStats stats_;
+    std::int64_t rebuild_count_ = 0;
+
+    // cell grid of the neighbour search
+    int ncx_ = 0, ncy_ = 0;
+    double cell_w_ = 0, cell_h_ = 0;
+    std::vector<std::int32_t> cell_start_, cell_cursor_, cell_of_, order_;
+    // half list, CSR by particle; spring_ is the tangential history of each pair
+    std::vector<std::int32_t> row_start_, partner_;
+    std::vector<double> spring_;
+    std::vector<double> x_built_, y_built_;
+    // per-pair force on the row particle i (j receives -force and the same torque), and the transposed
+    // list: for each particle, the pairs in which it is the partner j, in increasing i
+    std::vector<double> pair_fx_, pair_fy_, pair_torque_;
+    std::vector<std::int32_t> col_start_, col_pair_;
+    // scratch (preallocated)
+    std::vector<double> scratch_;
+    std::vector<std::int32_t> scratch_int_, index_of_id_, row_count_;
+    std::vector<SavedSpring> saved_;
+};
+
+}  // namespace hotbed

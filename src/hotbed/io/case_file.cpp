@@ -1,0 +1,1115 @@
+// The case-file reader. One table of parameter descriptors (params(), below) drives parsing, the resolved
+// case and the Markdown reference: a parameter is one row (section, key, field accessor, range, unit, doc).
+#include "hotbed/io/case_file.hpp"
+
+// The Debian package ships toml++ as a compiled library (its CMake/pkg-config flags say the same).
+#ifndef TOML_HEADER_ONLY
+#define TOML_HEADER_ONLY 0
+#endif
+#ifndef TOML_SHARED_LIB
+#define TOML_SHARED_LIB 1
+#endif
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <optional>
+#include <span>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "hotbed/core/error.hpp"
+
+namespace hotbed {
+namespace {
+
+// ---------------------------------------------------------------------------------------------------------
+// Parameter descriptors
+
+struct Bound {
+    double value = 0.0;
+    bool inclusive = true;
+};
+
+// Allowed values of a real or integer (each element, for a list). No bound = unbounded that side.
+struct Range {
+    std::optional<Bound> low;
+    std::optional<Bound> high;
+};
+
+constexpr Range at_least(double v) {
+    return {Bound{v, true}, std::nullopt};
+}
+constexpr Range above(double v) {
+    return {Bound{v, false}, std::nullopt};
+}
+constexpr Range zero_to_one_open_closed() {
+    return {Bound{0.0, false}, Bound{1.0, true}};
+}
+
+enum class Kind { real, optional_real, integer, boolean, choice, text, real_list, seed };
+
+using RealRef = double& (*)(Case&);
+using OptionalRealRef = std::optional<double>& (*)(Case&);
+using IntegerRef = int& (*)(Case&);
+using BooleanRef = bool& (*)(Case&);
+using TextRef = std::string& (*)(Case&);
+using RealListRef = std::vector<double>& (*)(Case&);
+using SeedRef = std::uint64_t& (*)(Case&);
+using FieldRef =
+    std::variant<RealRef, OptionalRealRef, IntegerRef, BooleanRef, TextRef, RealListRef, SeedRef>;
+
+struct Param {
+    std::string_view section;
+    std::string_view key;
+    Kind kind = Kind::real;
+    FieldRef field;
+    Range range;                                // reals, integers, list elements
+    std::string_view unit;                      // "" = dimensionless
+    std::string_view doc;                       // one line: what it is, where it comes from
+    std::span<const std::string_view> choices;  // Kind::choice
+    std::string_view rule;                      // cross-field constraint, for the reference
+    std::string_view unset_doc;                 // what "unset" means (optional kinds, superficial_velocity)
+    bool (*is_unset)(const Case&) = nullptr;    // for a non-optional field that can be unset; optional_real
+                                              // fields are unset when empty. Unset = a comment when written.
+    std::string_view default_doc;  // shown as the default instead of the struct's value
+};
+
+// A row: the fields every kind has.
+constexpr Param row(std::string_view section, std::string_view key, Kind kind, FieldRef field,
+                    std::string_view doc) {
+    Param p;
+    p.section = section;
+    p.key = key;
+    p.kind = kind;
+    p.field = field;
+    p.doc = doc;
+    return p;
+}
+
+constexpr Param real(std::string_view s, std::string_view k, RealRef f, Range r, std::string_view unit,
+                     std::string_view doc) {
+    Param p = row(s, k, Kind::real, f, doc);
+    p.range = r;
+    p.unit = unit;
+    return p;
+}
+constexpr Param optional_real(std::string_view s, std::string_view k, OptionalRealRef f, Range r,
+                              std::string_view unit, std::string_view doc, std::string_view unset_doc) {
+    Param p = row(s, k, Kind::optional_real, f, doc);
+    p.range = r;
+    p.unit = unit;
+    p.unset_doc = unset_doc;
+    return p;
+}
+constexpr Param integer(std::string_view s, std::string_view k, IntegerRef f, Range r, std::string_view unit,
+                        std::string_view doc) {
+    Param p = row(s, k, Kind::integer, f, doc);
+    p.range = r;
+    p.unit = unit;
+    return p;
+}
+constexpr Param boolean(std::string_view s, std::string_view k, BooleanRef f, std::string_view doc) {
+    return row(s, k, Kind::boolean, f, doc);
+}
+constexpr Param choice(std::string_view s, std::string_view k, TextRef f, std::span<const std::string_view> c,
+                       std::string_view doc) {
+    Param p = row(s, k, Kind::choice, f, doc);
+    p.choices = c;
+    return p;
+}
+constexpr Param text(std::string_view s, std::string_view k, TextRef f, std::string_view doc) {
+    return row(s, k, Kind::text, f, doc);
+}
+constexpr Param real_list(std::string_view s, std::string_view k, RealListRef f, Range element_range,
+                          std::string_view unit, std::string_view doc) {
+    Param p = row(s, k, Kind::real_list, f, doc);
+    p.range = element_range;
+    p.unit = unit;
+    return p;
+}
+constexpr Param seed(std::string_view s, std::string_view k, SeedRef f, std::string_view doc) {
+    return row(s, k, Kind::seed, f, doc);
+}
+
+constexpr Param with_rule(Param p, std::string_view rule) {
+    p.rule = rule;
+    return p;
+}
+constexpr Param with_unset(Param p, bool (*is_unset)(const Case&), std::string_view unset_doc) {
+    p.is_unset = is_unset;
+    p.unset_doc = unset_doc;
+    return p;
+}
+constexpr Param with_default_doc(Param p, std::string_view default_doc) {
+    p.default_doc = default_doc;
+    return p;
+}
+
+// "section", "key", accessor of Case::section.key: the key is the field's name by construction.
+// clang-format off
+#define HOTBED_FIELD(section, key) #section, #key, [](Case& c) -> auto& { return c.section.key; }
+// clang-format on
+
+constexpr std::array<std::string_view, 4> distributor_types{"none", "porous", "perforated", "profile"};
+constexpr std::array<std::string_view, 2> drag_laws{"gidaspow", "paper"};
+
+// superficial_velocity (m/s) is in force only when superficial_velocity_umf is unset.
+constexpr bool velocity_is_unset(const Case& c) {
+    return c.distributor.superficial_velocity_umf.has_value();
+}
+
+// clang-format off
+constexpr auto param_table = std::to_array<Param>({
+    with_default_doc(text("case", "name", [](Case& c) -> std::string& { return c.name; },
+        "run name, used in titles"), "the case file's stem"),
+
+    real(HOTBED_FIELD(bed, width), above(0), "m", "inner width of the bed (x), Table 1"),
+    real(HOTBED_FIELD(bed, height), above(0), "m", "height of the column (y), Table 1"),
+    real(HOTBED_FIELD(bed, depth), at_least(0), "m",
+        "slab depth (z); 0 = one particle diameter (assumption 3)"),
+
+    integer(HOTBED_FIELD(particles, count), at_least(1), "", "number of particles n_t, Table 1"),
+    real(HOTBED_FIELD(particles, diameter), above(0), "m", "particle diameter d_p (all equal spheres)"),
+    real(HOTBED_FIELD(particles, density), above(0), "kg/m^3", "particle density rho_p, Table 2"),
+    real(HOTBED_FIELD(particles, restitution), zero_to_one_open_closed(), "",
+        "coefficient of restitution e, particle-particle"),
+    real(HOTBED_FIELD(particles, friction), at_least(0), "", "friction coefficient mu, particle-particle"),
+    real(HOTBED_FIELD(particles, spring_constant), above(0), "N/m",
+        "contact stiffness k, normal and tangential"),
+    real(HOTBED_FIELD(particles, wall_restitution), zero_to_one_open_closed(), "",
+        "coefficient of restitution e, particle-wall"),
+    real(HOTBED_FIELD(particles, wall_friction), at_least(0), "", "friction coefficient mu, particle-wall"),
+    real(HOTBED_FIELD(particles, specific_heat), above(0), "J/kg/K", "particle specific heat c_p,p, Table 2"),
+    real(HOTBED_FIELD(particles, initial_temperature), above(0), "K",
+        "initial particle temperature T_p,0, Table 2"),
+
+    boolean(HOTBED_FIELD(gas, enabled), "false = particles only: no gas phase, no drag, no buoyancy"),
+    real(HOTBED_FIELD(gas, density), above(0), "kg/m^3", "gas density rho_g (constant), Table 2"),
+    real(HOTBED_FIELD(gas, viscosity), above(0), "Pa s", "gas viscosity mu_g, Table 2"),
+    real(HOTBED_FIELD(gas, thermal_conductivity), above(0), "W/m/K",
+        "gas thermal conductivity lambda_g, Table 2"),
+    real(HOTBED_FIELD(gas, specific_heat), above(0), "J/kg/K", "gas specific heat c_p,g, Table 2"),
+    real(HOTBED_FIELD(gas, pressure), above(0), "Pa", "system pressure p (= p_r of Eq. 5), Table 2"),
+    real(HOTBED_FIELD(gas, inlet_temperature), above(0), "K", "inlet gas temperature T_g,i, Table 2"),
+    real(HOTBED_FIELD(gas, initial_temperature), at_least(0), "K",
+        "initial gas temperature in the bed; 0 = the inlet temperature"),
+    choice(HOTBED_FIELD(gas, drag_law), drag_laws,
+        "\"gidaspow\" (Ergun-consistent) or \"paper\" (Eqs. A.9-A.10 as printed)"),
+    integer(HOTBED_FIELD(gas, step_interval), at_least(1), "particle steps",
+        "solve the gas every n-th particle step"),
+
+    integer(HOTBED_FIELD(grid, nx), at_least(1), "cells", "fluid cells across the bed, Table 1"),
+    integer(HOTBED_FIELD(grid, ny), at_least(1), "cells", "fluid cells up the column, Table 1"),
+
+    choice(HOTBED_FIELD(distributor, type), distributor_types,
+        "gas distributor: none (closed bottom), porous plate, perforated plate, or a per-cell profile"),
+    with_unset(with_rule(real(HOTBED_FIELD(distributor, superficial_velocity), at_least(0), "m/s",
+        "mean superficial gas velocity over the bottom"),
+        "give this or superficial_velocity_umf, not both"),
+        velocity_is_unset, "superficial_velocity_umf times u_mf (Wen-Yu) is used"),
+    with_rule(optional_real(HOTBED_FIELD(distributor, superficial_velocity_umf), at_least(0), "u_mf",
+        "mean superficial gas velocity as a multiple of u_mf (Wen-Yu)",
+        "superficial_velocity in m/s is used"),
+        "give this or superficial_velocity, not both"),
+    with_rule(integer(HOTBED_FIELD(distributor, holes), at_least(1), "",
+        "perforated: number of holes, evenly spaced with half a pitch to each wall"),
+        "= the length of hole_positions when that is given"),
+    with_rule(real_list(HOTBED_FIELD(distributor, hole_positions), above(0), "m",
+        "perforated: hole centres from the left wall; [] = evenly spaced"),
+        "strictly increasing; each hole inside (0, bed.width)"),
+    with_rule(real(HOTBED_FIELD(distributor, hole_width), at_least(0), "m",
+        "perforated: width of each hole; 0 = one bottom cell (bed.width / grid.nx)"),
+        "the holes must fit across the bed without overlapping"),
+    with_rule(real_list(HOTBED_FIELD(distributor, profile), at_least(0), "m/s",
+        "profile: superficial velocity of each bottom cell, left to right"),
+        "grid.nx values when type = \"profile\"; not with profile_umf"),
+    with_rule(real_list(HOTBED_FIELD(distributor, profile_umf), at_least(0), "u_mf",
+        "profile: superficial velocity of each bottom cell as multiples of u_mf (Wen-Yu)"),
+        "grid.nx values when type = \"profile\"; not with profile"),
+
+    boolean(HOTBED_FIELD(reaction, enabled), "polymerization heat release in the particles (Eq. 5)"),
+    real(HOTBED_FIELD(reaction, rate_constant), at_least(0), "kg-polymer/s/Pa/kg-cat",
+        "rate constant k_p0 of Eq. (5), Table 2"),
+    real(HOTBED_FIELD(reaction, activation_energy), at_least(0), "J/mol",
+        "activation energy E of Eq. (5), Table 2"),
+    real(HOTBED_FIELD(reaction, heat_of_polymerization), at_least(0), "J/kg",
+        "heat of polymerization -dH_r (Table 2 prints 2.51e3: read as kJ/kg)"),
+    optional_real(HOTBED_FIELD(reaction, catalyst_mass), above(0), "kg",
+        "catalyst mass per particle w_c (Table 2: 7.0e-10 PP, 4.2e-9 PE)", "w_c from Eq. (6)"),
+    with_rule(real(HOTBED_FIELD(reaction, design_outlet_temperature), above(0), "K",
+        "design outlet gas temperature T_g,o of Eq. (6), Table 2"),
+        "> gas.inlet_temperature when the reaction is on and catalyst_mass is unset"),
+    real(HOTBED_FIELD(reaction, softening_temperature), above(0), "K",
+        "softening temperature, for hot-spot reports (PP 430 K; HDPE 400 K)"),
+
+    real(HOTBED_FIELD(initial, settle_time), at_least(0), "s", "gas-free DEM settling before t = 0"),
+    real(HOTBED_FIELD(initial, lattice_spacing), at_least(1), "d_p", "placement lattice pitch"),
+    with_rule(real(HOTBED_FIELD(initial, jitter), at_least(0), "d_p", "random offset of each lattice site"),
+        "<= (lattice_spacing - 1) / 2, so that neighbours cannot overlap"),
+
+    optional_real(HOTBED_FIELD(time, step), above(0), "s", "particle time step dt",
+        "step_fraction times Eq. (8)"),
+    real(HOTBED_FIELD(time, step_fraction), zero_to_one_open_closed(), "",
+        "dt as a fraction of Eq. (8) when step is unset (Table 1's step is 0.494 of Eq. 8)"),
+    real(HOTBED_FIELD(time, end), above(0), "s", "simulated time"),
+
+    real(HOTBED_FIELD(output, interval), above(0), "s", "simulated time between time-series rows"),
+    real(HOTBED_FIELD(output, snapshot_interval), at_least(0), "s",
+        "simulated time between snapshots (VTK/PNG); 0 = none"),
+    real(HOTBED_FIELD(output, progress_interval), above(0), "s", "wall-clock time between progress lines"),
+
+    seed(HOTBED_FIELD(random, seed), "seed of the random generator (initial jitter); same seed, same run"),
+});
+// clang-format on
+
+#undef HOTBED_FIELD
+
+constexpr std::span<const Param> params() {
+    return param_table;
+}
+
+struct SectionDoc {
+    std::string_view name;
+    std::string_view title;
+    std::string_view notes;  // Markdown, for the reference; "" = none
+};
+
+constexpr auto section_table = std::to_array<SectionDoc>({
+    {"case", "the run", "Optional. Without `name` the case is named after its file's stem."},
+    {"bed", "geometry of the 2-D bed", ""},
+    {"particles", "the particles (defaults: polypropylene, PP, Tables 1-2)", ""},
+    {"gas", "the gas phase (defaults: propylene at 343 K and 3.1 MPa, Table 2)",
+     "The ambient case of Fig. 3 is not in the paper's tables; propylene at 0.1013 MPa and 343 K as an ideal "
+     "gas gives `density = 1.495`."},
+    {"grid", "the fluid grid", ""},
+    {"distributor", "the gas distributor at the bottom",
+     "The mean superficial velocity is given in exactly one way: `superficial_velocity` in m/s, or "
+     "`superficial_velocity_umf` as a multiple of u_mf (Wen-Yu, from the particle and gas properties). "
+     "With neither, the default is `superficial_velocity_umf = 3.0`. Giving `superficial_velocity` unsets "
+     "`superficial_velocity_umf`; giving both in the file is an error. The mean applies to `none` (unused), "
+     "`porous` (uniform over the bottom) and `perforated` (the holes carry the same total flow); "
+     "`profile` ignores it and uses `profile` or `profile_umf` (exactly one of them, `grid.nx` values).\n\n"
+     "`perforated`: with `hole_positions = []` there are `holes` holes evenly spaced with half a pitch to "
+     "each wall; "
+     "with positions, `holes` is their number. Each hole is `hole_width` wide (0 = one bottom cell). "
+     "The holes must lie inside the bed and must not overlap.\n\n"
+     "The keys of the other types are kept but ignored, so `--set distributor.type=...` can switch types."},
+    {"reaction", "polymerization heat release (Eqs. 5-6, Table 2)",
+     "Table 2's catalyst masses do not agree with Eq. (6) for PP (factor 2.8, see REFERENCE.md): leave "
+     "`catalyst_mass` unset for Eq. (6), or pin it to the table value."},
+    {"initial", "the initial packed bed", ""},
+    {"time", "time stepping",
+     "Table 1's steps (1.298e-5 s PP, 1.346e-5 s PE) are 0.494 of Eq. (8); set `step` to pin one."},
+    {"output", "output cadence", ""},
+    {"random", "random numbers",
+     "The seed is a TOML integer (0 to 2^63-1) or a string of decimal digits (up to 2^64-1)."},
+});
+
+const SectionDoc* find_section(std::string_view name) {
+    for (const SectionDoc& s : section_table) {
+        if (s.name == name) return &s;
+    }
+    return nullptr;
+}
+
+const Param* find_param(std::string_view section, std::string_view key) {
+    for (const Param& p : params()) {
+        if (p.section == section && p.key == key) return &p;
+    }
+    return nullptr;
+}
+
+// The parameter "section.key", or null.
+const Param* find_param(std::string_view name) {
+    const auto dot = name.find('.');
+    if (dot == std::string_view::npos) return nullptr;
+    return find_param(name.substr(0, dot), name.substr(dot + 1));
+}
+
+std::string full_name(const Param& p) {
+    return std::string(p.section) + "." + std::string(p.key);
+}
+
+// Keys given together that say the same thing in two ways; an override of one drops the other.
+struct KeyPair {
+    std::string_view first;
+    std::string_view second;
+    bool exclusive;  // both given = error (otherwise a consistency rule decides)
+};
+constexpr auto key_pairs = std::to_array<KeyPair>({
+    {"distributor.superficial_velocity", "distributor.superficial_velocity_umf", true},
+    {"distributor.profile", "distributor.profile_umf", true},
+    {"distributor.holes", "distributor.hole_positions", false},
+});
+
+// ---------------------------------------------------------------------------------------------------------
+// Text helpers
+
+// The shortest text that reads back as x, as a TOML float: "0.154", "1.0e-5", "3.1e6", "3.0".
+std::string format_real(double x) {
+    std::array<char, 64> buffer{};
+    const double magnitude = std::fabs(x);
+    const bool scientific = std::isfinite(x) && magnitude != 0.0 && (magnitude < 1e-3 || magnitude >= 1e5);
+    const auto format = scientific ? std::chars_format::scientific : std::chars_format::fixed;
+    const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x, format);
+    std::string s(buffer.data(), result.ptr);
+    if (!std::isfinite(x)) return s;
+    const auto e = s.find('e');
+    std::string mantissa = s.substr(0, e);
+    if (mantissa.find('.') == std::string::npos) mantissa += ".0";
+    if (e == std::string::npos) return mantissa;
+    std::string exponent = s.substr(e + 1);  // "-05", "+06"
+    const bool negative = exponent.front() == '-';
+    exponent.erase(0, exponent.find_first_not_of("+-0"));
+    return mantissa + "e" + (negative ? "-" : "") + (exponent.empty() ? "0" : exponent);
+}
+
+std::string toml_string(std::string_view s) {
+    std::string out = "\"";
+    for (const char ch : s) {
+        const auto u = static_cast<unsigned char>(ch);
+        switch (ch) {
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
+            case '\r':
+                out += "\\r";
+                break;
+            default:
+                if (u < 0x20 || u == 0x7f) {
+                    std::array<char, 8> esc{};
+                    std::snprintf(esc.data(), esc.size(), "\\u%04x", u);
+                    out += esc.data();
+                } else {
+                    out += ch;
+                }
+        }
+    }
+    return out + "\"";
+}
+
+std::string real_list_text(const std::vector<double>& values) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        if (i > 0) s += ", ";
+        s += format_real(values[i]);
+    }
+    return s + "]";
+}
+
+// A number for people (6 significant digits): limits and derived values in messages, bounds in the reference.
+std::string human(double x) {
+    std::array<char, 32> buffer{};
+    std::snprintf(buffer.data(), buffer.size(), "%.6g", x);
+    return buffer.data();
+}
+
+std::string bound_text(const Bound& b) {
+    return human(b.value);
+}
+
+// "> 0", ">= 1", "in (0, 1]"; "" when unbounded.
+std::string range_text(const Range& r) {
+    if (r.low && r.high) {
+        return std::string("in ") + (r.low->inclusive ? "[" : "(") + bound_text(*r.low) + ", " +
+               bound_text(*r.high) + (r.high->inclusive ? "]" : ")");
+    }
+    if (r.low) return std::string(r.low->inclusive ? ">= " : "> ") + bound_text(*r.low);
+    if (r.high) return std::string(r.high->inclusive ? "<= " : "< ") + bound_text(*r.high);
+    return "";
+}
+
+bool in_range(double x, const Range& r) {
+    if (r.low && (r.low->inclusive ? x < r.low->value : x <= r.low->value)) return false;
+    if (r.high && (r.high->inclusive ? x > r.high->value : x >= r.high->value)) return false;
+    return true;
+}
+
+std::string unit_suffix(const Param& p) {
+    return p.unit.empty() ? "" : " (" + std::string(p.unit) + ")";
+}
+
+std::string choices_text(const Param& p) {
+    std::string s;
+    for (std::size_t i = 0; i < p.choices.size(); ++i) {
+        if (i > 0) s += i + 1 == p.choices.size() ? " or " : ", ";
+        s += toml_string(p.choices[i]);
+    }
+    return s;
+}
+
+// What a real (or an element of a real list) of p must be: "a real number > 0 (m)".
+std::string real_expectation(const Param& p) {
+    const std::string range = range_text(p.range);
+    return "a real number" + (range.empty() ? "" : " " + range) + unit_suffix(p);
+}
+
+// What a value of p must be: "a real number > 0 (m)", "an integer >= 1", "one of ...".
+std::string expectation(const Param& p) {
+    const std::string range = range_text(p.range);
+    const std::string ranged = range.empty() ? "" : " " + range;
+    switch (p.kind) {
+        case Kind::real:
+        case Kind::optional_real:
+            return real_expectation(p);
+        case Kind::integer:
+            return "an integer" + ranged + unit_suffix(p);
+        case Kind::boolean:
+            return "true or false";
+        case Kind::choice:
+            return "one of " + choices_text(p);
+        case Kind::text:
+            return "a non-empty string";
+        case Kind::real_list:
+            return "an array of real numbers" + (range.empty() ? "" : ", each " + range) + unit_suffix(p);
+        case Kind::seed:
+            return "an integer >= 0 (or a string of decimal digits, up to 18446744073709551615)";
+    }
+    return "";
+}
+
+std::string describe(const toml::node& n) {
+    switch (n.type()) {
+        case toml::node_type::string:
+            return "the string " + toml_string(n.as_string()->get());
+        case toml::node_type::integer:
+            return "the integer " + std::to_string(n.as_integer()->get());
+        case toml::node_type::floating_point:
+            return "the real number " + format_real(n.as_floating_point()->get());
+        case toml::node_type::boolean:
+            return n.as_boolean()->get() ? "the boolean true" : "the boolean false";
+        case toml::node_type::array:
+            return "an array";
+        case toml::node_type::table:
+            return "a table";
+        case toml::node_type::date:
+            return "a date";
+        case toml::node_type::time:
+            return "a time";
+        case toml::node_type::date_time:
+            return "a date-time";
+        default:
+            return "nothing";
+    }
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
+            diagonal = up;
+        }
+    }
+    return row[b.size()];
+}
+
+constexpr std::size_t max_suggestion_distance = 2;
+
+std::string suggest_section(std::string_view name) {
+    std::string best;
+    std::size_t best_distance = max_suggestion_distance + 1;
+    std::string all;
+    for (const SectionDoc& s : section_table) {
+        all += (all.empty() ? "" : ", ") + std::string("[") + std::string(s.name) + "]";
+        const std::size_t d = edit_distance(name, s.name);
+        if (d < best_distance) {
+            best_distance = d;
+            best = s.name;
+        }
+    }
+    if (!best.empty()) return "; did you mean [" + best + "]?";
+    return "; the sections are " + all;
+}
+
+// A suggestion for an unknown `section.key` (section may be unknown or empty too).
+std::string suggest_key(std::string_view section, std::string_view key) {
+    const Param* best = nullptr;
+    std::size_t best_distance = max_suggestion_distance + 1;
+    for (const Param& p : params()) {  // a close key of the same section
+        if (p.section != section) continue;
+        const std::size_t d = edit_distance(key, p.key);
+        if (d < best_distance) {
+            best_distance = d;
+            best = &p;
+        }
+    }
+    if (best == nullptr) {  // the same key in another section, else a close full name
+        for (const Param& p : params()) {
+            if (p.key == key) {
+                best = &p;
+                break;
+            }
+        }
+    }
+    if (best == nullptr) {
+        const std::string wanted = std::string(section) + "." + std::string(key);
+        for (const Param& p : params()) {
+            const std::size_t d = edit_distance(wanted, full_name(p));
+            if (d < best_distance) {
+                best_distance = d;
+                best = &p;
+            }
+        }
+    }
+    if (best != nullptr) return "; did you mean " + full_name(*best) + "?";
+    if (find_section(section) == nullptr) return "";
+    std::string all;
+    for (const Param& p : params()) {
+        if (p.section == section) all += (all.empty() ? "" : ", ") + std::string(p.key);
+    }
+    return "; the keys of [" + std::string(section) + "] are " + all;
+}
+
+std::string_view trim(std::string_view s) {
+    const auto first = s.find_first_not_of(" \t");
+    if (first == std::string_view::npos) return {};
+    const auto last = s.find_last_not_of(" \t");
+    return s.substr(first, last - first + 1);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Reading
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+    throw CaseError(where + ": " + what);
+}
+
+class CaseReader {
+  public:
+    explicit CaseReader(std::string source_name) : source_name_(std::move(source_name)) {
+        c_.source = source_name_;
+        const std::string stem = std::filesystem::path(source_name_).stem().string();
+        if (!stem.empty()) c_.name = stem;
+    }
+
+    void read_document(std::string_view toml_text) {
+        toml::table doc;
+        try {
+            doc = toml::parse(toml_text, source_name_);
+        } catch (const toml::parse_error& e) {
+            fail(where(e.source()), "TOML syntax error: " + std::string(e.description()));
+        }
+        for (auto&& [key, node] : doc) {
+            const std::string_view name = key.str();
+            if (find_section(name) == nullptr) {
+                if (node.is_table()) {
+                    fail(where(key.source()),
+                         "unknown section [" + std::string(name) + "]" + suggest_section(name));
+                }
+                fail(where(key.source()), "unknown top-level key " + std::string(name) +
+                                              " (every key belongs in a section)" + suggest_key("", name));
+            }
+            const toml::table* table = node.as_table();
+            if (table == nullptr) {
+                fail(where(key.source()),
+                     "[" + std::string(name) + "] must be a table (a section), got " + describe(node));
+            }
+            for (auto&& [sub_key, value] : *table) {
+                const Param* p = find_param(name, sub_key.str());
+                if (p == nullptr) {
+                    fail(where(sub_key.source()), "unknown key " + std::string(name) + "." +
+                                                      std::string(sub_key.str()) +
+                                                      suggest_key(name, sub_key.str()));
+                }
+                apply(*p, value, where(value.source()), true);
+                given_[full_name(*p)] = where(sub_key.source());
+            }
+        }
+    }
+
+    void apply_override(std::string_view text) {
+        const std::string at = source_name_ + ": --set " + std::string(text);
+        const auto equals = text.find('=');
+        if (equals == std::string_view::npos) {
+            fail(at, "an override must read --set section.key=value (e.g. --set particles.count=2000)");
+        }
+        const std::string_view name = trim(text.substr(0, equals));
+        const std::string_view value_source = trim(text.substr(equals + 1));
+        const auto dot = name.find('.');
+        const std::string_view section =
+            dot == std::string_view::npos ? std::string_view{} : name.substr(0, dot);
+        const std::string_view key = dot == std::string_view::npos ? name : name.substr(dot + 1);
+        const Param* p = find_param(section, key);
+        if (p == nullptr) {
+            fail(at, "--set names the unknown key " + toml_string(name) + suggest_key(section, key));
+        }
+
+        // The value as TOML; anything else (e.g. a bare word) is a string.
+        toml::table parsed;
+        const toml::node* node = nullptr;
+        try {
+            const std::string document = "value = " + std::string(value_source);
+            parsed = toml::parse(std::string_view(document), std::string_view("--set"));
+            if (parsed.size() == 1) node = parsed.get("value");
+        } catch (const toml::parse_error&) {
+            node = nullptr;
+        }
+        const toml::value<std::string> raw{std::string(value_source)};
+        const bool wants_string = p->kind == Kind::text || p->kind == Kind::choice;
+        if (node == nullptr || (wants_string && !node->is_string())) node = &raw;
+
+        apply(*p, *node, at, false);
+        const std::string name_text = full_name(*p);
+        for (const KeyPair& pair : key_pairs) {  // an override of one of a pair replaces the other
+            const std::string_view partner = pair.first == name_text    ? pair.second
+                                             : pair.second == name_text ? pair.first
+                                                                        : std::string_view{};
+            if (partner.empty()) continue;
+            reset_to_default(*find_param(partner));
+            given_.erase(std::string(partner));
+        }
+        given_[name_text] = at;
+    }
+
+    Case finish() {
+        check_pairs();
+        DistributorSpec& d = c_.distributor;
+        if (is_given("distributor.superficial_velocity")) {
+            d.superficial_velocity_umf.reset();
+        } else {
+            d.superficial_velocity = DistributorSpec{}.superficial_velocity;
+        }
+        check_holes();
+        check_profile();
+        check_initial();
+        check_reaction();
+        return c_;
+    }
+
+  private:
+    std::string where(const toml::source_region& region) const {
+        return source_name_ + ":" + std::to_string(region.begin.line) + ":" +
+               std::to_string(region.begin.column);
+    }
+
+    bool is_given(std::string_view name) const { return given_.find(std::string(name)) != given_.end(); }
+
+    // Where the first given one of `names` was set, for cross-field messages; the file when none was.
+    std::string where_given(std::initializer_list<std::string_view> names) const {
+        for (const std::string_view name : names) {
+            const auto it = given_.find(std::string(name));
+            if (it != given_.end()) return it->second;
+        }
+        return source_name_;
+    }
+
+    void reset_to_default(const Param& p) {
+        Case defaults;
+        std::visit([&](auto ref) { ref(c_) = ref(defaults); }, p.field);
+    }
+
+    double read_real(const Param& p, const toml::node& n, const std::string& at,
+                     const std::string& name) const {
+        std::optional<double> x;
+        if (const auto* v = n.as_floating_point()) x = v->get();
+        if (const auto* v = n.as_integer()) x = static_cast<double>(v->get());
+        if (!x) fail(at, name + " must be " + real_expectation(p) + ", got " + describe(n));
+        if (!std::isfinite(*x)) fail(at, name + " must be a finite real number, got " + format_real(*x));
+        if (!in_range(*x, p.range)) {
+            fail(at, name + " must be " + range_text(p.range) + unit_suffix(p) + ", got " + format_real(*x));
+        }
+        return *x;
+    }
+
+    [[noreturn]] static void fail_type(const Param& p, const toml::node& n, const std::string& at) {
+        fail(at, full_name(p) + " must be " + expectation(p) + ", got " + describe(n));
+    }
+
+    // Checks n against p and stores it. Elements of a list from the file get their own line and column.
+    void apply(const Param& p, const toml::node& n, const std::string& at, bool from_file) {
+        const std::string name = full_name(p);
+        switch (p.kind) {
+            case Kind::real:
+                std::get<RealRef>(p.field)(c_) = read_real(p, n, at, name);
+                break;
+            case Kind::optional_real:
+                std::get<OptionalRealRef>(p.field)(c_) = read_real(p, n, at, name);
+                break;
+            case Kind::integer: {
+                const auto* v = n.as_integer();
+                if (v == nullptr) fail_type(p, n, at);
+                const std::int64_t x = v->get();
+                if (!in_range(static_cast<double>(x), p.range)) {
+                    fail(at, name + " must be " + range_text(p.range) + unit_suffix(p) + ", got " +
+                                 std::to_string(x));
+                }
+                if (x > INT_MAX || x < INT_MIN) {
+                    fail(at, name + " must be " + expectation(p) + " and at most " + std::to_string(INT_MAX) +
+                                 ", got " + std::to_string(x));
+                }
+                std::get<IntegerRef>(p.field)(c_) = static_cast<int>(x);
+                break;
+            }
+            case Kind::boolean: {
+                const auto* v = n.as_boolean();
+                if (v == nullptr) fail_type(p, n, at);
+                std::get<BooleanRef>(p.field)(c_) = v->get();
+                break;
+            }
+            case Kind::choice: {
+                const auto* v = n.as_string();
+                if (v == nullptr) fail_type(p, n, at);
+                const std::string& s = v->get();
+                if (std::find(p.choices.begin(), p.choices.end(), s) == p.choices.end()) {
+                    std::string hint;
+                    for (const std::string_view option : p.choices) {
+                        if (edit_distance(s, option) <= max_suggestion_distance) {
+                            hint = "; did you mean " + toml_string(option) + "?";
+                            break;
+                        }
+                    }
+                    fail(at, name + " must be " + expectation(p) + ", got " + toml_string(s) + hint);
+                }
+                std::get<TextRef>(p.field)(c_) = s;
+                break;
+            }
+            case Kind::text: {
+                const auto* v = n.as_string();
+                if (v == nullptr || v->get().empty()) fail_type(p, n, at);
+                std::get<TextRef>(p.field)(c_) = v->get();
+                break;
+            }
+            case Kind::real_list: {
+                const auto* array = n.as_array();
+                if (array == nullptr) fail_type(p, n, at);
+                std::vector<double> values;
+                for (std::size_t i = 0; i < array->size(); ++i) {
+                    const toml::node& element = *array->get(i);
+                    const std::string element_at = from_file ? where(element.source()) : at;
+                    values.push_back(read_real(p, element, element_at, name + "[" + std::to_string(i) + "]"));
+                }
+                std::get<RealListRef>(p.field)(c_) = std::move(values);
+                break;
+            }
+            case Kind::seed: {
+                std::uint64_t x = 0;
+                if (const auto* v = n.as_integer()) {
+                    if (v->get() < 0) fail_type(p, n, at);
+                    x = static_cast<std::uint64_t>(v->get());
+                } else if (const auto* s = n.as_string()) {
+                    const std::string& digits = s->get();
+                    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), x);
+                    const bool whole = ec == std::errc{} && end == digits.data() + digits.size();
+                    if (digits.empty() || !whole) fail_type(p, n, at);
+                } else {
+                    fail_type(p, n, at);
+                }
+                std::get<SeedRef>(p.field)(c_) = x;
+                break;
+            }
+        }
+    }
+
+    void check_pairs() const {
+        for (const KeyPair& pair : key_pairs) {
+            if (!pair.exclusive || !is_given(pair.first) || !is_given(pair.second)) continue;
+            const Param* first = find_param(pair.first);
+            const Param* second = find_param(pair.second);
+            // Empty lists say nothing: at most one of two lists may have values.
+            Case copy = c_;
+            if (first->kind == Kind::real_list && (std::get<RealListRef>(first->field)(copy).empty() ||
+                                                   std::get<RealListRef>(second->field)(copy).empty())) {
+                continue;
+            }
+            fail(given_.at(std::string(pair.second)),
+                 std::string(pair.second) + " (" + std::string(second->unit) + ") and " +
+                     std::string(pair.first) + " (" + std::string(first->unit) + ", at " +
+                     given_.at(std::string(pair.first)) + ") are both given: give only one of them");
+        }
+    }
+
+    void check_holes() {
+        DistributorSpec& d = c_.distributor;
+        if (!d.hole_positions.empty()) {
+            const int count = static_cast<int>(d.hole_positions.size());
+            if (is_given("distributor.holes") && d.holes != count) {
+                fail(where_given({"distributor.holes"}),
+                     "distributor.holes = " + std::to_string(d.holes) +
+                         " but distributor.hole_positions has " + std::to_string(count) +
+                         " values: give holes = " + std::to_string(count) + " or leave holes out");
+            }
+            d.holes = count;
+        }
+        if (d.type != "perforated") return;
+        const double width = c_.bed.width;
+        const double hole = d.hole_width > 0.0 ? d.hole_width : width / c_.grid.nx;
+        const std::string at =
+            where_given({"distributor.hole_positions", "distributor.holes", "distributor.hole_width",
+                         "distributor.type", "bed.width", "grid.nx"});
+        if (d.holes * hole > width * (1.0 + 1e-12)) {
+            fail(at, "distributor.holes = " + std::to_string(d.holes) + " holes of width " + human(hole) +
+                         " m (distributor.hole_width; 0 = one bottom cell) do not fit across bed.width = " +
+                         human(width) + " m");
+        }
+        const double slack = 1e-12 * width;
+        for (std::size_t i = 0; i < d.hole_positions.size(); ++i) {
+            const double x = d.hole_positions[i];
+            const std::string name = "distributor.hole_positions[" + std::to_string(i) + "]";
+            if (x - 0.5 * hole < -slack || x + 0.5 * hole > width + slack) {
+                fail(at, name + " = " + human(x) + " m: a hole " + human(hole) +
+                             " m wide must lie inside the bed, (0, bed.width = " + human(width) + ") m");
+            }
+            if (i > 0 && x - d.hole_positions[i - 1] < hole - slack) {
+                fail(at, name + " = " + human(x) +
+                             " m must exceed the previous hole centre by at least "
+                             "the hole width " +
+                             human(hole) +
+                             " m (hole positions strictly increasing, "
+                             "holes not overlapping)");
+            }
+        }
+    }
+
+    void check_profile() const {
+        const DistributorSpec& d = c_.distributor;
+        if (d.type != "profile") return;
+        const bool in_m_per_s = !d.profile.empty();
+        if (!in_m_per_s && d.profile_umf.empty()) {
+            fail(where_given({"distributor.type", "distributor.profile", "distributor.profile_umf"}),
+                 "distributor.type = \"profile\" needs distributor.profile (m/s) or distributor.profile_umf "
+                 "(u_mf), with grid.nx = " +
+                     std::to_string(c_.grid.nx) + " values");
+        }
+        const std::string name = in_m_per_s ? "distributor.profile" : "distributor.profile_umf";
+        const std::size_t n = in_m_per_s ? d.profile.size() : d.profile_umf.size();
+        if (n != static_cast<std::size_t>(c_.grid.nx)) {
+            fail(where_given({name, "grid.nx", "distributor.type"}),
+                 name + " must have grid.nx = " + std::to_string(c_.grid.nx) +
+                     " values (one per bottom cell), "
+                     "got " +
+                     std::to_string(n));
+        }
+    }
+
+    void check_initial() const {
+        const InitialSpec& i = c_.initial;
+        const double limit = 0.5 * (i.lattice_spacing - 1.0);
+        if (i.jitter > limit + 1e-12) {  // a rounding error of the difference is no overlap
+            fail(where_given({"initial.jitter", "initial.lattice_spacing"}),
+                 "initial.jitter must be <= (initial.lattice_spacing - 1) / 2 = " + human(limit) +
+                     " (d_p) so that neighbouring particles cannot overlap, got " + human(i.jitter));
+        }
+    }
+
+    void check_reaction() const {
+        const ReactionSpec& r = c_.reaction;
+        if (!r.enabled || r.catalyst_mass || r.design_outlet_temperature > c_.gas.inlet_temperature) return;
+        fail(where_given({"reaction.design_outlet_temperature", "gas.inlet_temperature", "reaction.enabled"}),
+             "reaction.design_outlet_temperature must be > gas.inlet_temperature = " +
+                 human(c_.gas.inlet_temperature) + " (K) for Eq. (6) to give a catalyst mass, got " +
+                 human(r.design_outlet_temperature) + "; or set reaction.catalyst_mass (kg)");
+    }
+
+    std::string source_name_;
+    Case c_;
+    std::map<std::string, std::string> given_;  // "section.key" -> where it was set
+};
+
+// ---------------------------------------------------------------------------------------------------------
+// Writing
+
+// The value of p in c as TOML text.
+std::string value_text(const Param& p, Case& c) {
+    switch (p.kind) {
+        case Kind::real:
+            return format_real(std::get<RealRef>(p.field)(c));
+        case Kind::optional_real: {
+            const std::optional<double>& v = std::get<OptionalRealRef>(p.field)(c);
+            return v ? format_real(*v) : "...";
+        }
+        case Kind::integer:
+            return std::to_string(std::get<IntegerRef>(p.field)(c));
+        case Kind::boolean:
+            return std::get<BooleanRef>(p.field)(c) ? "true" : "false";
+        case Kind::choice:
+        case Kind::text:
+            return toml_string(std::get<TextRef>(p.field)(c));
+        case Kind::real_list:
+            return real_list_text(std::get<RealListRef>(p.field)(c));
+        case Kind::seed: {
+            const std::uint64_t s = std::get<SeedRef>(p.field)(c);
+            const auto largest = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+            return s <= largest ? std::to_string(s) : toml_string(std::to_string(s));
+        }
+    }
+    return "";
+}
+
+bool unset_in(const Param& p, Case& c) {
+    if (p.is_unset != nullptr) return p.is_unset(c);
+    return p.kind == Kind::optional_real && !std::get<OptionalRealRef>(p.field)(c).has_value();
+}
+
+std::string type_text(const Param& p) {
+    switch (p.kind) {
+        case Kind::real:
+            return "real";
+        case Kind::optional_real:
+            return "real, optional";
+        case Kind::integer:
+            return "integer";
+        case Kind::boolean:
+            return "boolean";
+        case Kind::choice:
+            return "string, one of";
+        case Kind::text:
+            return "string";
+        case Kind::real_list:
+            return "array of reals";
+        case Kind::seed:
+            return "integer (64-bit)";
+    }
+    return "";
+}
+
+std::string allowed_text(const Param& p) {
+    std::string s;
+    switch (p.kind) {
+        case Kind::boolean:
+            s = "`true`, `false`";
+            break;
+        case Kind::choice:
+            for (const std::string_view option : p.choices)
+                s += (s.empty() ? "" : ", ") + std::string("`\"") + std::string(option) + "\"`";
+            break;
+        case Kind::text:
+            s = "non-empty";
+            break;
+        case Kind::seed:
+            s = "0 to 2^64-1";
+            break;
+        case Kind::real_list: {
+            const std::string range = range_text(p.range);
+            s = range.empty() ? "any" : "each " + range;
+            break;
+        }
+        default: {
+            const std::string range = range_text(p.range);
+            s = range.empty() ? "any" : range;
+        }
+    }
+    if (!p.rule.empty()) s += "; " + std::string(p.rule);
+    return s;
+}
+
+std::string default_text(const Param& p) {
+    Case defaults;
+    if (unset_in(p, defaults)) return "unset: " + std::string(p.unset_doc);
+    if (!p.default_doc.empty()) return std::string(p.default_doc);
+    return "`" + value_text(p, defaults) + "`";
+}
+
+std::string markdown_cell(std::string_view s) {
+    std::string out;
+    for (const char ch : s) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    return out;
+}
+
+}  // namespace
+
+Case parse_case_string(std::string_view toml_text, const std::string& source_name,
+                       const std::vector<std::string>& overrides) {
+    CaseReader reader(source_name);
+    reader.read_document(toml_text);
+    for (const std::string& o : overrides) reader.apply_override(o);
+    return reader.finish();
+}
+
+Case load_case(const std::string& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw CaseError(path + ": cannot open the case file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw CaseError(path + ": cannot read the case file");
+    return parse_case_string(text.str(), path, overrides);
+}
+
+std::string resolved_case_toml(const Case& c) {
+    Case copy = c;  // the accessors take a mutable Case
+    constexpr std::size_t comment_column = 40;
+    std::string out = "# hotbed case " + toml_string(c.name) + ", resolved from " + c.source +
+                      ": every parameter, defaults filled in (SI units).\n"
+                      "# Reading this file gives back the same case. Reference: docs/case-reference.md\n";
+    for (const SectionDoc& section : section_table) {
+        out += "\n# " + std::string(section.title) + "\n[" + std::string(section.name) + "]\n";
+        for (const Param& p : params()) {
+            if (p.section != section.name) continue;
+            const bool unset = unset_in(p, copy);
+            std::string line = (unset ? "# " : "") + std::string(p.key) + " = " +
+                               (unset ? std::string("...") : value_text(p, copy));
+            line += std::string(line.size() < comment_column ? comment_column - line.size() : 2, ' ');
+            line += "# " + (p.unit.empty() ? std::string() : std::string(p.unit) + "; ") + std::string(p.doc);
+            if (unset) line += " (unset: " + std::string(p.unset_doc) + ")";
+            out += line + "\n";
+        }
+    }
+    return out;
+}
+
+std::string case_reference_markdown() {
+    std::string out =
+        "# Case-file reference\n\n"
+        "<!-- Generated from the parameter table in src/hotbed/io/case_file.cpp by "
+        "hotbed::case_reference_markdown(); do not edit.\n"
+        "     Regenerate: HOTBED_REGENERATE_DOCS=1 build/release/hotbed_unit_tests "
+        "--gtest_filter='CaseReference.*' -->\n\n"
+        "A case file is TOML. Every key is optional: what is left out takes the default below (the paper's "
+        "polypropylene case of Tables 1-2, Kaneko, Shiojima & Horio 1999). Units are SI. A real accepts an "
+        "integer (`1` = `1.0`); an integer does not accept a real. Key names are the fields of "
+        "`src/hotbed/core/case.hpp`.\n\n"
+        "Overrides: `--set section.key=value` (repeatable, applied in order after the file) reads the value "
+        "as "
+        "a TOML value (`3`, `0.5`, `true`, `[1.0, 2.0]`, `\"porous\"`); text that is not a TOML value, and "
+        "any value of a string key, is taken as a string, so `--set distributor.type=perforated` works. An "
+        "override of `distributor.superficial_velocity` drops the file's `superficial_velocity_umf` and the "
+        "other way round; likewise `profile` / `profile_umf` and `holes` / `hole_positions`.\n\n"
+        "Errors name the file, line and column (or the `--set` text), the key as `section.key`, and what was "
+        "expected with its range and unit. An unknown section or key is an error, with the closest known key "
+        "suggested.\n\n"
+        "The resolved case (every key, defaults filled in, unset optionals as comments) is "
+        "`hotbed::resolved_case_toml`; reading it back gives the same case.\n";
+    for (const SectionDoc& section : section_table) {
+        out += "\n## [" + std::string(section.name) + "]: " + std::string(section.title) + "\n\n";
+        if (!section.notes.empty()) out += std::string(section.notes) + "\n\n";
+        out += "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+        for (const Param& p : params()) {
+            if (p.section != section.name) continue;
+            out += "| `" + std::string(p.key) + "` | " + type_text(p) + " | " +
+                   (p.unit.empty() ? std::string("-") : markdown_cell(p.unit)) + " | " +
+                   markdown_cell(default_text(p)) + " | " + markdown_cell(allowed_text(p)) + " | " +
+                   markdown_cell(p.doc) + " |\n";
+        }
+    }
+    return out;
+}
+
+}  // namespace hotbed

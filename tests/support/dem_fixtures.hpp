@@ -1,0 +1,53 @@
+#pragma once
+// Small helpers for DEM tests: the paper's PP particle (Table 1-2) and a bare DemSolver on a few particles.
+#include <cmath>
+
+#include "hotbed/core/constants.hpp"
+#include "hotbed/dem/contact_model.hpp"
+#include "hotbed/dem/dem_solver.hpp"
+#include "hotbed/dem/particles.hpp"
+
+namespace hotbed::test {
+
+inline constexpr double kDiameter = 1.0e-3;  // m
+inline constexpr double kDensity = 667.0;    // kg/m^3 (PP)
+inline constexpr double kStiffness = 800.0;  // N/m
+inline constexpr double kRestitution = 0.9;
+
+inline double pp_mass() { return kDensity * kPi * kDiameter * kDiameter * kDiameter / 6.0; }
+
+inline ContactLaw pp_law(double friction = 0.3, double restitution = kRestitution) {
+    ContactLaw law;
+    law.radius = 0.5 * kDiameter;
+    law.mass = pp_mass();
+    law.inertia = 0.4 * law.mass * law.radius * law.radius;
+    law.stiffness = kStiffness;
+    law.damping_pair = dashpot_coefficient(restitution, 0.5 * law.mass, kStiffness);
+    law.damping_wall = dashpot_coefficient(restitution, law.mass, kStiffness);
+    law.friction_pair = friction;
+    law.friction_wall = friction;
+    return law;
+}
+
+inline Particles particles_at(std::initializer_list<std::array<double, 4>> states) {
+    Particles p;
+    p.resize(states.size());
+    std::size_t i = 0;
+    for (const auto& s : states) {
+        p.x[i] = s[0];
+        p.y[i] = s[1];
+        p.vx[i] = s[2];
+        p.vy[i] = s[3];
+        ++i;
+    }
+    return p;
+}
+
+// Index of the particle with persistent id `id` (the solver may reorder particles).
+inline std::size_t index_of(const Particles& p, int id) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.id[i] == id) return i;
+    return p.size();
+}
+
+}  // namespace hotbed::test
