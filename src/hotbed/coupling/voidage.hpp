@@ -1,0 +1,75 @@
+#pragma once
+// Voidage of the gas cells from the particles (Kaneko, Shiojima & Horio 1999, Appendix B, Fig. 12): each
+// particle's volume is split among the cells it overlaps by the exact part of the sphere inside each cell.
+//
+// Geometry: a sphere of radius r centred at (x, y) in the mid-plane of the slab, which is one diameter deep,
+// so the sphere spans the whole depth and a cell's share is the sphere's volume over the cell's x-y
+// rectangle. Cells are at least one diameter wide and tall (dx, dy >= 2 r), so a sphere overlaps at most
+// 2 x 2 cells. The split is computed from two normalized functions, in units of the particle volume V_p:
+//   L(s)     the fraction left of (below) a face at signed distance s r from the centre (a cubic);
+//   C(u, w)  the fraction in the quadrant {x < x_c + u r, y < y_c + w r} (closed form, see voidage.cpp);
+// and the four cells receive C, L(w) - C, L(u) - C and 1 - L(u) - L(w) + C: the shares add up to V_p by
+// construction, and they are C^1-continuous as the particle crosses a face (L'(+-1) = 0).
+// A particle partly outside the grid (centre closer than r to the grid's edge, or beyond it) puts the outside
+// part into the nearest cell, so the total volume is always conserved.
+//
+// The per-step functions take plain spans owned by the caller and allocate nothing.
+#include <span>
+
+#include "hotbed/gas/staggered_grid.hpp"
+
+namespace hotbed {
+
+// One particle's volume split over (at most) 4 cells. volume[] in m^3; slots 0..3 = (low x, low y),
+// (high x, low y), (low x, high y), (high x, high y) of the 2 x 2 block around the cell face(s) nearest to
+// the centre. Unused slots have volume exactly 0 and a valid cell index (a neighbour of the particle's cell);
+// at the grid's edge two slots may name the same cell.
+struct CellShare {
+    int cell[4];
+    double volume[4];
+};
+
+// L(s): fraction of a sphere's volume on the side x < s r of a plane at signed distance s r from its centre;
+// 0 for s <= -1, 1 for s >= 1, (2 + 3 s - s^3) / 4 between (the spherical cap). Cost: 4 flops.
+double sphere_fraction_below(double s);
+
+// C(u, w): fraction of a sphere's volume in the quadrant {x < u r, y < w r} (coordinates from its centre,
+// normalized by r). Closed form (derivation in voidage.cpp); costs one sqrt, four divisions and three
+// rational-function atans (~30-50 ns) when the quadrant's corner lies inside the sphere's equatorial disc
+// (u^2 + w^2 < 1), else only the polynomial L.
+double sphere_quadrant_fraction(double u, double w);
+
+// The split of the sphere (centre (x, y) m, radius r m) over the grid's cells. Requires g.dx, g.dy >= 2 r.
+CellShare sphere_cell_shares(double x, double y, double r, const StaggeredGrid& g);
+
+// Per cell (spans of g.cell_count()): the solid volume (m^3) and the solids' volume-weighted mean velocity
+// (m/s; 0 in empty cells) of the particles at x, y (m) with velocity vx, vy (m/s), all of radius r (m).
+// Overwrites the output spans. If shares is not empty (size = particle count), it receives each particle's
+// split, so the same weights can bring cell quantities back to the particles (see gather_from_cells).
+// Cost (measured on this project's shared 2-core AMD EPYC VM, g++ 12 -O2/-O3, 14,000 particles spread over
+// the lower 0.15 m of the paper's 41 x 105 grid): ~185 us when the machine is quiet (~250 us under load),
+// ~13 ns per particle, of which the 12 scattered read-modify-writes alone are ~65 us and the corner function
+// (needed by the ~7 % of particles that reach a vertical and a horizontal face) ~45 us; ~+10 us when shares
+// are kept. No allocation; no division per particle except in the corner function.
+void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+                    std::span<const double> vy, double r, const StaggeredGrid& g,
+                    std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
+                    std::span<CellShare> shares = {});
+
+// Voidage eps = 1 - V_s / V_cell per cell, clamped below at min_voidage. Why the clamp: soft spheres overlap
+// while in contact, and particles pushed partly outside the grid are clamped into the edge cells, so a cell
+// can momentarily report more solid than fits; eps -> 0 would make the drag (1/eps in Ergun) and the gas
+// continuity equation singular. A perfect hexagonal monolayer of spheres in a one-diameter slab already has
+// eps = 1 - pi / (3 sqrt 3) = 0.395, so a clamp such as 0.2 only guards against unphysical states.
+void voidage_from_solids(std::span<const double> solid_volume, const StaggeredGrid& g,
+                         std::span<double> voidage, double min_voidage = 0.2);
+
+// A cell field interpolated to a particle with its volume shares as weights: sum_k V_k f(cell_k) / sum_k V_k.
+inline double gather_from_cells(const CellShare& s, std::span<const double> cell_field) {
+    const double total = s.volume[0] + s.volume[1] + s.volume[2] + s.volume[3];
+    return (s.volume[0] * cell_field[s.cell[0]] + s.volume[1] * cell_field[s.cell[1]] +
+            s.volume[2] * cell_field[s.cell[2]] + s.volume[3] * cell_field[s.cell[3]]) /
+           total;
+}
+
+}  // namespace hotbed

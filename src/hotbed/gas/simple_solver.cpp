@@ -1,0 +1,685 @@
+// SIMPLE for the Anderson-Jackson gas equations (A.1)-(A.2); see simple_solver.hpp for the scheme.
+#include "hotbed/gas/simple_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "hotbed/core/constants.hpp"
+#include "hotbed/core/error.hpp"
+
+namespace hotbed {
+
+namespace {
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+    const std::size_t n = a.size();
+    const double* pa = a.data();
+    const double* pb = b.data();
+    double s = 0.0;
+#pragma omp simd reduction(+ : s)
+    for (std::size_t k = 0; k < n; ++k) s += pa[k] * pb[k];
+    return s;
+}
+
+using Float4 = float __attribute__((vector_size(16)));
+inline Float4 load4(const float* p) {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+
+void require_size(std::size_t got, std::size_t want, const char* what) {
+    if (got != want)
+        throw Error(std::string("SimpleSolver::step: ") + what + " has " + std::to_string(got) +
+                    " values, the grid needs " + std::to_string(want));
+}
+
+}  // namespace
+
+SimpleSolver::SimpleSolver(const StaggeredGrid& grid, double gas_density, SimpleSettings settings)
+    : grid_(grid), rho_(gas_density), settings_(settings) {
+    if (grid.nx < 1 || grid.ny < 1 || !(grid.dx > 0.0) || !(grid.dy > 0.0) || !(grid.depth > 0.0))
+        throw Error("SimpleSolver: the grid needs nx, ny >= 1 and positive dx, dy, depth");
+    if (!(gas_density > 0.0)) throw Error("SimpleSolver: the gas density must be positive");
+    const std::size_t nc = grid.cell_count(), nfx = grid.face_x_count(), nfy = grid.face_y_count();
+    eps_x_.assign(nfx, 1.0);
+    eps_y_.assign(nfy, 1.0);
+    source_x_.assign(nfx, 0.0);
+    source_y_.assign(nfy, 0.0);
+    inv_a_x_.assign(nfx, 0.0);
+    inv_a_y_.assign(nfy, 0.0);
+    k_x_.assign(nfx, 0.0);
+    k_y_.assign(nfy, 0.0);
+    flux_x_.assign(nfx, 0.0);
+    flux_y_.assign(nfy, 0.0);
+    inlet_u_.assign(std::size_t(grid.nx), 0.0);
+    zeros_.assign(std::size_t(grid.nx) + 1, 0.0);
+    diag_.assign(nc, 0.0);
+    east_.assign(nc, 0.0);
+    north_.assign(nc, 0.0);
+    for (auto* v : {&residual_, &correction_, &pcg_r_, &pcg_z_, &pcg_d_, &pcg_q_, &p_previous_, &p_last_})
+        v->assign(nc, 0.0);
+    if (settings_.preconditioner == PressurePreconditioner::mic0) {
+        mic_inv_.assign(nc, 0.0);
+    } else {
+        band_.assign(nc * std::size_t(grid.nx + 1), 0.0);
+        band_inv_.assign(nc, 0.0);
+        band_width_f_ = (grid.nx + 3) / 4 * 4;
+        band_f_.assign(nc * std::size_t(band_width_f_), 0.0f);
+        upper_f_.assign(nc * std::size_t(band_width_f_), 0.0f);
+        band_inv_f_.assign(nc, 0.0f);
+        work_f_.assign(nc + 2 * std::size_t(band_width_f_), 0.0f);  // leading zeros stay zero
+    }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Assembly: face voidages, the explicit part S_f and the diagonal a_f of every face momentum equation (A.2),
+// and the pressure-correction matrix.
+void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, std::span<const double> svx,
+                            std::span<const double> svy, std::span<const double> inlet, double dt) {
+    const int nx = grid_.nx, ny = grid_.ny;
+    const double dx = grid_.dx, dy = grid_.dy, depth = grid_.depth;
+    const double area_x = dy * depth, area_y = dx * depth;  // m^2
+    const double rho = rho_, rdt = rho_ / dt;
+    const double* eps = f.voidage.data();
+    const double* eps0 = f.voidage_old.data();
+    const double* ux = f.ux.data();
+    const double* uy = f.uy.data();
+    const double gy = -kGravity;
+
+    // Face voidages at t^{n+1} and superficial fluxes eps^n u^n at t^n (x faces: stride nx+1 per row).
+    for (int j = 0; j < ny; ++j) {
+        const int c0 = grid_.cell(0, j), f0 = grid_.face_x(0, j);
+        eps_x_[f0] = eps[c0];
+        eps_x_[f0 + nx] = eps[c0 + nx - 1];
+        flux_x_[f0] = 0.0;
+        flux_x_[f0 + nx] = 0.0;
+        for (int i = 1; i < nx; ++i) {
+            eps_x_[f0 + i] = 0.5 * (eps[c0 + i - 1] + eps[c0 + i]);
+            flux_x_[f0 + i] = 0.5 * (eps0[c0 + i - 1] + eps0[c0 + i]) * ux[f0 + i];
+        }
+    }
+    for (int i = 0; i < nx; ++i) {
+        eps_y_[i] = eps[i];
+        flux_y_[i] = eps0[i] * uy[i];
+        const int ft = grid_.face_y(i, ny), ct = grid_.cell(i, ny - 1);
+        eps_y_[ft] = eps[ct];
+        flux_y_[ft] = eps0[ct] * uy[ft];
+    }
+    for (int j = 1; j < ny; ++j) {
+        const int f0 = grid_.face_y(0, j);
+        for (int i = 0; i < nx; ++i) {
+            eps_y_[f0 + i] = 0.5 * (eps[f0 + i - nx] + eps[f0 + i]);  // cells (i, j-1), (i, j)
+            flux_y_[f0 + i] = 0.5 * (eps0[f0 + i - nx] + eps0[f0 + i]) * uy[f0 + i];
+        }
+    }
+
+    // x faces, Eq. (A.2) x: a_f u = rho eps^n u^n/dt - rho C + (beta v_s)_f - eps_f dp/dx.
+    const double kx_factor = area_x / dx;
+    for (int j = 0; j < ny; ++j) {
+        const int c0 = grid_.cell(0, j), f0 = grid_.face_x(0, j);
+        source_x_[f0] = source_x_[f0 + nx] = 0.0;  // walls: u_x = 0
+        inv_a_x_[f0] = inv_a_x_[f0 + nx] = 0.0;
+        const double* fxr = flux_x_.data() + f0;
+        const double* uxr = ux + f0;
+        // Upwind as F phi = max(F, 0) u_upstream + min(F, 0) u_downstream (branch-free). Above the top row:
+        // zero gradient; below the bottom row: the distributor gas, u_x = 0.
+        const double* uxn = j + 1 < ny ? ux + grid_.face_x(0, j + 1) : uxr;
+        const double* uxs = j > 0 ? ux + grid_.face_x(0, j - 1) : zeros_.data();
+        const double* fyn = flux_y_.data() + grid_.face_y(0, j + 1);
+        const double* fys = flux_y_.data() + grid_.face_y(0, j);
+        const double* bt = beta.data() + c0;
+        const double* vs = svx.data() + c0;
+        const double* ev = eps_x_.data() + f0;
+        const double* e0v = eps0 + c0;
+        double* src = source_x_.data() + f0;
+        double* av = inv_a_x_.data() + f0;
+#pragma omp simd
+        for (int i = 1; i < nx; ++i) {
+            // Momentum fluxes over the control volume [x_{i-1/2}, x_{i+1/2}] x [y_j, y_{j+1}].
+            const double fe = 0.5 * (fxr[i] + fxr[i + 1]);
+            const double fw = 0.5 * (fxr[i - 1] + fxr[i]);
+            const double gn = 0.5 * (fyn[i - 1] + fyn[i]);
+            const double gs = 0.5 * (fys[i - 1] + fys[i]);
+            const double conv =
+                (std::max(fe, 0.0) * uxr[i] + std::min(fe, 0.0) * uxr[i + 1] - std::max(fw, 0.0) * uxr[i - 1] -
+                 std::min(fw, 0.0) * uxr[i]) / dx +
+                (std::max(gn, 0.0) * uxr[i] + std::min(gn, 0.0) * uxn[i] - std::max(gs, 0.0) * uxs[i] -
+                 std::min(gs, 0.0) * uxr[i]) / dy;
+            const double beta_f = 0.5 * (bt[i - 1] + bt[i]);
+            const double bvs = 0.5 * (bt[i - 1] * vs[i - 1] + bt[i] * vs[i]);
+            const double e0 = 0.5 * (e0v[i - 1] + e0v[i]);
+            src[i] = rdt * e0 * uxr[i] - rho * conv + bvs;
+            av[i] = rdt * ev[i] + beta_f;  // a_f; inverted below
+        }
+    }
+
+    // y faces, Eq. (A.2) y: a_f u = rho eps^n u^n/dt - rho C + (beta v_s)_f + eps_f rho g_y - eps_f dp/dy.
+    for (int i = 0; i < nx; ++i) {  // distributor: eps_f u_y = U_in
+        inlet_u_[i] = inlet[i] / eps_y_[i];
+        source_y_[i] = 0.0;
+        inv_a_y_[i] = 0.0;
+    }
+    const double ky_factor = area_y / dy;
+    for (int j = 1; j < ny; ++j) {  // interior y faces, branch-free upwind as above
+        const int f0 = grid_.face_y(0, j);
+        const double* fyr = flux_y_.data() + f0;
+        const double* uyr = uy + f0;
+        const double* fxa = flux_x_.data() + grid_.face_x(0, j - 1);
+        const double* fxb = flux_x_.data() + grid_.face_x(0, j);
+        const double* bt = beta.data();
+        const double* vs = svy.data();
+        const double* ev = eps_y_.data();
+        double* src = source_y_.data();
+        double* av = inv_a_y_.data();
+        // uyr[-1] and uyr[nx] lie in the neighbouring rows; they meet a zero wall flux there.
+#pragma omp simd
+        for (int i = 0; i < nx; ++i) {
+            const int fc = f0 + i;  // cells fc - nx (below) and fc (above) share the face's index
+            const double fn = 0.5 * (fyr[i] + fyr[i + nx]);
+            const double fs = 0.5 * (fyr[i - nx] + fyr[i]);
+            const double ge = 0.5 * (fxa[i + 1] + fxb[i + 1]);
+            const double gw = 0.5 * (fxa[i] + fxb[i]);
+            const double conv =
+                (std::max(fn, 0.0) * uyr[i] + std::min(fn, 0.0) * uyr[i + nx] - std::max(fs, 0.0) * uyr[i - nx] -
+                 std::min(fs, 0.0) * uyr[i]) / dy +
+                (std::max(ge, 0.0) * uyr[i] + std::min(ge, 0.0) * uyr[i + 1] - std::max(gw, 0.0) * uyr[i - 1] -
+                 std::min(gw, 0.0) * uyr[i]) / dx;
+            const double beta_f = 0.5 * (bt[fc - nx] + bt[fc]);
+            const double bvs = 0.5 * (bt[fc - nx] * vs[fc - nx] + bt[fc] * vs[fc]);
+            const double e0 = 0.5 * (eps0[fc - nx] + eps0[fc]);
+            src[fc] = rdt * e0 * uyr[i] - rho * conv + bvs + ev[fc] * rho * gy;
+            av[fc] = rdt * ev[fc] + beta_f;  // a_f; inverted below
+        }
+    }
+    {  // the outlet faces (half control volume), scalar: the general face code with top = true
+        const int j = ny;
+        const bool top = true;
+        const double hy = top ? 0.5 * dy : dy;  // the outlet face has a half control volume
+        for (int i = 0; i < nx; ++i) {
+            const int fc = grid_.face_y(i, j);
+            const int cs = grid_.cell(i, j - 1);
+            const double fn = top ? flux_y_[fc] : 0.5 * (flux_y_[fc] + flux_y_[fc + nx]);
+            const double fs = 0.5 * (flux_y_[fc - nx] + flux_y_[fc]);
+            const double phn = top ? uy[fc] : (fn > 0.0 ? uy[fc] : uy[fc + nx]);
+            const double phs = fs > 0.0 ? uy[fc - nx] : uy[fc];  // face j-1 = 0: the inflow velocity
+            double ge = 0.0, gw = 0.0, phe = 0.0, phw = 0.0;
+            if (i + 1 < nx) {
+                ge = top ? flux_x_[grid_.face_x(i + 1, j - 1)]
+                         : 0.5 * (flux_x_[grid_.face_x(i + 1, j - 1)] + flux_x_[grid_.face_x(i + 1, j)]);
+                phe = ge > 0.0 ? uy[fc] : uy[fc + 1];
+            }
+            if (i > 0) {
+                gw = top ? flux_x_[grid_.face_x(i, j - 1)]
+                         : 0.5 * (flux_x_[grid_.face_x(i, j - 1)] + flux_x_[grid_.face_x(i, j)]);
+                phw = gw > 0.0 ? uy[fc - 1] : uy[fc];
+            }
+            const double conv = (fn * phn - fs * phs) / hy + (ge * phe - gw * phw) / dx;
+            double beta_f, bvs, e0;
+            if (top) {
+                beta_f = beta[cs];
+                bvs = beta[cs] * svy[cs];
+                e0 = eps0[cs];
+            } else {
+                const int cn = cs + nx;
+                beta_f = 0.5 * (beta[cs] + beta[cn]);
+                bvs = 0.5 * (beta[cs] * svy[cs] + beta[cn] * svy[cn]);
+                e0 = 0.5 * (eps0[cs] + eps0[cn]);
+            }
+            const double e = eps_y_[fc];
+            source_y_[fc] = rdt * e0 * uy[fc] - rho * conv + bvs + e * rho * gy;
+            inv_a_y_[fc] = rdt * e + beta_f;  // a_f; inverted below
+        }
+    }
+
+    // 1/a_f (wall and distributor faces keep 0: nothing to solve there) and the couplings
+    // k_f = eps_f^2 A_f / (a_f h_f) of the pressure-correction equation.
+    {
+        double* ia = inv_a_x_.data();
+        double* kk = k_x_.data();
+        const double* ee = eps_x_.data();
+        const std::size_t n = inv_a_x_.size();
+#pragma omp simd
+        for (std::size_t q = 0; q < n; ++q) {
+            ia[q] = ia[q] > 0.0 ? 1.0 / ia[q] : 0.0;
+            kk[q] = ee[q] * ee[q] * ia[q] * kx_factor;
+        }
+    }
+    {
+        double* ia = inv_a_y_.data();
+        double* kk = k_y_.data();
+        const double* ee = eps_y_.data();
+        const std::size_t n = inv_a_y_.size();
+#pragma omp simd
+        for (std::size_t q = 0; q < n; ++q) {
+            ia[q] = ia[q] > 0.0 ? 1.0 / ia[q] : 0.0;
+            kk[q] = ee[q] * ee[q] * ia[q] * ky_factor;
+        }
+        for (int i = 0; i < nx; ++i) k_y_[grid_.face_y(i, ny)] *= 2.0;  // outlet: p = 0 at dy/2
+    }
+    const int nxp = nx + 1;
+    for (int j = 0; j < ny; ++j) {
+        const int c0 = nx * j, fx0 = nxp * j;
+        const double* kx = k_x_.data() + fx0;
+        const double* ky = k_y_.data() + c0;
+        double* dg = diag_.data() + c0;
+        double* ea = east_.data() + c0;
+        double* no = north_.data() + c0;
+        const bool top_row = j == ny - 1;
+#pragma omp simd
+        for (int i = 0; i < nx; ++i) {
+            dg[i] = kx[i] + kx[i + 1] + ky[i] + ky[i + nx];
+            ea[i] = -kx[i + 1];  // 0 on the last column (wall face)
+            no[i] = top_row ? 0.0 : -ky[i + nx];
+        }
+    }
+}
+
+// Predictor: u_f = (S_f - eps_f dp*/dn) / a_f on every solved face; the distributor faces get U_in / eps_f.
+void SimpleSolver::predict(GasFields& f, const std::vector<double>& p) const {
+    const int nx = grid_.nx, ny = grid_.ny;
+    const double rdx = 1.0 / grid_.dx, rdy = 1.0 / grid_.dy;
+    for (int j = 0; j < ny; ++j) {
+        const int c0 = grid_.cell(0, j), f0 = grid_.face_x(0, j);
+        for (int i = 1; i < nx; ++i) {
+            const int fc = f0 + i;
+            const double gp = (p[c0 + i] - p[c0 + i - 1]) * rdx;
+            f.ux[fc] = (source_x_[fc] - eps_x_[fc] * gp) * inv_a_x_[fc];
+        }
+        f.ux[f0] = 0.0;
+        f.ux[f0 + nx] = 0.0;
+    }
+    for (int i = 0; i < nx; ++i) f.uy[i] = inlet_u_[i];
+    const std::size_t last = grid_.face_y(0, ny);
+    for (std::size_t fc = std::size_t(nx); fc < last; ++fc) {
+        const double gp = (p[fc] - p[fc - nx]) * rdy;  // cells (i, j) and (i, j-1) share the face's index
+        f.uy[fc] = (source_y_[fc] - eps_y_[fc] * gp) * inv_a_y_[fc];
+    }
+    for (int i = 0; i < nx; ++i) {
+        const std::size_t fc = last + i;
+        const double gp = (0.0 - p[fc - nx]) * (2.0 * rdy);  // p = 0 on the outlet face
+        f.uy[fc] = (source_y_[fc] - eps_y_[fc] * gp) * inv_a_y_[fc];
+    }
+}
+
+// Continuity (A.1) per cell: r = V (eps^{n+1} - eps^n)/dt + sum of outward fluxes eps_f u_f A_f (m^3/s).
+double SimpleSolver::continuity_residual(const GasFields& f, double dt) {
+    const int nx = grid_.nx, ny = grid_.ny;
+    const double area_x = grid_.dy * grid_.depth, area_y = grid_.dx * grid_.depth;
+    const double v_dt = grid_.cell_volume() / dt;
+    double sum_sq = 0.0;
+    for (int j = 0; j < ny; ++j) {
+        const int c0 = grid_.cell(0, j), fx0 = grid_.face_x(0, j), fy0 = grid_.face_y(0, j);
+        for (int i = 0; i < nx; ++i) {
+            const int c = c0 + i;
+            const double r = v_dt * (f.voidage[c] - f.voidage_old[c]) +
+                             area_x * (eps_x_[fx0 + i + 1] * f.ux[fx0 + i + 1] - eps_x_[fx0 + i] * f.ux[fx0 + i]) +
+                             area_y * (eps_y_[fy0 + i + nx] * f.uy[fy0 + i + nx] - eps_y_[fy0 + i] * f.uy[fy0 + i]);
+            residual_[c] = r;
+            sum_sq += r * r;
+        }
+    }
+    return std::sqrt(sum_sq);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Pressure-correction matrix A: (A x)_c = diag_c x_c + east_c x_{c+1} + east_{c-1} x_{c-1}
+//                                         + north_c x_{c+nx} + north_{c-nx} x_{c-nx}.
+void SimpleSolver::multiply(const std::vector<double>& x, std::vector<double>& y) const {
+    const int nx = grid_.nx;
+    const int n = int(grid_.cell_count());
+    const double* d = diag_.data();
+    const double* e = east_.data();
+    const double* no = north_.data();
+    const double* px = x.data();
+    double* py = y.data();
+    // east_ is 0 on the last column, so the row wrap-around of c+1 / c-1 contributes nothing.
+    py[0] = d[0] * px[0] + (n > 1 ? e[0] * px[1] : 0.0) + (n > nx ? no[0] * px[nx] : 0.0);
+    for (int c = 1; c < std::min(nx, n); ++c)
+        py[c] = d[c] * px[c] + e[c - 1] * px[c - 1] + (c + 1 < n ? e[c] * px[c + 1] : 0.0) +
+                (c + nx < n ? no[c] * px[c + nx] : 0.0);
+    const int interior_end = n - nx;
+#pragma omp simd
+    for (int c = nx; c < interior_end; ++c)
+        py[c] = d[c] * px[c] + e[c - 1] * px[c - 1] + e[c] * px[c + 1] + no[c] * px[c + nx] +
+                no[c - nx] * px[c - nx];
+    for (int c = std::max(interior_end, nx); c < n; ++c)
+        py[c] = d[c] * px[c] + e[c - 1] * px[c - 1] + (c + 1 < n ? e[c] * px[c + 1] : 0.0) +
+                no[c - nx] * px[c - nx];
+}
+
+// MIC(0): A ~ (E + L) E^{-2} (E + L^T), E diagonal, with Gustafsson's row-sum modification tau (Bridson's form).
+void SimpleSolver::build_mic0() {
+    const int nx = grid_.nx, n = int(grid_.cell_count());
+    const double tau = settings_.mic_tau, sigma = 0.25;
+    for (int c = 0; c < n; ++c) {
+        double e = diag_[c];
+        if (c % nx != 0) {
+            const int w = c - 1;
+            const double t = east_[w] * mic_inv_[w];
+            e -= t * t + tau * east_[w] * north_[w] * mic_inv_[w] * mic_inv_[w];
+        }
+        if (c >= nx) {
+            const int s = c - nx;
+            const double t = north_[s] * mic_inv_[s];
+            e -= t * t + tau * north_[s] * east_[s] * mic_inv_[s] * mic_inv_[s];
+        }
+        if (e < sigma * diag_[c]) e = diag_[c];
+        mic_inv_[c] = 1.0 / std::sqrt(e);
+    }
+}
+
+// Exact Cholesky A = L L^T in band storage (bandwidth nx): row r holds L(r, r-nx+m), m = 0..nx.
+void SimpleSolver::factor_frozen() {
+    const int b = grid_.nx, n = int(grid_.cell_count());
+    const int w = b + 1;
+    double* band = band_.data();
+    std::fill(band_.begin(), band_.end(), 0.0);
+    for (int r = 0; r < n; ++r) {
+        band[std::size_t(r) * w + b] = diag_[r];
+        if (r % b != 0) band[std::size_t(r) * w + b - 1] = east_[r - 1];
+        if (r >= b) band[std::size_t(r) * w] = north_[r - b];
+    }
+    for (int r = 0; r < n; ++r) {
+        double* lr = band + std::size_t(r) * w;  // lr[k - r + b] = L(r, k)
+        const int k0 = std::max(r - b, 0);
+        for (int c = k0; c <= r; ++c) {
+            const double* lc = band + std::size_t(c) * w;  // lc[k - c + b] = L(c, k)
+            double s = lr[c - r + b];
+            const double* x = lr + (k0 - r + b);
+            const double* y = lc + (k0 - c + b);
+            const int len = c - k0;
+            double acc = 0.0;
+#pragma omp simd reduction(+ : acc)
+            for (int k = 0; k < len; ++k) acc += x[k] * y[k];
+            s -= acc;
+            if (c < r) {
+                lr[c - r + b] = s * band_inv_[c];
+            } else {
+                if (!(s > 0.0)) throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
+                lr[b] = std::sqrt(s);
+                band_inv_[r] = 1.0 / lr[b];
+            }
+        }
+    }
+    const int wp = band_width_f_;
+    for (int r = 0; r < n; ++r) {
+        float* row = band_f_.data() + std::size_t(r) * wp;
+        for (int m = 0; m < wp - b; ++m) row[m] = 0.0f;
+        for (int k = 1; k <= b; ++k) row[wp - k] = float(band[std::size_t(r) * w + b - k]);
+        band_inv_f_[r] = float(band_inv_[r]);
+        float* up = upper_f_.data() + std::size_t(r) * wp;  // up[k-1] = L(r+k, r)
+        for (int k = 1; k <= wp; ++k)
+            up[k - 1] = (k <= b && r + k < n) ? float(band[std::size_t(r + k) * w + b - k]) : 0.0f;
+    }
+    have_factor_ = true;
+    refactor_next_ = false;
+    steps_since_factor_ = 0;
+    ++factorizations_;
+}
+
+void SimpleSolver::apply_preconditioner(const std::vector<double>& r, std::vector<double>& z) {
+    const int nx = grid_.nx, n = int(grid_.cell_count());
+    if (settings_.preconditioner == PressurePreconditioner::mic0) {
+        const double* m = mic_inv_.data();
+        const double* ea = east_.data();
+        const double* no = north_.data();
+        for (int j = 0; j * nx < n; ++j) {  // forward: (E + L) E^{-1} q = r
+            const int c0 = j * nx;
+            for (int c = c0; c < c0 + nx; ++c) {
+                double t = r[c];
+                if (c > c0) t -= ea[c - 1] * m[c - 1] * z[c - 1];
+                if (j > 0) t -= no[c - nx] * m[c - nx] * z[c - nx];
+                z[c] = t * m[c];
+            }
+        }
+        for (int c = n - 1; c >= 0; --c) {  // backward: (E + L^T) z = E q; east_ = 0 on the last column
+            double t = z[c];
+            if (c + 1 < n) t -= ea[c] * m[c] * z[c + 1];
+            if (c + nx < n) t -= no[c] * m[c] * z[c + nx];
+            z[c] = t * m[c];
+        }
+        return;
+    }
+    // Frozen Cholesky, applied in single precision (a preconditioner; halves the memory traffic).
+    // Forward: row r of band_f_ holds L(r, r-W .. r-1) (W = band width rounded up to 4, zero-padded) and
+    // work_f_ holds y with W leading zeros. Backward: row r of upper_f_ holds L(r+1 .. r+W, r) and work_f_
+    // holds x with W trailing zeros. The 4 newest values enter as scalars (no store-to-load stalls), the rest
+    // as whole 4-wide multiply-adds.
+    const int wp = band_width_f_;
+    const float* inv = band_inv_f_.data();
+    float* y = work_f_.data();  // y[wp + k] = y_k = x_k
+    for (int rr = 0; rr < n; ++rr) {  // L y = r
+        const float* lr = band_f_.data() + std::size_t(rr) * wp;
+        const float* yk = y + rr;  // yk[m] = y_{rr - wp + m}
+        Float4 acc0 = {0.0f, 0.0f, 0.0f, 0.0f}, acc1 = acc0;
+        int q = 0;
+        for (; q + 8 <= wp - 4; q += 8) {
+            acc0 += load4(lr + q) * load4(yk + q);
+            acc1 += load4(lr + q + 4) * load4(yk + q + 4);
+        }
+        if (q < wp - 4) acc0 += load4(lr + q) * load4(yk + q);
+        acc0 += acc1;
+        const int t = wp - 4;
+        const float acc = (acc0[0] + acc0[1]) + (acc0[2] + acc0[3]) + lr[t] * yk[t] + lr[t + 1] * yk[t + 1] +
+                          lr[t + 2] * yk[t + 2] + lr[t + 3] * yk[t + 3];
+        y[wp + rr] = (float(r[rr]) - acc) * inv[rr];
+    }
+    for (int k = n; k < n + wp; ++k) y[wp + k] = 0.0f;
+    for (int rr = n - 1; rr >= 0; --rr) {  // L^T x = y
+        const float* ur = upper_f_.data() + std::size_t(rr) * wp;
+        const float* xk = y + wp + rr + 1;  // xk[m] = x_{rr + 1 + m}
+        Float4 acc0 = {0.0f, 0.0f, 0.0f, 0.0f}, acc1 = acc0;
+        int q = 4;
+        for (; q + 8 <= wp; q += 8) {
+            acc0 += load4(ur + q) * load4(xk + q);
+            acc1 += load4(ur + q + 4) * load4(xk + q + 4);
+        }
+        if (q < wp) acc0 += load4(ur + q) * load4(xk + q);
+        acc0 += acc1;
+        const float acc = (acc0[0] + acc0[1]) + (acc0[2] + acc0[3]) + ur[0] * xk[0] + ur[1] * xk[1] +
+                          ur[2] * xk[2] + ur[3] * xk[3];
+        const float x = (y[wp + rr] - acc) * inv[rr];
+        y[wp + rr] = x;
+        z[rr] = x;
+    }
+}
+
+// PCG on A p' = -r (r = residual_), p' starting from 0; stops when ||b - A p'||_2 <= abs_tolerance.
+int SimpleSolver::solve_correction(double abs_tolerance) {
+    const std::size_t n = grid_.cell_count();
+    std::fill(correction_.begin(), correction_.end(), 0.0);
+    for (std::size_t c = 0; c < n; ++c) pcg_r_[c] = -residual_[c];
+    double rr = dot(pcg_r_, pcg_r_);
+    if (std::sqrt(rr) <= abs_tolerance) return 0;
+    apply_preconditioner(pcg_r_, pcg_z_);
+    pcg_d_ = pcg_z_;
+    double rz = dot(pcg_r_, pcg_z_);
+    int it = 0;
+    while (it < settings_.max_linear_iterations) {
+        ++it;
+        multiply(pcg_d_, pcg_q_);
+        const double alpha = rz / dot(pcg_d_, pcg_q_);
+        double* x = correction_.data();
+        double* r = pcg_r_.data();
+        const double* d = pcg_d_.data();
+        const double* q = pcg_q_.data();
+        double rr_new = 0.0;
+#pragma omp simd reduction(+ : rr_new)
+        for (std::size_t c = 0; c < n; ++c) {
+            x[c] += alpha * d[c];
+            r[c] -= alpha * q[c];
+            rr_new += r[c] * r[c];
+        }
+        if (!(std::sqrt(rr_new) > abs_tolerance)) break;  // also stops on NaN
+        apply_preconditioner(pcg_r_, pcg_z_);
+        const double rz_new = dot(pcg_r_, pcg_z_);
+        const double beta = rz_new / rz;
+        rz = rz_new;
+        double* dd = pcg_d_.data();
+        const double* z = pcg_z_.data();
+#pragma omp simd
+        for (std::size_t c = 0; c < n; ++c) dd[c] = z[c] + beta * dd[c];
+    }
+    return it;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+GasStepReport SimpleSolver::step(GasFields& f, std::span<const double> beta, std::span<const double> svx,
+                                 std::span<const double> svy, std::span<const double> inlet, double dt) {
+    const std::size_t nc = grid_.cell_count();
+    require_size(f.voidage.size(), nc, "voidage");
+    require_size(f.voidage_old.size(), nc, "voidage_old");
+    require_size(f.pressure.size(), nc, "pressure");
+    require_size(f.ux.size(), grid_.face_x_count(), "ux");
+    require_size(f.uy.size(), grid_.face_y_count(), "uy");
+    require_size(beta.size(), nc, "beta_cell");
+    require_size(svx.size(), nc, "solid_vx");
+    require_size(svy.size(), nc, "solid_vy");
+    require_size(inlet.size(), std::size_t(grid_.nx), "inlet_superficial_velocity");
+    if (!(dt > 0.0)) throw Error("SimpleSolver::step: dt must be positive");
+
+    GasStepReport rep;
+    const int nx = grid_.nx, ny = grid_.ny;
+    const double area_y = grid_.dx * grid_.depth;
+    const double v_dt = grid_.cell_volume() / dt;
+
+    // Flow scale for the relative residual (m^3/s).
+    double q_in = 0.0, acc = 0.0, acc_abs = 0.0;
+    for (int i = 0; i < nx; ++i) q_in += inlet[i] * area_y;
+    for (std::size_t c = 0; c < nc; ++c) {
+        const double d = v_dt * (f.voidage[c] - f.voidage_old[c]);
+        acc += d;
+        acc_abs += std::abs(d);
+        if (!(beta[c] >= 0.0)) throw Error("SimpleSolver::step: beta_cell must be >= 0 and finite");
+    }
+    q_ref_ = std::max(std::abs(q_in) + acc_abs, grid_.width() * grid_.depth * 1e-6);
+    const double tol_abs = settings_.continuity_tolerance * q_ref_;
+
+    assemble(f, beta, svx, svy, inlet, dt);
+
+    // Warm start p*: the last pressure, extrapolated linearly in time when the previous step is known.
+    const bool extrapolate =
+        settings_.extrapolate_pressure && have_previous_pressure_ &&
+        std::memcmp(f.pressure.data(), p_last_.data(), nc * sizeof(double)) == 0;
+    if (extrapolate) {
+        const double ratio = dt / dt_last_;
+        for (std::size_t c = 0; c < nc; ++c) {
+            const double pn = f.pressure[c];
+            f.pressure[c] = pn + ratio * (pn - p_previous_[c]);
+            p_previous_[c] = pn;
+        }
+    } else {
+        std::copy(f.pressure.begin(), f.pressure.end(), p_previous_.begin());
+    }
+
+    if (settings_.preconditioner == PressurePreconditioner::mic0) {
+        build_mic0();
+    } else if (!have_factor_ || refactor_next_ || steps_since_factor_ >= settings_.refactor_interval ||
+               dt != factor_dt_) {
+        factor_frozen();
+        factor_dt_ = dt;
+        rep.refactored = true;
+    }
+    ++steps_since_factor_;
+
+    // SIMPLE: predictor, continuity check, pressure correction, velocity/pressure correction, repeat.
+    predict(f, f.pressure);
+    double res = continuity_residual(f, dt);
+    rep.initial_residual = res / q_ref_;
+    const int nxp = nx + 1;
+    const double rdx = 1.0 / grid_.dx, rdy = 1.0 / grid_.dy;
+    while (res > tol_abs && rep.outer_iterations < settings_.max_outer_iterations) {
+        ++rep.outer_iterations;
+        const int its = solve_correction(0.5 * tol_abs);
+        rep.linear_iterations += its;
+        if (settings_.preconditioner == PressurePreconditioner::frozen_cholesky &&
+            its > settings_.refactor_iterations)
+            refactor_next_ = true;
+        const double* pc = correction_.data();
+        for (std::size_t c = 0; c < nc; ++c) f.pressure[c] += pc[c];
+        // Velocity correction u = u* - (eps_f / a_f) dp'/dn: exactly what the predictor gives with p* + p'.
+        for (int j = 0; j < ny; ++j)
+            for (int i = 1; i < nx; ++i) {
+                const int fc = i + nxp * j, c = i + nx * j;
+                f.ux[fc] -= eps_x_[fc] * inv_a_x_[fc] * (pc[c] - pc[c - 1]) * rdx;
+            }
+        const std::size_t last = grid_.face_y(0, ny);
+        for (std::size_t fc = std::size_t(nx); fc < last; ++fc)
+            f.uy[fc] -= eps_y_[fc] * inv_a_y_[fc] * (pc[fc] - pc[fc - nx]) * rdy;
+        for (int i = 0; i < nx; ++i) {
+            const std::size_t fc = last + i;
+            f.uy[fc] -= eps_y_[fc] * inv_a_y_[fc] * (0.0 - pc[fc - nx]) * (2.0 * rdy);
+        }
+        res = continuity_residual(f, dt);
+    }
+    rep.continuity_residual = res / q_ref_;
+    rep.converged = res <= tol_abs;
+
+    double q_out = 0.0;
+    const std::size_t top = grid_.face_y(0, ny);
+    for (int i = 0; i < nx; ++i) q_out += eps_y_[top + i] * f.uy[top + i] * area_y;
+    double p_sum = 0.0;
+    for (std::size_t c = 0; c < nc; ++c) p_sum += f.pressure[c];
+    if (!std::isfinite(res) || !std::isfinite(p_sum) || !std::isfinite(q_out))
+        throw Error("SimpleSolver::step: the gas solution is not finite (unstable step, dt = " +
+                    std::to_string(dt) + " s)");
+    rep.mass_in = q_in;
+    rep.mass_out = q_out;
+    rep.mass_accumulation = acc;
+    rep.relative_mass_imbalance = (q_in - q_out - acc) / (q_in > 0.0 ? q_in : q_ref_);
+
+    std::copy(f.voidage.begin(), f.voidage.end(), f.voidage_old.begin());
+    std::copy(f.pressure.begin(), f.pressure.end(), p_last_.begin());
+    have_previous_pressure_ = true;
+    dt_last_ = dt;
+    return rep;
+}
+
+void SimpleSolver::initialise_hydrostatic(GasFields& f, std::span<const double> inlet, double solid_density) {
+    const int nx = grid_.nx, ny = grid_.ny;
+    if (inlet.size() != std::size_t(nx))
+        throw Error("SimpleSolver::initialise_hydrostatic: the inlet needs nx values");
+    const double rho_s = solid_density > 0.0 ? solid_density : rho_;
+    f.voidage_old = f.voidage;
+    std::fill(f.ux.begin(), f.ux.end(), 0.0);
+    for (int i = 0; i < nx; ++i) {
+        for (int j = 0; j <= ny; ++j) {
+            double e;
+            if (j == 0) e = f.voidage[grid_.cell(i, 0)];
+            else if (j == ny) e = f.voidage[grid_.cell(i, ny - 1)];
+            else e = 0.5 * (f.voidage[grid_.cell(i, j - 1)] + f.voidage[grid_.cell(i, j)]);
+            f.uy[grid_.face_y(i, j)] = inlet[i] / e;
+        }
+        // Mixture density per cell; p = 0 on the top face, integrated down to the cell centres.
+        auto mix = [&](int j) {
+            const double e = f.voidage[grid_.cell(i, j)];
+            return e * rho_ + (1.0 - e) * rho_s;
+        };
+        double p = mix(ny - 1) * kGravity * 0.5 * grid_.dy;
+        f.pressure[grid_.cell(i, ny - 1)] = p;
+        for (int j = ny - 2; j >= 0; --j) {
+            p += 0.5 * (mix(j) + mix(j + 1)) * kGravity * grid_.dy;
+            f.pressure[grid_.cell(i, j)] = p;
+        }
+    }
+    have_previous_pressure_ = false;
+}
+
+double bed_pressure_drop(const GasFields& f, const StaggeredGrid& grid) {
+    double bottom = 0.0, top = 0.0;
+    for (int i = 0; i < grid.nx; ++i) {
+        bottom += f.pressure[grid.cell(i, 0)];
+        top += f.pressure[grid.cell(i, grid.ny - 1)];
+    }
+    return (bottom - top) / grid.nx;
+}
+
+double bed_pressure_drop_less_gas_head(const GasFields& f, const StaggeredGrid& grid, double gas_density) {
+    return bed_pressure_drop(f, grid) - gas_density * kGravity * (grid.ny - 1) * grid.dy;
+}
+
+}  // namespace hotbed
