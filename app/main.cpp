@@ -1,7 +1,8 @@
-// The `hotbed` command line: run, validate.
+// The `hotbed` command line: run, umf, validate.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <exception>
 #include <iostream>
 
@@ -41,6 +42,22 @@ int run_main(int argc, char** argv) {
     validate->add_option("case", case_path, "Case file (TOML)")->required();
     validate->add_option("--set", overrides, "Override a case key: section.key=value (repeatable)");
 
+    hotbed::UmfOptions umf_options;
+    CLI::App* umf = app.add_subcommand("umf", "Estimate u_mf by simulation: step the gas velocity down, record the "
+                                              "pressure drop (DIR/umf.csv)");
+    umf->add_option("case", case_path, "Case file (TOML)")->required();
+    umf->add_option("--out,-o", out_dir, "Output directory")->capture_default_str();
+    umf->add_option("--set", overrides, "Override a case key: section.key=value (repeatable)");
+    umf->add_option("--from", umf_options.from_umf, "First level, multiple of the Wen-Yu u_mf")->capture_default_str();
+    umf->add_option("--to", umf_options.to_umf, "Last level, multiple of the Wen-Yu u_mf")->capture_default_str();
+    umf->add_option("--levels", umf_options.levels, "Number of levels")->capture_default_str();
+    umf->add_option("--level-time", umf_options.level_time, "Simulated seconds per level")->capture_default_str();
+    umf->add_option("--average", umf_options.average_time, "Seconds averaged at the end of each level")
+        ->capture_default_str();
+    umf->add_flag("--quiet,-q", options.quiet, "No line per level");
+    umf->add_flag("--force", options.force, "Overwrite an existing umf.csv");
+    umf->add_option("--threads", options.threads, "Threads");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -56,6 +73,10 @@ int run_main(int argc, char** argv) {
         return 0;
     }
     options.out_dir = out_dir;
+    if (*umf) {
+        const hotbed::UmfResult r = hotbed::run_umf(c, options, umf_options, std::cout);
+        return std::isfinite(r.u_mf) ? 0 : kExitRunFailed;
+    }
     const hotbed::RunResult r = hotbed::run_case(c, options, std::cout);
     return r.ok ? 0 : kExitRunFailed;
 }

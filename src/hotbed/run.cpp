@@ -13,6 +13,7 @@
 #include "hotbed/core/error.hpp"
 #include "hotbed/dem/contact_model.hpp"
 #include "hotbed/dem/packing.hpp"
+#include "hotbed/gas/distributor.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/output_files.hpp"
 #include "hotbed/simulation.hpp"
@@ -65,6 +66,17 @@ std::string describe_case(const Case& c) {
     s += fmt::format("  initial lattice    {} columns x {} rows, up to {:.4g} m\n", fit.columns, fit.rows,
                      fit.fill_height);
     s += fmt::format("  steps to the end   {} ({} s)\n", std::llround(std::ceil(c.time.end / dt)), c.time.end);
+    if (c.gas.enabled) {
+        const StaggeredGrid grid = StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, slab_depth(c));
+        s += fmt::format("  gas grid           {} x {} cells of {:.4g} x {:.4g} m, gas every {} particle step(s)\n",
+                         c.grid.nx, c.grid.ny, grid.dx, grid.dy, c.gas.step_interval);
+        s += fmt::format("  u_mf (Wen-Yu)      {:.4g} m/s\n", case_wen_yu_umf(c));
+        s += fmt::format("  distributor        {}\n", describe_distributor(c, grid));
+        s += fmt::format("  bed weight         {:.4g} Pa per distributor area, {:.4g} Pa less buoyancy\n",
+                         c.particles.count * m * kGravity / (c.bed.width * slab_depth(c)),
+                         c.particles.count * m * (1 - c.gas.density / c.particles.density) * kGravity /
+                             (c.bed.width * slab_depth(c)));
+    }
     return s;
 }
 
@@ -82,10 +94,13 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     write_file_atomic(options.out_dir / "case.resolved.toml", resolved_case_toml(resolved));
 
     TimeSeriesFile series(options.out_dir / "timeseries.csv",
-                          {"t", "bed_height", "kinetic_energy", "max_overlap_ratio"});
+                          {"t", "bed_height", "kinetic_energy", "max_overlap_ratio", "pressure_drop",
+                           "mass_imbalance"});
+    double max_imbalance = 0;
     auto record = [&] {
         const BedObservations o = sim.observe();
-        series.append({sim.time(), o.bed_height, o.kinetic_energy, o.max_overlap_ratio});
+        series.append({sim.time(), o.bed_height, o.kinetic_energy, o.max_overlap_ratio, o.pressure_drop,
+                       o.mass_imbalance});
     };
     record();
 
@@ -112,7 +127,14 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     };
 
     for (std::int64_t s = 1; s <= total_steps; ++s) {
-        sim.step();
+        try {
+            sim.step();
+        } catch (const Error& e) {
+            result.ok = false;
+            result.failure = fmt::format("{} (at t = {:.6g} s, step {})", e.what(), sim.time(), sim.steps());
+            break;
+        }
+        if (sim.has_gas()) max_imbalance = std::max(max_imbalance, std::fabs(sim.last_gas_report().relative_mass_imbalance));
         worst_overlap = std::max(worst_overlap, sim.dem().stats().max_overlap);
         const bool row_due = s % steps_per_row == 0 || s == total_steps;
         if (row_due || sim.dem().stats().max_overlap > options.max_overlap_ratio * c.particles.diameter ||
@@ -156,7 +178,13 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("neighbour_list_rebuilds", (long long)sim.dem().rebuild_count())
         .add("final_bed_height", final_obs.bed_height)
         .add("final_kinetic_energy", final_obs.kinetic_energy)
-        .add("max_overlap_ratio", worst_overlap / c.particles.diameter);
+        .add("max_overlap_ratio", worst_overlap / c.particles.diameter)
+        .add_bool("gas", sim.has_gas())
+        .add("u_mf_wen_yu", sim.wen_yu_umf())
+        .add("superficial_velocity", c.gas.enabled ? mean_superficial_velocity(c) : 0.0)
+        .add("gas_steps", (long long)sim.gas_steps())
+        .add("max_mass_imbalance", max_imbalance)
+        .add("final_pressure_drop", final_obs.pressure_drop);
     for (int st = 0; st < kStageCount; ++st)
         summary.add(fmt::format("stage_seconds_{}", kStageNames[st]), sim.profile().seconds[st]);
     write_file_atomic(options.out_dir / "summary.json", summary.str());
@@ -175,6 +203,77 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                        run_seconds > 0 ? particle_steps / run_seconds : 0.0, options.out_dir.string());
     if (!result.ok) log << "error: " << result.failure << "\n";
     return result;
+}
+
+UmfResult run_umf(const Case& c, const RunOptions& options, const UmfOptions& u, std::ostream& log) {
+    if (!c.gas.enabled) throw Error(fmt::format("{}: hotbed umf needs the gas phase (gas.enabled = true)", c.source));
+    if (u.levels < 3 || u.from_umf <= u.to_umf || u.to_umf <= 0 || u.average_time <= 0 || u.average_time > u.level_time)
+        throw Error("hotbed umf: need --levels >= 3, --from > --to > 0 and 0 < --average <= --level-time");
+    const std::vector<std::string> warnings = check_case_physics(c);
+    for (const auto& w : warnings) log << "warning: " << w << "\n";
+    std::error_code ec;
+    fs::create_directories(options.out_dir, ec);
+    if (!options.force && fs::exists(options.out_dir / "umf.csv"))
+        throw Error(fmt::format("{} already holds umf.csv; choose another --out or pass --force", options.out_dir.string()));
+
+    Simulation sim(c, options.threads);
+    write_file_atomic(options.out_dir / "case.resolved.toml", resolved_case_toml(c));
+    const double umf_wy = sim.wen_yu_umf();
+    const double m = particle_mass(c);
+    const double weight = c.particles.count * m * (1 - c.gas.density / c.particles.density) * kGravity /
+                          (c.bed.width * slab_depth(c));
+    std::string csv = "superficial_velocity,pressure_drop,pressure_drop_std,bed_height\n";
+    std::vector<double> velocity, drop;
+    for (int k = 0; k < u.levels; ++k) {
+        const double U = umf_wy * (u.from_umf + (u.to_umf - u.from_umf) * k / (u.levels - 1));
+        const std::vector<double> inlet(sim.grid().nx, U);
+        sim.set_inlet_superficial_velocity(inlet);
+        const double t_level_end = sim.time() + u.level_time;
+        const double t_average = t_level_end - u.average_time;
+        double sum = 0, sum2 = 0, height = 0;
+        long samples = 0;
+        while (sim.time() < t_level_end - 0.5 * sim.dt()) {
+            sim.step();
+            if (sim.time() >= t_average) {
+                const BedObservations o = sim.observe();
+                sum += o.pressure_drop;
+                sum2 += o.pressure_drop * o.pressure_drop;
+                height += o.bed_height;
+                ++samples;
+            }
+        }
+        const std::string problem = sim.health_problem(options.max_overlap_ratio);
+        if (!problem.empty()) throw Error("hotbed umf: the run became unstable: " + problem);
+        const double mean = sum / samples, sd = std::sqrt(std::max(0.0, sum2 / samples - mean * mean));
+        velocity.push_back(U);
+        drop.push_back(mean);
+        csv += fmt::format("{},{},{},{}\n", U, mean, sd, height / samples);
+        write_file_atomic(options.out_dir / "umf.csv", csv);
+        if (!options.quiet)
+            log << fmt::format("  u = {:.4f} m/s ({:.2f} u_mf Wen-Yu): pressure drop {:.1f} +- {:.1f} Pa\n", U,
+                               U / umf_wy, mean, sd);
+    }
+    // Plateau: levels carrying at least 95 % of the buoyant weight; falling line: levels below 85 % of it.
+    double plateau = 0, num = 0, den = 0;
+    int n_plateau = 0, n_line = 0;
+    for (std::size_t k = 0; k < drop.size(); ++k)
+        if (drop[k] >= 0.95 * weight) plateau += drop[k], ++n_plateau;
+    plateau = n_plateau ? plateau / n_plateau : NAN;
+    for (std::size_t k = 0; k < drop.size(); ++k)
+        if (drop[k] < 0.85 * (n_plateau ? plateau : weight)) num += velocity[k] * drop[k], den += velocity[k] * velocity[k], ++n_line;
+    UmfResult r;
+    r.u_mf_wen_yu = umf_wy;
+    r.plateau = plateau;
+    r.u_mf = (n_line >= 2 && n_plateau >= 1) ? plateau / (num / den) : NAN;
+    log << fmt::format("buoyant bed weight {:.1f} Pa; plateau {:.1f} Pa over {} levels; falling line over {} levels\n",
+                       weight, plateau, n_plateau, n_line);
+    if (std::isfinite(r.u_mf))
+        log << fmt::format("u_mf by simulation: {:.4f} m/s (Wen-Yu: {:.4f} m/s); pressure drops in {}\n", r.u_mf,
+                           umf_wy, (options.out_dir / "umf.csv").string());
+    else
+        log << "u_mf by simulation: not found (the sweep needs levels on the plateau and at least two below it: "
+               "widen --from/--to)\n";
+    return r;
 }
 
 }  // namespace hotbed

@@ -28,6 +28,26 @@ struct RunResult {
 // Runs the case; throws hotbed::Error before the run on bad input or an unusable output directory.
 RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log);
 
+// u_mf by simulation (Table 2, "estimated by simulation"): from a fluidized state the superficial velocity
+// is stepped down level by level (uniform over the plate); at each level the bed pressure drop is averaged
+// after a settling transient. Writes DIR/umf.csv (superficial_velocity, pressure_drop, pressure_drop_std,
+// bed_height) and estimates u_mf where the falling line (least squares through the origin over the levels
+// below 85 % of the plateau) meets the plateau (the mean of the levels above 95 % of the bed's buoyant
+// weight).
+struct UmfOptions {
+    double from_umf = 3.0;      // first level, multiple of the Wen-Yu u_mf
+    double to_umf = 0.25;       // last level
+    int levels = 12;
+    double level_time = 0.3;    // s of simulated time per level
+    double average_time = 0.2;  // s at the end of each level that are averaged
+};
+struct UmfResult {
+    double u_mf = 0;       // m/s, NaN when the sweep did not reach below u_mf
+    double plateau = 0;    // Pa
+    double u_mf_wen_yu = 0;
+};
+UmfResult run_umf(const Case& c, const RunOptions& options, const UmfOptions& umf, std::ostream& log);
+
 // Human-readable derived numbers of a case (for `hotbed validate`).
 std::string describe_case(const Case& c);
 

@@ -9,6 +9,7 @@
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/gas/distributor.hpp"
 
 namespace hotbed {
 
@@ -51,6 +52,48 @@ Simulation::Simulation(const Case& c, int threads)
     for (std::size_t i = 0; i < particles_.size(); ++i) {
         particles_.temperature[i] = c.particles.initial_temperature;
     }
+    gas_on_ = c.gas.enabled;
+    umf_ = case_wen_yu_umf(c);
+    if (!gas_on_) return;
+    // The gas at t = 0: voidage from the packed bed, hydrostatic pressure of a bed carried by the gas, the
+    // distributor's flow up each column.
+    gas_interval_ = c.gas.step_interval;
+    grid_ = StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, slab_depth(c));
+    gas_ = GasFields::for_grid(grid_, 1.0);
+    solver_ = std::make_unique<SimpleSolver>(grid_, c.gas.density);
+    CouplingProperties props;
+    props.gas_density = c.gas.density;
+    props.gas_viscosity = c.gas.viscosity;
+    props.diameter = c.particles.diameter;
+    props.drag_law = c.gas.drag_law == "paper" ? DragLaw::paper : DragLaw::gidaspow;
+    coupling_ = std::make_unique<GasParticleCoupling>(grid_, props, particles_.size());
+    inlet_ = inlet_superficial_velocities(c, grid_);
+    coupling_->deposit(particles_, gas_);
+    solver_->initialise_hydrostatic(gas_, inlet_, c.particles.density);
+}
+
+void Simulation::set_inlet_superficial_velocity(std::span<const double> u) {
+    if (!gas_on_) throw Error("the case has no gas phase (gas.enabled = false)");
+    if (u.size() != inlet_.size())
+        throw Error(fmt::format("inlet profile has {} values, the grid has {} bottom cells", u.size(), inlet_.size()));
+    std::copy(u.begin(), u.end(), inlet_.begin());
+}
+
+void Simulation::gas_step() {
+    using clock = std::chrono::steady_clock;
+    auto t0 = clock::now();
+    coupling_->deposit(particles_, gas_);
+    coupling_->exchange_coefficients(particles_, gas_);
+    auto t1 = clock::now();
+    gas_report_ = solver_->step(gas_, coupling_->beta(), coupling_->drag_solid_vx(), coupling_->drag_solid_vy(),
+                                inlet_, dt_ * gas_interval_);
+    auto t2 = clock::now();
+    coupling_totals_ = coupling_->particle_forces(particles_, gas_);
+    auto t3 = clock::now();
+    ++gas_steps_;
+    profile_.seconds[kStageDeposit] += std::chrono::duration<double>(t1 - t0).count();
+    profile_.seconds[kStageGas] += std::chrono::duration<double>(t2 - t1).count();
+    profile_.seconds[kStageGasForces] += std::chrono::duration<double>(t3 - t2).count();
 }
 
 void Simulation::step() {
@@ -58,13 +101,22 @@ void Simulation::step() {
     auto t0 = clock::now();
     dem_.begin_step(particles_);
     auto t1 = clock::now();
-    dem_.compute_forces(particles_);
+    if (gas_on_ && steps_ % gas_interval_ == 0) gas_step();
     auto t2 = clock::now();
-    dem_.end_step(particles_);
+    dem_.compute_forces(particles_);
+    if (gas_on_) {
+        const std::size_t n = particles_.size();
+        for (std::size_t i = 0; i < n; ++i) {
+            particles_.fx[i] += particles_.gas_fx[i];
+            particles_.fy[i] += particles_.gas_fy[i];
+        }
+    }
     auto t3 = clock::now();
+    dem_.end_step(particles_);
+    auto t4 = clock::now();
     profile_.seconds[kStageDrift] += std::chrono::duration<double>(t1 - t0).count();
-    profile_.seconds[kStageContacts] += std::chrono::duration<double>(t2 - t1).count();
-    profile_.seconds[kStageKick] += std::chrono::duration<double>(t3 - t2).count();
+    profile_.seconds[kStageContacts] += std::chrono::duration<double>(t3 - t2).count();
+    profile_.seconds[kStageKick] += std::chrono::duration<double>(t4 - t3).count();
     ++steps_;
     time_ = double(steps_) * dt_;
 }
@@ -100,6 +152,10 @@ BedObservations Simulation::observe() const {
     o.bed_height = bed_surface_height(particles_, case_.bed.width, case_.particles.diameter);
     o.kinetic_energy = kinetic_energy(particles_, law.mass, law.inertia);
     o.max_overlap_ratio = dem_.stats().max_overlap / case_.particles.diameter;
+    if (gas_on_) {
+        o.pressure_drop = distributor_pressure_drop(gas_, grid_, case_.gas.density);
+        o.mass_imbalance = gas_report_.relative_mass_imbalance;
+    }
     return o;
 }
 
@@ -118,6 +174,10 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
             return fmt::format("particle {} left the bed: at ({:.6g}, {:.6g}) m at t = {:.6g} s (step {})", p.id[i],
                                p.x[i], p.y[i], time_, steps_);
     }
+    if (gas_on_ && gas_steps_ > 0 && !gas_report_.converged)
+        return fmt::format("the gas solve did not converge at t = {:.6g} s (step {}): continuity residual {:.3g} "
+                           "after {} SIMPLE iterations",
+                           time_, steps_, gas_report_.continuity_residual, gas_report_.outer_iterations);
     const double ratio = dem_.stats().max_overlap / case_.particles.diameter;
     if (ratio > max_overlap_ratio)
         return fmt::format("overlap of {:.3g} particle diameters (limit {:.3g}) at t = {:.6g} s (step {}): the "

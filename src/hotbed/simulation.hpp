@@ -3,6 +3,7 @@
 // step (DESIGN.md); nothing else knows that order. Each stage is timed into a StageProfile.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,12 +11,24 @@
 #include "hotbed/dem/dem_solver.hpp"
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/dem/particles.hpp"
+#include "hotbed/coupling/gas_particle_coupling.hpp"
+#include "hotbed/gas/gas_state.hpp"
+#include "hotbed/gas/simple_solver.hpp"
+#include "hotbed/gas/staggered_grid.hpp"
 
 namespace hotbed {
 
-enum Stage : int { kStageDrift = 0, kStageContacts, kStageKick, kStageObservers, kStageCount };
-inline constexpr std::array<const char*, kStageCount> kStageNames = {"drift+list", "contacts", "kick",
-                                                                     "observers"};
+enum Stage : int {
+    kStageDrift = 0,   // half kick, drift, neighbour list
+    kStageDeposit,     // voidage and exchange coefficients
+    kStageGas,         // SIMPLE
+    kStageGasForces,   // gas force on each particle
+    kStageContacts,    // contact forces, walls, gravity
+    kStageKick,        // second half kick
+    kStageCount
+};
+inline constexpr std::array<const char*, kStageCount> kStageNames = {"drift+list", "deposit", "gas",
+                                                                     "gas_forces", "contacts", "kick"};
 
 struct StageProfile {
     std::array<double, kStageCount> seconds{};
@@ -25,6 +38,8 @@ struct BedObservations {
     double bed_height = 0;        // m, see bed_surface_height()
     double kinetic_energy = 0;    // J, translational + rotational
     double max_overlap_ratio = 0; // largest overlap this step over d_p
+    double pressure_drop = 0;     // Pa, distributor minus outlet less the gas's own head (0 without gas)
+    double mass_imbalance = 0;    // relative gas volume imbalance of the last gas step
 };
 
 class Simulation {
@@ -45,6 +60,16 @@ public:
     const DemSolver& dem() const { return dem_; }
     const StageProfile& profile() const { return profile_; }
     int threads() const { return dem_.threads(); }
+    bool has_gas() const { return gas_on_; }
+    const StaggeredGrid& grid() const { return grid_; }
+    const GasFields& gas() const { return gas_; }
+    const GasStepReport& last_gas_report() const { return gas_report_; }
+    const CouplingTotals& last_coupling() const { return coupling_totals_; }
+    std::span<const double> inlet_superficial_velocity() const { return inlet_; }
+    // Changes the distributor's superficial velocity per bottom cell (grid.nx values, m/s) from now on.
+    void set_inlet_superficial_velocity(std::span<const double> u);
+    double wen_yu_umf() const { return umf_; }
+    std::int64_t gas_steps() const { return gas_steps_; }
 
     BedObservations observe() const;
 
@@ -60,6 +85,19 @@ private:
     double time_ = 0;
     std::int64_t steps_ = 0;
     StageProfile profile_;
+    // gas phase
+    bool gas_on_ = false;
+    int gas_interval_ = 1;
+    double umf_ = 0;
+    StaggeredGrid grid_;
+    GasFields gas_;
+    std::unique_ptr<SimpleSolver> solver_;
+    std::unique_ptr<GasParticleCoupling> coupling_;
+    std::vector<double> inlet_;
+    GasStepReport gas_report_;
+    CouplingTotals coupling_totals_;
+    std::int64_t gas_steps_ = 0;
+    void gas_step();
 };
 
 ContactLaw contact_law_for(const Case& c);

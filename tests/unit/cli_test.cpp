@@ -66,9 +66,11 @@ TEST(CommandLine, RunWritesTheRunDirectory) {
     ASSERT_EQ(r.status, 0) << r.output;
     for (const char* f : {"case.resolved.toml", "timeseries.csv", "summary.json"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
     const std::string csv = read(dir / "timeseries.csv");
-    EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,bed_height,kinetic_energy,max_overlap_ratio");
+    const std::string header = csv.substr(0, csv.find('\n'));
+    for (const char* column : {"t,", "bed_height", "kinetic_energy", "max_overlap_ratio", "pressure_drop", "mass_imbalance"})
+        EXPECT_NE(header.find(column), std::string::npos) << column;
     const std::string summary = read(dir / "summary.json");
-    for (const char* key : {"\"wall_seconds\"", "\"steps\"", "\"particles\": 3000", "\"particle_steps_per_second\"",
+    for (const char* key : {"\"wall_seconds\"", "\"steps\"", "\"particles\": 2000", "\"particle_steps_per_second\"",
                             "\"status\": \"completed\""})
         EXPECT_NE(summary.find(key), std::string::npos) << key;
     // The resolved case holds the override and re-validates.

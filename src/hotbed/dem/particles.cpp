@@ -6,7 +6,7 @@
 namespace hotbed {
 
 void Particles::resize(std::size_t n) {
-    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &temperature, &catalyst_mass, &polymer_mass})
+    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass, &polymer_mass})
         a->resize(n, 0.0);
     for (auto& w : wall_spring) w.resize(n, 0.0);
     id.resize(n);
@@ -25,7 +25,7 @@ void gather(std::vector<T>& a, std::span<const std::int32_t> order, std::span<S>
 
 void Particles::permute(std::span<const std::int32_t> order, std::span<double> scratch,
                         std::span<std::int32_t> scratch_int) {
-    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &temperature, &catalyst_mass, &polymer_mass})
+    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass, &polymer_mass})
         gather(*a, order, scratch);
     for (auto& w : wall_spring) gather(w, order, scratch);
     gather(id, order, scratch_int);

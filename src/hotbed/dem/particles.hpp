@@ -8,6 +8,7 @@
 // The order of particles changes when they are sorted by cell (see NeighborList); `id` is the persistent
 // identity used in outputs.
 #include <array>
+#include <initializer_list>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -23,6 +24,7 @@ struct Particles {
     std::vector<double> omega;       // angular velocity about z, 1/s (counter-clockwise positive)
     std::vector<double> fx, fy;      // total force, N (contacts + gravity + gas)
     std::vector<double> torque;      // about z, N m
+    std::vector<double> gas_fx, gas_fy;  // force of the gas (drag, pressure gradient, buoyancy), N
     std::vector<double> temperature;     // K
     std::vector<double> catalyst_mass;   // w_c, kg
     std::vector<double> polymer_mass;    // polymer produced since t = 0, kg

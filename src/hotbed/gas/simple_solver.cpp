@@ -683,3 +683,19 @@ double bed_pressure_drop_less_gas_head(const GasFields& f, const StaggeredGrid& 
 }
 
 }  // namespace hotbed
+
+namespace hotbed {
+
+double distributor_pressure_drop(const GasFields& f, const StaggeredGrid& grid, double gas_density) {
+    // Pressure on the distributor faces, extrapolated linearly from the two lowest rows of cell centres;
+    // the outlet face is at p = 0 by construction.
+    double sum = 0.0;
+    for (int i = 0; i < grid.nx; ++i) {
+        const double p0 = f.pressure[grid.cell(i, 0)];
+        const double p1 = grid.ny > 1 ? f.pressure[grid.cell(i, 1)] : p0;
+        sum += 1.5 * p0 - 0.5 * p1;
+    }
+    return sum / grid.nx - gas_density * kGravity * grid.height();
+}
+
+}  // namespace hotbed

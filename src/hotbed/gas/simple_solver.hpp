@@ -161,4 +161,9 @@ double bed_pressure_drop(const GasFields& fields, const StaggeredGrid& grid);
 // less its buoyancy per unit distributor area, sum m_p (1 - rho_g/rho_p) g / (width * depth).
 double bed_pressure_drop_less_gas_head(const GasFields& fields, const StaggeredGrid& grid, double gas_density);
 
+// Pressure on the distributor (extrapolated linearly from the two lowest rows of cells) minus that of the
+// outlet (0), less the gas head over the whole height rho_g g H, Pa: the whole bed's weight less buoyancy
+// per distributor area when fluidized, including the lowest half row of cells that bed_pressure_drop misses.
+double distributor_pressure_drop(const GasFields& fields, const StaggeredGrid& grid, double gas_density);
+
 }  // namespace hotbed

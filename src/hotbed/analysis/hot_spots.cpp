@@ -1,0 +1,92 @@
+#include "hotbed/analysis/hot_spots.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "hotbed/core/error.hpp"
+
+namespace hotbed {
+
+HotSpotTracker::HotSpotTracker(std::size_t particle_count)
+    : time_above_(particle_count, 0.0), episode_(particle_count, 0.0) {
+    reset();
+}
+
+void HotSpotTracker::reset() {
+    std::fill(time_above_.begin(), time_above_.end(), 0.0);
+    std::fill(episode_.begin(), episode_.end(), 0.0);
+    state_ = HotSpotState{};
+    state_.hottest_temperature = std::numeric_limits<double>::quiet_NaN();
+}
+
+double HotSpotTracker::time_above(std::int32_t id) const {
+    return id >= 0 && std::size_t(id) < time_above_.size() ? time_above_[std::size_t(id)] : 0.0;
+}
+
+double HotSpotTracker::episode_time(std::int32_t id) const {
+    return id >= 0 && std::size_t(id) < episode_.size() ? episode_[std::size_t(id)] : 0.0;
+}
+
+const HotSpotState& HotSpotTracker::update(double t, double dt_since_last,
+                                           std::span<const double> temperature,
+                                           std::span<const std::int32_t> id, std::span<const double> x,
+                                           std::span<const double> y, double softening_temperature) {
+    const std::size_t n = temperature.size();
+    if (id.size() != n || x.size() != n || y.size() != n)
+        throw Error(fmt::format("HotSpotTracker::update: spans of {}, {}, {} and {} particles", n, id.size(),
+                                x.size(), y.size()));
+    if (!(dt_since_last >= 0.0))
+        throw Error(fmt::format("HotSpotTracker::update: dt_since_last = {} s must be >= 0", dt_since_last));
+    std::int32_t max_id = -1;
+    for (const std::int32_t i : id) {
+        if (i < 0) throw Error(fmt::format("HotSpotTracker::update: negative particle id {}", i));
+        max_id = std::max(max_id, i);
+    }
+    if (std::size_t(max_id + 1) > time_above_.size()) {
+        time_above_.resize(std::size_t(max_id) + 1, 0.0);
+        episode_.resize(std::size_t(max_id) + 1, 0.0);
+    }
+
+    HotSpotState s;
+    s.time = t;
+    s.hottest_temperature =
+        n > 0 ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
+    double sum_t = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double tk = temperature[k];
+        const std::size_t who = std::size_t(id[k]);
+        sum_t += tk;
+        if (tk > s.hottest_temperature || (tk == s.hottest_temperature && id[k] < s.hottest_id)) {
+            s.hottest_temperature = tk;
+            s.hottest_x = x[k];
+            s.hottest_y = y[k];
+            s.hottest_id = id[k];
+        }
+        if (tk > softening_temperature) {
+            ++s.above_count;
+            time_above_[who] += dt_since_last;
+            episode_[who] += dt_since_last;
+        } else {
+            episode_[who] = 0.0;
+        }
+    }
+    s.mean_temperature = n > 0 ? sum_t / double(n) : std::numeric_limits<double>::quiet_NaN();
+    s.above_fraction = n > 0 ? double(s.above_count) / double(n) : 0.0;
+    // Over the whole table (particles that left the set keep their history); lowest id on a tie.
+    for (std::size_t i = 0; i < time_above_.size(); ++i) {
+        if (time_above_[i] > s.longest_time_above) {
+            s.longest_time_above = time_above_[i];
+            s.longest_id = std::int32_t(i);
+        }
+        if (episode_[i] > s.longest_episode) {
+            s.longest_episode = episode_[i];
+            s.longest_episode_id = std::int32_t(i);
+        }
+    }
+    state_ = s;
+    return state_;
+}
+
+}  // namespace hotbed

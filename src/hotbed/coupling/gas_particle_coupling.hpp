@@ -1,0 +1,74 @@
+#pragma once
+// Two-way coupling of the particles and the gas (Appendix A-B):
+//   1. deposit: each particle's volume split among the cells it overlaps (Appendix B) -> voidage, and the
+//      volume-weighted mean particle velocity per cell;
+//   2. exchange coefficients from the gas velocity at the cell centres (Eqs. A.13-A.15):
+//        eps < 0.8  Ergun (Eq. A.9): beta_c from the cell's slip |u - v_bar|; the cell's drag
+//                   beta_c V (u - v_bar) is shared among its particles by their volume in the cell;
+//        eps >= 0.8 Wen-Yu (Eqs. A.10-A.12): per particle, gamma_l (u - v_l) with its own velocity,
+//                   weighted by the part of the particle inside the cell; the gas sees
+//                   beta_c = sum w gamma / V and v_s = sum w gamma v_l / sum w gamma;
+//      the gas solver takes beta_c and v_s per cell (drag implicit);
+//   3. after the gas step, the force on every particle: its share of the drag at the new gas velocity
+//      (exactly the opposite of what the gas received), plus the pressure-gradient force of Eq. (A.16),
+//      -V_p grad p = V_p (f / eps - rho_g g), which includes buoyancy.
+// The drag's voidage factor follows `gas.drag_law` (see coupling/drag.hpp).
+#include <array>
+#include <span>
+#include <vector>
+
+#include "hotbed/coupling/drag.hpp"
+#include "hotbed/coupling/voidage.hpp"
+#include "hotbed/dem/particles.hpp"
+#include "hotbed/gas/gas_state.hpp"
+#include "hotbed/gas/staggered_grid.hpp"
+
+namespace hotbed {
+
+struct CouplingProperties {
+    double gas_density = 0;    // rho_g, kg/m^3
+    double gas_viscosity = 0;  // mu_g, Pa s
+    double diameter = 0;       // d_p, m
+    DragLaw drag_law = DragLaw::gidaspow;
+    double min_voidage = 0.2;  // clamp of the deposited voidage (coupling/voidage.hpp)
+};
+
+struct CouplingTotals {
+    double drag_x = 0, drag_y = 0;        // total drag on the particles, N
+    double pressure_x = 0, pressure_y = 0;  // total pressure-gradient force (incl. buoyancy), N
+};
+
+class GasParticleCoupling {
+public:
+    GasParticleCoupling(const StaggeredGrid& grid, const CouplingProperties& props, std::size_t particles);
+
+    // Step 1: fields.voidage from the particles; keeps the shares for steps 2-3.
+    void deposit(const Particles& p, GasFields& fields);
+    // Step 2: beta and v_s per cell from the gas velocity in `fields` (call after deposit).
+    void exchange_coefficients(const Particles& p, const GasFields& fields);
+    // Step 3: the gas force on every particle, written to p.gas_fx, p.gas_fy (call after the gas step).
+    CouplingTotals particle_forces(Particles& p, const GasFields& fields);
+
+    std::span<const double> beta() const { return beta_; }
+    std::span<const double> drag_solid_vx() const { return drag_vx_; }
+    std::span<const double> drag_solid_vy() const { return drag_vy_; }
+    std::span<const double> solid_volume() const { return solid_volume_; }
+    std::span<const double> solid_vx() const { return solid_vx_; }
+    std::span<const double> solid_vy() const { return solid_vy_; }
+    std::span<const CellShare> shares() const { return shares_; }
+    const StaggeredGrid& grid() const { return grid_; }
+
+private:
+    StaggeredGrid grid_;
+    CouplingProperties props_;
+    double particle_volume_;
+    std::vector<double> solid_volume_, solid_vx_, solid_vy_;  // per cell
+    std::vector<double> beta_, drag_vx_, drag_vy_;            // per cell, for the gas solver
+    std::vector<double> gamma_sum_, gamma_vx_, gamma_vy_;     // per cell, Wen-Yu sums
+    std::vector<double> gas_ux_, gas_uy_;                     // cell-centre gas velocity (A.13-A.14)
+    std::vector<unsigned char> ergun_;                        // per cell: Ergun (1) or Wen-Yu (0)
+    std::vector<CellShare> shares_;                           // per particle
+    std::vector<std::array<double, 4>> coefficient_;          // per particle and share, kg/s
+};
+
+}  // namespace hotbed

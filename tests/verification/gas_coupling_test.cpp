@@ -1,0 +1,179 @@
+// Verification of the gas-particle coupling (Appendix A-B) against closed forms and conservation laws:
+// terminal velocity (Wen-Yu at eps -> 1), a fixed packed bed's Ergun pressure drop, the pressure drop of a
+// fluidized bed equal to its buoyant weight, gas mass conservation, and momentum exchange.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "hotbed/core/derived.hpp"
+#include "hotbed/coupling/drag.hpp"
+#include "hotbed/coupling/gas_particle_coupling.hpp"
+#include "hotbed/gas/simple_solver.hpp"
+#include "hotbed/simulation.hpp"
+
+namespace hotbed::test {
+namespace {
+
+Case pp_gas_case() {
+    Case c;  // defaults: PP at 3.1 MPa (Table 2)
+    c.name = "coupling_test";
+    c.time.step = 1.298e-5;
+    return c;
+}
+
+TEST(GasCoupling, SingleParticleReachesWenYuTerminalVelocity) {
+    // One particle falls through still gas in a closed column (no distributor). Cells of 10 x 10 diameters
+    // keep the voidage near 1 (1 - eps ~ 0.005, a 0.4 % effect on the terminal speed); the slip between
+    // the particle and the gas of its cell reaches the Wen-Yu terminal velocity (REFERENCE.md: 0.4850 m/s).
+    Case c = pp_gas_case();
+    c.particles.count = 1;
+    c.bed.width = 0.05;
+    c.bed.height = 0.6;
+    c.grid.nx = 5;
+    c.grid.ny = 60;
+    c.distributor.type = "none";
+    Simulation sim(c, 1);
+    Particles& p = sim.particles();
+    p.x[0] = 0.025;
+    p.y[0] = 0.58;
+    const double v_t = terminal_velocity(c.gas.density, c.particles.density, c.gas.viscosity, c.particles.diameter);
+    EXPECT_NEAR(v_t, 0.4850, 0.0005);
+    sim.run_until(0.5);  // ~10 relaxation times m / gamma
+    const StaggeredGrid& g = sim.grid();
+    const int i = g.column_of(p.x[0]), j = g.row_of(p.y[0]);
+    const CellVelocity u = cell_gas_velocity(sim.gas(), g, i, j);
+    const double slip = u.y - p.vy[0];
+    std::printf("[ report ] terminal: particle %.4f m/s, gas in its cell %.4f m/s, slip %.4f m/s, Wen-Yu %.4f m/s\n",
+                p.vy[0], u.y, slip, v_t);
+    EXPECT_NEAR(slip, v_t, 0.02 * v_t);
+    EXPECT_NEAR(-p.vy[0], v_t, 0.05 * v_t);  // the gas it drags along is a small correction
+}
+
+TEST(GasCoupling, FixedPackedBedGivesErgunPressureDrop) {
+    // Particles held still on a square lattice of pitch d_p, each 4 d x 4 d cell holding 16 of them:
+    // eps = 1 - pi/6 exactly in the lower 10 rows of cells, empty above. Gas at U = 0.1 m/s through a porous
+    // plate. Ergun: dp/dz = 150 (1-eps)^2 mu U / (eps^3 d^2) + 1.75 (1-eps) rho U^2 / (eps^3 d).
+    const double d = 1e-3, rho = 74.84, mu = 1e-5, U = 0.1;
+    const int nx = 10, ny = 20, rows = 10;
+    const StaggeredGrid g = StaggeredGrid::over_bed(nx, ny, nx * 4 * d, ny * 4 * d, d);
+    Particles p;
+    p.resize(std::size_t(nx * 4) * rows * 4);
+    std::size_t n = 0;
+    for (int a = 0; a < rows * 4; ++a)
+        for (int b = 0; b < nx * 4; ++b, ++n) {
+            p.x[n] = (b + 0.5) * d;
+            p.y[n] = (a + 0.5) * d;
+        }
+    CouplingProperties props{rho, mu, d, DragLaw::gidaspow, 0.2};
+    GasParticleCoupling coupling(g, props, p.size());
+    GasFields f = GasFields::for_grid(g, 1.0);
+    SimpleSolver solver(g, rho);
+    std::vector<double> inlet(nx, U);
+    coupling.deposit(p, f);
+    const double eps = 1.0 - kPi / 6.0;
+    EXPECT_NEAR(f.voidage[g.cell(3, 4)], eps, 1e-12);
+    EXPECT_NEAR(f.voidage[g.cell(3, 15)], 1.0, 1e-12);
+    solver.initialise_hydrostatic(f, inlet);
+    for (int s = 0; s < 3000; ++s) {
+        coupling.deposit(p, f);
+        coupling.exchange_coefficients(p, f);
+        solver.step(f, coupling.beta(), coupling.drag_solid_vx(), coupling.drag_solid_vy(), inlet, 1e-4);
+    }
+    const double gradient = 150 * (1 - eps) * (1 - eps) * mu * U / (eps * eps * eps * d * d) +
+                            1.75 * (1 - eps) * rho * U * U / (eps * eps * eps * d);
+    // Inside the bed (cell centres of rows 1 and 8, all packed): the gradient less the gas head is Ergun's.
+    auto row_mean = [&](int j) {
+        double sum = 0;
+        for (int i = 0; i < nx; ++i) sum += f.pressure[g.cell(i, j)];
+        return sum / nx;
+    };
+    const double measured = (row_mean(1) - row_mean(8)) / (7 * g.dy) - rho * kGravity;
+    std::printf("[ report ] packed bed eps %.4f: pressure gradient %.1f Pa/m, Ergun %.1f Pa/m\n", eps, measured,
+                gradient);
+    EXPECT_NEAR(measured, gradient, 0.02 * gradient);
+    // The gas force on the particles (drag and pressure gradient less buoyancy) is Ergun's over the bed, less
+    // what the bed's top half cell misses: there the faces carry the mean of a packed and an empty cell's
+    // drag (a 3 % deficit for this 10-cell bed, shrinking as the bed is resolved by more cells).
+    const double bed = rows * g.dy;
+    const CouplingTotals t = coupling.particle_forces(p, f);
+    const double buoyancy = double(p.size()) * kPi * d * d * d / 6.0 * rho * kGravity;
+    const double area = g.width() * g.depth;
+    const double ergun_force = gradient * bed * area;
+    std::printf("[ report ] packed bed: gas force on particles %.5g N, Ergun over the bed %.5g N\n",
+                t.drag_y + t.pressure_y - buoyancy, ergun_force);
+    EXPECT_LT(t.drag_y + t.pressure_y - buoyancy, ergun_force);
+    EXPECT_GT(t.drag_y + t.pressure_y - buoyancy, (1.0 - 0.5 / rows) * ergun_force);
+    EXPECT_NEAR(t.drag_x + t.pressure_x, 0.0, 1e-9 * ergun_force);
+}
+
+TEST(GasCoupling, FluidizedBedCarriesItsBuoyantWeightAndConservesGas) {
+    // A 4.4 cm slice of the paper's PP bed (4,000 particles: the same bed height, so the same 276.5 Pa of
+    // buoyant weight per distributor area as the 14,000-particle bed, REFERENCE.md) at u = 3 u_mf.
+    Case c = pp_gas_case();
+    c.particles.count = 4000;
+    c.bed.width = 0.044;
+    c.grid.nx = 12;
+    c.initial.settle_time = 0.15;
+    Simulation sim(c, 2);
+    const double m = particle_mass(c);
+    const double weight = c.particles.count * m * (1 - c.gas.density / c.particles.density) * kGravity /
+                          (c.bed.width * slab_depth(c));
+    EXPECT_NEAR(weight, 276.5, 0.5);
+    double sum = 0, worst_imbalance = 0;
+    int samples = 0;
+    while (sim.time() < 0.4) {
+        sim.step();
+        worst_imbalance = std::max(worst_imbalance, std::fabs(sim.last_gas_report().relative_mass_imbalance));
+        ASSERT_TRUE(sim.last_gas_report().converged) << "t = " << sim.time();
+        if (sim.time() > 0.1) {
+            sum += sim.observe().pressure_drop;
+            ++samples;
+        }
+    }
+    const double mean = sum / samples;
+    std::printf("[ report ] fluidized bed: mean pressure drop %.1f Pa over 0.1-0.4 s, buoyant weight %.1f Pa, "
+                "worst mass imbalance %.2e\n", mean, weight, worst_imbalance);
+    EXPECT_NEAR(mean, weight, 0.03 * weight);
+    EXPECT_LT(worst_imbalance, 1e-6);
+    // Voidage deposition conserves the particles' volume (no cell is clamped in this bed).
+    double solids = 0;
+    for (double e : sim.gas().voidage) solids += (1 - e) * sim.grid().cell_volume();
+    EXPECT_NEAR(solids, c.particles.count * particle_volume(c), 1e-9 * c.particles.count * particle_volume(c));
+}
+
+TEST(GasCoupling, DragOnParticlesIsMinusDragOnGas) {
+    // Momentum exchange: sum over particles of their drag = sum over cells of beta V (u - v_s).
+    Case c = pp_gas_case();
+    c.particles.count = 1500;
+    c.bed.width = 0.03;
+    c.bed.height = 0.1;
+    c.grid.nx = 8;
+    c.grid.ny = 27;
+    c.initial.settle_time = 0.05;
+    Simulation sim(c, 1);
+    sim.run_until(0.05);
+    const GasFields& f = sim.gas();
+    const StaggeredGrid& g = sim.grid();
+    CouplingProperties props{c.gas.density, c.gas.viscosity, c.particles.diameter, DragLaw::gidaspow, 0.2};
+    GasParticleCoupling coupling(g, props, sim.particles().size());
+    GasFields copy = f;
+    Particles p = sim.particles();
+    coupling.deposit(p, copy);
+    coupling.exchange_coefficients(p, copy);
+    const CouplingTotals t = coupling.particle_forces(p, copy);
+    double gas_x = 0, gas_y = 0;
+    for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+            const int cell = g.cell(i, j);
+            const CellVelocity u = cell_gas_velocity(copy, g, i, j);
+            gas_x += coupling.beta()[cell] * g.cell_volume() * (u.x - coupling.drag_solid_vx()[cell]);
+            gas_y += coupling.beta()[cell] * g.cell_volume() * (u.y - coupling.drag_solid_vy()[cell]);
+        }
+    EXPECT_NEAR(t.drag_x, gas_x, 1e-9 * std::fabs(gas_y) + 1e-15);
+    EXPECT_NEAR(t.drag_y, gas_y, 1e-9 * std::fabs(gas_y));
+    EXPECT_GT(t.drag_y, 0.0);
+}
+
+}  // namespace
+}  // namespace hotbed::test
