@@ -95,12 +95,17 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
 
     TimeSeriesFile series(options.out_dir / "timeseries.csv",
                           {"t", "bed_height", "kinetic_energy", "max_overlap_ratio", "pressure_drop",
-                           "mass_imbalance"});
-    double max_imbalance = 0;
+                           "mass_imbalance", "mean_particle_temperature", "max_particle_temperature",
+                           "max_particle_x", "max_particle_y", "mean_gas_temperature", "outlet_gas_temperature",
+                           "heat_generated", "heat_removed", "energy_imbalance"});
+    double max_imbalance = 0, peak_temperature = 0, peak_time = 0;
     auto record = [&] {
         const BedObservations o = sim.observe();
+        if (o.max_particle_temperature > peak_temperature) peak_temperature = o.max_particle_temperature, peak_time = sim.time();
         series.append({sim.time(), o.bed_height, o.kinetic_energy, o.max_overlap_ratio, o.pressure_drop,
-                       o.mass_imbalance});
+                       o.mass_imbalance, o.mean_particle_temperature, o.max_particle_temperature, o.max_particle_x,
+                       o.max_particle_y, o.mean_gas_temperature, o.outlet_gas_temperature, o.heat_generated,
+                       o.heat_removed, o.energy_imbalance});
     };
     record();
 
@@ -184,7 +189,18 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("superficial_velocity", c.gas.enabled ? mean_superficial_velocity(c) : 0.0)
         .add("gas_steps", (long long)sim.gas_steps())
         .add("max_mass_imbalance", max_imbalance)
-        .add("final_pressure_drop", final_obs.pressure_drop);
+        .add("final_pressure_drop", final_obs.pressure_drop)
+        .add_bool("reaction", c.reaction.enabled)
+        .add("catalyst_mass", sim.catalyst_mass())
+        .add("catalyst_mass_source", sim.catalyst_mass_source())
+        .add("final_mean_particle_temperature", final_obs.mean_particle_temperature)
+        .add("final_max_particle_temperature", final_obs.max_particle_temperature)
+        .add("final_outlet_gas_temperature", final_obs.outlet_gas_temperature)
+        .add("peak_particle_temperature", peak_temperature)
+        .add("peak_particle_temperature_time", peak_time)
+        .add("energy_generated", sim.energy_totals().generated)
+        .add("energy_imbalance", final_obs.energy_imbalance)
+        .add("polymer_produced", sim.energy_totals().polymer);
     for (int st = 0; st < kStageCount; ++st)
         summary.add(fmt::format("stage_seconds_{}", kStageNames[st]), sim.profile().seconds[st]);
     write_file_atomic(options.out_dir / "summary.json", summary.str());

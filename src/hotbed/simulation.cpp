@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/chem/kinetics.hpp"
+#include "hotbed/coupling/heat_transfer.hpp"
+#include "hotbed/coupling/particle_energy.hpp"
 #include "hotbed/gas/distributor.hpp"
 
 namespace hotbed {
@@ -70,6 +74,92 @@ Simulation::Simulation(const Case& c, int threads)
     inlet_ = inlet_superficial_velocities(c, grid_);
     coupling_->deposit(particles_, gas_);
     solver_->initialise_hydrostatic(gas_, inlet_, c.particles.density);
+
+    // Energy balances (Eqs. 1-7): with the gas phase. The catalyst mass per particle is the case's, or
+    // Eq. (6) for the design outlet temperature at the mean superficial velocity.
+    energy_on_ = true;
+    if (c.time.energy_interval % c.gas.step_interval != 0)
+        throw Error(fmt::format("{}: time.energy_interval ({}) must be a multiple of gas.step_interval ({})", c.source,
+                                c.time.energy_interval, c.gas.step_interval));
+    energy_every_gas_steps_ = c.time.energy_interval / c.gas.step_interval;
+    if (c.reaction.enabled) {
+        if (c.reaction.catalyst_mass) {
+            catalyst_mass_ = *c.reaction.catalyst_mass;
+            catalyst_source_ = "case file (reaction.catalyst_mass)";
+        } else {
+            const double gas_flow = mean_superficial_velocity(c) * c.bed.width * slab_depth(c);  // V_g, m^3/s
+            catalyst_mass_ = design_catalyst_mass(c.particles.count, gas_flow, c.gas.density, c.gas.specific_heat,
+                                                  c.reaction.design_outlet_temperature, c.gas.inlet_temperature,
+                                                  c.reaction.rate_constant, c.reaction.activation_energy,
+                                                  c.particles.initial_temperature, c.gas.pressure,
+                                                  c.reaction.heat_of_polymerization);
+            catalyst_source_ = "Eq. (6)";
+        }
+    }
+    std::fill(particles_.catalyst_mass.begin(), particles_.catalyst_mass.end(), catalyst_mass_);
+    const std::size_t cells = grid_.cell_count(), n = particles_.size();
+    const double t_gas0 = c.gas.initial_temperature > 0 ? c.gas.initial_temperature : c.gas.inlet_temperature;
+    gas_temperature_.assign(cells, t_gas0);
+    exchange_a_.assign(cells, 0.0);
+    exchange_b_zero_.assign(cells, 0.0);
+    cell_heat_b_.assign(cells, 0.0);
+    conductance_.assign(n, 0.0);
+    reaction_heat_.assign(n, 0.0);
+    heat_to_gas_.assign(n, 0.0);
+    particle_cell_.assign(n, 0);
+    energy_ = std::make_unique<GasEnergySolver>(grid_, c.gas.density, c.gas.specific_heat);
+    energy_->remember_voidage(gas_.voidage);
+}
+
+// Eq. (7) for every particle over the next dt_energy, with the gas temperature of its cell held: the
+// Ranz-Marshall coefficient (Eqs. 3-4) from the particle's own slip, the Arrhenius heat (Eq. 5). The heat
+// each particle gives off is handed to its cell's gas as a constant source over the same interval, so the
+// two phases exchange exactly the same energy.
+void Simulation::particle_energy_update(double dt_energy) {
+    const Case& c = case_;
+    const std::size_t n = particles_.size();
+    const double d = c.particles.diameter, surface = kPi * d * d;
+    const double mc = particle_mass(c) * c.particles.specific_heat;
+    const double pr = prandtl(c.gas.specific_heat, c.gas.viscosity, c.gas.thermal_conductivity);
+    const double pr3 = std::cbrt(pr);
+    const double lambda = c.gas.thermal_conductivity;
+    const double re_per_speed = c.gas.density * d / c.gas.viscosity;
+    const bool react = c.reaction.enabled;
+    const double e_over_r = c.reaction.activation_energy / kGasConstant;
+    const double q_factor = c.reaction.rate_constant * c.gas.pressure * c.reaction.heat_of_polymerization;
+    double generated = 0, polymer = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const int i = grid_.column_of(particles_.x[k]), j = grid_.row_of(particles_.y[k]);
+        const int cell = grid_.cell(i, j);
+        particle_cell_[k] = cell;
+        const CellVelocity u = cell_gas_velocity(gas_, grid_, i, j);
+        const double sx = u.x - particles_.vx[k], sy = u.y - particles_.vy[k];
+        const double re = re_per_speed * std::sqrt(sx * sx + sy * sy);             // Eq. (4)
+        conductance_[k] = (2.0 + 0.6 * pr3 * std::sqrt(re)) * lambda / d * surface;  // Eq. (3): h_p S_p
+        const double q = react ? q_factor * std::exp(-e_over_r / particles_.temperature[k]) *
+                                     particles_.catalyst_mass[k]
+                               : 0.0;                                                // Eq. (5) x (-dH_r)
+        reaction_heat_[k] = q;
+        generated += q;
+        if (react) {
+            const double rate = q / c.reaction.heat_of_polymerization * dt_energy;
+            particles_.polymer_mass[k] += rate;
+            polymer += rate;
+        }
+    }
+    const double stored_before = std::accumulate(particles_.temperature.begin(), particles_.temperature.end(), 0.0);
+    const double heat = advance_particle_temperatures_in_cells(particles_.temperature, particle_cell_, conductance_,
+                                                               reaction_heat_, mc, dt_energy, gas_temperature_,
+                                                               heat_to_gas_, exchange_a_, cell_heat_b_);
+    const double stored_after = std::accumulate(particles_.temperature.begin(), particles_.temperature.end(), 0.0);
+    // Deliver the heat as a constant source: A_c = heat_c / dt_energy, B = 0 (explicit in the gas).
+    for (std::size_t cidx = 0; cidx < exchange_a_.size(); ++cidx)
+        exchange_a_[cidx] -= cell_heat_b_[cidx] * gas_temperature_[cidx];
+    heat_rate_generated_ = generated;
+    energy_totals_.generated += generated * dt_energy;
+    energy_totals_.particle_stored += mc * (stored_after - stored_before);
+    energy_totals_.in_transit += heat;
+    energy_totals_.polymer += polymer;
 }
 
 void Simulation::set_inlet_superficial_velocity(std::span<const double> u) {
@@ -90,6 +180,19 @@ void Simulation::gas_step() {
     auto t2 = clock::now();
     coupling_totals_ = coupling_->particle_forces(particles_, gas_);
     auto t3 = clock::now();
+    if (energy_on_) {
+        const double dt_gas = dt_ * gas_interval_;
+        if (gas_steps_ % energy_every_gas_steps_ == 0) particle_energy_update(dt_gas * energy_every_gas_steps_);
+        energy_report_ = energy_->step(gas_, gas_temperature_, exchange_a_, exchange_b_zero_, inlet_,
+                                       case_.gas.inlet_temperature, dt_gas);
+        energy_totals_.carried_in += energy_report_.energy_in * dt_gas;
+        energy_totals_.carried_out += energy_report_.energy_out * dt_gas;
+        energy_totals_.gas_stored += energy_report_.stored_change * dt_gas;
+        energy_totals_.continuity_defect += energy_report_.continuity_defect * dt_gas;
+        energy_totals_.in_transit -= energy_report_.exchange * dt_gas;
+    }
+    auto t4 = clock::now();
+    profile_.seconds[kStageEnergy] += std::chrono::duration<double>(t4 - t3).count();
     ++gas_steps_;
     profile_.seconds[kStageDeposit] += std::chrono::duration<double>(t1 - t0).count();
     profile_.seconds[kStageGas] += std::chrono::duration<double>(t2 - t1).count();
@@ -155,6 +258,38 @@ BedObservations Simulation::observe() const {
     if (gas_on_) {
         o.pressure_drop = distributor_pressure_drop(gas_, grid_, case_.gas.density);
         o.mass_imbalance = gas_report_.relative_mass_imbalance;
+    }
+    if (energy_on_) {
+        const Particles& p = particles_;
+        double sum = 0, hottest = -1;
+        std::size_t where = 0;
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            sum += p.temperature[k];
+            if (p.temperature[k] > hottest) hottest = p.temperature[k], where = k;
+        }
+        o.mean_particle_temperature = sum / double(p.size());
+        o.max_particle_temperature = hottest;
+        o.max_particle_x = p.x[where];
+        o.max_particle_y = p.y[where];
+        o.max_particle_id = p.id[where];
+        double gas_volume = 0, gas_heat = 0;
+        for (std::size_t cidx = 0; cidx < gas_temperature_.size(); ++cidx) {
+            gas_volume += gas_.voidage[cidx];
+            gas_heat += gas_.voidage[cidx] * gas_temperature_[cidx];
+        }
+        o.mean_gas_temperature = gas_heat / gas_volume;
+        o.outlet_gas_temperature = outlet_temperature(grid_, gas_, gas_temperature_);
+        o.heat_generated = heat_rate_generated_;
+        // Heat the gas carries away, relative to the inlet enthalpy (the reactor's cooling duty).
+        o.heat_removed = energy_report_.energy_out - energy_report_.energy_in -
+                         case_.gas.density * case_.gas.specific_heat * case_.gas.inlet_temperature *
+                             (gas_report_.mass_out - gas_report_.mass_in);
+        const EnergyTotals& e = energy_totals_;
+        // The gas step's stored change includes its continuity term T r_c (defect), which is not a heat source.
+        const double residual = e.generated - (e.carried_out - e.carried_in) - e.particle_stored - e.gas_stored +
+                                e.continuity_defect - e.in_transit;
+        const double scale = std::max({e.generated, std::fabs(e.particle_stored), std::fabs(e.gas_stored), 1e-300});
+        o.energy_imbalance = residual / scale;
     }
     return o;
 }

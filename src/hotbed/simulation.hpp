@@ -12,6 +12,7 @@
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/dem/particles.hpp"
 #include "hotbed/coupling/gas_particle_coupling.hpp"
+#include "hotbed/gas/gas_energy.hpp"
 #include "hotbed/gas/gas_state.hpp"
 #include "hotbed/gas/simple_solver.hpp"
 #include "hotbed/gas/staggered_grid.hpp"
@@ -23,12 +24,13 @@ enum Stage : int {
     kStageDeposit,     // voidage and exchange coefficients
     kStageGas,         // SIMPLE
     kStageGasForces,   // gas force on each particle
+    kStageEnergy,      // particle and gas energy balances
     kStageContacts,    // contact forces, walls, gravity
     kStageKick,        // second half kick
     kStageCount
 };
 inline constexpr std::array<const char*, kStageCount> kStageNames = {"drift+list", "deposit", "gas",
-                                                                     "gas_forces", "contacts", "kick"};
+                                                                     "gas_forces", "energy", "contacts", "kick"};
 
 struct StageProfile {
     std::array<double, kStageCount> seconds{};
@@ -40,6 +42,28 @@ struct BedObservations {
     double max_overlap_ratio = 0; // largest overlap this step over d_p
     double pressure_drop = 0;     // Pa, distributor minus outlet less the gas's own head (0 without gas)
     double mass_imbalance = 0;    // relative gas volume imbalance of the last gas step
+    // energy (gas phase on)
+    double mean_particle_temperature = 0;  // K
+    double max_particle_temperature = 0;   // K, the hottest particle ...
+    double max_particle_x = 0, max_particle_y = 0;  // ... and where it is, m
+    std::int32_t max_particle_id = -1;
+    double mean_gas_temperature = 0;    // K, weighted by the gas volume eps V of each cell
+    double outlet_gas_temperature = 0;  // K, flux-weighted over the top faces
+    double heat_generated = 0;          // W, polymerization heat of all particles (Eq. 5 x -dH_r)
+    double heat_removed = 0;            // W, rho c_p,g Q_out (T_out - T_in): heat the gas carries away
+    double energy_imbalance = 0;        // relative: (generated - carried out - stored) / generated since t = 0
+};
+
+// Energy bookkeeping since t = 0, J (Eqs. 1, 7): generated = net carried out + stored in particles and gas.
+struct EnergyTotals {
+    double generated = 0;         // polymerization heat
+    double carried_in = 0;        // enthalpy brought by the inlet gas (rho c T per volume)
+    double carried_out = 0;       // enthalpy leaving at the outlet
+    double particle_stored = 0;   // m c sum (T - T_0)
+    double gas_stored = 0;        // rho c sum V (eps T - eps_0 T_0)
+    double continuity_defect = 0; // the gas step's T r_c term (round-off of continuity)
+    double in_transit = 0;        // heat the particles gave, not yet delivered to the gas (held source)
+    double polymer = 0;           // kg of polymer produced
 };
 
 class Simulation {
@@ -70,6 +94,12 @@ public:
     void set_inlet_superficial_velocity(std::span<const double> u);
     double wen_yu_umf() const { return umf_; }
     std::int64_t gas_steps() const { return gas_steps_; }
+    bool has_energy() const { return energy_on_; }
+    std::span<const double> gas_temperature() const { return gas_temperature_; }
+    const EnergyTotals& energy_totals() const { return energy_totals_; }
+    const GasEnergyReport& last_energy_report() const { return energy_report_; }
+    double catalyst_mass() const { return catalyst_mass_; }
+    const std::string& catalyst_mass_source() const { return catalyst_source_; }
 
     BedObservations observe() const;
 
@@ -97,7 +127,21 @@ private:
     GasStepReport gas_report_;
     CouplingTotals coupling_totals_;
     std::int64_t gas_steps_ = 0;
+    // energy
+    bool energy_on_ = false;
+    int energy_every_gas_steps_ = 1;
+    double catalyst_mass_ = 0;
+    std::string catalyst_source_ = "none";
+    std::unique_ptr<GasEnergySolver> energy_;
+    GasEnergyReport energy_report_;
+    EnergyTotals energy_totals_;
+    std::vector<double> gas_temperature_, exchange_a_, exchange_b_zero_, cell_heat_b_;  // per cell
+    std::vector<double> conductance_, reaction_heat_, heat_to_gas_;                      // per particle
+    std::vector<std::int32_t> particle_cell_;
+    double heat_rate_generated_ = 0;
+    int transit_steps_left_ = 0;
     void gas_step();
+    void particle_energy_update(double dt_energy);
 };
 
 ContactLaw contact_law_for(const Case& c);

@@ -472,7 +472,13 @@ TEST(CaseReference, DocumentsEveryKeyOfTheResolvedCase) {
         ++keys;
         EXPECT_NE(reference.find("| `" + key[2].str() + "` |"), std::string::npos) << key[2];
     }
-    EXPECT_EQ(keys, 51);
+    // Every documented key appears in the resolved case, and the other way round.
+    int documented = 0;
+    std::istringstream doc(reference);
+    while (std::getline(doc, line))
+        if (line.rfind("| `", 0) == 0) ++documented;
+    EXPECT_EQ(keys, documented);
+    EXPECT_GT(keys, 50);
 }
 
 }  // namespace

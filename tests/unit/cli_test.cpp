@@ -102,7 +102,8 @@ TEST(CommandLine, UnstableRunStopsWithWhereAndWhenAndKeepsOutput) {
     // A step at the edge of resolving a contact with a very soft spring lets particles sink into each other.
     const fs::path dir = fresh_dir("blowup");
     const Result r = run("run " + kDemo + " --out " + dir.string() +
-                         " --quiet --set particles.spring_constant=0.05 --set time.step=2e-4 --set time.end=0.5");
+                         " --quiet --set particles.spring_constant=0.05 --set time.step=2e-4 --set time.end=0.5 "
+                         "--set initial.settle_time=0 --set gas.enabled=false");
     EXPECT_EQ(r.status, 3) << r.output;
     EXPECT_NE(r.output.find("overlap"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("t = "), std::string::npos) << r.output;

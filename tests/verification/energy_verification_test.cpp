@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -181,6 +183,37 @@ TEST(ParticleEnergy, BatchUpdateMatchesSingleParticle) {
     EXPECT_DOUBLE_EQ(total, sum);
     std::vector<double> short_heat(3);
     EXPECT_THROW(advance_particle_temperatures(t, tg, hs, qr, mc, kDt, short_heat), Error);
+}
+
+// The one-pass form: particles by cell, A/B such that A - B T_g = the particles' heat / dt in every cell.
+TEST(ParticleEnergy, InCellsUpdateMatchesAndFillsTheExchangeTerms) {
+    const double mc = particle_heat_capacity(), hs = pp_conductance();
+    const std::vector<double> cell_tg = {340.0, 345.0, 350.0};
+    std::vector<std::int32_t> cell = {0, 0, 2, 1, 2, 2, 0};  // not sorted: runs of any length
+    std::vector<double> t = {343.0, 344.0, 348.0, 346.0, 352.0, 349.0, 339.0};
+    std::vector<double> cond(t.size(), hs), qr(t.size(), 1.2e-3), heat(t.size()), a(3, 9.0), b(3, 9.0);
+    cond[1] = 0.0;
+    const std::vector<double> t0 = t;
+    const double total =
+        advance_particle_temperatures_in_cells(t, cell, cond, qr, mc, kDt, cell_tg, heat, a, b);
+    std::vector<double> heat_cell(3, 0.0), hs_cell(3, 0.0);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const ParticleHeatStep s = particle_heat_step(t0[k], cell_tg[cell[k]], cond[k], qr[k], mc, kDt);
+        EXPECT_DOUBLE_EQ(t[k], s.temperature);
+        EXPECT_DOUBLE_EQ(heat[k], s.heat_to_gas);
+        heat_cell[cell[k]] += heat[k];
+        hs_cell[cell[k]] += cond[k];
+        sum += heat[k];
+    }
+    EXPECT_DOUBLE_EQ(total, sum);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_DOUBLE_EQ(b[c], hs_cell[c]);
+        EXPECT_NEAR(a[c] - b[c] * cell_tg[c], heat_cell[c] / kDt, 1e-12 * hs * 350.0);
+    }
+    cell[3] = 3;  // outside the grid
+    EXPECT_THROW(advance_particle_temperatures_in_cells(t, cell, cond, qr, mc, kDt, cell_tg, heat, a, b),
+                 Error);
 }
 
 // --------------------------------------------------------------------------------------------------------
@@ -420,7 +453,13 @@ TEST(GasEnergy, GlobalBalanceCloses) {
 
 // Particles and gas together in a closed box (no inlet, gas at rest): the particle update and the explicit
 // gas step exchange the same energy, and gas + particles gain exactly the reaction heat.
-TEST(GasEnergy, ParticlesAndGasConserveEnergyTogether) {
+class ParticlesAndGas : public ::testing::TestWithParam<bool> {};  // true: advance_..._in_cells
+INSTANTIATE_TEST_SUITE_P(Coupling, ParticlesAndGas, ::testing::Values(false, true), [](const auto& info) {
+    return info.param ? std::string("in_cells") : std::string("exchange_terms");
+});
+
+TEST_P(ParticlesAndGas, ConserveEnergyTogether) {
+    const bool in_cells = GetParam();
     Channel box(2, 2, 2 * 3.756e-3, 2 * 3.643e-3, 0.45, 0.0);
     std::fill(box.fields.uy.begin(), box.fields.uy.end(), 0.0);
     const auto& g = box.grid;
@@ -429,7 +468,7 @@ TEST(GasEnergy, ParticlesAndGasConserveEnergyTogether) {
     const int per_cell = 15;
     const std::size_t np = g.cell_count() * per_cell;
     std::vector<double> t_p(np), t_gp(np), cond(np, hs), q_r(np), heat(np);
-    std::vector<int> cell_of(np);
+    std::vector<std::int32_t> cell_of(np);
     for (std::size_t k = 0; k < np; ++k) {
         cell_of[k] = int(k / per_cell);
         t_p[k] = 343.0 + 0.7 * double(k % 11);
@@ -446,15 +485,22 @@ TEST(GasEnergy, ParticlesAndGasConserveEnergyTogether) {
     double released = 0.0, worst_mismatch = 0.0, heat_sum = 0.0;
     const int steps = 20000;
     for (int n = 0; n < steps; ++n) {
-        std::fill(box.a.begin(), box.a.end(), 0.0);
-        std::fill(box.b.begin(), box.b.end(), 0.0);
-        for (std::size_t k = 0; k < np; ++k) {
-            t_gp[k] = box.temperature[cell_of[k]];
-            const ExchangeTerms e = exchange_terms(t_p[k], cond[k], q_r[k], mc, kDt);  // before the update
-            box.a[cell_of[k]] += e.a;
-            box.b[cell_of[k]] += e.b;
+        double given = 0.0;
+        if (in_cells) {
+            given = advance_particle_temperatures_in_cells(t_p, cell_of, cond, q_r, mc, kDt, box.temperature,
+                                                           heat, box.a, box.b);
+        } else {
+            std::fill(box.a.begin(), box.a.end(), 0.0);
+            std::fill(box.b.begin(), box.b.end(), 0.0);
+            for (std::size_t k = 0; k < np; ++k) {
+                t_gp[k] = box.temperature[cell_of[k]];
+                const ExchangeTerms e =
+                    exchange_terms(t_p[k], cond[k], q_r[k], mc, kDt);  // before the update
+                box.a[cell_of[k]] += e.a;
+                box.b[cell_of[k]] += e.b;
+            }
+            given = advance_particle_temperatures(t_p, t_gp, cond, q_r, mc, kDt, heat);
         }
-        const double given = advance_particle_temperatures(t_p, t_gp, cond, q_r, mc, kDt, heat);
         const GasEnergyReport rep =
             energy.step(box.fields, box.fields.voidage, box.temperature, box.a, box.b, box.inlet, kT0, kDt);
         worst_mismatch = std::max(worst_mismatch, std::abs(rep.exchange * kDt - given) / (1e-3 * kDt * np));
@@ -468,8 +514,6 @@ TEST(GasEnergy, ParticlesAndGasConserveEnergyTogether) {
         e1 - e0, released, (e1 - e0 - released) / released, worst_mismatch);
     EXPECT_LT(worst_mismatch, 1e-8);
     EXPECT_NEAR(e1 - e0, released, 1e-6 * released);  // round-off of absolute energies ~ 1e-13 of e0
-    // The gas follows the particles: after 20000 steps (0.26 s, ~10 gas time constants of 0.03 s) the gas
-    // sits between the particle temperatures.
     EXPECT_GT(heat_sum, 0.0);
 }
 

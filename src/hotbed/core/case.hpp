@@ -82,12 +82,26 @@ struct TimeSpec {
     std::optional<double> step;   // dt, s; unset = Eq. (8) times step_fraction
     double step_fraction = 0.494;  // Table 1's step is 0.494 of Eq. (8)
     double end = 1.0;              // s of simulated time
+    int energy_interval = 10;      // advance the energy balances every n-th particle step (exact exponential
+                                   // integrator for the particles; the gas step checks its CFL number)
 };
 
 struct OutputSpec {
     double interval = 0.01;            // s between time-series rows
     double snapshot_interval = 0.0;    // s between snapshots (VTK/PNG); 0 = none
     double progress_interval = 1.0;    // wall seconds between progress lines
+    double average_start = 0.5;        // s: time averages (voidage histogram, profiles, solid velocity) from here
+    bool vtk = true;                   // VTK snapshots (ParaView) at each snapshot
+    bool pictures = true;              // PNG pictures at each snapshot
+};
+
+struct MixingSpec {
+    bool enabled = true;
+    double tracer_height = 0.03642;  // m: particles below it at start_time are tracers (ten fluid cells)
+    double start_time = 0.0;         // s: when tracers are tagged
+    int columns = 20;                // sampling cells across (Section 4.4: 20 x 52)
+    int rows = 52;                   // sampling cells up
+    int min_count = 10;              // a sampling cell counts when it holds more than this many particles
 };
 
 struct RandomSpec {
@@ -106,6 +120,7 @@ struct Case {
     InitialSpec initial;
     TimeSpec time;
     OutputSpec output;
+    MixingSpec mixing;
     RandomSpec random;
 };
 

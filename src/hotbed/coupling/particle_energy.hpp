@@ -18,12 +18,16 @@
 // particles): per particle
 //   a = (1 - phi) Q_r + phi h S T_p  (W),   b = phi h S  (W/K),   a - b T_g = heat_to_gas / dt,
 // i.e. the same heat as the particle update when the gas solver evaluates Q_g at the old gas temperature
-// (ExchangeTreatment::explicit_gas): the two phases then exchange exactly the same energy. For the step
-// dt = 1.3e-5 s and the particle time constant m c/(h S) = 0.42 s (PP), x = 3e-5 and phi = 1 - 1.5e-5: the
-// paper's form a = h S T_p, b = h S is the limit phi -> 1 (dt -> 0).
+// (ExchangeTreatment::explicit_gas): the two phases then exchange the same energy (to ~1e-9 of it: the
+// particle's heat comes from its stored, rounded temperature change, a - b T_g from the formula). For the
+// step dt = 1.3e-5 s and the particle time constant m c/(h S) = 0.42 s (PP), x = 3e-5 and phi = 1 - 1.5e-5:
+// the paper's form a = h S T_p, b = h S is the limit phi -> 1 (dt -> 0).
+// advance_particle_temperatures_in_cells does update and exchange terms in one pass and makes A - B T_g^n
+// exactly the particles' heat / dt (to ~1e-13): the recommended coupling (see gas/gas_energy.hpp, Wiring).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 
@@ -31,9 +35,15 @@
 
 namespace hotbed {
 
-// phi(x) = (1 - exp(-x)) / x for x >= 0, accurate to round-off (series below 0.01, truncation < x^6/5040).
+// phi(x) = (1 - exp(-x)) / x by its series, for 0 <= x < 0.01 (truncation < x^6/5040 < 2e-16).
+inline double exchange_factor_series(double x) {
+    constexpr double c2 = 1.0 / 6, c3 = -1.0 / 24, c4 = 1.0 / 120, c5 = -1.0 / 720;
+    return 1.0 + x * (-0.5 + x * (c2 + x * (c3 + x * (c4 + x * c5))));
+}
+
+// phi(x) = (1 - exp(-x)) / x for x >= 0, accurate to round-off.
 inline double exchange_factor(double x) {
-    if (x < 1e-2) return 1.0 + x * (-1.0 / 2 + x * (1.0 / 6 + x * (-1.0 / 24 + x * (1.0 / 120 - x / 720))));
+    if (x < 1e-2) return exchange_factor_series(x);
     return -std::expm1(-x) / x;
 }
 
@@ -104,8 +114,7 @@ inline double advance_particle_temperatures(std::span<double> temperature,
 #pragma omp simd reduction(+ : total)
         for (std::size_t k = 0; k < n; ++k) {
             const double x = hs[k] * dt_mc;
-            const double phi =
-                1.0 + x * (-1.0 / 2 + x * (1.0 / 6 + x * (-1.0 / 24 + x * (1.0 / 120 - x / 720))));
+            const double phi = exchange_factor_series(x);
             const double t_old = t[k];
             const double t_new = t_old + phi * dt_mc * (qr[k] - hs[k] * (t_old - tg[k]));
             t[k] = t_new;
@@ -121,6 +130,100 @@ inline double advance_particle_temperatures(std::span<double> temperature,
             total += step.heat_to_gas;
         }
     }
+    return total;
+}
+
+// Eq. (7) for particles that each belong to one gas cell (e.g. the cell of the centre, Eq. 2's "particles in
+// the fluid cell"), together with the gas's exchange terms, in one pass (the cheap way to couple):
+//   cell[k]: the cell of particle k (grid.cell index, 0 <= cell < cell_gas_temperature.size());
+//   cell_gas_temperature: T_g^n per cell (K), held over the step;
+//   heat_to_gas (per particle, J) written;
+//   exchange_a (W), exchange_b (W/K) per cell OVERWRITTEN with
+//     B_c = sum_k h_k S_k,   A_c = sum_k heat_to_gas_k / dt + B_c T_g,c^n,
+//   so that the gas step with ExchangeTreatment::explicit_gas applies Q_g = A - B T_g^n = the heat the
+//   particles gave (to rounding: ~1e-13 of the exchange), and its stability check sees the stiffness B.
+//   (semi_implicit would apply that heat less B (T_g^{n+1} - T_g^n): stable, not exactly conservative.)
+// Returns the total heat given to the gas (J). No allocation.
+inline double advance_particle_temperatures_in_cells(
+    std::span<double> temperature, std::span<const std::int32_t> cell, std::span<const double> conductance,
+    std::span<const double> reaction_heat, double heat_capacity, double dt,
+    std::span<const double> cell_gas_temperature, std::span<double> heat_to_gas, std::span<double> exchange_a,
+    std::span<double> exchange_b) {
+    const std::size_t n = temperature.size(), nc = cell_gas_temperature.size();
+    if (cell.size() != n || conductance.size() != n || reaction_heat.size() != n || heat_to_gas.size() != n ||
+        exchange_a.size() != nc || exchange_b.size() != nc)
+        throw Error(
+            "advance_particle_temperatures_in_cells: per particle: temperature, cell, conductance, "
+            "reaction heat, heat to gas; per cell: gas temperature, exchange a and b: sizes differ");
+    if (!(heat_capacity > 0.0) || !(dt > 0.0))
+        throw Error(
+            "advance_particle_temperatures_in_cells: the heat capacity and the step must be positive");
+    double* t = temperature.data();
+    const std::int32_t* ck = cell.data();
+    const double* hs = conductance.data();
+    const double* qr = reaction_heat.data();
+    const double* tgc = cell_gas_temperature.data();
+    double* out = heat_to_gas.data();
+    const double dt_mc = dt / heat_capacity;
+    double hs_max = 0.0;
+    std::int32_t c_min = 0, c_max = 0;
+#pragma omp simd reduction(max : hs_max, c_max) reduction(min : c_min)
+    for (std::size_t k = 0; k < n; ++k) {
+        hs_max = std::max(hs_max, hs[k]);
+        c_min = std::min(c_min, ck[k]);
+        c_max = std::max(c_max, ck[k]);
+    }
+    if (c_min < 0 || (n > 0 && std::size_t(c_max) >= nc))
+        throw Error("advance_particle_temperatures_in_cells: a particle's cell index is outside 0.." +
+                    std::to_string(nc - 1) + " (" + std::to_string(c_min < 0 ? c_min : c_max) + ")");
+    const bool series = hs_max * dt_mc < 1e-2;
+    double total = 0.0;
+    if (series) {
+#pragma omp simd reduction(+ : total)
+        for (std::size_t k = 0; k < n; ++k) {
+            const double x = hs[k] * dt_mc;
+            const double phi = exchange_factor_series(x);
+            const double t_old = t[k];
+            const double t_new = t_old + phi * dt_mc * (qr[k] - hs[k] * (t_old - tgc[ck[k]]));
+            t[k] = t_new;
+            const double q = qr[k] * dt - heat_capacity * (t_new - t_old);
+            out[k] = q;
+            total += q;
+        }
+    } else {
+        for (std::size_t k = 0; k < n; ++k) {
+            const ParticleHeatStep step =
+                particle_heat_step(t[k], tgc[ck[k]], hs[k], qr[k], heat_capacity, dt);
+            t[k] = step.temperature;
+            out[k] = step.heat_to_gas;
+            total += step.heat_to_gas;
+        }
+    }
+    // Scatter, run by run of equal cells (particles sorted by cell make long runs; any order is correct):
+    // sum heat (J) and h S (W/K) per cell, then A = sum heat / dt + B T_g.
+    double* a = exchange_a.data();
+    double* b = exchange_b.data();
+    std::fill(a, a + nc, 0.0);
+    std::fill(b, b + nc, 0.0);
+    if (n > 0) {
+        std::int32_t run = ck[0];
+        double heat = 0.0, sum_hs = 0.0;
+        for (std::size_t k = 0; k < n; ++k) {
+            if (ck[k] != run) {
+                a[run] += heat;
+                b[run] += sum_hs;
+                run = ck[k];
+                heat = sum_hs = 0.0;
+            }
+            heat += out[k];
+            sum_hs += hs[k];
+        }
+        a[run] += heat;
+        b[run] += sum_hs;
+    }
+    const double inv_dt = 1.0 / dt;
+#pragma omp simd
+    for (std::size_t c = 0; c < nc; ++c) a[c] = a[c] * inv_dt + b[c] * tgc[c];
     return total;
 }
 

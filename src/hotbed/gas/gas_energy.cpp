@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 
 #include "hotbed/core/error.hpp"
 
@@ -115,52 +116,66 @@ GasEnergyReport GasEnergySolver::step(const GasFields& f, std::span<const double
     std::copy(t_pad_.begin() + px * ny, t_pad_.begin() + px * (ny + 1), t_pad_.begin() + px * (ny + 1));
 
     // Cell update (Eq. 1) in place: T^n is read from t_pad_. Both exchange treatments in one expression:
-    //   T^{n+1} = T^n + dt (adv - (1 - corr) T r + (A - B T^n)/(rho c)) / (eps V + imp dt B/(rho c)).
-    const double imp = implicit ? 1.0 : 0.0, corr = correct ? 1.0 : 0.0;
-    double exchange = 0.0, stored = 0.0, defect = 0.0, res_sq = 0.0, acc_abs = 0.0, t_sum = 0.0;
-    double worst = 0.0;
+    //   T^{n+1} = T^n + dt (adv - (1 - corr) T r + (A - B T^n)/(rho c)) / (eps V + imp dt B/(rho c)),
+    // compiled once per treatment (one division per cell when explicit).
+    const double corr = correct ? 1.0 : 0.0;
     double* tout = temperature.data();
-    for (int j = 0; j < ny; ++j) {
-        const int c0 = grid_.cell(0, j);
-        const double* tp = t_pad_.data() + px * (j + 1) + 1;
-        const double* fx = flux_x_.data() + grid_.face_x(0, j);
-        const double* fy = flux_y_.data() + grid_.face_y(0, j);
-        const double* er = eps + c0;
-        const double* e0r = eps0 + c0;
-        const double* ar = a + c0;
-        const double* br = b + c0;
-        double* to = tout + c0;
-        double* nr = number_.data() + c0;
+    struct Sums {
+        double exchange = 0.0, stored = 0.0, defect = 0.0, res_sq = 0.0, acc_abs = 0.0, t_sum = 0.0;
+        double worst = 0.0;
+    };
+    auto update = [&](auto implicit_tag) {
+        constexpr bool kImplicit = decltype(implicit_tag)::value;
+        constexpr double imp = kImplicit ? 1.0 : 0.0;
+        double exchange = 0.0, stored = 0.0, defect = 0.0, res_sq = 0.0, acc_abs = 0.0, t_sum = 0.0;
+        double worst = 0.0;
+        for (int j = 0; j < ny; ++j) {
+            const int c0 = grid_.cell(0, j);
+            const double* tp = t_pad_.data() + px * (j + 1) + 1;
+            const double* fx = flux_x_.data() + grid_.face_x(0, j);
+            const double* fy = flux_y_.data() + grid_.face_y(0, j);
+            const double* er = eps + c0;
+            const double* e0r = eps0 + c0;
+            const double* ar = a + c0;
+            const double* br = b + c0;
+            double* to = tout + c0;
+            double* nr = number_.data() + c0;
 #pragma omp simd reduction(+ : exchange, stored, defect, res_sq, acc_abs, t_sum) reduction(max : worst)
-        for (int i = 0; i < nx; ++i) {
-            const double tc = tp[i];
-            const double fw = fx[i], fe = fx[i + 1], fs = fy[i], fn = fy[i + nx];
-            const double in_w = std::max(fw, 0.0), in_e = std::max(-fe, 0.0);
-            const double in_s = std::max(fs, 0.0), in_n = std::max(-fn, 0.0);
-            const double advection = in_w * (tp[i - 1] - tc) + in_e * (tp[i + 1] - tc) +
-                                     in_s * (tp[i - px] - tc) + in_n * (tp[i + px] - tc);  // m^3 K/s
-            const double inflow = in_w + in_e + in_s + in_n;                               // m^3/s
-            const double deps_v_dt = v_dt * (er[i] - e0r[i]);                              // m^3/s
-            const double residual = deps_v_dt + (fe - fw) + (fn - fs);                     // r_c, m^3/s
-            const double capacity = er[i] * volume;                                        // m^3
-            const double bi = br[i] * inv_rho_c;                                           // m^3/s
-            const double q_old = ar[i] - br[i] * tc;                                       // W
-            const double tn1 = tc + dt * (advection - (1.0 - corr) * tc * residual + q_old * inv_rho_c) /
-                                        (capacity + imp * dt * bi);
-            const double number = dt * (inflow + (1.0 - imp) * bi) / capacity;
-            to[i] = tn1;
-            nr[i] = number;
-            worst = std::max(worst, number);
-            t_sum += tn1;
-            exchange += q_old - imp * br[i] * (tn1 - tc);
-            // V (eps^{n+1} T^{n+1} - eps^n T^n)/dt written as eps^{n+1} V dT/dt + T^n V deps/dt (accurate).
-            stored += capacity * (tn1 - tc) + dt * tc * deps_v_dt;
-            defect += corr * tc * residual;
-            res_sq += residual * residual;
-            acc_abs += std::abs(deps_v_dt);
+            for (int i = 0; i < nx; ++i) {
+                const double tc = tp[i];
+                const double fw = fx[i], fe = fx[i + 1], fs = fy[i], fn = fy[i + nx];
+                const double in_w = std::max(fw, 0.0), in_e = std::max(-fe, 0.0);
+                const double in_s = std::max(fs, 0.0), in_n = std::max(-fn, 0.0);
+                const double advection = in_w * (tp[i - 1] - tc) + in_e * (tp[i + 1] - tc) +
+                                         in_s * (tp[i - px] - tc) + in_n * (tp[i + px] - tc);  // m^3 K/s
+                const double inflow = in_w + in_e + in_s + in_n;                               // m^3/s
+                const double deps_v_dt = v_dt * (er[i] - e0r[i]);                              // m^3/s
+                const double residual = deps_v_dt + (fe - fw) + (fn - fs);                     // r_c, m^3/s
+                const double capacity = er[i] * volume;                                        // m^3
+                const double bi = br[i] * inv_rho_c;                                           // m^3/s
+                const double q_old = ar[i] - br[i] * tc;                                       // W
+                const double inv = 1.0 / (capacity + imp * dt * bi);
+                const double tn1 =
+                    tc + dt * (advection - (1.0 - corr) * tc * residual + q_old * inv_rho_c) * inv;
+                const double number = kImplicit ? dt * inflow / capacity : dt * (inflow + bi) * inv;
+                to[i] = tn1;
+                nr[i] = number;
+                worst = std::max(worst, number);
+                t_sum += tn1;
+                exchange += q_old - imp * br[i] * (tn1 - tc);
+                // V (eps^{n+1} T^{n+1} - eps^n T^n)/dt as eps^{n+1} V dT/dt + T^n V deps/dt (accurate).
+                stored += capacity * (tn1 - tc) + dt * tc * deps_v_dt;
+                defect += corr * tc * residual;
+                res_sq += residual * residual;
+                acc_abs += std::abs(deps_v_dt);
+            }
         }
-    }
-    stored /= dt;
+        return Sums{exchange, stored, defect, res_sq, acc_abs, t_sum, worst};
+    };
+    const Sums sums = implicit ? update(std::true_type{}) : update(std::false_type{});
+    const double exchange = sums.exchange, defect = sums.defect, res_sq = sums.res_sq;
+    const double acc_abs = sums.acc_abs, t_sum = sums.t_sum, worst = sums.worst;
+    const double stored = sums.stored / dt;
 
     GasEnergyReport rep;
     const double q_ref = std::max(std::abs(q_in) + acc_abs, grid_.width() * grid_.depth * 1e-6);

@@ -35,6 +35,15 @@
 // of ~100 or more; semi_implicit is there for stiffer cases (it does not conserve energy exactly against
 // the particle update, which holds T_g^n).
 //
+// Wiring in a coupled step (exactly conservative between the phases):
+//   1. particles: advance_particle_temperatures_in_cells (coupling/particle_energy.hpp) with T_g^n per cell
+//      -> T_p^{n+1}, and A, B per cell with A - B T_g^n = the particles' heat to the gas / dt;
+//   2. gas flow: SimpleSolver::step (eps^n -> eps^{n+1}, u^{n+1});
+//   3. gas energy: GasEnergySolver::step (explicit_gas) with eps^n (the overload without voidage_old
+//      remembers it: call remember_voidage(fields.voidage) once before the first gas step).
+// When the gas is solved every n-th particle step, sum the particles' heat over the n steps into A (as a
+// mean rate) and advance the gas energy with the gas step's dt.
+//
 // Index layout: gas/staggered_grid.hpp; velocities: gas/gas_state.hpp (interstitial u on the faces).
 #include <span>
 #include <vector>
@@ -92,8 +101,8 @@ class GasEnergySolver {
                          std::span<const double> inlet_superficial_velocity, double inlet_temperature,
                          double dt);
 
-    // The same, with eps^n the voidage this solver saw at its previous step (fields.voidage then), or the one
-    // given to remember_voidage(). Throws hotbed::Error when neither exists.
+    // The same, with eps^n = fields.voidage of the previous call of THIS overload, or the voidage given to
+    // remember_voidage() since. Throws hotbed::Error when neither exists.
     GasEnergyReport step(const GasFields& fields, std::span<double> temperature,
                          std::span<const double> exchange_a, std::span<const double> exchange_b,
                          std::span<const double> inlet_superficial_velocity, double inlet_temperature,

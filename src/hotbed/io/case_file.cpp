@@ -266,11 +266,26 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(time, step_fraction), zero_to_one_open_closed(), "",
         "dt as a fraction of Eq. (8) when step is unset (Table 1's step is 0.494 of Eq. 8)"),
     real(HOTBED_FIELD(time, end), above(0), "s", "simulated time"),
+    integer(HOTBED_FIELD(time, energy_interval), at_least(1), "particle steps",
+        "advance the energy balances (Eqs. 1, 7) every n-th particle step"),
 
     real(HOTBED_FIELD(output, interval), above(0), "s", "simulated time between time-series rows"),
     real(HOTBED_FIELD(output, snapshot_interval), at_least(0), "s",
         "simulated time between snapshots (VTK/PNG); 0 = none"),
     real(HOTBED_FIELD(output, progress_interval), above(0), "s", "wall-clock time between progress lines"),
+    real(HOTBED_FIELD(output, average_start), at_least(0), "s",
+        "start of the time averages (voidage histogram, temperature profiles, solid velocity)"),
+    boolean(HOTBED_FIELD(output, vtk), "write VTK snapshots (ParaView: particles.pvd, grid.pvd)"),
+    boolean(HOTBED_FIELD(output, pictures), "write PNG pictures at each snapshot"),
+
+    boolean(HOTBED_FIELD(mixing, enabled), "degree of mixing M = sigma/sigma_0 (Eqs. 9-12)"),
+    real(HOTBED_FIELD(mixing, tracer_height), above(0), "m",
+        "particles below this height at start_time are tracers (0.03642 m: ten fluid cells)"),
+    real(HOTBED_FIELD(mixing, start_time), at_least(0), "s", "when the tracers are tagged"),
+    integer(HOTBED_FIELD(mixing, columns), at_least(1), "", "sampling cells across the column (paper: 20)"),
+    integer(HOTBED_FIELD(mixing, rows), at_least(1), "", "sampling cells up the column (paper: 52)"),
+    integer(HOTBED_FIELD(mixing, min_count), at_least(0), "particles",
+        "a sampling cell counts when it holds more than this many particles (paper: 10)"),
 
     seed(HOTBED_FIELD(random, seed), "seed of the random generator (initial jitter); same seed, same run"),
 });
@@ -315,6 +330,7 @@ constexpr auto section_table = std::to_array<SectionDoc>({
     {"time", "time stepping",
      "Table 1's steps (1.298e-5 s PP, 1.346e-5 s PE) are 0.494 of Eq. (8); set `step` to pin one."},
     {"output", "output cadence", ""},
+    {"mixing", "the degree of mixing (Section 4.4, Eqs. 9-12)", ""},
     {"random", "random numbers",
      "The seed is a TOML integer (0 to 2^63-1) or a string of decimal digits (up to 2^64-1)."},
 });

@@ -401,7 +401,7 @@ struct BedFigure {
     void end_content() { cairo_restore(figure.cr()); }
 
     void decorate_axes() {
-        const int target_y = std::max(4, int(bed.h() / 110.0)), target_x = std::max(2, int(bed.w() / 110.0));
+        const int target_y = std::max(4, int(bed.h() / 110.0)), target_x = std::max(3, int(bed.w() / 100.0));
         const auto xt = linear_ticks(x.lo, x.hi, target_x), yt = linear_ticks(y.lo, y.hi, target_y);
         figure.axes(bed, x, xt, "x (m)", y, yt, "y (m)", false);
     }

@@ -62,13 +62,14 @@ struct VtrGridFields {
 };
 
 // The document text (no file I/O); throws hotbed::Error on mismatched sizes.
-std::string particles_vtp_string(const VtpParticles& particles, VtkEncoding encoding = VtkEncoding::kAscii);
-std::string grid_vtr_string(const VtrGridFields& fields, VtkEncoding encoding = VtkEncoding::kAscii);
+std::string particles_vtp_string(const VtpParticles& particles,
+                                 VtkEncoding encoding = VtkEncoding::kAppendedRaw);
+std::string grid_vtr_string(const VtrGridFields& fields, VtkEncoding encoding = VtkEncoding::kAppendedRaw);
 
 void write_particles_vtp(const std::filesystem::path& path, const VtpParticles& particles,
-                         VtkEncoding encoding = VtkEncoding::kAscii);
+                         VtkEncoding encoding = VtkEncoding::kAppendedRaw);
 void write_grid_vtr(const std::filesystem::path& path, const VtrGridFields& fields,
-                    VtkEncoding encoding = VtkEncoding::kAscii);
+                    VtkEncoding encoding = VtkEncoding::kAppendedRaw);
 
 // Interstitial gas velocity at the cell centres (mean of the two faces, as cell_gas_velocity in
 // gas/gas_state.hpp) from the staggered face arrays; out_x, out_y hold grid.cell_count() values.
