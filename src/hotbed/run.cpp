@@ -16,6 +16,7 @@
 #include "hotbed/gas/distributor.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/output_files.hpp"
+#include "hotbed/run_outputs.hpp"
 #include "hotbed/simulation.hpp"
 
 namespace hotbed {
@@ -93,21 +94,36 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     resolved.time.step = sim.dt();
     write_file_atomic(options.out_dir / "case.resolved.toml", resolved_case_toml(resolved));
 
-    TimeSeriesFile series(options.out_dir / "timeseries.csv",
-                          {"t", "bed_height", "kinetic_energy", "max_overlap_ratio", "pressure_drop",
+    RunOutputs outputs(sim, options.out_dir);
+    std::vector<std::string> columns = {"t", "bed_height", "kinetic_energy", "max_overlap_ratio", "pressure_drop",
                            "mass_imbalance", "mean_particle_temperature", "max_particle_temperature",
                            "max_particle_x", "max_particle_y", "mean_gas_temperature", "outlet_gas_temperature",
-                           "heat_generated", "heat_removed", "energy_imbalance"});
+                           "heat_generated", "heat_removed", "energy_imbalance"};
+    for (const auto& col : RunOutputs::columns()) columns.push_back(col);
+    TimeSeriesFile series(options.out_dir / "timeseries.csv", columns);
+    std::vector<double> row;
     double max_imbalance = 0, peak_temperature = 0, peak_time = 0;
     auto record = [&] {
         const BedObservations o = sim.observe();
         if (o.max_particle_temperature > peak_temperature) peak_temperature = o.max_particle_temperature, peak_time = sim.time();
-        series.append({sim.time(), o.bed_height, o.kinetic_energy, o.max_overlap_ratio, o.pressure_drop,
-                       o.mass_imbalance, o.mean_particle_temperature, o.max_particle_temperature, o.max_particle_x,
-                       o.max_particle_y, o.mean_gas_temperature, o.outlet_gas_temperature, o.heat_generated,
-                       o.heat_removed, o.energy_imbalance});
+        row = {sim.time(), o.bed_height, o.kinetic_energy, o.max_overlap_ratio, o.pressure_drop,
+               o.mass_imbalance, o.mean_particle_temperature, o.max_particle_temperature, o.max_particle_x,
+               o.max_particle_y, o.mean_gas_temperature, o.outlet_gas_temperature, o.heat_generated,
+               o.heat_removed, o.energy_imbalance};
+        outputs.sample_row(sim, row);
+        series.append(row);
     };
     record();
+    const auto steps_per_snapshot = c.output.snapshot_interval > 0
+                                        ? std::max<std::int64_t>(1, std::llround(c.output.snapshot_interval / sim.dt()))
+                                        : std::int64_t(0);
+    double output_seconds = 0;
+    auto timed = [&](auto&& f) {
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        output_seconds += seconds_since(t0);
+    };
+    if (steps_per_snapshot) timed([&] { outputs.snapshot(sim); });
 
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     const double progress_every = tty ? c.output.progress_interval : std::max(10.0, c.output.progress_interval);
@@ -151,7 +167,8 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                 break;
             }
         }
-        if (row_due) record();
+        if (row_due) timed(record);
+        if (steps_per_snapshot && s % steps_per_snapshot == 0) timed([&] { outputs.snapshot(sim); });
         if (seconds_since(run0) >= next_progress) {
             progress(false);
             next_progress += progress_every;
@@ -160,6 +177,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     if (result.ok) progress(true);
     else if (!options.quiet && tty) std::fprintf(stderr, "\n");
     series.flush();
+    timed([&] { outputs.finish(sim, options.out_dir / "timeseries.csv"); });
 
     const double run_seconds = seconds_since(run0);
     result.wall_seconds = seconds_since(wall0);
@@ -200,7 +218,13 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("peak_particle_temperature_time", peak_time)
         .add("energy_generated", sim.energy_totals().generated)
         .add("energy_imbalance", final_obs.energy_imbalance)
-        .add("polymer_produced", sim.energy_totals().polymer);
+        .add("polymer_produced", sim.energy_totals().polymer)
+        .add("output_seconds", output_seconds)
+        .add("snapshots", outputs.snapshots())
+        .add("final_mixing_sigma_over_sigma0", outputs.last_mixing())
+        .add("hottest_particle_id", outputs.hot_spots().hottest_id)
+        .add("particles_above_softening", (long long)outputs.hot_spots().above_count)
+        .add("longest_time_above_softening", outputs.hot_spots().longest_time_above);
     for (int st = 0; st < kStageCount; ++st)
         summary.add(fmt::format("stage_seconds_{}", kStageNames[st]), sim.profile().seconds[st]);
     write_file_atomic(options.out_dir / "summary.json", summary.str());

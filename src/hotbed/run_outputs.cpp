@@ -1,0 +1,236 @@
+#include "hotbed/run_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "hotbed/io/png_writer.hpp"
+
+namespace hotbed {
+
+namespace fs = std::filesystem;
+
+namespace {
+MixingIndexConfig mixing_config(const Case& c) {
+    MixingIndexConfig m;
+    m.width = c.bed.width;
+    m.height = c.bed.height;
+    m.columns = c.mixing.columns;
+    m.rows = c.mixing.rows;
+    m.min_count = c.mixing.min_count;
+    return m;
+}
+TimeWindow averaging(const Case& c) { return TimeWindow{c.output.average_start, std::numeric_limits<double>::infinity()}; }
+StaggeredGrid grid_or_default(const Simulation& sim) {
+    if (sim.has_gas()) return sim.grid();
+    const Case& c = sim.config();
+    return StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, c.particles.diameter);
+}
+}  // namespace
+
+RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
+    : dir_(std::move(dir)),
+      case_(sim.config()),
+      mixing_(mixing_config(sim.config())),
+      hot_(sim.particles().size()),
+      histogram_(0.025, 0.9, averaging(sim.config())),
+      profiles_(grid_or_default(sim), 0, averaging(sim.config())),
+      solid_velocity_(grid_or_default(sim), averaging(sim.config())) {
+    tracer_by_id_.assign(sim.particles().size(), 0);
+    tracer_now_.assign(sim.particles().size(), 0);
+    if (case_.output.snapshot_interval > 0) {
+        fs::create_directories(dir_ / "snapshots");
+        fs::create_directories(dir_ / "pictures");
+    }
+}
+
+std::vector<std::string> RunOutputs::columns() {
+    return {"mixing_sigma_over_sigma0", "mixing_sigma_over_sigmar", "particles_above_softening",
+            "fraction_above_softening", "longest_time_above_softening"};
+}
+
+void RunOutputs::sample_row(const Simulation& sim, std::vector<double>& row) {
+    const Particles& p = sim.particles();
+    const double t = sim.time();
+    // Degree of mixing (Eqs. 9-12): tracers tagged once, by persistent id, at mixing.start_time.
+    double m = NAN, m_r = NAN;
+    if (case_.mixing.enabled && t >= case_.mixing.start_time - 0.5 * sim.dt()) {
+        if (!tagged_) {
+            for (std::size_t k = 0; k < p.size(); ++k) tracer_by_id_[p.id[k]] = p.y[k] < case_.mixing.tracer_height;
+            tagged_ = true;
+        }
+        for (std::size_t k = 0; k < p.size(); ++k) tracer_now_[k] = tracer_by_id_[p.id[k]];
+        const MixingResult r = mixing_.evaluate(p.x, p.y, tracer_now_);
+        m = r.m;
+        m_r = r.sigma_over_sigma_r;
+        last_m_ = m;
+    }
+    // Hot spots
+    const double since = first_row_ ? 0.0 : t - last_row_time_;
+    first_row_ = false;
+    last_row_time_ = t;
+    const HotSpotState& h = hot_.update(t, since, p.temperature, p.id, p.x, p.y, case_.reaction.softening_temperature);
+    row.insert(row.end(), {m, m_r, double(h.above_count), h.above_fraction, h.longest_time_above});
+    // Time averages
+    if (sim.has_gas()) {
+        histogram_.sample(t, sim.gas().voidage);
+        profiles_.sample(t, p.y, p.temperature, sim.gas_temperature());
+    }
+    solid_velocity_.sample(t, p.x, p.y, p.vx, p.vy);
+}
+
+void RunOutputs::snapshot(const Simulation& sim) {
+    const Particles& p = sim.particles();
+    const Case& c = case_;
+    const int k = snapshot_index_++;
+    const double t = sim.time();
+    const std::string title = fmt::format("{}  t = {:.2f} s", c.name, t);
+    const double r = 0.5 * c.particles.diameter;
+    if (c.output.vtk) {
+        VtpParticles vp;
+        vp.x = p.x;
+        vp.y = p.y;
+        vp.z = 0.5 * c.particles.diameter;
+        vp.uniform_radius = r;
+        vp.scalars = {{"temperature", p.temperature}, {"omega", p.omega}, {"catalyst_mass", p.catalyst_mass},
+                      {"polymer_mass", p.polymer_mass}};
+        vp.vectors = {{"velocity", p.vx, p.vy}};
+        vp.integers = {{"id", std::span<const std::int32_t>(p.id)}, {"tracer", std::span<const std::uint8_t>(tracer_now_)}};
+        const std::string name = fmt::format("particles_{:05}.vtp", k);
+        write_particles_vtp(dir_ / "snapshots" / name, vp);
+        pvd_particles_.add(t, "snapshots/" + name);
+        pvd_particles_.write(dir_ / "particles.pvd");
+        if (sim.has_gas()) {
+            const StaggeredGrid& g = sim.grid();
+            cell_vx_.resize(g.cell_count());
+            cell_vy_.resize(g.cell_count());
+            cell_centre_velocity(g, sim.gas().ux, sim.gas().uy, cell_vx_, cell_vy_);
+            VtrGridFields vg;
+            vg.grid = g;
+            vg.cell_scalars = {{"voidage", sim.gas().voidage}, {"pressure", sim.gas().pressure},
+                               {"gas_temperature", sim.gas_temperature()}};
+            vg.cell_vectors = {{"gas_velocity", cell_vx_, cell_vy_}};
+            const std::string gname = fmt::format("grid_{:05}.vtr", k);
+            write_grid_vtr(dir_ / "snapshots" / gname, vg);
+            pvd_grid_.add(t, "snapshots/" + gname);
+            pvd_grid_.write(dir_ / "grid.pvd");
+        }
+    }
+    if (c.output.pictures) {
+        BedPictureOptions o;
+        o.bed_width = c.bed.width;
+        o.bed_height = c.bed.height;
+        o.title = title + "  particle temperature (K)";
+        o.value_label = "particle temperature (K)";
+        const std::vector<double> radius{r};
+        if (sim.has_energy()) {
+            render_particles_png(dir_ / "pictures" / fmt::format("particles_T_{:05}.png", k), o, p.x, p.y, radius,
+                                 p.temperature);
+        } else {
+            o.title = title + "  vertical particle velocity (m/s)";
+            o.value_label = "vertical particle velocity (m/s)";
+            o.colour_map = ColourMap::kViridis;
+            render_particles_png(dir_ / "pictures" / fmt::format("particles_vy_{:05}.png", k), o, p.x, p.y, radius,
+                                 p.vy);
+        }
+        if (sim.has_gas()) {
+            const StaggeredGrid& g = sim.grid();
+            o.colour_map = ColourMap::kJet;
+            o.title = title + "  gas temperature (K)";
+            o.value_label = "gas temperature (K)";
+            render_cell_field_png(dir_ / "pictures" / fmt::format("gas_T_{:05}.png", k), o, g.nx, g.ny,
+                                  sim.gas_temperature());
+            o.title = title + "  voidage";
+            o.value_label = "voidage (-)";
+            o.colour_map = ColourMap::kViridis;
+            o.value_min = 0.35;
+            o.value_max = 1.0;
+            render_cell_field_png(dir_ / "pictures" / fmt::format("voidage_{:05}.png", k), o, g.nx, g.ny,
+                                  sim.gas().voidage);
+        }
+    }
+}
+
+namespace {
+// Reads numeric columns back from the run's own CSV (for the end-of-run plots).
+std::vector<std::vector<double>> read_columns(const fs::path& csv, const std::vector<std::string>& names) {
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    {
+        std::stringstream ss(line);
+        std::string h;
+        while (std::getline(ss, h, ',')) header.push_back(h);
+    }
+    std::vector<int> index;
+    for (const auto& n : names) {
+        int found = -1;
+        for (std::size_t i = 0; i < header.size(); ++i)
+            if (header[i] == n) found = int(i);
+        index.push_back(found);
+    }
+    std::vector<std::vector<double>> out(names.size());
+    while (std::getline(in, line)) {
+        std::vector<double> cells;
+        std::stringstream ss(line);
+        std::string v;
+        while (std::getline(ss, v, ',')) cells.push_back(v.empty() ? NAN : std::strtod(v.c_str(), nullptr));
+        for (std::size_t k = 0; k < names.size(); ++k)
+            out[k].push_back(index[k] >= 0 && std::size_t(index[k]) < cells.size() ? cells[index[k]] : NAN);
+    }
+    return out;
+}
+}  // namespace
+
+void RunOutputs::finish(const Simulation& sim, const fs::path& timeseries_csv) {
+    const Case& c = case_;
+    if (sim.has_gas()) {
+        histogram_.write_csv(dir_ / "voidage_histogram.csv");
+        profiles_.write_csv(dir_ / "profiles.csv");
+    }
+    solid_velocity_.write_csv(dir_ / "solid_velocity.csv");
+    if (!c.output.pictures) return;
+    fs::create_directories(dir_ / "pictures");
+    const auto cols = read_columns(timeseries_csv, {"t", "mean_particle_temperature", "max_particle_temperature",
+                                                     "mixing_sigma_over_sigma0", "mixing_sigma_over_sigmar"});
+    if (sim.has_energy()) {
+        LinePlotOptions o;
+        o.title = fmt::format("{}  particle temperature", c.name);
+        o.y_label = "temperature (K)";
+        const LineSeries series[] = {{"mean particle", cols[0], cols[1]}, {"hottest particle", cols[0], cols[2]}};
+        render_line_plot_png(dir_ / "pictures" / "temperature.png", o, series);
+        pictures_.push_back("pictures/temperature.png");
+    }
+    if (c.mixing.enabled) {
+        LinePlotOptions o;
+        o.title = fmt::format("{}  degree of mixing (Eqs. 9-12)", c.name);
+        o.y_label = "sigma / sigma_0,  sigma / sigma_r";
+        o.log_y = true;
+        const LineSeries series[] = {{"sigma/sigma_0 (M)", cols[0], cols[3]}, {"sigma/sigma_r", cols[0], cols[4]}};
+        render_line_plot_png(dir_ / "pictures" / "mixing.png", o, series);
+        pictures_.push_back("pictures/mixing.png");
+    }
+    // Time-averaged solid velocity vectors (Fig. 9): blue up, red down.
+    if (solid_velocity_.samples() > 0) {
+        const StaggeredGrid& g = solid_velocity_.grid();
+        std::vector<double> vx(g.cell_count()), vy(g.cell_count());
+        for (std::size_t k = 0; k < g.cell_count(); ++k) {
+            vx[k] = solid_velocity_.solid_vx(int(k));
+            vy[k] = solid_velocity_.solid_vy(int(k));
+            if (!std::isfinite(vx[k])) vx[k] = vy[k] = 0.0;
+        }
+        BedPictureOptions o;
+        o.bed_width = c.bed.width;
+        o.bed_height = c.bed.height;
+        o.title = fmt::format("{}  mean solid velocity from t = {:.2f} s", c.name, c.output.average_start);
+        CellVectors v{g.nx, g.ny, vx, vy, 0.0};
+        render_vectors_png(dir_ / "pictures" / "solid_velocity.png", o, v);
+        pictures_.push_back("pictures/solid_velocity.png");
+    }
+}
+
+}  // namespace hotbed

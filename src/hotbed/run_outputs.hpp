@@ -1,0 +1,56 @@
+#pragma once
+// What a run writes besides the time series core: the analysis observers sampled at each output row
+// (degree of mixing, hot spots, and from output.average_start the voidage histogram, the vertical
+// temperature profiles and the solid velocity field), snapshots at each output.snapshot_interval (VTK for
+// ParaView, PNG pictures), and the files written at the end.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hotbed/analysis/hot_spots.hpp"
+#include "hotbed/analysis/mixing_index.hpp"
+#include "hotbed/analysis/profiles.hpp"
+#include "hotbed/analysis/voidage_histogram.hpp"
+#include "hotbed/io/vtk_writer.hpp"
+#include "hotbed/simulation.hpp"
+
+namespace hotbed {
+
+class RunOutputs {
+public:
+    RunOutputs(const Simulation& sim, std::filesystem::path dir);
+
+    // Column names this class adds to timeseries.csv, and their values now (call once per row).
+    static std::vector<std::string> columns();
+    void sample_row(const Simulation& sim, std::vector<double>& row);
+    // A snapshot: VTK files and pictures (as the case asks).
+    void snapshot(const Simulation& sim);
+    // The averaged fields (CSV), the end pictures and the .pvd collections.
+    void finish(const Simulation& sim, const std::filesystem::path& timeseries_csv);
+
+    const HotSpotState& hot_spots() const { return hot_.state(); }
+    double last_mixing() const { return last_m_; }
+    int snapshots() const { return snapshot_index_; }
+    std::vector<std::string> pictures() const { return pictures_; }
+
+private:
+    std::filesystem::path dir_;
+    Case case_;
+    MixingIndex mixing_;
+    bool tagged_ = false;
+    std::vector<std::uint8_t> tracer_by_id_;
+    std::vector<std::uint8_t> tracer_now_;  // in the current particle order
+    HotSpotTracker hot_;
+    double last_row_time_ = 0;
+    bool first_row_ = true;
+    VoidageHistogram histogram_;
+    VerticalProfiles profiles_;
+    SolidVelocityField solid_velocity_;
+    PvdCollection pvd_particles_, pvd_grid_;
+    int snapshot_index_ = 0;
+    double last_m_ = 0;
+    std::vector<std::string> pictures_;
+    std::vector<double> cell_vx_, cell_vy_;
+};
+
+}  // namespace hotbed
