@@ -16,6 +16,7 @@
 #include "hotbed/gas/distributor.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/output_files.hpp"
+#include "hotbed/io/report_html.hpp"
 #include "hotbed/run_outputs.hpp"
 #include "hotbed/simulation.hpp"
 
@@ -228,6 +229,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     for (int st = 0; st < kStageCount; ++st)
         summary.add(fmt::format("stage_seconds_{}", kStageNames[st]), sim.profile().seconds[st]);
     write_file_atomic(options.out_dir / "summary.json", summary.str());
+    write_report_html(options.out_dir, c.name);
 
     if (options.profile) {
         double total = 0;

@@ -19,7 +19,8 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-    const std::string cmd = std::string(HOTBED_BINARY) + " " + args + " 2>&1";
+    // One thread: ctest runs tests side by side on the machine's cores.
+    const std::string cmd = "OMP_NUM_THREADS=1 " + std::string(HOTBED_BINARY) + " " + args + " 2>&1";
     FILE* pipe = popen(cmd.c_str(), "r");
     std::string out;
     char buf[4096];

@@ -31,7 +31,7 @@ TEST(SettledBed, ComesToRestPackedAndInside) {
     c.particles.count = 1000;
     c.bed.width = 0.03;
     c.time.step = collision_time(c) / 20.0;
-    Simulation sim(c, 2);
+    Simulation sim(c, 1);
     const double m = particle_mass(c), g = kGravity, d = c.particles.diameter;
     const BedObservations start = sim.observe();
     sim.run_until(0.4);

@@ -115,7 +115,7 @@ TEST(GasCoupling, FluidizedBedCarriesItsBuoyantWeightAndConservesGas) {
     c.bed.width = 0.044;
     c.grid.nx = 12;
     c.initial.settle_time = 0.15;
-    Simulation sim(c, 2);
+    Simulation sim(c, 1);
     const double m = particle_mass(c);
     const double weight = c.particles.count * m * (1 - c.gas.density / c.particles.density) * kGravity /
                           (c.bed.width * slab_depth(c));

@@ -1,0 +1,680 @@
+#include "hotbed/io/report_html.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include "hotbed/io/output_files.hpp"
+
+namespace hotbed {
+
+namespace fs = std::filesystem;
+
+std::string html_escape(std::string_view s) {
+    std::string out;
+    out.reserve(s.size());
+    for (char ch : s) {
+        switch (ch) {
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&#39;";
+                break;
+            default:
+                out += ch;
+        }
+    }
+    return out;
+}
+
+namespace {
+
+std::optional<std::string> read_text(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::string trim(std::string_view s) {
+    std::size_t b = 0, e = s.size();
+    while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+    while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+    return std::string(s.substr(b, e - b));
+}
+
+std::optional<double> parse_number(std::string_view s) {
+    const std::string t = trim(s);
+    if (t.empty()) return std::nullopt;
+    const char* first = t.data();
+    if (*first == '+') ++first;
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(first, t.data() + t.size(), v);
+    if (ec != std::errc() || ptr != t.data() + t.size()) return std::nullopt;
+    return v;
+}
+
+// A number for people: integers as written, others to 6 significant digits, scientific when tiny or huge.
+std::string format_number(std::string_view raw) {
+    const std::string t = trim(raw);
+    const std::optional<double> v = parse_number(t);
+    if (!v) return t;
+    if (t.find_first_of(".eE") == std::string::npos && std::fabs(*v) < 1e15) return t;
+    const double a = std::fabs(*v);
+    if (a == 0) return "0";
+    if (!std::isfinite(*v)) return t;
+    return a >= 1e-3 && a < 1e6 ? fmt::format("{:.6g}", *v) : fmt::format("{:.5g}", *v);
+}
+
+// Percent-encodes a relative path for href/src (keeps '/').
+std::string url_path(std::string_view rel) {
+    std::string out;
+    for (char ch : rel) {
+        const auto u = static_cast<unsigned char>(ch);
+        if (std::isalnum(u) || ch == '-' || ch == '_' || ch == '.' || ch == '~' || ch == '/')
+            out += ch;
+        else
+            out += fmt::format("%{:02X}", unsigned(u));
+    }
+    return out;
+}
+
+// --- case.resolved.toml: the simple `key = value` lines under `[section]` headers ---------------------
+
+// The line up to a '#' that is outside a string.
+std::string strip_toml_comment(std::string_view line) {
+    char quote = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        const char ch = line[i];
+        if (quote) {
+            if (ch == '\\' && quote == '"')
+                ++i;
+            else if (ch == quote)
+                quote = 0;
+        } else if (ch == '"' || ch == '\'') {
+            quote = ch;
+        } else if (ch == '#') {
+            return std::string(line.substr(0, i));
+        }
+    }
+    return std::string(line);
+}
+
+std::string unquote_toml(const std::string& v) {
+    if (v.size() >= 2 && v.front() == '\'' && v.back() == '\'') return v.substr(1, v.size() - 2);
+    if (v.size() < 2 || v.front() != '"' || v.back() != '"') return v;
+    std::string out;
+    for (std::size_t i = 1; i + 1 < v.size(); ++i) {
+        if (v[i] == '\\' && i + 2 < v.size()) {
+            const char e = v[++i];
+            out += e == 'n' ? '\n' : e == 't' ? '\t' : e;
+        } else {
+            out += v[i];
+        }
+    }
+    return out;
+}
+
+// "section.key" -> value (strings unquoted, everything else as written).
+std::map<std::string, std::string> read_toml_values(const std::string& text) {
+    std::map<std::string, std::string> values;
+    std::istringstream in(text);
+    std::string line, section;
+    while (std::getline(in, line)) {
+        const std::string s = trim(strip_toml_comment(line));
+        if (s.empty()) continue;
+        if (s.front() == '[') {
+            const auto close = s.find(']');
+            section = trim(s.substr(1, close == std::string::npos ? std::string::npos : close - 1));
+            continue;
+        }
+        const auto eq = s.find('=');
+        if (eq == std::string::npos) continue;
+        const std::string key = unquote_toml(trim(s.substr(0, eq)));
+        values[section.empty() ? key : section + "." + key] = unquote_toml(trim(s.substr(eq + 1)));
+    }
+    return values;
+}
+
+// --- summary.json: one flat object ----------------------------------------------------------------------
+
+struct JsonField {
+    std::string key;
+    std::string value;  // strings unescaped; numbers, true, false and null as written
+    bool is_string = false;
+};
+
+class FlatJsonReader {
+  public:
+    explicit FlatJsonReader(std::string_view text) : s_(text) {}
+
+    // The fields up to the end or the first thing that is not a flat object's (then `complete` is false).
+    std::vector<JsonField> read(bool& complete) {
+        std::vector<JsonField> fields;
+        complete = false;
+        skip_space();
+        if (!eat('{')) return fields;
+        skip_space();
+        if (eat('}')) return complete = true, fields;
+        while (true) {
+            JsonField f;
+            skip_space();
+            if (!string(f.key)) return fields;
+            skip_space();
+            if (!eat(':')) return fields;
+            skip_space();
+            if (peek() == '"') {
+                f.is_string = true;
+                if (!string(f.value)) return fields;
+            } else {
+                const std::size_t b = i_;
+                while (i_ < s_.size() && s_[i_] != ',' && s_[i_] != '}' &&
+                       !std::isspace(static_cast<unsigned char>(s_[i_])))
+                    ++i_;
+                f.value = std::string(s_.substr(b, i_ - b));
+                if (f.value.empty()) return fields;
+            }
+            fields.push_back(std::move(f));
+            skip_space();
+            if (eat(',')) continue;
+            complete = eat('}');
+            return fields;
+        }
+    }
+
+  private:
+    char peek() const { return i_ < s_.size() ? s_[i_] : '\0'; }
+    bool eat(char c) {
+        if (peek() != c) return false;
+        ++i_;
+        return true;
+    }
+    void skip_space() {
+        while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+    }
+    static void append_utf8(std::string& out, unsigned cp) {
+        if (cp < 0x80) {
+            out += char(cp);
+        } else if (cp < 0x800) {
+            out += char(0xC0 | (cp >> 6));
+            out += char(0x80 | (cp & 0x3F));
+        } else {
+            out += char(0xE0 | (cp >> 12));
+            out += char(0x80 | ((cp >> 6) & 0x3F));
+            out += char(0x80 | (cp & 0x3F));
+        }
+    }
+    bool string(std::string& out) {
+        if (!eat('"')) return false;
+        while (i_ < s_.size()) {
+            const char ch = s_[i_++];
+            if (ch == '"') return true;
+            if (ch != '\\') {
+                out += ch;
+                continue;
+            }
+            if (i_ >= s_.size()) return false;
+            const char e = s_[i_++];
+            switch (e) {
+                case 'n':
+                    out += '\n';
+                    break;
+                case 't':
+                    out += '\t';
+                    break;
+                case 'r':
+                    out += '\r';
+                    break;
+                case 'b':
+                    out += '\b';
+                    break;
+                case 'f':
+                    out += '\f';
+                    break;
+                case 'u': {
+                    if (i_ + 4 > s_.size()) return false;
+                    unsigned cp = 0;
+                    const auto [p, ec] = std::from_chars(s_.data() + i_, s_.data() + i_ + 4, cp, 16);
+                    if (ec != std::errc() || p != s_.data() + i_ + 4) return false;
+                    i_ += 4;
+                    append_utf8(out, cp);
+                    break;
+                }
+                default:
+                    out += e;
+            }
+        }
+        return false;
+    }
+
+    std::string_view s_;
+    std::size_t i_ = 0;
+};
+
+// --- timeseries.csv: the hottest moment ------------------------------------------------------------------
+
+struct PeakTemperature {
+    bool found = false;
+    double temperature = 0, t = 0, x = NAN, y = NAN;
+    std::size_t rows = 0;
+    double last_t = NAN;
+};
+
+std::vector<std::string> split_csv(const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(trim(c));
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    return cells;
+}
+
+PeakTemperature read_peak_temperature(const fs::path& csv) {
+    PeakTemperature p;
+    std::ifstream in(csv);
+    std::string line;
+    if (!std::getline(in, line)) return p;
+    const std::vector<std::string> header = split_csv(line);
+    auto column = [&](std::string_view name) {
+        const auto it = std::find(header.begin(), header.end(), name);
+        return it == header.end() ? -1 : int(it - header.begin());
+    };
+    const int it = column("t"), iT = column("max_particle_temperature");
+    const int ix = column("max_particle_x"), iy = column("max_particle_y");
+    auto cell = [](const std::vector<std::string>& cells, int i) {
+        if (i < 0 || std::size_t(i) >= cells.size()) return double(NAN);
+        return parse_number(cells[std::size_t(i)]).value_or(NAN);
+    };
+    while (std::getline(in, line)) {
+        if (trim(line).empty()) continue;
+        const std::vector<std::string> cells = split_csv(line);
+        ++p.rows;
+        p.last_t = cell(cells, it);
+        const double temperature = cell(cells, iT);
+        if (std::isfinite(temperature) && (!p.found || temperature > p.temperature)) {
+            p.found = true;
+            p.temperature = temperature;
+            p.t = cell(cells, it);
+            p.x = cell(cells, ix);
+            p.y = cell(cells, iy);
+        }
+    }
+    return p;
+}
+
+// --- particles.pvd / grid.pvd: snapshot index -> time ----------------------------------------------------
+
+// The trailing number of a file name's stem ("snapshots/particles_00012.vtp" -> 12).
+std::optional<long> trailing_index(std::string_view name) {
+    std::string stem = fs::path(std::string(name)).stem().string();
+    std::size_t e = stem.size(), b = e;
+    while (b > 0 && std::isdigit(static_cast<unsigned char>(stem[b - 1]))) --b;
+    if (b == e) return std::nullopt;
+    return std::strtol(stem.c_str() + b, nullptr, 10);
+}
+
+std::map<long, double> read_snapshot_times(const fs::path& pvd) {
+    std::map<long, double> times;
+    const std::optional<std::string> text = read_text(pvd);
+    if (!text) return times;
+    static const std::regex data_set(R"(<DataSet\b[^>]*>)");
+    static const std::regex timestep(R"(\btimestep\s*=\s*"([^"]*)\")");
+    static const std::regex file(R"(\bfile\s*=\s*"([^"]*)\")");
+    for (auto m = std::sregex_iterator(text->begin(), text->end(), data_set); m != std::sregex_iterator();
+         ++m) {
+        const std::string tag = m->str();
+        std::smatch t, f;
+        if (!std::regex_search(tag, t, timestep) || !std::regex_search(tag, f, file)) continue;
+        const std::optional<long> k = trailing_index(f[1].str());
+        const std::optional<double> v = parse_number(t[1].str());
+        if (k && v) times.emplace(*k, *v);
+    }
+    return times;
+}
+
+// --- pictures -------------------------------------------------------------------------------------------
+
+struct Snapshot {
+    std::string kind;  // "particles_T", "gas_T", ...
+    std::string file;  // name in pictures/
+};
+
+std::string snapshot_kind_label(const std::string& kind) {
+    if (kind == "particles_T") return "particle temperature";
+    if (kind == "particles_vy") return "vertical particle velocity";
+    if (kind == "gas_T") return "gas temperature";
+    if (kind == "voidage") return "voidage";
+    return kind;
+}
+
+std::string end_picture_label(const std::string& file) {
+    if (file == "temperature.png") return "mean and hottest particle temperature";
+    if (file == "mixing.png") return "degree of mixing (Eqs. 9-12)";
+    if (file == "solid_velocity.png") return "time-averaged solid velocity (blue up, red down)";
+    return "";
+}
+
+int snapshot_kind_rank(const std::string& kind) {
+    static const char* order[] = {"particles_T", "particles_vy", "gas_T", "voidage"};
+    for (int i = 0; i < 4; ++i)
+        if (kind == order[i]) return i;
+    return 4;
+}
+
+std::string img_tag(const std::string& rel, const std::string& alt) {
+    const std::string src = html_escape(url_path(rel));
+    return fmt::format(
+        "<a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\" "
+        "onload=\"this.dataset.loaded='yes'\" onerror=\"this.dataset.loaded='no'\"></a>",
+        src, html_escape(alt));
+}
+
+// --- the page --------------------------------------------------------------------------------------------
+
+constexpr std::string_view kStyle = R"(
+body { font-family: system-ui, -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 1.5em auto;
+       max-width: 1200px; padding: 0 1em; color: #222; background: #fff; line-height: 1.4; }
+h1 { margin-bottom: 0.2em; }
+h2 { border-bottom: 2px solid #ccd; padding-bottom: 0.15em; margin-top: 1.6em; }
+h3 { margin: 1em 0 0.4em; font-size: 1.05em; }
+.sub { color: #666; margin-top: 0; }
+.status-completed { color: #176b2c; font-weight: bold; }
+.status-failed { color: #b00020; font-weight: bold; }
+.note { color: #777; font-style: italic; }
+.cols { display: flex; flex-wrap: wrap; gap: 2em; align-items: flex-start; }
+table { border-collapse: collapse; font-size: 0.92em; }
+th, td { padding: 0.2em 0.7em; text-align: left; vertical-align: top; }
+th { background: #eef; }
+tr:nth-child(even) td { background: #f6f6fa; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+code { font-size: 0.95em; }
+.gallery { display: flex; flex-wrap: wrap; gap: 1em; }
+figure { margin: 0; padding: 0.4em; border: 1px solid #dde; border-radius: 4px; background: #fafafc; }
+figure img { display: block; max-width: 100%; height: auto; }
+.end figure { max-width: 560px; }
+.snap figure { max-width: 360px; }
+figcaption { font-size: 0.85em; color: #444; margin-top: 0.3em; }
+ul.files li { margin: 0.15em 0; }
+)";
+
+struct Parameter {
+    const char* label;
+    const char* key;
+    const char* unit;
+};
+
+}  // namespace
+
+std::string report_html(const fs::path& run_dir, const std::string& case_name) {
+    std::error_code ec;
+    const std::optional<std::string> toml_text = read_text(run_dir / "case.resolved.toml");
+    const std::map<std::string, std::string> toml =
+        toml_text ? read_toml_values(*toml_text) : std::map<std::string, std::string>{};
+    std::vector<JsonField> summary;
+    bool summary_complete = false;
+    const std::optional<std::string> summary_text = read_text(run_dir / "summary.json");
+    if (summary_text) summary = FlatJsonReader(*summary_text).read(summary_complete);
+    auto summary_value = [&](std::string_view key) -> const JsonField* {
+        for (const auto& f : summary)
+            if (f.key == key) return &f;
+        return nullptr;
+    };
+    auto toml_value = [&](const std::string& key) -> const std::string* {
+        const auto it = toml.find(key);
+        return it == toml.end() ? nullptr : &it->second;
+    };
+
+    std::string name = case_name;
+    if (name.empty())
+        if (const JsonField* f = summary_value("case")) name = f->value;
+    if (name.empty())
+        if (const std::string* v = toml_value("case.name")) name = *v;
+    if (name.empty()) name = run_dir.filename().string();
+
+    std::string h;
+    auto out = [&](std::string_view s) { h += s; };
+    out("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    out("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+    out(fmt::format("<title>{} - hotbed run report</title>\n<style>{}</style>\n</head>\n<body>\n",
+                    html_escape(name), kStyle));
+    out(fmt::format(
+        "<h1>{}</h1>\n<p class=\"sub\">hotbed run report &middot; run directory <code>{}</code></p>\n",
+        html_escape(name), html_escape(fs::absolute(run_dir, ec).string())));
+    if (const JsonField* s = summary_value("status")) {
+        const bool ok = s->value == "completed";
+        out(fmt::format("<p>Status: <span class=\"{}\">{}</span>", ok ? "status-completed" : "status-failed",
+                        html_escape(s->value)));
+        if (const JsonField* f = summary_value("failure"); f && !f->value.empty())
+            out(fmt::format(" &mdash; {}", html_escape(f->value)));
+        out("</p>\n");
+    } else {
+        out("<p class=\"note\">No summary.json: the run has not finished (or was stopped).</p>\n");
+    }
+
+    // Key parameters and hot spots side by side.
+    out("<div class=\"cols\">\n<section>\n<h2>Key parameters</h2>\n");
+    if (!toml_text) {
+        out("<p class=\"note\">No case.resolved.toml in this directory.</p>\n");
+    } else {
+        static const Parameter parameters[] = {
+            {"particles", "particles.count", ""},
+            {"particle diameter", "particles.diameter", "m"},
+            {"particle density", "particles.density", "kg/m\u00b3"},
+            {"bed width", "bed.width", "m"},
+            {"bed height", "bed.height", "m"},
+            {"grid", "", "cells"},
+            {"gas phase", "gas.enabled", ""},
+            {"distributor", "distributor.type", ""},
+            {"superficial velocity", "distributor.superficial_velocity", "m/s"},
+            {"superficial velocity", "distributor.superficial_velocity_umf", "\u00d7 u_mf (Wen-Yu)"},
+            {"gas density", "gas.density", "kg/m\u00b3"},
+            {"gas pressure", "gas.pressure", "Pa"},
+            {"inlet gas temperature", "gas.inlet_temperature", "K"},
+            {"reaction", "reaction.enabled", ""},
+            {"softening temperature", "reaction.softening_temperature", "K"},
+            {"time step", "time.step", "s"},
+            {"end time", "time.end", "s"},
+            {"snapshot interval", "output.snapshot_interval", "s"},
+        };
+        out("<table>\n<tr><th>parameter</th><th>value</th><th>unit</th><th>key</th></tr>\n");
+        bool have_velocity = false;
+        for (const Parameter& p : parameters) {
+            std::string value, key = p.key;
+            if (key.empty()) {
+                const std::string *nx = toml_value("grid.nx"), *ny = toml_value("grid.ny");
+                if (!nx || !ny) continue;
+                value = html_escape(*nx) + " &times; " + html_escape(*ny);
+                key = "grid.nx, grid.ny";
+            } else {
+                const std::string* v = toml_value(key);
+                if (!v) continue;
+                if (key == "distributor.superficial_velocity_umf" && have_velocity) continue;
+                if (key == "distributor.superficial_velocity") have_velocity = true;
+                value = html_escape(format_number(*v));
+            }
+            out(fmt::format(
+                "<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td><td><code>{}</code></td></tr>\n", p.label,
+                value, html_escape(p.unit), html_escape(key)));
+        }
+        out("</table>\n");
+    }
+    out("</section>\n");
+
+    // Hot spots
+    out("<section>\n<h2>Hot spots</h2>\n");
+    const PeakTemperature peak = read_peak_temperature(run_dir / "timeseries.csv");
+    {
+        std::string rows;
+        auto row = [&](std::string_view label, const std::string& value, std::string_view unit) {
+            rows +=
+                fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n", label, value, unit);
+        };
+        auto summary_row = [&](std::string_view label, std::string_view key, std::string_view unit) {
+            if (const JsonField* f = summary_value(key))
+                row(label, html_escape(f->is_string ? f->value : format_number(f->value)), unit);
+        };
+        if (const std::string* v = toml_value("reaction.softening_temperature"))
+            row("softening temperature", html_escape(format_number(*v)), "K");
+        summary_row("hottest particle (id)", "hottest_particle_id", "");
+        summary_row("peak particle temperature", "peak_particle_temperature", "K");
+        summary_row("&hellip; at time", "peak_particle_temperature_time", "s");
+        summary_row("final hottest particle temperature", "final_max_particle_temperature", "K");
+        summary_row("particles above softening (end)", "particles_above_softening", "");
+        summary_row("longest time above softening", "longest_time_above_softening", "s");
+        if (peak.found) {
+            auto num = [](double v) {
+                return std::isfinite(v) ? format_number(fmt::format("{}", v)) : "&ndash;";
+            };
+            row("peak of max_particle_temperature (timeseries.csv)", num(peak.temperature), "K");
+            row("&hellip; at time", num(peak.t), "s");
+            row("&hellip; at x", num(peak.x), "m");
+            row("&hellip; at y", num(peak.y), "m");
+        }
+        if (rows.empty()) {
+            out("<p class=\"note\">No hot-spot data (no summary.json or timeseries.csv).</p>\n");
+        } else {
+            out("<table>\n<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n");
+            out(rows);
+            out("</table>\n");
+        }
+        if (peak.rows > 0)
+            out(fmt::format(
+                "<p class=\"note\">timeseries.csv: {} rows, last at t = {} s.</p>\n", peak.rows,
+                std::isfinite(peak.last_t) ? format_number(fmt::format("{}", peak.last_t)) : "?"));
+    }
+    out("</section>\n</div>\n");
+
+    // Pictures
+    std::vector<std::string> end_pictures;
+    std::map<long, std::vector<Snapshot>> snapshots;
+    static const std::regex snapshot_name(R"(^(.+)_([0-9]+)\.png$)");
+    if (fs::is_directory(run_dir / "pictures", ec)) {
+        for (const auto& e : fs::directory_iterator(run_dir / "pictures", ec)) {
+            if (!e.is_regular_file(ec) || e.path().extension() != ".png") continue;
+            const std::string file = e.path().filename().string();
+            std::smatch m;
+            if (std::regex_match(file, m, snapshot_name))
+                snapshots[std::strtol(m[2].str().c_str(), nullptr, 10)].push_back({m[1].str(), file});
+            else
+                end_pictures.push_back(file);
+        }
+    }
+    auto end_rank = [](const std::string& f) {
+        return f == "temperature.png" ? 0 : f == "mixing.png" ? 1 : f == "solid_velocity.png" ? 2 : 3;
+    };
+    std::sort(end_pictures.begin(), end_pictures.end(), [&](const std::string& a, const std::string& b) {
+        return std::pair(end_rank(a), a) < std::pair(end_rank(b), b);
+    });
+    out("<h2>End of run</h2>\n");
+    if (end_pictures.empty()) {
+        out("<p class=\"note\">No end-of-run pictures.</p>\n");
+    } else {
+        out("<div class=\"gallery end\">\n");
+        for (const std::string& f : end_pictures) {
+            const std::string label = end_picture_label(f);
+            out(fmt::format("<figure>{}<figcaption><code>{}</code>{}{}</figcaption></figure>\n",
+                            img_tag("pictures/" + f, label.empty() ? f : label), html_escape(f),
+                            label.empty() ? "" : " &mdash; ", html_escape(label)));
+        }
+        out("</div>\n");
+    }
+
+    std::map<long, double> times = read_snapshot_times(run_dir / "particles.pvd");
+    if (times.empty()) times = read_snapshot_times(run_dir / "grid.pvd");
+    out("<h2>Snapshots</h2>\n");
+    if (snapshots.empty()) out("<p class=\"note\">No snapshot pictures.</p>\n");
+    for (auto& [index, pictures] : snapshots) {
+        std::sort(pictures.begin(), pictures.end(), [](const Snapshot& a, const Snapshot& b) {
+            return std::pair(snapshot_kind_rank(a.kind), a.kind) <
+                   std::pair(snapshot_kind_rank(b.kind), b.kind);
+        });
+        const auto t = times.find(index);
+        const std::string when =
+            t == times.end() ? ""
+                             : fmt::format("t = {:.4g} s", t->second);  // snapshots fall on the step grid
+        out(fmt::format("<section class=\"snap\">\n<h3>snapshot {}{}{}</h3>\n<div class=\"gallery\">\n",
+                        index, when.empty() ? "" : " &middot; ", when));
+        for (const Snapshot& s : pictures) {
+            const std::string label = snapshot_kind_label(s.kind);
+            out(fmt::format("<figure>{}<figcaption><code>{}</code> &mdash; {}{}{}</figcaption></figure>\n",
+                            img_tag("pictures/" + s.file, label + (when.empty() ? "" : ", " + when)),
+                            html_escape(s.file), html_escape(label), when.empty() ? "" : ", ", when));
+        }
+        out("</div>\n</section>\n");
+    }
+
+    // Summary
+    out("<h2>Summary</h2>\n");
+    if (!summary_text) {
+        out("<p class=\"note\">No summary.json.</p>\n");
+    } else {
+        if (!summary_complete) out("<p class=\"note\">summary.json could not be read to the end.</p>\n");
+        out("<table>\n<tr><th>field</th><th>value</th></tr>\n");
+        for (const JsonField& f : summary) {
+            const bool number = !f.is_string && parse_number(f.value).has_value();
+            out(fmt::format("<tr><td><code>{}</code></td><td{}{}>{}</td></tr>\n", html_escape(f.key),
+                            number ? " class=\"num\"" : "",
+                            number ? " title=\"" + html_escape(f.value) + "\"" : std::string(),
+                            html_escape(number ? format_number(f.value) : f.value)));
+        }
+        out("</table>\n");
+    }
+
+    // Files
+    out("<h2>Files</h2>\n<ul class=\"files\">\n");
+    std::vector<std::string> data_files, pvd_files;
+    for (const auto& e : fs::directory_iterator(run_dir, ec)) {
+        if (!e.is_regular_file(ec)) continue;
+        const std::string ext = e.path().extension().string();
+        if (ext == ".csv")
+            data_files.push_back(e.path().filename().string());
+        else if (ext == ".pvd")
+            pvd_files.push_back(e.path().filename().string());
+    }
+    std::sort(data_files.begin(), data_files.end(), [](const std::string& a, const std::string& b) {
+        return std::pair(a != "timeseries.csv", a) < std::pair(b != "timeseries.csv", b);
+    });
+    std::sort(pvd_files.begin(), pvd_files.end());
+    auto link = [&](const std::string& f, std::string_view note) {
+        out(fmt::format("<li><a href=\"{}\">{}</a>{}</li>\n", html_escape(url_path(f)), html_escape(f),
+                        note));
+    };
+    for (const char* f : {"case.resolved.toml", "summary.json"})
+        if (fs::is_regular_file(run_dir / f, ec)) link(f, "");
+    for (const std::string& f : data_files) link(f, "");
+    for (const std::string& f : pvd_files)
+        link(f, fmt::format(" &mdash; open in ParaView ({} time steps)",
+                            read_snapshot_times(run_dir / f).size()));
+    out("</ul>\n");
+    if (data_files.empty() && pvd_files.empty()) out("<p class=\"note\">No CSV or ParaView files.</p>\n");
+    out("</body>\n</html>\n");
+    return h;
+}
+
+void write_report_html(const fs::path& run_dir, const std::string& case_name) {
+    write_file_atomic(run_dir / "report.html", report_html(run_dir, case_name));
+}
+
+}  // namespace hotbed
