@@ -293,7 +293,8 @@ UmfResult run_umf(const Case& c, const RunOptions& options, const UmfOptions& u,
         write_file_atomic(options.out_dir / "umf.csv", csv);
         if (!options.quiet)
             log << fmt::format("  u = {:.4f} m/s ({:.2f} u_mf Wen-Yu): pressure drop {:.1f} +- {:.1f} Pa\n", U,
-                               U / umf_wy, mean, sd);
+                               U / umf_wy, mean, sd)
+                << std::flush;
     }
     // Plateau: levels carrying at least 95 % of the buoyant weight; falling line: levels below 85 % of it.
     double plateau = 0, num = 0, den = 0;

@@ -36,6 +36,7 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
       case_(sim.config()),
       mixing_(mixing_config(sim.config())),
       hot_(sim.particles().size()),
+      bubbles_(grid_or_default(sim)),
       histogram_(0.025, 0.9, averaging(sim.config())),
       profiles_(grid_or_default(sim), 0, averaging(sim.config())),
       solid_velocity_(grid_or_default(sim), averaging(sim.config())) {
@@ -49,7 +50,7 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
 
 std::vector<std::string> RunOutputs::columns() {
     return {"mixing_sigma_over_sigma0", "mixing_sigma_over_sigmar", "particles_above_softening",
-            "fraction_above_softening", "longest_time_above_softening"};
+            "fraction_above_softening", "longest_time_above_softening", "bubble_count", "mean_bubble_diameter"};
 }
 
 void RunOutputs::sample_row(const Simulation& sim, std::vector<double>& row) {
@@ -74,6 +75,9 @@ void RunOutputs::sample_row(const Simulation& sim, std::vector<double>& row) {
     last_row_time_ = t;
     const HotSpotState& h = hot_.update(t, since, p.temperature, p.id, p.x, p.y, case_.reaction.softening_temperature);
     row.insert(row.end(), {m, m_r, double(h.above_count), h.above_fraction, h.longest_time_above});
+    BubbleStatistics b;
+    if (sim.has_gas()) b = bubbles_.find(sim.gas().voidage, sim.observe().bed_height);
+    row.insert(row.end(), {double(b.count), b.mean_diameter});
     // Time averages
     if (sim.has_gas()) {
         histogram_.sample(t, sim.gas().voidage);

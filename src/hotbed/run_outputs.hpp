@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hotbed/analysis/bubbles.hpp"
 #include "hotbed/analysis/hot_spots.hpp"
 #include "hotbed/analysis/mixing_index.hpp"
 #include "hotbed/analysis/profiles.hpp"
@@ -41,6 +42,7 @@ private:
     std::vector<std::uint8_t> tracer_by_id_;
     std::vector<std::uint8_t> tracer_now_;  // in the current particle order
     HotSpotTracker hot_;
+    BubbleFinder bubbles_;
     double last_row_time_ = 0;
     bool first_row_ = true;
     VoidageHistogram histogram_;

@@ -70,6 +70,7 @@ Simulation::Simulation(const Case& c, int threads)
     props.gas_viscosity = c.gas.viscosity;
     props.diameter = c.particles.diameter;
     props.drag_law = c.gas.drag_law == "paper" ? DragLaw::paper : DragLaw::gidaspow;
+    props.threads = dem_.threads();
     coupling_ = std::make_unique<GasParticleCoupling>(grid_, props, particles_.size());
     inlet_ = inlet_superficial_velocities(c, grid_);
     coupling_->deposit(particles_, gas_);

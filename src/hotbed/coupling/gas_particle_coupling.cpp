@@ -16,6 +16,8 @@ GasParticleCoupling::GasParticleCoupling(const StaggeredGrid& grid, const Coupli
     ergun_.assign(cells, 0);
     shares_.resize(particles);
     coefficient_.resize(particles);
+    drag_x_.assign(particles, 0.0);
+    drag_y_.assign(particles, 0.0);
 }
 
 void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
@@ -44,28 +46,35 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
         }
     const std::size_t n = p.size();
     const double inv_vp = 1.0 / particle_volume_;
+    // Per particle and share (parallel: the Wen-Yu law's powers are the cost), then the sums per cell in
+    // particle order (serial, so the result does not depend on the number of threads).
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
     for (std::size_t l = 0; l < n; ++l) {
         const CellShare& s = shares_[l];
         for (int k = 0; k < 4; ++k) {
             const int c = s.cell[k];
-            const double w = s.volume[k] * inv_vp;  // part of particle l inside cell c
-            if (w <= 0.0) {
+            if (s.volume[k] <= 0.0) {
                 coefficient_[l][k] = 0.0;
-                continue;
-            }
-            if (ergun_[c]) {
+            } else if (ergun_[c]) {
                 // the cell's drag beta V (u - v_bar), shared by volume
                 coefficient_[l][k] = solid_volume_[c] > 0 ? beta_[c] * cell_volume * s.volume[k] / solid_volume_[c] : 0.0;
             } else {
                 const double sx = gas_ux_[c] - p.vx[l], sy = gas_uy_[c] - p.vy[l];
                 const double gamma = wen_yu_particle_coefficient(fields.voidage[c], std::sqrt(sx * sx + sy * sy), rho,
                                                                  mu, d, props_.drag_law);  // (A.10)-(A.12)
-                const double wg = w * gamma;
-                coefficient_[l][k] = wg;
-                gamma_sum_[c] += wg;
-                gamma_vx_[c] += wg * p.vx[l];
-                gamma_vy_[c] += wg * p.vy[l];
+                coefficient_[l][k] = s.volume[k] * inv_vp * gamma;  // weighted by the part inside the cell
             }
+        }
+    }
+    for (std::size_t l = 0; l < n; ++l) {
+        const CellShare& s = shares_[l];
+        for (int k = 0; k < 4; ++k) {
+            const int c = s.cell[k];
+            if (s.volume[k] <= 0.0 || ergun_[c]) continue;
+            const double wg = coefficient_[l][k];
+            gamma_sum_[c] += wg;
+            gamma_vx_[c] += wg * p.vx[l];
+            gamma_vy_[c] += wg * p.vy[l];
         }
     }
     const double inv_v = 1.0 / cell_volume;
@@ -89,6 +98,9 @@ CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasField
     CouplingTotals totals;
     const std::size_t n = p.size();
     const double buoyancy = particle_volume_ * rho * kGravity;
+    double* drag_x_out = drag_x_.data();
+    double* drag_y_out = drag_y_.data();
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
     for (std::size_t l = 0; l < n; ++l) {
         const CellShare& s = shares_[l];
         double drag_x = 0, drag_y = 0, press_x = 0, press_y = buoyancy;
@@ -109,10 +121,15 @@ CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasField
         }
         p.gas_fx[l] = drag_x + press_x;
         p.gas_fy[l] = drag_y + press_y;
-        totals.drag_x += drag_x;
-        totals.drag_y += drag_y;
-        totals.pressure_x += press_x;
-        totals.pressure_y += press_y;
+        drag_x_out[l] = drag_x;
+        drag_y_out[l] = drag_y;
+    }
+    // Totals in particle order (diagnostics; independent of the thread count).
+    for (std::size_t l = 0; l < n; ++l) {
+        totals.drag_x += drag_x_out[l];
+        totals.drag_y += drag_y_out[l];
+        totals.pressure_x += p.gas_fx[l] - drag_x_out[l];
+        totals.pressure_y += p.gas_fy[l] - drag_y_out[l];
     }
     return totals;
 }

@@ -31,6 +31,7 @@ struct CouplingProperties {
     double diameter = 0;       // d_p, m
     DragLaw drag_law = DragLaw::gidaspow;
     double min_voidage = 0.2;  // clamp of the deposited voidage (coupling/voidage.hpp)
+    int threads = 1;           // OpenMP threads of the per-particle loops
 };
 
 struct CouplingTotals {
@@ -69,6 +70,7 @@ private:
     std::vector<unsigned char> ergun_;                        // per cell: Ergun (1) or Wen-Yu (0)
     std::vector<CellShare> shares_;                           // per particle
     std::vector<std::array<double, 4>> coefficient_;          // per particle and share, kg/s
+    std::vector<double> drag_x_, drag_y_;                     // per particle, N (for the totals)
 };
 
 }  // namespace hotbed

@@ -1,0 +1,34 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "hotbed/analysis/bubbles.hpp"
+#include "hotbed/core/constants.hpp"
+
+namespace hotbed {
+namespace {
+
+TEST(Bubbles, FindsTwoBlobsBelowTheSurfaceAndIgnoresTheFreeboard) {
+    const StaggeredGrid g = StaggeredGrid::over_bed(20, 40, 0.02, 0.04, 0.001);  // 1 mm cells
+    std::vector<double> eps(g.cell_count(), 0.45);
+    for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+            if (j >= 30) eps[g.cell(i, j)] = 1.0;                                    // freeboard
+            if (i >= 2 && i < 6 && j >= 5 && j < 9) eps[g.cell(i, j)] = 0.95;       // 16 cells
+            if (i >= 10 && i < 19 && j >= 12 && j < 21) eps[g.cell(i, j)] = 0.9;    // 81 cells
+            if (i == 15 && j == 2) eps[g.cell(i, j)] = 0.99;                        // one cell: noise
+        }
+    BubbleFinder finder(g);
+    const BubbleStatistics s = finder.find(eps, 0.030);
+    ASSERT_EQ(s.count, 2);
+    const double d1 = std::sqrt(4 * 16e-6 / kPi), d2 = std::sqrt(4 * 81e-6 / kPi);
+    EXPECT_NEAR(s.mean_diameter, 0.5 * (d1 + d2), 1e-12);
+    EXPECT_NEAR(s.largest_diameter, d2, 1e-12);
+    EXPECT_NEAR(s.gas_fraction, 97.0 / (30 * 20), 1e-12);
+    // A bubble touching the surface row is still found; the freeboard above is not a bubble.
+    EXPECT_EQ(finder.find(std::vector<double>(g.cell_count(), 0.5), 0.03).count, 0);
+}
+
+}  // namespace
+}  // namespace hotbed
