@@ -37,6 +37,11 @@ int run_main(int argc, char** argv) {
     run->add_flag("--force", options.force, "Overwrite a directory that holds another run");
     run->add_flag("--profile", options.profile, "Print the time spent in each stage of the step");
     run->add_option("--threads", options.threads, "Threads (default: OpenMP's, OMP_NUM_THREADS)");
+    std::string restart_from;
+    run->add_option("--restart", restart_from,
+                    "Continue the run in --out from its newest valid checkpoint, or from the checkpoint file given; "
+                    "only time.end and output.* may differ from the checkpoint's case")
+        ->expected(0, 1);
 
     CLI::App* validate = app.add_subcommand("validate", "Check a case file and print its derived numbers");
     validate->add_option("case", case_path, "Case file (TOML)")->required();
@@ -77,6 +82,8 @@ int run_main(int argc, char** argv) {
         const hotbed::UmfResult r = hotbed::run_umf(c, options, umf_options, std::cout);
         return std::isfinite(r.u_mf) ? 0 : kExitRunFailed;
     }
+    options.restart = run->count("--restart") > 0;
+    options.restart_from = restart_from;
     const hotbed::RunResult r = hotbed::run_case(c, options, std::cout);
     return r.ok ? 0 : kExitRunFailed;
 }

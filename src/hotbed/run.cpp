@@ -6,15 +6,21 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
 #include <ostream>
 
+#include "hotbed/analysis/umf_estimate.hpp"
 #include "hotbed/core/case_checks.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 #include "hotbed/dem/contact_model.hpp"
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/gas/distributor.hpp"
 #include "hotbed/io/case_file.hpp"
+#include "hotbed/io/checkpoint.hpp"
 #include "hotbed/io/output_files.hpp"
 #include "hotbed/io/report_html.hpp"
 #include "hotbed/run_outputs.hpp"
@@ -82,18 +88,75 @@ std::string describe_case(const Case& c) {
     return s;
 }
 
+namespace {
+// Keys a restart may change: the end time and the output settings.
+bool restart_may_change(std::string_view key) { return key == "time.end" || key.substr(0, 7) == "output."; }
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) throw Error(fmt::format("cannot read {}", p.string()));
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+}  // namespace
+
 RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) {
     const std::vector<std::string> warnings = check_case_physics(c);
     for (const auto& w : warnings) log << "warning: " << w << "\n";
-    prepare_out_dir(options.out_dir, options.force);
-
-    const auto wall0 = std::chrono::steady_clock::now();
-    Simulation sim(c, options.threads);
-    const double setup_seconds = seconds_since(wall0);
 
     Case resolved = c;
-    resolved.time.step = sim.dt();
-    write_file_atomic(options.out_dir / "case.resolved.toml", resolved_case_toml(resolved));
+    resolved.time.step = time_step(c);
+    const std::string case_text = resolved_case_toml(resolved);
+
+    // A restart: the checkpoint (the newest valid one of the run directory, or the one named), checked
+    // against the case.
+    Checkpoint restart;
+    std::string restart_path;
+    if (options.restart) {
+        if (options.restart_from.empty()) {
+            FoundCheckpoint found = find_restart_checkpoint(options.out_dir);
+            for (const auto& r : found.refused) log << "warning: checkpoint refused: " << r << "; trying an older one\n";
+            restart = std::move(found.checkpoint);
+            restart_path = found.path.string();
+        } else {
+            restart = read_checkpoint(options.restart_from);
+            restart_path = options.restart_from.string();
+        }
+        const std::vector<std::string> keys = differing_case_keys(restart.case_text, case_text, restart_may_change);
+        if (!keys.empty()) {
+            std::string list;
+            for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
+            throw Error(fmt::format("cannot restart from {}: the case differs from the checkpoint's in {} (a restart "
+                                    "may change only time.end and output.*)",
+                                    restart_path, list));
+        }
+        if (!(c.time.end > restart.run.time + 0.5 * resolved.time.step.value()))
+            throw Error(fmt::format("cannot restart from {}: time.end = {} s is not after the checkpoint's time {} s; "
+                                    "pass a later --set time.end=...",
+                                    restart_path, c.time.end, restart.run.time));
+        std::error_code ec;
+        fs::create_directories(options.out_dir, ec);
+        log << fmt::format("restarting from {} (t = {:.6g} s, step {})\n", restart_path, restart.run.time,
+                           restart.run.step);
+    } else {
+        prepare_out_dir(options.out_dir, options.force);
+    }
+    const CheckpointRun& before = restart.run;  // zeros without a restart
+
+    const auto wall0 = std::chrono::steady_clock::now();
+    std::unique_ptr<Simulation> sim_owner =
+        options.restart ? Simulation::from_state(c, options.threads, restart.simulation, restart_path)
+                        : std::make_unique<Simulation>(c, options.threads);
+    Simulation& sim = *sim_owner;
+    if (options.restart && before.stage_seconds.size() == std::size_t(kStageCount)) {
+        StageProfile earlier;
+        std::copy(before.stage_seconds.begin(), before.stage_seconds.end(), earlier.seconds.begin());
+        sim.add_profile(earlier);
+    }
+    const double setup_seconds = seconds_since(wall0);
+
+    write_file_atomic(options.out_dir / "case.resolved.toml", case_text);
 
     RunOutputs outputs(sim, options.out_dir);
     std::vector<std::string> columns = {"t", "bed_height", "kinetic_energy", "max_overlap_ratio", "pressure_drop",
@@ -102,8 +165,22 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                            "heat_generated", "heat_removed", "energy_imbalance"};
     for (const auto& col : RunOutputs::columns()) columns.push_back(col);
     TimeSeriesFile series(options.out_dir / "timeseries.csv", columns);
+    if (options.restart) {
+        StateReader r(restart.outputs, restart_path);
+        outputs.load_state(r);
+        if (!r.at_end()) r.fail("data after the output state");
+        const fs::path csv = options.out_dir / "timeseries.csv";
+        if (!fs::exists(csv))
+            throw Error(fmt::format("cannot restart: {} is missing (the rows before the checkpoint)", csv.string()));
+        const double last = series.resume(read_text(csv), sim.time());
+        if (!(last == outputs.last_row_time()))
+            throw Error(fmt::format("cannot restart: {} ends at t = {} s, but the checkpoint's last row is at t = {} "
+                                    "s (rows would be missing)",
+                                    csv.string(), last, outputs.last_row_time()));
+    }
     std::vector<double> row;
-    double max_imbalance = 0, peak_temperature = 0, peak_time = 0;
+    double max_imbalance = before.max_imbalance, peak_temperature = before.peak_temperature;
+    double peak_time = before.peak_time;
     auto record = [&] {
         const BedObservations o = sim.observe();
         if (o.max_particle_temperature > peak_temperature) peak_temperature = o.max_particle_temperature, peak_time = sim.time();
@@ -114,17 +191,23 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         outputs.sample_row(sim, row);
         series.append(row);
     };
-    record();
     const auto steps_per_snapshot = c.output.snapshot_interval > 0
                                         ? std::max<std::int64_t>(1, std::llround(c.output.snapshot_interval / sim.dt()))
                                         : std::int64_t(0);
+    const auto steps_per_checkpoint =
+        c.output.checkpoint_interval > 0
+            ? std::max<std::int64_t>(1, std::llround(c.output.checkpoint_interval / sim.dt()))
+            : std::int64_t(0);
     double output_seconds = 0;
     auto timed = [&](auto&& f) {
         const auto t0 = std::chrono::steady_clock::now();
         f();
         output_seconds += seconds_since(t0);
     };
-    if (steps_per_snapshot) timed([&] { outputs.snapshot(sim); });
+    if (!options.restart) {
+        record();
+        if (steps_per_snapshot) timed([&] { outputs.snapshot(sim); });
+    }
 
     const bool tty = ::isatty(STDERR_FILENO) == 1;
     const double progress_every = tty ? c.output.progress_interval : std::max(10.0, c.output.progress_interval);
@@ -133,22 +216,58 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     const double dt = sim.dt();
     const auto total_steps = std::int64_t(std::ceil(c.time.end / dt - 1e-9));
     const auto steps_per_row = std::max<std::int64_t>(1, std::llround(c.output.interval / dt));
-    double worst_overlap = 0;
+    const std::int64_t first_step = sim.steps();
+    const double t_start = sim.time();
+    double worst_overlap = before.worst_overlap;
     RunResult result;
     auto progress = [&](bool final) {
         if (options.quiet) return;
         const double wall = seconds_since(run0);
         const double t = sim.time();
-        const double rate = wall > 0 ? t / wall * 3600.0 : 0.0;  // simulated seconds per wall hour
-        const double eta = final ? 0.0 : t > 0 ? wall * std::max(0.0, c.time.end - t) / t : NAN;
+        const double rate = wall > 0 ? (t - t_start) / wall * 3600.0 : 0.0;  // simulated seconds per wall hour
+        const double eta = final ? 0.0 : t > t_start ? wall * std::max(0.0, c.time.end - t) / (t - t_start) : NAN;
         const std::string line = fmt::format("t = {:.4f} / {:.4g} s | wall {} | {:.3g} sim-s per wall-hour | {} left",
                                              t, c.time.end, clock_text(wall), rate, clock_text(eta));
         if (tty) std::fprintf(stderr, "\r%-100s%s", line.c_str(), final ? "\n" : "");
         else std::fprintf(stderr, "%s\n", line.c_str());
         std::fflush(stderr);
     };
+    // The checkpoint of the state now (after a completed step, its row and snapshot).
+    auto checkpoint_now = [&] {
+        Checkpoint k;
+        k.case_text = case_text;
+        CheckpointRun& r = k.run;
+        r.step = sim.steps();
+        r.time = sim.time();
+        r.peak_temperature = peak_temperature;
+        r.peak_time = peak_time;
+        r.max_imbalance = max_imbalance;
+        r.worst_overlap = worst_overlap;
+        r.wall_seconds = before.wall_seconds + seconds_since(wall0);
+        r.setup_seconds = before.setup_seconds + setup_seconds;
+        r.stepping_seconds = before.stepping_seconds + seconds_since(run0);
+        r.output_seconds = before.output_seconds + output_seconds;
+        r.stage_seconds.assign(sim.profile().seconds.begin(), sim.profile().seconds.end());
+        r.restarts = before.restarts + (options.restart ? 1 : 0);
+        StateWriter ws;
+        sim.save_state(ws);
+        k.simulation = ws.take();
+        StateWriter wo;
+        outputs.save_state(wo);
+        k.outputs = wo.take();
+        return k;
+    };
+    std::int64_t last_checkpoint_step = options.restart ? first_step : -1;
+    std::string last_checkpoint;
+    auto write_regular_checkpoint = [&] {
+        timed([&] {
+            series.flush();  // the rows up to the checkpoint are on disk before it
+            last_checkpoint = write_checkpoint(options.out_dir, checkpoint_now(), c.output.checkpoints_kept).string();
+        });
+        last_checkpoint_step = sim.steps();
+    };
 
-    for (std::int64_t s = 1; s <= total_steps; ++s) {
+    for (std::int64_t s = first_step + 1; s <= total_steps; ++s) {
         try {
             sim.step();
         } catch (const Error& e) {
@@ -170,9 +289,20 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         }
         if (row_due) timed(record);
         if (steps_per_snapshot && s % steps_per_snapshot == 0) timed([&] { outputs.snapshot(sim); });
+        if (steps_per_checkpoint && s % steps_per_checkpoint == 0) write_regular_checkpoint();
         if (seconds_since(run0) >= next_progress) {
             progress(false);
             next_progress += progress_every;
+        }
+    }
+    if (result.ok && steps_per_checkpoint && last_checkpoint_step != sim.steps()) write_regular_checkpoint();
+    if (!result.ok) {
+        // Keep the state that went wrong, for a look at it (hotbed never restarts from a rescue by itself).
+        try {
+            const fs::path rescue = write_rescue_checkpoint(options.out_dir, checkpoint_now());
+            result.failure += fmt::format("; the state at the failure is in the rescue checkpoint {}", rescue.string());
+        } catch (const std::exception& e) {
+            result.failure += fmt::format("; no rescue checkpoint could be written: {}", e.what());
         }
     }
     if (result.ok) progress(true);
@@ -183,22 +313,29 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     const double run_seconds = seconds_since(run0);
     result.wall_seconds = seconds_since(wall0);
     result.steps = sim.steps();
+    // The summary covers the whole run, all sessions together.
+    const double wall_total = before.wall_seconds + result.wall_seconds;
+    const double stepping_total = before.stepping_seconds + run_seconds;
     const double particle_steps = double(sim.steps()) * double(c.particles.count);
+    const double session_particle_steps = double(sim.steps() - first_step) * double(c.particles.count);
     const BedObservations final_obs = sim.observe();
     JsonObject summary;
     summary.add("case", c.name)
         .add("status", result.ok ? "completed" : "failed")
         .add("failure", result.failure)
-        .add("wall_seconds", result.wall_seconds)
-        .add("setup_seconds", setup_seconds)
-        .add("stepping_seconds", run_seconds)
+        .add("wall_seconds", wall_total)
+        .add("setup_seconds", before.setup_seconds + setup_seconds)
+        .add("stepping_seconds", stepping_total)
         .add("steps", (long long)sim.steps())
         .add("simulated_time", sim.time())
         .add("time_step", sim.dt())
         .add("particles", c.particles.count)
         .add("threads", sim.threads())
-        .add("particle_steps_per_second", run_seconds > 0 ? particle_steps / run_seconds : 0.0)
-        .add("wall_seconds_per_simulated_second", sim.time() > 0 ? run_seconds / sim.time() : 0.0)
+        .add("particle_steps_per_second", stepping_total > 0 ? particle_steps / stepping_total : 0.0)
+        .add("wall_seconds_per_simulated_second", sim.time() > 0 ? stepping_total / sim.time() : 0.0)
+        .add("restarted_from", restart_path)
+        .add("restarts", (long long)(before.restarts + (options.restart ? 1 : 0)))
+        .add("last_checkpoint", last_checkpoint)
         .add("neighbour_list_rebuilds", (long long)sim.dem().rebuild_count())
         .add("final_bed_height", final_obs.bed_height)
         .add("final_kinetic_energy", final_obs.kinetic_energy)
@@ -220,7 +357,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("energy_generated", sim.energy_totals().generated)
         .add("energy_imbalance", final_obs.energy_imbalance)
         .add("polymer_produced", sim.energy_totals().polymer)
-        .add("output_seconds", output_seconds)
+        .add("output_seconds", before.output_seconds + output_seconds)
         .add("snapshots", outputs.snapshots())
         .add("final_mixing_sigma_over_sigma0", outputs.last_mixing())
         .add("hottest_particle_id", outputs.hot_spots().hottest_id)
@@ -242,7 +379,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     }
     log << fmt::format("{}: {} steps, {:.4g} s simulated in {:.3g} s wall ({:.3g} particle-steps/s); output in {}\n",
                        result.ok ? "done" : "FAILED", sim.steps(), sim.time(), result.wall_seconds,
-                       run_seconds > 0 ? particle_steps / run_seconds : 0.0, options.out_dir.string());
+                       run_seconds > 0 ? session_particle_steps / run_seconds : 0.0, options.out_dir.string());
     if (!result.ok) log << "error: " << result.failure << "\n";
     return result;
 }
@@ -296,18 +433,13 @@ UmfResult run_umf(const Case& c, const RunOptions& options, const UmfOptions& u,
                                U / umf_wy, mean, sd)
                 << std::flush;
     }
-    // Plateau: levels carrying at least 95 % of the buoyant weight; falling line: levels below 85 % of it.
-    double plateau = 0, num = 0, den = 0;
-    int n_plateau = 0, n_line = 0;
-    for (std::size_t k = 0; k < drop.size(); ++k)
-        if (drop[k] >= 0.95 * weight) plateau += drop[k], ++n_plateau;
-    plateau = n_plateau ? plateau / n_plateau : NAN;
-    for (std::size_t k = 0; k < drop.size(); ++k)
-        if (drop[k] < 0.85 * (n_plateau ? plateau : weight)) num += velocity[k] * drop[k], den += velocity[k] * velocity[k], ++n_line;
+    const UmfEstimate est = estimate_umf(velocity, drop, weight);
     UmfResult r;
     r.u_mf_wen_yu = umf_wy;
-    r.plateau = plateau;
-    r.u_mf = (n_line >= 2 && n_plateau >= 1) ? plateau / (num / den) : NAN;
+    r.plateau = est.plateau;
+    r.u_mf = est.u_mf;
+    const double plateau = est.plateau;
+    const int n_plateau = est.plateau_levels, n_line = est.falling_levels;
     log << fmt::format("buoyant bed weight {:.1f} Pa; plateau {:.1f} Pa over {} levels; falling line over {} levels\n",
                        weight, plateau, n_plateau, n_line);
     if (std::isfinite(r.u_mf))

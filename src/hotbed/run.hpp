@@ -16,6 +16,9 @@ struct RunOptions {
     bool profile = false;  // print the stage profile at the end
     int threads = 0;       // 0 = OpenMP's default
     double max_overlap_ratio = 0.5;  // stop when an overlap exceeds this fraction of d_p
+    // Continue the run in out_dir from a checkpoint: restart_from, or (empty) out_dir's newest valid one.
+    bool restart = false;
+    std::filesystem::path restart_from;
 };
 
 struct RunResult {
@@ -26,14 +29,17 @@ struct RunResult {
 };
 
 // Runs the case; throws hotbed::Error before the run on bad input or an unusable output directory.
+// With options.restart, continues from a checkpoint (io/checkpoint.hpp) into the same directory: the case
+// may differ from the checkpoint's only in time.end and output.* (else Error naming the keys);
+// timeseries.csv keeps its rows up to the checkpoint's time and goes on from there. Writes a checkpoint
+// every output.checkpoint_interval and at the end, and a rescue checkpoint when the run becomes unstable.
 RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log);
 
 // u_mf by simulation (Table 2, "estimated by simulation"): from a fluidized state the superficial velocity
 // is stepped down level by level (uniform over the plate); at each level the bed pressure drop is averaged
 // after a settling transient. Writes DIR/umf.csv (superficial_velocity, pressure_drop, pressure_drop_std,
-// bed_height) and estimates u_mf where the falling line (least squares through the origin over the levels
-// below 85 % of the plateau) meets the plateau (the mean of the levels above 95 % of the bed's buoyant
-// weight).
+// bed_height) and estimates u_mf where the falling line (least squares over the levels below 85 % of the
+// plateau) meets the plateau (the mean of the levels above 95 % of the bed's buoyant weight).
 struct UmfOptions {
     double from_umf = 3.0;      // first level, multiple of the Wen-Yu u_mf
     double to_umf = 0.25;       // last level

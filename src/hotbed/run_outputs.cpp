@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "hotbed/core/state_io.hpp"
 #include "hotbed/io/png_writer.hpp"
 
 namespace hotbed {
@@ -106,6 +107,7 @@ void RunOutputs::snapshot(const Simulation& sim) {
         const std::string name = fmt::format("particles_{:05}.vtp", k);
         write_particles_vtp(dir_ / "snapshots" / name, vp);
         pvd_particles_.add(t, "snapshots/" + name);
+        pvd_particle_entries_.emplace_back(t, "snapshots/" + name);
         pvd_particles_.write(dir_ / "particles.pvd");
         if (sim.has_gas()) {
             const StaggeredGrid& g = sim.grid();
@@ -120,6 +122,7 @@ void RunOutputs::snapshot(const Simulation& sim) {
             const std::string gname = fmt::format("grid_{:05}.vtr", k);
             write_grid_vtr(dir_ / "snapshots" / gname, vg);
             pvd_grid_.add(t, "snapshots/" + gname);
+            pvd_grid_entries_.emplace_back(t, "snapshots/" + gname);
             pvd_grid_.write(dir_ / "grid.pvd");
         }
     }
@@ -156,6 +159,62 @@ void RunOutputs::snapshot(const Simulation& sim) {
                                   sim.gas().voidage);
         }
     }
+}
+
+namespace {
+void write_entries(StateWriter& w, const std::vector<std::pair<double, std::string>>& e) {
+    w.u64(e.size());
+    for (const auto& [t, f] : e) {
+        w.f64(t);
+        w.text(f);
+    }
+}
+void read_entries(StateReader& r, std::vector<std::pair<double, std::string>>& e, PvdCollection& pvd) {
+    const std::uint64_t n = r.u64();
+    if (n > r.remaining()) r.fail("too many snapshot entries");
+    e.clear();
+    pvd = PvdCollection();
+    for (std::uint64_t k = 0; k < n; ++k) {
+        const double t = r.f64();
+        std::string f = r.text();
+        pvd.add(t, f);
+        e.emplace_back(t, std::move(f));
+    }
+}
+}  // namespace
+
+void RunOutputs::save_state(StateWriter& w) const {
+    w.tag("OUTS");
+    w.boolean(tagged_);
+    w.vec(tracer_by_id_);
+    w.vec(tracer_now_);
+    hot_.save_state(w);
+    w.f64(last_row_time_);
+    w.boolean(first_row_);
+    histogram_.save_state(w);
+    profiles_.save_state(w);
+    solid_velocity_.save_state(w);
+    write_entries(w, pvd_particle_entries_);
+    write_entries(w, pvd_grid_entries_);
+    w.i32(snapshot_index_);
+    w.f64(last_m_);
+}
+
+void RunOutputs::load_state(StateReader& r) {
+    r.expect_tag("OUTS");
+    tagged_ = r.boolean();
+    r.vec_exact(tracer_by_id_, tracer_by_id_.size(), "the tracer flags");
+    r.vec_exact(tracer_now_, tracer_now_.size(), "the tracer flags");
+    hot_.load_state(r);
+    last_row_time_ = r.f64();
+    first_row_ = r.boolean();
+    histogram_.load_state(r);
+    profiles_.load_state(r);
+    solid_velocity_.load_state(r);
+    read_entries(r, pvd_particle_entries_, pvd_particles_);
+    read_entries(r, pvd_grid_entries_, pvd_grid_);
+    snapshot_index_ = r.i32();
+    last_m_ = r.f64();
 }
 
 namespace {

@@ -5,6 +5,7 @@
 // ParaView, PNG pictures), and the files written at the end.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hotbed/analysis/bubbles.hpp"
@@ -29,8 +30,14 @@ public:
     // The averaged fields (CSV), the end pictures and the .pvd collections.
     void finish(const Simulation& sim, const std::filesystem::path& timeseries_csv);
 
+    // Checkpoints: everything accumulated so far (tracers by id, hot-spot times, averages, the .pvd lists,
+    // the snapshot index). load_state needs a RunOutputs built for the same case and particles.
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r);
+
     const HotSpotState& hot_spots() const { return hot_.state(); }
     double last_mixing() const { return last_m_; }
+    double last_row_time() const { return last_row_time_; }
     int snapshots() const { return snapshot_index_; }
     std::vector<std::string> pictures() const { return pictures_; }
 
@@ -49,6 +56,7 @@ private:
     VerticalProfiles profiles_;
     SolidVelocityField solid_velocity_;
     PvdCollection pvd_particles_, pvd_grid_;
+    std::vector<std::pair<double, std::string>> pvd_particle_entries_, pvd_grid_entries_;  // the same lists
     int snapshot_index_ = 0;
     double last_m_ = 0;
     std::vector<std::string> pictures_;

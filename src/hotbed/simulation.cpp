@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 #include "hotbed/chem/kinetics.hpp"
 #include "hotbed/coupling/heat_transfer.hpp"
 #include "hotbed/coupling/particle_energy.hpp"
@@ -44,14 +46,16 @@ Particles placed(const Case& c) {
 }
 }  // namespace
 
-Simulation::Simulation(const Case& c, int threads)
+Simulation::Simulation(const Case& c, int threads) : Simulation(c, threads, true) {}
+
+Simulation::Simulation(const Case& c, int threads, bool settle)
     : case_(c),
       dt_(time_step(c)),
       particles_(placed(c)),
       dem_(contact_law_for(c), box_for(c), dt_, kGravity, skin_for(c), threads) {
     dem_.initialise(particles_);
     // Settle the placed particles under gravity (no gas); t = 0 is the end of settling.
-    const auto n_settle = std::int64_t(std::ceil(c.initial.settle_time / dt_ - 1e-9));
+    const auto n_settle = settle ? std::int64_t(std::ceil(c.initial.settle_time / dt_ - 1e-9)) : 0;
     for (std::int64_t s = 0; s < n_settle; ++s) dem_.step(particles_);
     for (std::size_t i = 0; i < particles_.size(); ++i) {
         particles_.temperature[i] = c.particles.initial_temperature;
@@ -161,6 +165,126 @@ void Simulation::particle_energy_update(double dt_energy) {
     energy_totals_.particle_stored += mc * (stored_after - stored_before);
     energy_totals_.in_transit += heat;
     energy_totals_.polymer += polymer;
+}
+
+std::unique_ptr<Simulation> Simulation::from_state(const Case& c, int threads, std::string_view state,
+                                                   const std::string& what) {
+    std::unique_ptr<Simulation> sim(new Simulation(c, threads, false));
+    StateReader r(state, what);
+    sim->load_state(r);
+    if (!r.at_end()) r.fail("data after the simulation state");
+    return sim;
+}
+
+namespace {
+void write_gas_report(StateWriter& w, const GasStepReport& g) {
+    w.i32(g.outer_iterations);
+    w.i32(g.linear_iterations);
+    w.boolean(g.refactored);
+    w.boolean(g.converged);
+    for (double v : {g.initial_residual, g.continuity_residual, g.mass_in, g.mass_out, g.mass_accumulation,
+                     g.relative_mass_imbalance})
+        w.f64(v);
+}
+void read_gas_report(StateReader& r, GasStepReport& g) {
+    g.outer_iterations = r.i32();
+    g.linear_iterations = r.i32();
+    g.refactored = r.boolean();
+    g.converged = r.boolean();
+    for (double* v : {&g.initial_residual, &g.continuity_residual, &g.mass_in, &g.mass_out, &g.mass_accumulation,
+                      &g.relative_mass_imbalance})
+        *v = r.f64();
+}
+// Structs of doubles only, written member by member through their bytes.
+template <class T>
+void write_doubles(StateWriter& w, const T& t) {
+    static_assert(sizeof(T) % sizeof(double) == 0);
+    double v[sizeof(T) / sizeof(double)];
+    std::memcpy(v, &t, sizeof(T));
+    for (double x : v) w.f64(x);
+}
+template <class T>
+void read_doubles(StateReader& r, T& t) {
+    static_assert(sizeof(T) % sizeof(double) == 0);
+    double v[sizeof(T) / sizeof(double)];
+    for (double& x : v) x = r.f64();
+    std::memcpy(&t, v, sizeof(T));
+}
+static_assert(sizeof(EnergyTotals) == 8 * sizeof(double));
+static_assert(sizeof(GasEnergyReport) == 9 * sizeof(double));
+static_assert(sizeof(CouplingTotals) == 4 * sizeof(double));
+}  // namespace
+
+void Simulation::save_state(StateWriter& w) const {
+    w.tag("SIMU");
+    w.f64(dt_);
+    w.f64(time_);
+    w.i64(steps_);
+    particles_.save_state(w);
+    dem_.save_state(w);
+    w.boolean(gas_on_);
+    if (!gas_on_) return;
+    w.tag("GAS_");
+    for (const auto* f : {&gas_.voidage, &gas_.voidage_old, &gas_.pressure, &gas_.ux, &gas_.uy}) w.vec(*f);
+    solver_->save_state(w);
+    w.vec(inlet_);
+    write_gas_report(w, gas_report_);
+    write_doubles(w, coupling_totals_);
+    w.i64(gas_steps_);
+    w.boolean(energy_on_);
+    if (!energy_on_) return;
+    w.tag("ENER");
+    energy_->save_state(w);
+    write_doubles(w, energy_report_);
+    write_doubles(w, energy_totals_);
+    for (const auto* v : {&gas_temperature_, &exchange_a_, &exchange_b_zero_, &cell_heat_b_, &conductance_,
+                          &reaction_heat_, &heat_to_gas_})
+        w.vec(*v);
+    w.vec(particle_cell_);
+    w.f64(catalyst_mass_);
+    w.f64(heat_rate_generated_);
+    w.i32(transit_steps_left_);
+}
+
+void Simulation::load_state(StateReader& r) {
+    r.expect_tag("SIMU");
+    if (r.f64() != dt_) r.fail("the time step differs from the case's");
+    time_ = r.f64();
+    steps_ = r.i64();
+    const std::size_t n = std::size_t(case_.particles.count);
+    particles_.load_state(r, n);
+    dem_.load_state(r, particles_);
+    if (r.boolean() != gas_on_) r.fail("the gas phase is on in one and off in the other");
+    if (!gas_on_) return;
+    r.expect_tag("GAS_");
+    const std::size_t cells = grid_.cell_count();
+    r.vec_exact(gas_.voidage, cells, "the voidage");
+    r.vec_exact(gas_.voidage_old, cells, "the voidage");
+    r.vec_exact(gas_.pressure, cells, "the pressure");
+    r.vec_exact(gas_.ux, grid_.face_x_count(), "the gas velocity");
+    r.vec_exact(gas_.uy, grid_.face_y_count(), "the gas velocity");
+    solver_->load_state(r);
+    r.vec_exact(inlet_, std::size_t(grid_.nx), "the inlet velocity");
+    read_gas_report(r, gas_report_);
+    read_doubles(r, coupling_totals_);
+    gas_steps_ = r.i64();
+    if (r.boolean() != energy_on_) r.fail("the energy balance is on in one and off in the other");
+    if (!energy_on_) return;
+    r.expect_tag("ENER");
+    energy_->load_state(r);
+    read_doubles(r, energy_report_);
+    read_doubles(r, energy_totals_);
+    for (auto* v : {&gas_temperature_, &exchange_a_, &exchange_b_zero_, &cell_heat_b_})
+        r.vec_exact(*v, cells, "a per-cell energy array");
+    for (auto* v : {&conductance_, &reaction_heat_, &heat_to_gas_}) r.vec_exact(*v, n, "a per-particle energy array");
+    r.vec_exact(particle_cell_, n, "the particle cells");
+    catalyst_mass_ = r.f64();
+    heat_rate_generated_ = r.f64();
+    transit_steps_left_ = r.i32();
+}
+
+void Simulation::add_profile(const StageProfile& earlier) {
+    for (int s = 0; s < kStageCount; ++s) profile_.seconds[s] += earlier.seconds[s];
 }
 
 void Simulation::set_inlet_superficial_velocity(std::span<const double> u) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hotbed/core/case.hpp"
@@ -18,6 +19,9 @@
 #include "hotbed/gas/staggered_grid.hpp"
 
 namespace hotbed {
+
+class StateReader;
+class StateWriter;
 
 enum Stage : int {
     kStageDrift = 0,   // half kick, drift, neighbour list
@@ -71,6 +75,19 @@ public:
     // Builds the initial state: particles placed on a jittered lattice (reproducible for the seed), then
     // settled under gravity for initial.settle_time. Throws hotbed::Error on impossible input.
     explicit Simulation(const Case& c, int threads = 0);
+    // A simulation continued from a checkpoint: the case's set-up without the settling, then the state
+    // written by save_state() (which must come from the same physical case). Throws hotbed::Error on a state
+    // that does not fit the case.
+    static std::unique_ptr<Simulation> from_state(const Case& c, int threads, std::string_view state,
+                                                  const std::string& what);
+
+    // Checkpoints: everything the step reads (particles in their order, the pair list, time and counters,
+    // gas fields and temperature, the solvers' warm starts, the energy bookkeeping). The stage profile is not
+    // part of it.
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r);
+    // Adds earlier wall time per stage (a restarted run's summary covers the whole run).
+    void add_profile(const StageProfile& earlier);
 
     void step();
     void run_until(double t_end);
@@ -108,6 +125,7 @@ public:
     std::string health_problem(double max_overlap_ratio) const;
 
 private:
+    Simulation(const Case& c, int threads, bool settle);
     Case case_;
     double dt_;
     Particles particles_;

@@ -32,3 +32,26 @@ TEST(Bubbles, FindsTwoBlobsBelowTheSurfaceAndIgnoresTheFreeboard) {
 
 }  // namespace
 }  // namespace hotbed
+
+#include "hotbed/analysis/umf_estimate.hpp"
+
+namespace hotbed {
+namespace {
+
+TEST(UmfEstimate, FallingLineMeetsThePlateau) {
+    // Plateau 300 Pa above u = 0.1 m/s; below, the line dp = 4000 u - 100 (a straight falling line) meets it
+    // at u = 0.1 m/s exactly.
+    const double u[] = {0.20, 0.15, 0.12, 0.09, 0.07, 0.05, 0.03};
+    const double dp[] = {300, 301, 299, 260, 180, 100, 20};
+    const UmfEstimate e = estimate_umf(u, dp, 305.0);
+    EXPECT_EQ(e.plateau_levels, 3);
+    EXPECT_NEAR(e.plateau, 300.0, 1e-12);
+    EXPECT_EQ(e.falling_levels, 3);  // 260 Pa is above 85 % of the plateau: neither plateau nor line
+    EXPECT_NEAR(e.u_mf, 0.1, 1e-12);
+    // A sweep that never leaves the plateau gives no estimate.
+    const double flat[] = {300, 300, 300};
+    EXPECT_TRUE(std::isnan(estimate_umf(std::span(u, 3), flat, 305.0).u_mf));
+}
+
+}  // namespace
+}  // namespace hotbed

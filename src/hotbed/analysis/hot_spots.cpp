@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 
@@ -87,6 +88,30 @@ const HotSpotState& HotSpotTracker::update(double t, double dt_since_last,
     }
     state_ = s;
     return state_;
+}
+
+void HotSpotTracker::save_state(StateWriter& w) const {
+    w.tag("HOTS");
+    const HotSpotState& s = state_;
+    for (double v : {s.time, s.hottest_temperature, s.hottest_x, s.hottest_y, s.mean_temperature, s.above_fraction,
+                     s.longest_time_above, s.longest_episode})
+        w.f64(v);
+    for (std::int32_t v : {s.hottest_id, s.longest_id, s.longest_episode_id}) w.i32(v);
+    w.u64(s.above_count);
+    w.vec(time_above_);
+    w.vec(episode_);
+}
+
+void HotSpotTracker::load_state(StateReader& r) {
+    r.expect_tag("HOTS");
+    HotSpotState& s = state_;
+    for (double* v : {&s.time, &s.hottest_temperature, &s.hottest_x, &s.hottest_y, &s.mean_temperature,
+                      &s.above_fraction, &s.longest_time_above, &s.longest_episode})
+        *v = r.f64();
+    for (std::int32_t* v : {&s.hottest_id, &s.longest_id, &s.longest_episode_id}) *v = r.i32();
+    s.above_count = std::size_t(r.u64());
+    r.vec(time_above_);
+    r.vec_exact(episode_, time_above_.size(), "the hot-spot episodes");
 }
 
 }  // namespace hotbed

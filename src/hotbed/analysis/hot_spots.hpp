@@ -10,6 +10,9 @@
 
 namespace hotbed {
 
+class StateReader;
+class StateWriter;
+
 struct HotSpotState {
     double time = 0.0;                        // s, of the last update
     double hottest_temperature = 0.0;         // K (NaN before any particle was seen)
@@ -39,6 +42,8 @@ public:
                                std::span<const std::int32_t> id, std::span<const double> x,
                                std::span<const double> y, double softening_temperature);
     void reset();
+    void save_state(StateWriter& w) const;  // checkpoints: the accumulated state
+    void load_state(StateReader& r);
 
     const HotSpotState& state() const { return state_; }
     // Accumulated / current-episode time above the softening temperature of particle `id`, s (0 if unseen).

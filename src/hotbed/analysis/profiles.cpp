@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 #include "hotbed/io/output_files.hpp"
 
 namespace hotbed {
@@ -171,6 +172,40 @@ void SolidVelocityField::write_csv(const std::filesystem::path& path) const {
         }
     }
     write_file_atomic(path, text);
+}
+
+void VerticalProfiles::save_state(StateWriter& w) const {
+    w.tag("VPRO");
+    w.vec(particle_sum_);
+    w.vec(particle_count_);
+    w.vec(gas_sum_);
+    w.vec(gas_count_);
+    w.u64(samples_);
+}
+
+void VerticalProfiles::load_state(StateReader& r) {
+    r.expect_tag("VPRO");
+    r.vec_exact(particle_sum_, particle_sum_.size(), "the temperature profile");
+    r.vec_exact(particle_count_, particle_count_.size(), "the temperature profile");
+    r.vec_exact(gas_sum_, gas_sum_.size(), "the temperature profile");
+    r.vec_exact(gas_count_, gas_count_.size(), "the temperature profile");
+    samples_ = std::size_t(r.u64());
+}
+
+void SolidVelocityField::save_state(StateWriter& w) const {
+    w.tag("SVEL");
+    w.vec(sum_vx_);
+    w.vec(sum_vy_);
+    w.vec(count_);
+    w.u64(samples_);
+}
+
+void SolidVelocityField::load_state(StateReader& r) {
+    r.expect_tag("SVEL");
+    r.vec_exact(sum_vx_, sum_vx_.size(), "the solid velocity field");
+    r.vec_exact(sum_vy_, sum_vy_.size(), "the solid velocity field");
+    r.vec_exact(count_, count_.size(), "the solid velocity field");
+    samples_ = std::size_t(r.u64());
 }
 
 }  // namespace hotbed

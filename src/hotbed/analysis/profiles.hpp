@@ -16,6 +16,9 @@
 
 namespace hotbed {
 
+class StateReader;
+class StateWriter;
+
 class VerticalProfiles {
 public:
     // `bands` horizontal bands of equal height over [0, grid.height()]; 0 = one band per grid row.
@@ -28,6 +31,8 @@ public:
     bool sample(double t, std::span<const double> particle_y, std::span<const double> particle_temperature,
                 std::span<const double> gas_temperature);
     void reset();
+    void save_state(StateWriter& w) const;  // checkpoints: the accumulated state
+    void load_state(StateReader& r);
 
     int band_count() const { return int(particle_count_.size()); }
     double band_height() const { return band_height_; }
@@ -67,6 +72,8 @@ public:
     bool sample(double t, std::span<const double> x, std::span<const double> y, std::span<const double> vx,
                 std::span<const double> vy);
     void reset();
+    void save_state(StateWriter& w) const;  // checkpoints: the accumulated state
+    void load_state(StateReader& r);
 
     const StaggeredGrid& grid() const { return grid_; }
     std::size_t samples() const { return samples_; }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 #include "hotbed/io/output_files.hpp"
 
 namespace hotbed {
@@ -66,6 +67,20 @@ void VoidageHistogram::write_csv(const std::filesystem::path& path) const {
     for (int k = 0; k < bin_count(); ++k)
         fmt::format_to(std::back_inserter(text), "{:.6g},{:.6g},{}\n", bin_low(k), bin_high(k), f[k]);
     write_file_atomic(path, text);
+}
+
+void VoidageHistogram::save_state(StateWriter& w) const {
+    w.tag("VHIS");
+    w.vec(counts_);
+    w.i64(cells_counted_);
+    w.u64(samples_);
+}
+
+void VoidageHistogram::load_state(StateReader& r) {
+    r.expect_tag("VHIS");
+    r.vec_exact(counts_, counts_.size(), "the voidage histogram");
+    cells_counted_ = r.i64();
+    samples_ = std::size_t(r.u64());
 }
 
 }  // namespace hotbed

@@ -12,6 +12,9 @@
 
 namespace hotbed {
 
+class StateReader;
+class StateWriter;
+
 // Closed time interval [begin, end], s, over which a time-averaging observer accepts samples.
 struct TimeWindow {
     double begin = -std::numeric_limits<double>::infinity();
@@ -30,6 +33,8 @@ public:
     // `upper` (and NaN) are skipped.
     bool sample(double t, std::span<const double> voidage);
     void reset();
+    void save_state(StateWriter& w) const;  // checkpoints: the accumulated state
+    void load_state(StateReader& r);
 
     int bin_count() const { return int(counts_.size()); }
     double bin_low(int k) const { return k * bin_width_; }

@@ -93,6 +93,8 @@ struct OutputSpec {
     double average_start = 0.5;        // s: time averages (voidage histogram, profiles, solid velocity) from here
     bool vtk = true;                   // VTK snapshots (ParaView) at each snapshot
     bool pictures = true;              // PNG pictures at each snapshot
+    double checkpoint_interval = 0.0;  // s between checkpoints (DIR/checkpoints/); 0 = none
+    int checkpoints_kept = 3;          // newest checkpoints kept
 };
 
 struct MixingSpec {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 
@@ -148,7 +149,13 @@ void DemSolver::rebuild(Particles& p) {
 
     std::copy(p.x.begin(), p.x.end(), x_built_.begin());
     std::copy(p.y.begin(), p.y.end(), y_built_.begin());
+    build_transpose();
+    ++rebuild_count_;
+    ++stats_.rebuilds;
+}
 
+void DemSolver::build_transpose() {
+    const std::size_t n = row_start_.size() - 1;
     // Transposed list (counting sort of the pairs by partner; pairs are visited in increasing i).
     const std::size_t pairs = partner_.size();
     pair_fx_.resize(pairs);
@@ -160,8 +167,39 @@ void DemSolver::rebuild(Particles& p) {
     for (std::size_t i = 0; i < n; ++i) col_start_[i + 1] += col_start_[i];
     std::copy(col_start_.begin(), col_start_.end() - 1, row_count_.begin());  // insertion cursors
     for (std::size_t m = 0; m < pairs; ++m) col_pair_[row_count_[partner_[m]]++] = std::int32_t(m);
-    ++rebuild_count_;
-    ++stats_.rebuilds;
+}
+
+void DemSolver::save_state(StateWriter& w) const {
+    w.tag("DEML");
+    w.vec(row_start_);
+    w.vec(partner_);
+    w.vec(spring_);
+    w.vec(x_built_);
+    w.vec(y_built_);
+    w.i64(rebuild_count_);
+    w.f64(stats_.max_overlap);
+    w.i32(stats_.rebuilds);
+}
+
+void DemSolver::load_state(StateReader& r, const Particles& p) {
+    r.expect_tag("DEML");
+    const std::size_t n = p.size();
+    if (row_start_.size() != n + 1) r.fail("the DEM solver was not initialised for these particles");
+    r.vec_exact(row_start_, n + 1, "the pair list rows");
+    r.vec(partner_);
+    r.vec_exact(spring_, partner_.size(), "the spring history");
+    r.vec_exact(x_built_, n, "the list positions");
+    r.vec_exact(y_built_, n, "the list positions");
+    if (row_start_[0] != 0 || std::size_t(row_start_[n]) != partner_.size()) r.fail("inconsistent pair list");
+    for (std::size_t i = 0; i < n; ++i) {
+        if (row_start_[i + 1] < row_start_[i]) r.fail("inconsistent pair list");
+        for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k)
+            if (partner_[k] <= std::int32_t(i) || std::size_t(partner_[k]) >= n) r.fail("a pair partner out of range");
+    }
+    rebuild_count_ = r.i64();
+    stats_.max_overlap = r.f64();
+    stats_.rebuilds = r.i32();
+    build_transpose();
 }
 
 std::size_t DemSolver::contact_count() const {

@@ -22,6 +22,9 @@
 
 namespace hotbed {
 
+class StateReader;
+class StateWriter;
+
 struct Box {
     double width = 0;   // m, walls at x = 0 and x = width
     double height = 0;  // m, bottom plate at y = 0, top at y = height
@@ -71,7 +74,14 @@ public:
     void save_history(const Particles& p, std::vector<SavedSpring>& out) const;
     void restore_history(const Particles& p, std::span<const SavedSpring> saved);
 
+    // Checkpoints: the pair list exactly as it is (rows, partners, spring history, the positions it was
+    // built at), so that the next rebuild comes at the same step and the forces sum in the same order.
+    // load_state needs initialise() to have been called for the same number of particles.
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r, const Particles& p);
+
 private:
+    void build_transpose();
     void rebuild(Particles& p);
     bool needs_rebuild(const Particles& p) const;
     void bin(const Particles& p);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "hotbed/core/state_io.hpp"
+
 namespace hotbed {
 
 void Particles::resize(std::size_t n) {
@@ -30,6 +32,31 @@ void Particles::permute(std::span<const std::int32_t> order, std::span<double> s
     for (auto& w : wall_spring) gather(w, order, scratch);
     gather(id, order, scratch_int);
     gather(tracer, order, scratch_int);
+}
+
+void Particles::save_state(StateWriter& w) const {
+    w.tag("PART");
+    for (const auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass,
+                          &polymer_mass})
+        w.vec(*a);
+    for (const auto& s : wall_spring) w.vec(s);
+    w.vec(id);
+    w.vec(tracer);
+}
+
+void Particles::load_state(StateReader& r, std::size_t expected_count) {
+    r.expect_tag("PART");
+    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass,
+                    &polymer_mass})
+        r.vec_exact(*a, expected_count, "a particle array");
+    for (auto& s : wall_spring) r.vec_exact(s, expected_count, "a wall spring array");
+    r.vec_exact(id, expected_count, "the particle ids");
+    r.vec_exact(tracer, expected_count, "the tracer flags");
+    std::vector<std::uint8_t> seen(expected_count, 0);
+    for (std::int32_t v : id) {
+        if (v < 0 || std::size_t(v) >= expected_count || seen[v]) r.fail("particle ids are not a permutation");
+        seen[v] = 1;
+    }
 }
 
 }  // namespace hotbed

@@ -15,6 +15,9 @@
 
 namespace hotbed {
 
+class StateReader;
+class StateWriter;
+
 // Walls of the box, in the order used for per-wall tangential spring history.
 enum Wall : int { kWallLeft = 0, kWallRight = 1, kWallBottom = 2, kWallTop = 3, kWallCount = 4 };
 
@@ -40,6 +43,10 @@ struct Particles {
     // doubles and `scratch_int` size() int32 (no allocation here).
     void permute(std::span<const std::int32_t> order, std::span<double> scratch,
                  std::span<std::int32_t> scratch_int);
+
+    // Checkpoints: every array, in the current order. load_state requires `expected_count` particles.
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r, std::size_t expected_count);
 };
 
 }  // namespace hotbed

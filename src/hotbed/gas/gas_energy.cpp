@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 
@@ -244,6 +245,18 @@ double outlet_temperature(const StaggeredGrid& grid, const GasFields& f,
         }
     }
     return flux > 0.0 ? flux_t / flux : t_mean / nx;
+}
+
+void GasEnergySolver::save_state(StateWriter& w) const {
+    w.tag("GENE");
+    w.vec(voidage_prev_);
+    w.boolean(have_voidage_);
+}
+
+void GasEnergySolver::load_state(StateReader& r) {
+    r.expect_tag("GENE");
+    r.vec_exact(voidage_prev_, grid_.cell_count(), "the remembered voidage");
+    have_voidage_ = r.boolean();
 }
 
 }  // namespace hotbed

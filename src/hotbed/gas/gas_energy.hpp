@@ -53,6 +53,9 @@
 
 namespace hotbed {
 
+class StateReader;
+class StateWriter;
+
 enum class ExchangeTreatment {
     explicit_gas,   // Q_g = A - B T_g^n: the exact counterpart of the particle update (which holds T_g^n)
     semi_implicit,  // Q_g = A - B T_g^{n+1}: unconditionally stable exchange
@@ -116,6 +119,10 @@ class GasEnergySolver {
     double gas_specific_heat() const { return cp_; }
     const GasEnergySettings& settings() const { return settings_; }
     GasEnergySettings& settings() { return settings_; }
+
+    // Checkpoints: the remembered eps^n.
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r);
 
   private:
     StaggeredGrid grid_;

@@ -8,6 +8,7 @@
 
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 
@@ -637,6 +638,44 @@ GasStepReport SimpleSolver::step(GasFields& f, std::span<const double> beta, std
     have_previous_pressure_ = true;
     dt_last_ = dt;
     return rep;
+}
+
+void SimpleSolver::save_state(StateWriter& w) const {
+    w.tag("SIMP");
+    w.i32(int(settings_.preconditioner));
+    w.vec(p_previous_);
+    w.vec(p_last_);
+    w.f64(dt_last_);
+    w.vec(band_f_);
+    w.vec(upper_f_);
+    w.vec(band_inv_f_);
+    w.boolean(have_factor_);
+    w.boolean(refactor_next_);
+    w.i32(steps_since_factor_);
+    w.f64(factor_dt_);
+    w.i64(factorizations_);
+    w.boolean(have_previous_pressure_);
+    w.f64(q_ref_);
+}
+
+void SimpleSolver::load_state(StateReader& r) {
+    r.expect_tag("SIMP");
+    if (r.i32() != int(settings_.preconditioner)) r.fail("the gas solver's preconditioner differs");
+    const std::size_t nc = grid_.cell_count();
+    r.vec_exact(p_previous_, nc, "the previous pressure");
+    r.vec_exact(p_last_, nc, "the last pressure");
+    dt_last_ = r.f64();
+    const std::size_t band = band_f_.size();
+    r.vec_exact(band_f_, band, "the pressure factor");
+    r.vec_exact(upper_f_, band, "the pressure factor");
+    r.vec_exact(band_inv_f_, band_inv_f_.size(), "the pressure factor");
+    have_factor_ = r.boolean();
+    refactor_next_ = r.boolean();
+    steps_since_factor_ = r.i32();
+    factor_dt_ = r.f64();
+    factorizations_ = r.i64();
+    have_previous_pressure_ = r.boolean();
+    q_ref_ = r.f64();
 }
 
 void SimpleSolver::initialise_hydrostatic(GasFields& f, std::span<const double> inlet, double solid_density) {

@@ -49,6 +49,9 @@
 
 namespace hotbed {
 
+class StateReader;
+class StateWriter;
+
 enum class PressurePreconditioner {
     frozen_cholesky,  // exact banded Cholesky of a recent matrix (band = nx), reused over steps
     mic0,             // modified incomplete Cholesky, no fill, rebuilt every step
@@ -108,6 +111,11 @@ public:
     const SimpleSettings& settings() const { return settings_; }
     SimpleSettings& settings() { return settings_; }
     std::int64_t factorizations() const { return factorizations_; }
+
+    // Checkpoints: the warm start between steps (p^{n-1}, p^n, the extrapolation flags), and the frozen
+    // factor as it is applied (so the next steps take the same PCG iterates without refactoring).
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r);
 
 private:
     void assemble(const GasFields& f, std::span<const double> beta, std::span<const double> svx,

@@ -277,6 +277,9 @@ constexpr auto param_table = std::to_array<Param>({
         "start of the time averages (voidage histogram, temperature profiles, solid velocity)"),
     boolean(HOTBED_FIELD(output, vtk), "write VTK snapshots (ParaView: particles.pvd, grid.pvd)"),
     boolean(HOTBED_FIELD(output, pictures), "write PNG pictures at each snapshot"),
+    real(HOTBED_FIELD(output, checkpoint_interval), at_least(0), "s",
+        "simulated time between checkpoints (DIR/checkpoints/, for hotbed run --restart); 0 = none"),
+    integer(HOTBED_FIELD(output, checkpoints_kept), at_least(1), "", "newest checkpoints kept in DIR/checkpoints/"),
 
     boolean(HOTBED_FIELD(mixing, enabled), "degree of mixing M = sigma/sigma_0 (Eqs. 9-12)"),
     real(HOTBED_FIELD(mixing, tracer_height), above(0), "m",

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "hotbed/core/error.hpp"
@@ -50,6 +51,29 @@ TimeSeriesFile::TimeSeriesFile(std::filesystem::path path, std::vector<std::stri
     }
     text_.reserve(1 << 20);
     dirty_ = true;
+}
+
+double TimeSeriesFile::resume(std::string_view existing, double t_max) {
+    const std::size_t header_end = text_.size();
+    if (existing.substr(0, header_end) != std::string_view(text_))
+        throw Error(fmt::format("{}: its columns differ from this run's; cannot continue it", path_.string()));
+    std::size_t pos = header_end, kept_end = header_end;
+    double last_t = NAN;
+    rows_ = 0;
+    while (pos < existing.size()) {
+        const std::size_t nl = existing.find('\n', pos);
+        if (nl == std::string_view::npos) break;  // an unterminated last line is dropped
+        const std::string line(existing.substr(pos, nl - pos));
+        char* end = nullptr;
+        const double t = std::strtod(line.c_str(), &end);
+        if (end == line.c_str() || !(t <= t_max)) break;
+        last_t = t;
+        ++rows_;
+        pos = kept_end = nl + 1;
+    }
+    text_.assign(existing.substr(0, kept_end));
+    dirty_ = true;
+    return last_t;
 }
 
 void TimeSeriesFile::append(const std::vector<double>& row) {

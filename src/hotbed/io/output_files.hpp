@@ -15,6 +15,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
 class TimeSeriesFile {
 public:
     TimeSeriesFile(std::filesystem::path path, std::vector<std::string> columns, double min_wall_seconds = 1.0);
+    // Continue an existing file: its rows with t (the first column) <= t_max are taken over as they are,
+    // later rows are dropped. Throws hotbed::Error when its header differs from `columns`. Returns the t of
+    // the last row taken over (NaN when none).
+    double resume(std::string_view existing_text, double t_max);
     void append(const std::vector<double>& row);
     void flush();
     const std::vector<std::string>& columns() const { return columns_; }

@@ -1,0 +1,196 @@
+// Checkpoints and exact restart, end to end through the `hotbed` binary: a run of 2T straight and a run of
+// T restarted to 2T give byte-identical timeseries.csv, averages and snapshots, and the same final state
+// (the simulation and observer sections of their last checkpoints are equal byte for byte). A corrupted or
+// wrong-version checkpoint is refused (the next older one is used), a changed physical key is refused by
+// name, a changed time.end is accepted.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "hotbed/core/error.hpp"
+#include "hotbed/io/case_file.hpp"
+#include "hotbed/io/checkpoint.hpp"
+#include "hotbed/run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+    int status;
+    std::string output;
+};
+
+Result run(const std::string& args) {
+    const std::string cmd = "OMP_NUM_THREADS=1 " + std::string(HOTBED_BINARY) + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+    const int raw = pclose(pipe);
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : 128, out};
+}
+
+std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out << text;
+}
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("hotbed_restart_test_" + name);
+    fs::remove_all(dir);
+    return dir;
+}
+
+// A small coupled bed (gas, energy, reaction, mixing, averages, VTK snapshots): 600 particles in a 2 cm
+// slice on a 5 x 41 grid, dt = 1e-5 s so that T = 0.02 s is a whole number of rows and checkpoints.
+const std::string kCase =
+    std::string(HOTBED_SOURCE_DIR) +
+    "/cases/demo.toml --threads 1 --quiet --set particles.count=600 --set bed.width=0.02 "
+    "--set grid.nx=5 --set mixing.columns=2 --set mixing.tracer_height=0.015 "
+    "--set initial.settle_time=0.03 --set time.step=1e-5 --set output.interval=0.005 "
+    "--set output.snapshot_interval=0.02 --set output.pictures=false "
+    "--set output.average_start=0.01 --set output.checkpoint_interval=0.01";
+
+std::string checkpoint_name(long long step) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "checkpoint_%010lld.bin", step);
+    return buf;
+}
+
+TEST(Restart, RestartedRunIsBitIdenticalToAStraightRun) {
+    const fs::path straight = fresh_dir("straight"), split = fresh_dir("split");
+    Result r = run("run " + kCase + " --set time.end=0.04 --out " + straight.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run("run " + kCase + " --set time.end=0.02 --out " + split.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(split / "checkpoints" / checkpoint_name(1000)));
+    EXPECT_TRUE(fs::exists(split / "checkpoints" / checkpoint_name(2000)));
+    // A changed time.end (and output settings) is accepted.
+    r = run("run " + kCase + " --set time.end=0.04 --out " + split.string() + " --restart");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("restarting from"), std::string::npos) << r.output;
+
+    const std::string ts = read(straight / "timeseries.csv");
+    EXPECT_GT(std::count(ts.begin(), ts.end(), '\n'), 8);
+    EXPECT_EQ(ts, read(split / "timeseries.csv"));
+    for (const char* f : {"voidage_histogram.csv", "profiles.csv", "solid_velocity.csv", "particles.pvd",
+                          "grid.pvd", "snapshots/particles_00002.vtp", "snapshots/grid_00002.vtr"})
+        EXPECT_EQ(read(straight / f), read(split / f)) << f;
+
+    // The final state: the simulation and observer sections of the last checkpoints are equal byte for byte.
+    const hotbed::Checkpoint a = hotbed::read_checkpoint(straight / "checkpoints" / checkpoint_name(4000));
+    const hotbed::Checkpoint b = hotbed::read_checkpoint(split / "checkpoints" / checkpoint_name(4000));
+    EXPECT_EQ(a.case_text, b.case_text);
+    EXPECT_TRUE(a.simulation == b.simulation);
+    EXPECT_TRUE(a.outputs == b.outputs);
+    EXPECT_EQ(a.run.peak_temperature, b.run.peak_temperature);
+    EXPECT_EQ(a.run.worst_overlap, b.run.worst_overlap);
+    EXPECT_EQ(a.run.restarts, 0);
+    EXPECT_EQ(b.run.restarts, 1);
+    // Only the newest checkpoints_kept (3) are kept.
+    EXPECT_FALSE(fs::exists(straight / "checkpoints" / checkpoint_name(1000)));
+    EXPECT_EQ(hotbed::list_checkpoints(straight).size(), 3u);
+
+    const std::string summary = read(split / "summary.json");
+    EXPECT_NE(summary.find("\"restarts\": 1"), std::string::npos) << summary;
+    EXPECT_NE(summary.find(checkpoint_name(2000)), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"steps\": 4000"), std::string::npos) << summary;
+    EXPECT_NE(read(straight / "summary.json").find("\"restarts\": 0"), std::string::npos);
+}
+
+TEST(Restart, RefusesBadCheckpointsAndChangedPhysics) {
+    const fs::path dir = fresh_dir("refusals");
+    Result r = run("run " + kCase + " --set time.end=0.02 --out " + dir.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string ts_before = read(dir / "timeseries.csv");
+    const fs::path newest = dir / "checkpoints" / checkpoint_name(2000);
+    const fs::path older = dir / "checkpoints" / checkpoint_name(1000);
+    const std::string good = read(newest);
+
+    // A changed physical key is refused by name (nothing is written).
+    r = run("run " + kCase + " --set time.end=0.03 --set particles.density=700 --out " + dir.string() +
+            " --restart");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("particles.density"), std::string::npos) << r.output;
+    EXPECT_EQ(read(dir / "timeseries.csv"), ts_before);
+    // A time.end not after the checkpoint is refused.
+    r = run("run " + kCase + " --set time.end=0.02 --out " + dir.string() + " --restart");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("time.end"), std::string::npos) << r.output;
+
+    // A wrong format version is refused, named directly or found in the directory.
+    std::string bad_version = good;
+    bad_version[8] = char(99);
+    const fs::path version_file = dir / "wrong_version.bin";
+    write(version_file, bad_version);
+    r = run("run " + kCase + " --set time.end=0.03 --out " + dir.string() + " --restart " +
+            version_file.string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("format version 99"), std::string::npos) << r.output;
+    EXPECT_THROW(hotbed::decode_checkpoint(bad_version, "x"), hotbed::Error);
+
+    // A corrupted newest checkpoint (one byte flipped) is refused and the older one is used; the run from
+    // there rewrites the rows after t = 0.01 s exactly as they were.
+    std::string corrupt = good;
+    corrupt[corrupt.size() / 2] ^= 0x40;
+    write(newest, corrupt);
+    r = run("run " + kCase + " --set time.end=0.02 --out " + dir.string() + " --restart");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("fails its checksum"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(older.filename().string()), std::string::npos) << r.output;
+    EXPECT_EQ(read(dir / "timeseries.csv"), ts_before);
+    // The rewritten newest checkpoint is the good one again (same state, same bytes apart from wall times).
+    const hotbed::Checkpoint again = hotbed::read_checkpoint(newest);
+    const hotbed::Checkpoint original = hotbed::decode_checkpoint(good, "good");
+    EXPECT_TRUE(again.simulation == original.simulation);
+    EXPECT_TRUE(again.outputs == original.outputs);
+
+    // No usable checkpoint at all.
+    write(newest, bad_version);
+    write(older, corrupt);
+    for (const auto& p : hotbed::list_checkpoints(dir))
+        if (p != newest && p != older) fs::remove(p);
+    r = run("run " + kCase + " --set time.end=0.03 --out " + dir.string() + " --restart");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("no usable checkpoint"), std::string::npos) << r.output;
+}
+
+TEST(Restart, ABlowUpLeavesARescueCheckpoint) {
+    // An overlap limit no contact can meet stops the run after its first step.
+    const fs::path dir = fresh_dir("rescue");
+    const hotbed::Case c = hotbed::load_case(
+        std::string(HOTBED_SOURCE_DIR) + "/cases/demo.toml",
+        {"particles.count=300", "bed.width=0.02", "grid.nx=5", "mixing.columns=2", "initial.settle_time=0.01",
+         "time.end=0.01", "output.snapshot_interval=0", "output.checkpoint_interval=0.005"});
+    hotbed::RunOptions o;
+    o.out_dir = dir;
+    o.quiet = true;
+    o.threads = 1;
+    o.max_overlap_ratio = 1e-12;
+    std::ostringstream log;
+    const hotbed::RunResult r = hotbed::run_case(c, o, log);
+    ASSERT_FALSE(r.ok);
+    EXPECT_NE(r.failure.find("rescue checkpoint"), std::string::npos) << r.failure;
+    const fs::path rescue = dir / "checkpoints" / "rescue_0000000001.bin";
+    ASSERT_TRUE(fs::exists(rescue)) << r.failure;
+    EXPECT_EQ(hotbed::read_checkpoint(rescue).run.step, 1);
+    EXPECT_TRUE(hotbed::list_checkpoints(dir).empty());  // never a regular checkpoint to restart from
+}
+
+}  // namespace
