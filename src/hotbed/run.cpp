@@ -161,7 +161,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     RunOutputs outputs(sim, options.out_dir);
     std::vector<std::string> columns = {"t", "bed_height", "kinetic_energy", "max_overlap_ratio", "pressure_drop",
                            "mass_imbalance", "mean_particle_temperature", "max_particle_temperature",
-                           "max_particle_x", "max_particle_y", "mean_gas_temperature", "outlet_gas_temperature",
+                           "max_particle_x", "max_particle_y", "max_particle_id", "mean_gas_temperature", "outlet_gas_temperature",
                            "heat_generated", "heat_removed", "energy_imbalance"};
     for (const auto& col : RunOutputs::columns()) columns.push_back(col);
     TimeSeriesFile series(options.out_dir / "timeseries.csv", columns);
@@ -179,6 +179,10 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                                     csv.string(), last, outputs.last_row_time()));
     }
     std::vector<double> row;
+    // Pressure-correction statistics of this session (not carried over a restart).
+    long long linear_iterations = 0, gas_solves = 0;
+    std::int64_t gas_steps_seen = sim.gas_steps();
+    double max_residual = 0;
     double max_imbalance = before.max_imbalance, peak_temperature = before.peak_temperature;
     double peak_time = before.peak_time;
     auto record = [&] {
@@ -186,7 +190,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         if (o.max_particle_temperature > peak_temperature) peak_temperature = o.max_particle_temperature, peak_time = sim.time();
         row = {sim.time(), o.bed_height, o.kinetic_energy, o.max_overlap_ratio, o.pressure_drop,
                o.mass_imbalance, o.mean_particle_temperature, o.max_particle_temperature, o.max_particle_x,
-               o.max_particle_y, o.mean_gas_temperature, o.outlet_gas_temperature, o.heat_generated,
+               o.max_particle_y, double(o.max_particle_id), o.mean_gas_temperature, o.outlet_gas_temperature, o.heat_generated,
                o.heat_removed, o.energy_imbalance};
         outputs.sample_row(sim, row);
         series.append(row);
@@ -275,7 +279,16 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
             result.failure = fmt::format("{} (at t = {:.6g} s, step {})", e.what(), sim.time(), sim.steps());
             break;
         }
-        if (sim.has_gas()) max_imbalance = std::max(max_imbalance, std::fabs(sim.last_gas_report().relative_mass_imbalance));
+        if (sim.has_gas()) {
+            const GasStepReport& g = sim.last_gas_report();
+            max_imbalance = std::max(max_imbalance, std::fabs(g.relative_mass_imbalance));
+            if (sim.gas_steps() != gas_steps_seen) {
+                gas_steps_seen = sim.gas_steps();
+                linear_iterations += g.linear_iterations;
+                ++gas_solves;
+                max_residual = std::max(max_residual, g.continuity_residual);
+            }
+        }
         worst_overlap = std::max(worst_overlap, sim.dem().stats().max_overlap);
         const bool row_due = s % steps_per_row == 0 || s == total_steps;
         if (row_due || sim.dem().stats().max_overlap > options.max_overlap_ratio * c.particles.diameter ||
@@ -345,6 +358,8 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("superficial_velocity", c.gas.enabled ? mean_superficial_velocity(c) : 0.0)
         .add("gas_steps", (long long)sim.gas_steps())
         .add("max_mass_imbalance", max_imbalance)
+        .add("gas_linear_iterations_per_solve", gas_solves ? double(linear_iterations) / double(gas_solves) : 0.0)
+        .add("gas_continuity_residual_max", max_residual)
         .add("final_pressure_drop", final_obs.pressure_drop)
         .add_bool("reaction", c.reaction.enabled)
         .add("catalyst_mass", sim.catalyst_mass())

@@ -177,3 +177,29 @@ TEST(GasCoupling, DragOnParticlesIsMinusDragOnGas) {
 
 }  // namespace
 }  // namespace hotbed::test
+
+namespace hotbed::test {
+namespace {
+
+TEST(GasCoupling, PaperBedCarriesItsBuoyantWeight) {
+    // The 14,000-particle PP bed of cases/fig3_pp_pressure.toml (REFERENCE.md: 276.5 Pa of buoyant weight
+    // per distributor area), settled for 0.15 s, fluidized at 3 u_mf; the pressure drop averaged over
+    // 0.15-0.45 s, once the initial lift of the packed bed has broken up.
+    Case c;
+    c.time.step = 1.298e-5;
+    c.gas.step_interval = 5;
+    c.initial.settle_time = 0.15;
+    Simulation sim(c, 1);
+    double sum = 0;
+    int samples = 0;
+    while (sim.time() < 0.45) {
+        sim.step();
+        if (sim.time() > 0.15 && sim.steps() % 50 == 0) sum += sim.observe().pressure_drop, ++samples;
+    }
+    std::printf("[ report ] 14,000-particle PP bed: mean pressure drop %.1f Pa over 0.15-0.45 s (276.5 Pa)\n",
+                sum / samples);
+    EXPECT_NEAR(sum / samples, 276.5, 0.03 * 276.5);
+}
+
+}  // namespace
+}  // namespace hotbed::test
