@@ -36,7 +36,8 @@ void BM_SettledBed(benchmark::State& state) {
     hotbed::Particles p = bed.particles;
     const int threads = int(state.range(0));
     hotbed::DemSolver dem(hotbed::contact_law_for(bed.c), hotbed::Box{bed.c.bed.width, bed.c.bed.height},
-                          hotbed::time_step(bed.c), hotbed::kGravity, 0.1 * bed.c.particles.diameter, threads);
+                          hotbed::time_step(bed.c), hotbed::kGravity,
+                          bed.c.particles.neighbour_skin * bed.c.particles.diameter, threads);
     dem.initialise(p);
     for (auto _ : state) dem.step(p);
     state.SetItemsProcessed(state.iterations() * std::int64_t(p.size()));

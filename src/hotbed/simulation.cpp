@@ -35,8 +35,8 @@ ContactLaw contact_law_for(const Case& c) {
 namespace {
 Box box_for(const Case& c) { return Box{c.bed.width, c.bed.height}; }
 
-// Verlet skin: a tenth of a diameter; the list is rebuilt when a particle has moved half of it.
-double skin_for(const Case& c) { return 0.1 * c.particles.diameter; }
+// Verlet skin: the list is rebuilt when a particle has moved half of it.
+double skin_for(const Case& c) { return c.particles.neighbour_skin * c.particles.diameter; }
 
 Particles placed(const Case& c) {
     Random rng(c.random.seed);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "hotbed/core/case_checks.hpp"
+#include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/run.hpp"
@@ -328,6 +330,12 @@ void try_case(const std::string& text, const std::string& source, const std::vec
         const hotbed::Case c = hotbed::parse_case_string(text, source, overrides);
         (void)hotbed::check_case_physics(c);
         (void)hotbed::describe_case(c);
+        // An accepted case can be run: a particle mass and a time step that are positive numbers, and a
+        // number of steps to the end that fits a 64-bit counter.
+        const double m = hotbed::particle_mass(c), dt = hotbed::time_step(c);
+        EXPECT_TRUE(m > 0 && std::isfinite(m)) << source << " (" << what << ") accepted with particle mass " << m;
+        EXPECT_TRUE(dt > 0 && std::isfinite(dt) && c.time.end / dt < 9.2e18)
+            << source << " (" << what << ") accepted with time step " << dt;
         ++out.accepted;
     } catch (const hotbed::Error& e) {
         const std::string msg = e.what();
@@ -335,7 +343,6 @@ void try_case(const std::string& text, const std::string& source, const std::vec
         EXPECT_NE(msg.find(source), std::string::npos) << "the message does not name " << source << " (" << what
                                                        << "): " << msg;
         ++out.refused;
-        if (std::getenv("HOTBED_FUZZ_DUMP")) std::fprintf(stderr, "MSG %s\n", msg.c_str());
     } catch (const std::exception& e) {
         ADD_FAILURE() << source << " (" << what << "): not a hotbed::Error: " << e.what();
     } catch (...) {
@@ -396,6 +403,28 @@ TEST(FuzzCase, ExtremeValuesOfEveryKeyAreAcceptedOrRefused) {
     }
     EXPECT_GT(out.accepted, 0);
     EXPECT_GT(out.refused, 0);
+}
+
+// Found by the fuzzer: a density so small that the particle mass underflows to 0 gave a time step of 0
+// (with time.step unset) and NaN steps per contact, which passed the "at least 2 steps" check: `hotbed
+// validate` said the case was valid and `hotbed run` "completed" 0 steps. Likewise a time step so small
+// that time.end takes more steps than a 64-bit counter holds (the run's step count overflowed to 0 steps).
+TEST(FuzzCase, UnrunnableCasesAreRefused) {
+    const std::string k8 = read(fs::path(HOTBED_SOURCE_DIR) / "cases/fig1_k8.toml");  // time.step unset
+    const std::string demo = read(fs::path(HOTBED_SOURCE_DIR) / "cases/demo.toml");
+    const std::vector<std::pair<const std::string*, std::string>> cases = {
+        {&k8, "particles.density=4.9e-324"}, {&k8, "particles.density=1e-323"},
+        {&demo, "time.step=1e-320"}, {&demo, "time.step=1e-300"}, {&demo, "time.step=4.9e-324"}};
+    for (const auto& [text, set] : cases) {
+        const hotbed::Case c = hotbed::parse_case_string(*text, "cases/x.toml", {set});
+        try {
+            (void)hotbed::check_case_physics(c);
+            ADD_FAILURE() << set << " was accepted: particle mass " << hotbed::particle_mass(c) << " kg, time step "
+                          << hotbed::time_step(c) << " s";
+        } catch (const hotbed::Error& e) {
+            EXPECT_NE(std::string(e.what()).find("cases/x.toml"), std::string::npos) << e.what();
+        }
+    }
 }
 
 // The real binary on a few mutated files: exit 0 or 1 with a message, never a signal or a hang.

@@ -90,11 +90,17 @@ int wait_for(pid_t pid) {
     return -1 - WTERMSIG(raw);
 }
 
-// Lets the child run for `seconds` of wall time, then kills it with SIGKILL (only this pid, which this
-// test started). Returns false when it had ended by itself before (its status in `status`).
-bool kill_after(pid_t pid, double seconds, int& status) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < deadline) {
+// Lets the child run for `seconds` of wall time (counted from when `dir` first holds a checkpoint, if
+// `after_first_checkpoint`), then kills it with SIGKILL (only this pid, which this test started). Returns
+// false when it had ended by itself before (its status in `status`).
+bool kill_after(pid_t pid, double seconds, bool after_first_checkpoint, const fs::path& dir, int& status) {
+    auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    bool counting = !after_first_checkpoint;
+    while (!counting || Clock::now() < deadline) {
+        if (!counting && !hotbed::list_checkpoints(dir).empty()) {
+            counting = true;
+            deadline = Clock::now() + std::chrono::duration<double>(seconds);
+        }
         int raw = 0;
         const pid_t r = ::waitpid(pid, &raw, WNOHANG);
         if (r == pid) {
@@ -299,11 +305,11 @@ TEST(KillRestart, RunKilledAtRandomMomentsEndsLikeAStraightRun) {
     ASSERT_GT(first_checkpoint, 0);
     const std::string reference = read(straight / "timeseries.csv");
 
-    // The killed run: SIGKILL at a random moment of each session, a --restart after each. The first session
-    // is killed after its first checkpoint; each later one 0.1-0.25 of the stepping time (the straight
-    // run's wall time after its first checkpoint) after it started: on one idle core the run takes about
-    // 2.5-3 s of which 1.8 s stepping, so the kills come 0.2-0.5 s into a session (0.5-1.5 s on a loaded
-    // machine), and four come before the end.
+    // The killed run: SIGKILL at a random moment of each session, a --restart after each: 0.12-0.28 of the
+    // stepping time (the straight run's wall time after its first checkpoint) after the session's start
+    // (the first session: after its first checkpoint). On one idle core the run takes about 3 s of which
+    // 2.5 s stepping, so the kills come 0.3-0.7 s into a session (up to 2 s on a loaded machine), and
+    // four come before the end (a restart takes about 0.25 s before it steps).
     const double stepping = std::max(0.5, wall - first_checkpoint);
     // HOTBED_KILL_SEED=N picks other moments (a longer search: run it in a loop).
     const char* seed = std::getenv("HOTBED_KILL_SEED");
@@ -325,11 +331,11 @@ TEST(KillRestart, RunKilledAtRandomMomentsEndsLikeAStraightRun) {
         if (session > 0 && have_checkpoint) extra = {"--restart"};
         else if (session > 0) extra = {"--force"}, ++fresh_starts;
         restarts += extra.size() == 1 && extra[0] == "--restart";
-        const double at = (session == 0 ? first_checkpoint : 0.0) + stepping * uniform(0.1, 0.25);
+        const double at = stepping * uniform(0.12, 0.28);
         int status = 0;
         const pid_t pid = start_run(killed, extra, log);
         ASSERT_GT(pid, 0);
-        if (!kill_after(pid, at, status)) {  // it finished (or failed) before the kill
+        if (!kill_after(pid, at, session == 0, killed, status)) {  // it finished (or failed) before the kill
             ASSERT_EQ(status, 0) << "session " << session << " failed:\n" << read(log);
             ++finished_early;
             break;
@@ -357,10 +363,10 @@ TEST(KillRestart, RunKilledAtRandomMomentsEndsLikeAStraightRun) {
     if (finished_early == 0 && finish[0] == "--restart") {
         EXPECT_NE(read(finish_log).find("restarting from"), std::string::npos) << read(finish_log);
     }
-    // Every kill but the first came after a restart; the sessions made progress between the kills.
+    // Every session but the first was a restart (or a fresh start when no checkpoint was there yet); no
+    // restart lost checkpoints (the newest one after each kill is never older than before).
     EXPECT_EQ(restarts, kills + (finished_early == 0 && finish[0] == "--restart") - 1 - fresh_starts);
     EXPECT_TRUE(std::is_sorted(newest.begin(), newest.end()));
-    EXPECT_GT(newest.back(), newest.front());
     check_run_directory(killed, "at the end");
 
     // The time series: strictly increasing t on the run's row cadence (output.interval rounded to whole

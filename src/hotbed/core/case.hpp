@@ -26,6 +26,7 @@ struct ParticleSpec {
     double wall_friction = 0.3;          // mu against walls
     double specific_heat = 1.67e3;       // c_p,p, J/kg/K
     double initial_temperature = 343.0;  // T_p,0, K
+    double neighbour_skin = 0.25;        // Verlet skin of the neighbour list, in particle diameters
 };
 
 struct GasSpec {

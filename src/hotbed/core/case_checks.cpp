@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/dem/contact_model.hpp"
@@ -20,9 +22,13 @@ std::vector<std::string> check_case_physics(const Case& c) {
 
     const double dt = time_step(c);
     const double m = particle_mass(c);
+    if (!(m > 0) || !std::isfinite(m))  // d^3 rho under- or overflows: no time step, NaN steps per contact
+        throw Error(fmt::format("{}: particles of {} m at {} kg/m^3 have no usable mass ({} kg); check "
+                                "particles.diameter and particles.density",
+                                c.source, d, c.particles.density, m));
     const double t_pair = contact_duration(c.particles.restitution, 0.5 * m, c.particles.spring_constant);
     const double per_contact = t_pair / dt;
-    if (per_contact < 2.0)
+    if (!(per_contact >= 2.0))  // NaN (inf / inf) is refused too
         throw Error(fmt::format(
             "{}: the time step {:.4g} s cannot resolve a contact: a particle-particle collision lasts {:.4g} s, "
             "{:.2f} steps (at least 2 needed, 10 or more advised); lower time.step or time.step_fraction",
@@ -41,6 +47,9 @@ std::vector<std::string> check_case_physics(const Case& c) {
     }
     if (c.time.end < dt)
         throw Error(fmt::format("{}: time.end = {} s is shorter than one time step ({:.4g} s)", c.source, c.time.end, dt));
+    if (!(c.time.end / dt < 9.0e18))  // the step count must fit the run's 64-bit counter
+        throw Error(fmt::format("{}: time.end = {} s takes {:.4g} time steps of {:.4g} s, more than a run can count",
+                                c.source, c.time.end, c.time.end / dt, dt));
     return warnings;
 }
 

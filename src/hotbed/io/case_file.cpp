@@ -257,6 +257,9 @@ constexpr auto param_table = std::to_array<Param>({
         "softening temperature, for hot-spot reports (PP 430 K; HDPE 400 K)"),
 
     real(HOTBED_FIELD(initial, settle_time), at_least(0), "s", "gas-free DEM settling before t = 0"),
+    real(HOTBED_FIELD(particles, neighbour_skin), above(0), "d_p",
+        "Verlet skin: the neighbour list keeps pairs closer than d_p (1 + skin) and is rebuilt when a particle "
+        "has moved half of it"),
     real(HOTBED_FIELD(initial, lattice_spacing), at_least(1), "d_p", "placement lattice pitch"),
     with_rule(real(HOTBED_FIELD(initial, jitter), at_least(0), "d_p", "random offset of each lattice site"),
         "<= (lattice_spacing - 1) / 2, so that neighbours cannot overlap"),
