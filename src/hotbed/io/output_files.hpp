@@ -50,5 +50,7 @@ private:
 };
 
 std::string json_escape(std::string_view s);
+// Escapes & < > " ' for HTML and XML text and attribute values.
+std::string markup_escape(std::string_view s);
 
 }  // namespace hotbed

@@ -12,6 +12,8 @@
 #include <string>
 #include <string_view>
 
+#include "hotbed/io/output_files.hpp"
+
 namespace hotbed {
 
 // Builds run_dir/report.html; case_name titles the page (falls back to summary.json's "case" when empty).
@@ -22,6 +24,6 @@ void write_report_html(const std::filesystem::path& run_dir, const std::string& 
 std::string report_html(const std::filesystem::path& run_dir, const std::string& case_name);
 
 // &, <, >, " and ' as character references.
-std::string html_escape(std::string_view s);
+inline std::string html_escape(std::string_view s) { return markup_escape(s); }
 
 }  // namespace hotbed

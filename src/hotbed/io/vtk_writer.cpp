@@ -13,29 +13,6 @@ namespace hotbed {
 
 namespace {
 
-std::string xml_escape(std::string_view s) {
-    std::string out;
-    for (char ch : s) {
-        switch (ch) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            default:
-                out += ch;
-        }
-    }
-    return out;
-}
-
 template <class T>
 constexpr const char* vtk_type_name() {
     if constexpr (std::is_same_v<T, double>)
@@ -64,7 +41,7 @@ class VtkDocument {
     template <class T, class ValueOf>
     void data_array(std::string_view name, int components, std::size_t n, ValueOf value) {
         xml("        <DataArray type=\"{}\"", vtk_type_name<T>());
-        if (!name.empty()) xml(" Name=\"{}\"", xml_escape(name));
+        if (!name.empty()) xml(" Name=\"{}\"", markup_escape(name));
         if (components != 1) xml(" NumberOfComponents=\"{}\"", components);
         if (encoding_ == VtkEncoding::kAscii) {
             xml(" format=\"ascii\">\n");
@@ -163,8 +140,8 @@ std::string particles_vtp_string(const VtpParticles& p, VtkEncoding encoding) {
         "  <PolyData>\n    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" "
         "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n      <PointData",
         n);
-    if (!p.scalars.empty()) doc.xml(" Scalars=\"{}\"", xml_escape(p.scalars.front().name));
-    if (!p.vectors.empty()) doc.xml(" Vectors=\"{}\"", xml_escape(p.vectors.front().name));
+    if (!p.scalars.empty()) doc.xml(" Scalars=\"{}\"", markup_escape(p.scalars.front().name));
+    if (!p.vectors.empty()) doc.xml(" Vectors=\"{}\"", markup_escape(p.vectors.front().name));
     doc.xml(">\n");
     const auto radius = [&](std::size_t i) { return p.radius.empty() ? p.uniform_radius : p.radius[i]; };
     doc.data_array<double>("radius", 1, n, [&](std::size_t i, int) { return radius(i); });
@@ -197,8 +174,8 @@ std::string grid_vtr_string(const VtrGridFields& g, VtkEncoding encoding) {
         "  <RectilinearGrid WholeExtent=\"0 {0} 0 {1} 0 0\">\n    <Piece Extent=\"0 {0} 0 {1} 0 0\">\n"
         "      <CellData",
         grid.nx, grid.ny);
-    if (!g.cell_scalars.empty()) doc.xml(" Scalars=\"{}\"", xml_escape(g.cell_scalars.front().name));
-    if (!g.cell_vectors.empty()) doc.xml(" Vectors=\"{}\"", xml_escape(g.cell_vectors.front().name));
+    if (!g.cell_scalars.empty()) doc.xml(" Scalars=\"{}\"", markup_escape(g.cell_scalars.front().name));
+    if (!g.cell_vectors.empty()) doc.xml(" Vectors=\"{}\"", markup_escape(g.cell_vectors.front().name));
     doc.xml(">\n");
     for (const auto& f : g.cell_scalars) doc.scalar(f);
     for (const auto& f : g.cell_vectors) doc.vector(f);
@@ -244,7 +221,7 @@ std::string PvdCollection::str() const {
         "byte_order=\"LittleEndian\">\n  <Collection>\n";
     for (const auto& e : entries_)
         s += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", e.time,
-                         xml_escape(e.file));
+                         markup_escape(e.file));
     return s + "  </Collection>\n</VTKFile>\n";
 }
 
