@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "hotbed/core/error.hpp"
 
@@ -13,14 +14,17 @@ LatticeFit fit_lattice(const Case& c) {
     const double d = c.particles.diameter;
     const double pitch = c.initial.lattice_spacing * d;
     LatticeFit f;
-    f.columns = int(std::floor((c.bed.width - d) / pitch)) + 1;
+    // In doubles first: a tiny particle in a wide bed must not overflow the int (the count of particles is
+    // an int, so more columns than it are never needed).
+    const double columns = std::floor((c.bed.width - d) / pitch) + 1.0;
+    f.columns = columns >= 1.0 ? int(std::min(columns, double(std::max(1, c.particles.count)))) : 0;
     if (c.bed.width < d || f.columns < 1)
         throw Error(fmt::format("{}: the bed ({} m wide) is narrower than one particle ({} m)", c.source,
                                 c.bed.width, d));
     f.pitch_x = (c.bed.width - d) / std::max(1, f.columns - 1);
     if (f.columns == 1) f.pitch_x = pitch;
     f.pitch_y = pitch;
-    f.rows = (c.particles.count + f.columns - 1) / f.columns;
+    f.rows = int((std::int64_t(c.particles.count) + f.columns - 1) / f.columns);
     f.fill_height = d + (f.rows - 1) * f.pitch_y;
     if (f.fill_height > c.bed.height)
         throw Error(fmt::format(
