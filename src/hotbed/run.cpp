@@ -192,7 +192,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                o.mass_imbalance, o.mean_particle_temperature, o.max_particle_temperature, o.max_particle_x,
                o.max_particle_y, double(o.max_particle_id), o.mean_gas_temperature, o.outlet_gas_temperature, o.heat_generated,
                o.heat_removed, o.energy_imbalance};
-        outputs.sample_row(sim, row);
+        outputs.sample_row(sim, o.bed_height, row);
         series.append(row);
     };
     const auto steps_per_snapshot = c.output.snapshot_interval > 0

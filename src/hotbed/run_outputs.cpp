@@ -54,7 +54,7 @@ std::vector<std::string> RunOutputs::columns() {
             "fraction_above_softening", "longest_time_above_softening", "bubble_count", "mean_bubble_diameter"};
 }
 
-void RunOutputs::sample_row(const Simulation& sim, std::vector<double>& row) {
+void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vector<double>& row) {
     const Particles& p = sim.particles();
     const double t = sim.time();
     // Degree of mixing (Eqs. 9-12): tracers tagged once, by persistent id, at mixing.start_time.
@@ -77,7 +77,7 @@ void RunOutputs::sample_row(const Simulation& sim, std::vector<double>& row) {
     const HotSpotState& h = hot_.update(t, since, p.temperature, p.id, p.x, p.y, case_.reaction.softening_temperature);
     row.insert(row.end(), {m, m_r, double(h.above_count), h.above_fraction, h.longest_time_above});
     BubbleStatistics b;
-    if (sim.has_gas()) b = bubbles_.find(sim.gas().voidage, sim.observe().bed_height);
+    if (sim.has_gas()) b = bubbles_.find(sim.gas().voidage, bed_height);
     row.insert(row.end(), {double(b.count), b.mean_diameter});
     // Time averages
     if (sim.has_gas()) {

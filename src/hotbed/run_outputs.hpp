@@ -24,7 +24,8 @@ public:
 
     // Column names this class adds to timeseries.csv, and their values now (call once per row).
     static std::vector<std::string> columns();
-    void sample_row(const Simulation& sim, std::vector<double>& row);
+    // bed_height: the row's bed surface (m), from Simulation::observe().
+    void sample_row(const Simulation& sim, double bed_height, std::vector<double>& row);
     // A snapshot: VTK files and pictures (as the case asks).
     void snapshot(const Simulation& sim);
     // The averaged fields (CSV), the end pictures and the .pvd collections.

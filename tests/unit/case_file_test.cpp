@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hotbed/core/error.hpp"
+#include "support/test_files.hpp"
 
 namespace {
 
@@ -208,12 +209,7 @@ void expect_round_trip(const Case& c) {
     EXPECT_EQ(resolved_case_toml(again), text);
 }
 
-std::string read_file(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
+using hotbed::test::read_file;
 
 TEST(CaseFile, EmptyFileGivesTheDefaults) {
     Case expected;

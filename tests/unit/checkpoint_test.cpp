@@ -14,6 +14,7 @@
 #include "hotbed/io/checkpoint.hpp"
 #include "hotbed/io/output_files.hpp"
 #include "hotbed/simulation.hpp"
+#include "support/test_files.hpp"
 
 namespace hotbed::test {
 namespace {
@@ -139,10 +140,7 @@ TEST(Checkpoint, TimeSeriesResumesAtTheCheckpointTime) {
     EXPECT_EQ(s.rows(), 3u);
     s.append({1.5, 7});
     s.flush();
-    std::ifstream in(dir / "ts.csv");
-    std::stringstream text;
-    text << in.rdbuf();
-    EXPECT_EQ(text.str(), "t,a\n0,1\n0.5,2\n1,3\n1.5,7\n");
+    EXPECT_EQ(hotbed::test::read_file(dir / "ts.csv"), "t,a\n0,1\n0.5,2\n1,3\n1.5,7\n");
     TimeSeriesFile other(dir / "other.csv", {"t", "b"});
     EXPECT_THROW(other.resume(existing, 1.0), Error);
     fs::remove_all(dir);

@@ -28,6 +28,7 @@
 #include "hotbed/core/error.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/run.hpp"
+#include "support/test_files.hpp"
 
 namespace {
 
@@ -56,12 +57,7 @@ class Rng {
     std::uint64_t s_;
 };
 
-std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using hotbed::test::read_file;
 
 std::vector<std::string> split_lines(const std::string& text) {
     std::vector<std::string> lines;
@@ -364,7 +360,7 @@ TEST(FuzzCase, MutatedCasesAreAcceptedOrRefusedWithAMessage) {
     Rng rng(20240611);
     Outcome out;
     for (const fs::path& f : files) {
-        const std::string original = read(f);
+        const std::string original = read_file(f);
         ASSERT_FALSE(original.empty()) << f;
         // The unmutated case is valid.
         const std::string name = "cases/" + f.filename().string();
@@ -389,7 +385,7 @@ TEST(FuzzCase, MutatedCasesAreAcceptedOrRefusedWithAMessage) {
 
 // Edge values the generator may not combine, one at a time over the demo case.
 TEST(FuzzCase, ExtremeValuesOfEveryKeyAreAcceptedOrRefused) {
-    const std::string demo = read(fs::path(HOTBED_SOURCE_DIR) / "cases/demo.toml");
+    const std::string demo = read_file(fs::path(HOTBED_SOURCE_DIR) / "cases/demo.toml");
     Outcome out;
     for (const std::string& key : kKnownKeys) {
         const auto dot = key.find('.');
@@ -410,8 +406,8 @@ TEST(FuzzCase, ExtremeValuesOfEveryKeyAreAcceptedOrRefused) {
 // validate` said the case was valid and `hotbed run` "completed" 0 steps. Likewise a time step so small
 // that time.end takes more steps than a 64-bit counter holds (the run's step count overflowed to 0 steps).
 TEST(FuzzCase, UnrunnableCasesAreRefused) {
-    const std::string k8 = read(fs::path(HOTBED_SOURCE_DIR) / "cases/fig1_k8.toml");  // time.step unset
-    const std::string demo = read(fs::path(HOTBED_SOURCE_DIR) / "cases/demo.toml");
+    const std::string k8 = read_file(fs::path(HOTBED_SOURCE_DIR) / "cases/fig1_k8.toml");  // time.step unset
+    const std::string demo = read_file(fs::path(HOTBED_SOURCE_DIR) / "cases/demo.toml");
     const std::vector<std::pair<const std::string*, std::string>> cases = {
         {&k8, "particles.density=4.9e-324"}, {&k8, "particles.density=1e-323"},
         {&demo, "time.step=1e-320"}, {&demo, "time.step=1e-300"}, {&demo, "time.step=4.9e-324"}};
@@ -438,22 +434,16 @@ TEST(FuzzCase, ValidateBinaryExitsZeroOrOneOnMutatedFiles) {
     for (int k = 0; k < 20; ++k) {
         const fs::path& f = files[std::size_t(k) % files.size()];
         std::string what;
-        const std::string text = mutate(read(f), rng, what);
+        const std::string text = mutate(read_file(f), rng, what);
         const fs::path path = dir / ("mutated_" + std::to_string(k) + ".toml");
         {
             std::ofstream o(path, std::ios::binary);
             o << text;
         }
-        const std::string cmd =
-            "OMP_NUM_THREADS=1 timeout 20 " + std::string(HOTBED_BINARY) + " validate '" + path.string() + "' 2>&1";
-        FILE* pipe = popen(cmd.c_str(), "r");
-        ASSERT_NE(pipe, nullptr);
-        std::string output;
-        char buf[4096];
-        while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) output.append(buf, n);
-        const int raw = pclose(pipe);
-        ASSERT_TRUE(WIFEXITED(raw)) << path << " (" << what << ")";
-        const int status = WEXITSTATUS(raw);
+        const hotbed::test::CommandResult r = hotbed::test::run_command(
+            "OMP_NUM_THREADS=1 timeout 20 " + std::string(HOTBED_BINARY) + " validate '" + path.string() + "'");
+        const int status = r.status;
+        const std::string& output = r.output;
         // timeout: 124 when it ran too long, 128 + N when the child died of signal N.
         EXPECT_LT(status, 128) << path << " (" << what << ") died of signal " << status - 128 << ":\n" << output;
         EXPECT_NE(status, 124) << path << " (" << what << ") timed out";

@@ -17,6 +17,7 @@
 
 #include "hotbed/io/output_files.hpp"
 #include "hotbed/io/report_html.hpp"
+#include "support/test_files.hpp"
 
 namespace hotbed {
 namespace {
@@ -49,12 +50,7 @@ void write_text(const fs::path& path, const std::string& text) {
     ASSERT_TRUE(out.good()) << path;
 }
 
-std::string read_text(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using hotbed::test::read_file;
 
 void write_png(const fs::path& path, int width, int height, double r, double g, double b) {
     cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
@@ -154,7 +150,7 @@ TEST(ReportHtml, ReferencesEveryPictureAndEveryReferencedFileExists) {
     write_report_html(dir, kCaseName);
     ASSERT_TRUE(fs::is_regular_file(dir / "report.html"));
     EXPECT_FALSE(fs::exists(dir / "report.html.tmp"));
-    const std::string html = read_text(dir / "report.html");
+    const std::string html = read_file(dir / "report.html");
     for (const auto& name : kSnapshotPictures)
         EXPECT_NE(html.find("<img src=\"pictures/" + name + "\""), std::string::npos) << name;
     for (const auto& name : kEndPictures)
@@ -227,7 +223,7 @@ TEST(ReportHtml, EscapesTextFromFiles) {
 TEST(ReportHtml, EmptyDirectoryGivesAPageWithNotes) {
     TempDir tmp("empty");
     ASSERT_NO_THROW(write_report_html(tmp.path(), "nothing_yet"));
-    const std::string html = read_text(tmp.path() / "report.html");
+    const std::string html = read_file(tmp.path() / "report.html");
     EXPECT_NE(html.find("<h1>nothing_yet</h1>"), std::string::npos);
     EXPECT_NE(html.find("No summary.json"), std::string::npos);
     EXPECT_EQ(html.find("<img"), std::string::npos);
@@ -264,12 +260,12 @@ std::string dump_dom(const std::string& chromium, const fs::path& page) {
         (profile.path() / "profile").string() + "' --virtual-time-budget=3000 --dump-dom 'file://" +
         fs::absolute(page).string() + "' > '" + dom.string() + "' 2> '" + log.string() + "'";
     const int status = std::system(command.c_str());
-    const std::string text = read_text(dom);
+    const std::string text = read_file(dom);
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
         << "chromium failed (status " << status << "): " << command << "\n"
-        << read_text(log);
+        << read_file(log);
     EXPECT_NE(text.find("</html>"), std::string::npos) << "no DOM from chromium; its log:\n"
-                                                       << read_text(log);
+                                                       << read_file(log);
     return text;
 }
 

@@ -20,6 +20,7 @@
 #include "hotbed/gas/gas_state.hpp"
 #include "hotbed/io/png_writer.hpp"
 #include "hotbed/io/vtk_writer.hpp"
+#include "support/test_files.hpp"
 
 namespace hotbed {
 namespace {
@@ -33,12 +34,7 @@ fs::path temp_dir(const std::string& name) {
     return dir;
 }
 
-std::string read_text(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using hotbed::test::read_file;
 
 // ---- a small reader for the VTK XML files we write ----------------------------------------------------
 
@@ -131,7 +127,7 @@ void expect_bits_equal(const std::vector<double>& got, const std::vector<double>
 }
 
 void check_particles_file(const fs::path& path) {
-    const std::string doc = read_text(path);
+    const std::string doc = read_file(path);
     ASSERT_NE(doc.find("<VTKFile type=\"PolyData\""), std::string::npos);
     EXPECT_NE(doc.find("NumberOfPoints=\"5\""), std::string::npos);
     EXPECT_NE(doc.find("NumberOfVerts=\"5\""), std::string::npos);
@@ -160,7 +156,7 @@ TEST(VtkWriter, ParticlesAsciiReadBackExactly) {
     const fs::path dir = temp_dir("vtp_ascii");
     write_particles_vtp(dir / "p.vtp", sample_particles(), VtkEncoding::kAscii);
     check_particles_file(dir / "p.vtp");
-    const std::string doc = read_text(dir / "p.vtp");
+    const std::string doc = read_file(dir / "p.vtp");
     EXPECT_NE(doc.find("<PointData Scalars=\"temperature\" Vectors=\"velocity\">"), std::string::npos);
 }
 
@@ -225,7 +221,7 @@ void check_grid(VtkEncoding encoding, const std::string& name) {
     g.cell_vectors = {{"gas_velocity", ugx, ugy}};
     const fs::path dir = temp_dir(name);
     write_grid_vtr(dir / "g.vtr", g, encoding);
-    const std::string doc = read_text(dir / "g.vtr");
+    const std::string doc = read_file(dir / "g.vtr");
     ASSERT_NE(doc.find("<VTKFile type=\"RectilinearGrid\""), std::string::npos);
     EXPECT_NE(doc.find("WholeExtent=\"0 41 0 105 0 0\""), std::string::npos);
     EXPECT_NE(doc.find("<CellData Scalars=\"voidage\" Vectors=\"gas_velocity\">"), std::string::npos);
@@ -260,7 +256,7 @@ TEST(VtkWriter, PvdListsFilesAndTimes) {
     pvd.add(6.2, "particles/p_000124.vtp");
     pvd.write(dir / "particles.pvd");
     EXPECT_EQ(pvd.size(), 3u);
-    const std::string doc = read_text(dir / "particles.pvd");
+    const std::string doc = read_file(dir / "particles.pvd");
     EXPECT_NE(doc.find("<VTKFile type=\"Collection\""), std::string::npos);
     std::vector<std::pair<double, std::string>> entries;
     for (std::size_t p = doc.find("<DataSet"); p != std::string::npos; p = doc.find("<DataSet", p + 1))

@@ -30,18 +30,14 @@
 #include "hotbed/core/error.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/checkpoint.hpp"
+#include "support/test_files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using hotbed::test::read_file;
 
 bool ends_with(const std::string& s, const std::string& tail) {
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -129,7 +125,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 // A CSV with a header: every line ends with '\n' and has the header's number of fields (each non-empty when
 // `no_empty_fields`: the averages leave a cell without samples empty).
 void expect_complete_csv(const fs::path& p, const std::string& when, bool no_empty_fields) {
-    const std::string text = read(p);
+    const std::string text = read_file(p);
     ASSERT_FALSE(text.empty()) << p << " is empty " << when;
     EXPECT_EQ(text.back(), '\n') << p << " ends in the middle of a line " << when;
     std::vector<std::string> lines = split(text, '\n');
@@ -214,7 +210,7 @@ int check_run_directory(const fs::path& dir, const std::string& when) {
         if (ends_with(name, ".tmp")) continue;  // the atomic writer's leftover: not an output
         ++files;
         const std::string ext = p.extension().string();
-        const std::string text = read(p);
+        const std::string text = read_file(p);
         if (name == "timeseries.csv" || ext == ".csv") {
             expect_complete_csv(p, when, name == "timeseries.csv");
         } else if (name == "summary.json") {
@@ -300,10 +296,10 @@ TEST(KillRestart, RunKilledAtRandomMomentsEndsLikeAStraightRun) {
             first_checkpoint = std::chrono::duration<double>(Clock::now() - s0).count();
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    ASSERT_EQ(straight_status, 0) << read(log);
+    ASSERT_EQ(straight_status, 0) << read_file(log);
     const double wall = std::chrono::duration<double>(Clock::now() - s0).count();
     ASSERT_GT(first_checkpoint, 0);
-    const std::string reference = read(straight / "timeseries.csv");
+    const std::string reference = read_file(straight / "timeseries.csv");
 
     // The killed run: SIGKILL at a random moment of each session, a --restart after each: 0.12-0.28 of the
     // stepping time (the straight run's wall time after its first checkpoint) after the session's start
@@ -336,7 +332,7 @@ TEST(KillRestart, RunKilledAtRandomMomentsEndsLikeAStraightRun) {
         const pid_t pid = start_run(killed, extra, log);
         ASSERT_GT(pid, 0);
         if (!kill_after(pid, at, session == 0, killed, status)) {  // it finished (or failed) before the kill
-            ASSERT_EQ(status, 0) << "session " << session << " failed:\n" << read(log);
+            ASSERT_EQ(status, 0) << "session " << session << " failed:\n" << read_file(log);
             ++finished_early;
             break;
         }
@@ -357,11 +353,11 @@ TEST(KillRestart, RunKilledAtRandomMomentsEndsLikeAStraightRun) {
                                                 : std::vector<std::string>{"--restart"};
     if (finished_early == 0) {
         restarts += finish[0] == "--restart";
-        ASSERT_EQ(wait_for(start_run(killed, finish, finish_log)), 0) << read(log) << read(finish_log);
+        ASSERT_EQ(wait_for(start_run(killed, finish, finish_log)), 0) << read_file(log) << read_file(finish_log);
     }
     // The last session continued from a checkpoint (a killed session's stdout is lost in its buffer).
     if (finished_early == 0 && finish[0] == "--restart") {
-        EXPECT_NE(read(finish_log).find("restarting from"), std::string::npos) << read(finish_log);
+        EXPECT_NE(read_file(finish_log).find("restarting from"), std::string::npos) << read_file(finish_log);
     }
     // Every session but the first was a restart (or a fresh start when no checkpoint was there yet); no
     // restart lost checkpoints (the newest one after each kill is never older than before).
@@ -371,11 +367,11 @@ TEST(KillRestart, RunKilledAtRandomMomentsEndsLikeAStraightRun) {
 
     // The time series: strictly increasing t on the run's row cadence (output.interval rounded to whole
     // steps), no gap, no duplicate, the last row at the last step (time.end rounded up to a whole step).
-    const hotbed::Case c = hotbed::parse_case_string(read(killed / "case.resolved.toml"), "case.resolved.toml");
+    const hotbed::Case c = hotbed::parse_case_string(read_file(killed / "case.resolved.toml"), "case.resolved.toml");
     const double dt = hotbed::time_step(c);
     const double row_interval = double(std::max<long long>(1, std::llround(c.output.interval / dt))) * dt;
     const double t_last = std::ceil(c.time.end / dt - 1e-9) * dt;
-    const std::string csv = read(killed / "timeseries.csv");
+    const std::string csv = read_file(killed / "timeseries.csv");
     const std::vector<Row> rows = rows_of(csv);
     ASSERT_GT(rows.size(), 10u);
     EXPECT_EQ(rows.front().t, 0.0);
@@ -404,11 +400,11 @@ TEST(KillRestart, RunKilledAtRandomMomentsEndsLikeAStraightRun) {
         if (name == "summary.json" || name == "report.html" || ends_with(name, ".tmp") ||
             rel.begin()->string() == "checkpoints")
             continue;
-        EXPECT_TRUE(read(e.path()) == read(killed / rel)) << rel << " differs from the straight run's";
+        EXPECT_TRUE(read_file(e.path()) == read_file(killed / rel)) << rel << " differs from the straight run's";
         ++compared;
     }
     EXPECT_GT(compared, 20);
-    const std::string summary = read(killed / "summary.json");
+    const std::string summary = read_file(killed / "summary.json");
     EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos) << summary;
 
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();

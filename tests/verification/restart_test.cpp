@@ -3,6 +3,7 @@
 // (the simulation and observer sections of their last checkpoints are equal byte for byte). A corrupted or
 // wrong-version checkpoint is refused (the next older one is used), a changed physical key is refused by
 // name, a changed time.end is accepted.
+#include "support/test_files.hpp"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -23,28 +24,11 @@
 namespace {
 
 namespace fs = std::filesystem;
+using hotbed::test::CommandResult;
+using hotbed::test::read_file;
+using hotbed::test::run_hotbed;
 
-struct Result {
-    int status;
-    std::string output;
-};
 
-Result run(const std::string& args) {
-    const std::string cmd = "OMP_NUM_THREADS=1 " + std::string(HOTBED_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-    const int raw = pclose(pipe);
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : 128, out};
-}
-
-std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 void write(const fs::path& p, const std::string& text) {
     std::ofstream out(p, std::ios::binary | std::ios::trunc);
@@ -75,23 +59,23 @@ std::string checkpoint_name(long long step) {
 
 TEST(Restart, RestartedRunIsBitIdenticalToAStraightRun) {
     const fs::path straight = fresh_dir("straight"), split = fresh_dir("split");
-    Result r = run("run " + kCase + " --set time.end=0.04 --out " + straight.string());
+    CommandResult r = run_hotbed("run " + kCase + " --set time.end=0.04 --out " + straight.string());
     ASSERT_EQ(r.status, 0) << r.output;
-    r = run("run " + kCase + " --set time.end=0.02 --out " + split.string());
+    r = run_hotbed("run " + kCase + " --set time.end=0.02 --out " + split.string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_TRUE(fs::exists(split / "checkpoints" / checkpoint_name(1000)));
     EXPECT_TRUE(fs::exists(split / "checkpoints" / checkpoint_name(2000)));
     // A changed time.end (and output settings) is accepted.
-    r = run("run " + kCase + " --set time.end=0.04 --out " + split.string() + " --restart");
+    r = run_hotbed("run " + kCase + " --set time.end=0.04 --out " + split.string() + " --restart");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("restarting from"), std::string::npos) << r.output;
 
-    const std::string ts = read(straight / "timeseries.csv");
+    const std::string ts = read_file(straight / "timeseries.csv");
     EXPECT_GT(std::count(ts.begin(), ts.end(), '\n'), 8);
-    EXPECT_EQ(ts, read(split / "timeseries.csv"));
+    EXPECT_EQ(ts, read_file(split / "timeseries.csv"));
     for (const char* f : {"voidage_histogram.csv", "profiles.csv", "solid_velocity.csv", "particles.pvd",
                           "grid.pvd", "snapshots/particles_00002.vtp", "snapshots/grid_00002.vtr"})
-        EXPECT_EQ(read(straight / f), read(split / f)) << f;
+        EXPECT_EQ(read_file(straight / f), read_file(split / f)) << f;
 
     // The final state: the simulation and observer sections of the last checkpoints are equal byte for byte.
     const hotbed::Checkpoint a = hotbed::read_checkpoint(straight / "checkpoints" / checkpoint_name(4000));
@@ -107,30 +91,30 @@ TEST(Restart, RestartedRunIsBitIdenticalToAStraightRun) {
     EXPECT_FALSE(fs::exists(straight / "checkpoints" / checkpoint_name(1000)));
     EXPECT_EQ(hotbed::list_checkpoints(straight).size(), 3u);
 
-    const std::string summary = read(split / "summary.json");
+    const std::string summary = read_file(split / "summary.json");
     EXPECT_NE(summary.find("\"restarts\": 1"), std::string::npos) << summary;
     EXPECT_NE(summary.find(checkpoint_name(2000)), std::string::npos) << summary;
     EXPECT_NE(summary.find("\"steps\": 4000"), std::string::npos) << summary;
-    EXPECT_NE(read(straight / "summary.json").find("\"restarts\": 0"), std::string::npos);
+    EXPECT_NE(read_file(straight / "summary.json").find("\"restarts\": 0"), std::string::npos);
 }
 
 TEST(Restart, RefusesBadCheckpointsAndChangedPhysics) {
     const fs::path dir = fresh_dir("refusals");
-    Result r = run("run " + kCase + " --set time.end=0.02 --out " + dir.string());
+    CommandResult r = run_hotbed("run " + kCase + " --set time.end=0.02 --out " + dir.string());
     ASSERT_EQ(r.status, 0) << r.output;
-    const std::string ts_before = read(dir / "timeseries.csv");
+    const std::string ts_before = read_file(dir / "timeseries.csv");
     const fs::path newest = dir / "checkpoints" / checkpoint_name(2000);
     const fs::path older = dir / "checkpoints" / checkpoint_name(1000);
-    const std::string good = read(newest);
+    const std::string good = read_file(newest);
 
     // A changed physical key is refused by name (nothing is written).
-    r = run("run " + kCase + " --set time.end=0.03 --set particles.density=700 --out " + dir.string() +
+    r = run_hotbed("run " + kCase + " --set time.end=0.03 --set particles.density=700 --out " + dir.string() +
             " --restart");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("particles.density"), std::string::npos) << r.output;
-    EXPECT_EQ(read(dir / "timeseries.csv"), ts_before);
+    EXPECT_EQ(read_file(dir / "timeseries.csv"), ts_before);
     // A time.end not after the checkpoint is refused.
-    r = run("run " + kCase + " --set time.end=0.02 --out " + dir.string() + " --restart");
+    r = run_hotbed("run " + kCase + " --set time.end=0.02 --out " + dir.string() + " --restart");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("time.end"), std::string::npos) << r.output;
 
@@ -139,7 +123,7 @@ TEST(Restart, RefusesBadCheckpointsAndChangedPhysics) {
     bad_version[8] = char(99);
     const fs::path version_file = dir / "wrong_version.bin";
     write(version_file, bad_version);
-    r = run("run " + kCase + " --set time.end=0.03 --out " + dir.string() + " --restart " +
+    r = run_hotbed("run " + kCase + " --set time.end=0.03 --out " + dir.string() + " --restart " +
             version_file.string());
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("format version 99"), std::string::npos) << r.output;
@@ -150,11 +134,11 @@ TEST(Restart, RefusesBadCheckpointsAndChangedPhysics) {
     std::string corrupt = good;
     corrupt[corrupt.size() / 2] ^= 0x40;
     write(newest, corrupt);
-    r = run("run " + kCase + " --set time.end=0.02 --out " + dir.string() + " --restart");
+    r = run_hotbed("run " + kCase + " --set time.end=0.02 --out " + dir.string() + " --restart");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("fails its checksum"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(older.filename().string()), std::string::npos) << r.output;
-    EXPECT_EQ(read(dir / "timeseries.csv"), ts_before);
+    EXPECT_EQ(read_file(dir / "timeseries.csv"), ts_before);
     // The rewritten newest checkpoint is the good one again (same state, same bytes apart from wall times).
     const hotbed::Checkpoint again = hotbed::read_checkpoint(newest);
     const hotbed::Checkpoint original = hotbed::decode_checkpoint(good, "good");
@@ -166,7 +150,7 @@ TEST(Restart, RefusesBadCheckpointsAndChangedPhysics) {
     write(older, corrupt);
     for (const auto& p : hotbed::list_checkpoints(dir))
         if (p != newest && p != older) fs::remove(p);
-    r = run("run " + kCase + " --set time.end=0.03 --out " + dir.string() + " --restart");
+    r = run_hotbed("run " + kCase + " --set time.end=0.03 --out " + dir.string() + " --restart");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("no usable checkpoint"), std::string::npos) << r.output;
 }

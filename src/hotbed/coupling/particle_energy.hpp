@@ -81,6 +81,16 @@ inline ExchangeTerms exchange_terms(double temperature, double conductance, doub
     return {(1.0 - phi) * reaction_heat + phi * conductance * temperature, phi * conductance};
 }
 
+// One particle's step on the series branch of exchange_factor (dt << m c / (h S)): updates T, returns the
+// heat given to the gas (J), taken from the temperature change actually stored (energy conserved).
+inline double series_heat_step(double& t, double t_gas, double hs, double qr, double heat_capacity, double dt_mc,
+                               double dt) {
+    const double phi = exchange_factor_series(hs * dt_mc);
+    const double t_old = t;
+    t = t_old + phi * dt_mc * (qr - hs * (t_old - t_gas));
+    return qr * dt - heat_capacity * (t - t_old);
+}
+
 // Eq. (7) for every particle: temperature (K) advanced in place; gas_temperature (K, per particle: the gas
 // temperature the particle sees), conductance h_p S_p (W/K) and reaction_heat Q_r (W) per particle, one heat
 // capacity m c_p,p (J/K, equal particles); heat_to_gas (J over the step) written per particle. Returns the
@@ -113,14 +123,7 @@ inline double advance_particle_temperatures(std::span<double> temperature,
         // branch-free, vectorised. The same operations as particle_heat_step.
 #pragma omp simd reduction(+ : total)
         for (std::size_t k = 0; k < n; ++k) {
-            const double x = hs[k] * dt_mc;
-            const double phi = exchange_factor_series(x);
-            const double t_old = t[k];
-            const double t_new = t_old + phi * dt_mc * (qr[k] - hs[k] * (t_old - tg[k]));
-            t[k] = t_new;
-            const double q = qr[k] * dt - heat_capacity * (t_new - t_old);
-            out[k] = q;
-            total += q;
+            total += out[k] = series_heat_step(t[k], tg[k], hs[k], qr[k], heat_capacity, dt_mc, dt);
         }
     } else {
         for (std::size_t k = 0; k < n; ++k) {
@@ -181,14 +184,7 @@ inline double advance_particle_temperatures_in_cells(
     if (series) {
 #pragma omp simd reduction(+ : total)
         for (std::size_t k = 0; k < n; ++k) {
-            const double x = hs[k] * dt_mc;
-            const double phi = exchange_factor_series(x);
-            const double t_old = t[k];
-            const double t_new = t_old + phi * dt_mc * (qr[k] - hs[k] * (t_old - tgc[ck[k]]));
-            t[k] = t_new;
-            const double q = qr[k] * dt - heat_capacity * (t_new - t_old);
-            out[k] = q;
-            total += q;
+            total += out[k] = series_heat_step(t[k], tgc[ck[k]], hs[k], qr[k], heat_capacity, dt_mc, dt);
         }
     } else {
         for (std::size_t k = 0; k < n; ++k) {

@@ -75,7 +75,8 @@ std::vector<double> inlet_superficial_velocities(const Case& c, const StaggeredG
                                         c.source, xc, width, grid.width()));
             for (int i = 0; i < grid.nx; ++i) {
                 const double overlap = std::min(hi, (i + 1) * grid.dx) - std::max(lo, i * grid.dx);
-                if (overlap > 0) u[i] += hole_velocity * overlap / grid.dx;
+                // Overlaps of round-off size (a hole's edge on a cell face) open no cell.
+                if (overlap > 1e-9 * grid.dx) u[i] += hole_velocity * overlap / grid.dx;
             }
         }
         return u;

@@ -238,29 +238,21 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
 
     // 1/a_f (wall and distributor faces keep 0: nothing to solve there) and the couplings
     // k_f = eps_f^2 A_f / (a_f h_f) of the pressure-correction equation.
-    {
-        double* ia = inv_a_x_.data();
-        double* kk = k_x_.data();
-        const double* ee = eps_x_.data();
-        const std::size_t n = inv_a_x_.size();
+    auto invert_and_couple = [](std::vector<double>& inv_a, std::vector<double>& k, const std::vector<double>& eps,
+                                double factor) {
+        double* ia = inv_a.data();
+        double* kk = k.data();
+        const double* ee = eps.data();
+        const std::size_t n = inv_a.size();
 #pragma omp simd
         for (std::size_t q = 0; q < n; ++q) {
             ia[q] = ia[q] > 0.0 ? 1.0 / ia[q] : 0.0;
-            kk[q] = ee[q] * ee[q] * ia[q] * kx_factor;
+            kk[q] = ee[q] * ee[q] * ia[q] * factor;
         }
-    }
-    {
-        double* ia = inv_a_y_.data();
-        double* kk = k_y_.data();
-        const double* ee = eps_y_.data();
-        const std::size_t n = inv_a_y_.size();
-#pragma omp simd
-        for (std::size_t q = 0; q < n; ++q) {
-            ia[q] = ia[q] > 0.0 ? 1.0 / ia[q] : 0.0;
-            kk[q] = ee[q] * ee[q] * ia[q] * ky_factor;
-        }
-        for (int i = 0; i < nx; ++i) k_y_[grid_.face_y(i, ny)] *= 2.0;  // outlet: p = 0 at dy/2
-    }
+    };
+    invert_and_couple(inv_a_x_, k_x_, eps_x_, kx_factor);
+    invert_and_couple(inv_a_y_, k_y_, eps_y_, ky_factor);
+    for (int i = 0; i < nx; ++i) k_y_[grid_.face_y(i, ny)] *= 2.0;  // outlet: p = 0 at dy/2
     const int nxp = nx + 1;
     for (int j = 0; j < ny; ++j) {
         const int c0 = nx * j, fx0 = nxp * j;
