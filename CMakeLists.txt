@@ -23,6 +23,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No errno from sqrt/exp (lets loops with them vectorize); no contraction into fused multiply-adds, so the
+# SIMD versions of a kernel (core/simd.hpp) give the same bits as the scalar one.
+add_compile_options(-fno-math-errno -ffp-contract=off)
 if(HOTBED_NATIVE)
   add_compile_options(-march=native)
 endif()

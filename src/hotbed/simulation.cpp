@@ -63,6 +63,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     gas_on_ = c.gas.enabled;
     umf_ = case_wen_yu_umf(c);
     if (!gas_on_) return;
+    dem_.add_gas_force(true);
     // The gas at t = 0: voidage from the packed bed, hydrostatic pressure of a bed carried by the gas, the
     // distributor's flow up each column.
     gas_interval_ = c.gas.step_interval;
@@ -331,20 +332,10 @@ void Simulation::step() {
     auto t1 = clock::now();
     if (gas_on_ && steps_ % gas_interval_ == 0) gas_step();
     auto t2 = clock::now();
-    dem_.compute_forces(particles_);
-    if (gas_on_) {
-        const std::size_t n = particles_.size();
-        for (std::size_t i = 0; i < n; ++i) {
-            particles_.fx[i] += particles_.gas_fx[i];
-            particles_.fy[i] += particles_.gas_fy[i];
-        }
-    }
+    dem_.finish_step(particles_);  // contacts, walls, gravity, the gas force; second half kick
     auto t3 = clock::now();
-    dem_.end_step(particles_);
-    auto t4 = clock::now();
     profile_.seconds[kStageDrift] += std::chrono::duration<double>(t1 - t0).count();
     profile_.seconds[kStageContacts] += std::chrono::duration<double>(t3 - t2).count();
-    profile_.seconds[kStageKick] += std::chrono::duration<double>(t4 - t3).count();
     ++steps_;
     time_ = double(steps_) * dt_;
 }

@@ -29,12 +29,11 @@ enum Stage : int {
     kStageGas,         // SIMPLE
     kStageGasForces,   // gas force on each particle
     kStageEnergy,      // particle and gas energy balances
-    kStageContacts,    // contact forces, walls, gravity
-    kStageKick,        // second half kick
+    kStageContacts,    // contact forces, walls, gravity, the gas force, second half kick
     kStageCount
 };
 inline constexpr std::array<const char*, kStageCount> kStageNames = {"drift+list", "deposit", "gas",
-                                                                     "gas_forces", "energy", "contacts", "kick"};
+                                                                     "gas_forces", "energy", "contacts"};
 
 struct StageProfile {
     std::array<double, kStageCount> seconds{};

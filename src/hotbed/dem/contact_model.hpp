@@ -49,15 +49,15 @@ struct ContactLaw {
     double friction_wall = 0;    // mu against walls
 };
 
-// Tangential force with Coulomb's limit (Eqs. A.6-A.7). Updates the spring xi; returns F_t.
+// Tangential force with Coulomb's limit (Eqs. A.6-A.7). Updates the spring xi; returns F_t. Written without
+// branches (selects), so that the pair loop that inlines it vectorizes.
 inline double tangential_force(double& xi, double v_t, double f_n, double k, double c, double mu, double dt) {
-    xi += v_t * dt;
-    double f_t = -k * xi - c * v_t;
+    const double xi_trial = xi + v_t * dt;
+    const double f_trial = -k * xi_trial - c * v_t;
     const double limit = mu * std::fabs(f_n);
-    if (std::fabs(f_t) > limit) {
-        f_t = std::copysign(limit, f_t);
-        xi = -(f_t + c * v_t) / k;
-    }
+    const bool sliding = std::fabs(f_trial) > limit;
+    const double f_t = sliding ? std::copysign(limit, f_trial) : f_trial;
+    xi = sliding ? -(f_t + c * v_t) / k : xi_trial;
     return f_t;
 }
 

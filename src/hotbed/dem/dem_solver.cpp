@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/simd.hpp"
 #include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
@@ -34,7 +35,9 @@ void DemSolver::initialise(Particles& p) {
     index_of_id_.assign(n, 0);
     // Room for ~8 half-list partners per particle before the first rebuild grows it.
     partner_.reserve(8 * n);
+    pair_row_.reserve(8 * n);
     spring_.reserve(8 * n);
+    near_wall_.assign(n, 0);
     saved_.reserve(4 * n);
     col_start_.assign(n + 1, 0);
     pair_fx_.reserve(8 * n);
@@ -43,6 +46,16 @@ void DemSolver::initialise(Particles& p) {
     col_pair_.reserve(8 * n);
     rebuild(p);
     compute_forces(p);
+}
+
+void DemSolver::mark_wall_candidates() {
+    const std::size_t n = x_built_.size();
+    const double reach = law_.radius + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
+    for (std::size_t i = 0; i < n; ++i) {
+        const double xi = x_built_[i], yi = y_built_[i];
+        near_wall_[i] = std::uint8_t((xi < reach ? 1 << kWallLeft : 0) | (xi > box_.width - reach ? 1 << kWallRight : 0) |
+                                     (yi < reach ? 1 << kWallBottom : 0) | (yi > box_.height - reach ? 1 << kWallTop : 0));
+    }
 }
 
 void DemSolver::bin(const Particles& p) {
@@ -57,22 +70,6 @@ void DemSolver::bin(const Particles& p) {
         ++cell_start_[c + 1];
     }
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-}
-
-bool DemSolver::needs_rebuild(const Particles& p) const {
-    const std::size_t n = p.size();
-    const double limit2 = 0.25 * skin_ * skin_;
-    const double* x = p.x.data();
-    const double* y = p.y.data();
-    const double* x0 = x_built_.data();
-    const double* y0 = y_built_.data();
-    double worst = 0.0;
-#pragma omp parallel for simd num_threads(threads_) schedule(static) reduction(max : worst)
-    for (std::size_t i = 0; i < n; ++i) {
-        const double dx = x[i] - x0[i], dy = y[i] - y0[i];
-        worst = std::max(worst, dx * dx + dy * dy);
-    }
-    return worst > limit2;
 }
 
 void DemSolver::save_history(const Particles& p, std::vector<SavedSpring>& out) const {
@@ -150,6 +147,12 @@ void DemSolver::rebuild(Particles& p) {
     std::copy(p.x.begin(), p.x.end(), x_built_.begin());
     std::copy(p.y.begin(), p.y.end(), y_built_.begin());
     build_transpose();
+    // Particles away from the walls skip the wall law until the next rebuild; their wall springs are zero
+    // (they are not touching a wall now).
+    mark_wall_candidates();
+    for (int wall = 0; wall < kWallCount; ++wall)
+        for (std::size_t i = 0; i < n; ++i)
+            if (!(near_wall_[i] & (1 << wall))) p.wall_spring[wall][i] = 0.0;
     ++rebuild_count_;
     ++stats_.rebuilds;
 }
@@ -162,6 +165,9 @@ void DemSolver::build_transpose() {
     pair_fy_.resize(pairs);
     pair_torque_.resize(pairs);
     col_pair_.resize(pairs);
+    pair_row_.resize(pairs);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::int32_t m = row_start_[i]; m < row_start_[i + 1]; ++m) pair_row_[m] = std::int32_t(i);
     std::fill(col_start_.begin(), col_start_.end(), 0);
     for (std::size_t m = 0; m < pairs; ++m) ++col_start_[partner_[m] + 1];
     for (std::size_t i = 0; i < n; ++i) col_start_[i + 1] += col_start_[i];
@@ -200,6 +206,7 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     stats_.max_overlap = r.f64();
     stats_.rebuilds = r.i32();
     build_transpose();
+    mark_wall_candidates();
 }
 
 std::size_t DemSolver::contact_count() const {
@@ -218,16 +225,22 @@ void DemSolver::begin_step(Particles& p) {
     const double* __restrict fx = p.fx.data();
     const double* __restrict fy = p.fy.data();
     const double* __restrict tq = p.torque.data();
+    const double* __restrict x0 = x_built_.data();
+    const double* __restrict y0 = y_built_.data();
     const double dt = dt_;
-#pragma omp parallel for simd num_threads(threads_) schedule(static)
+    double worst = 0.0;  // largest squared displacement since the list was built
+#pragma omp parallel for simd num_threads(threads_) schedule(static) reduction(max : worst)
     for (std::size_t i = 0; i < n; ++i) {
         vx[i] += h * fx[i] * inv_m;
         vy[i] += h * fy[i] * inv_m;
         w[i] += h * tq[i] * inv_i;
         x[i] += dt * vx[i];
         y[i] += dt * vy[i];
+        const double dx = x[i] - x0[i], dy = y[i] - y0[i];
+        const double moved2 = dx * dx + dy * dy;
+        worst = moved2 > worst ? moved2 : worst;
     }
-    if (needs_rebuild(p)) rebuild(p);
+    if (worst > 0.25 * skin_ * skin_) rebuild(p);
 }
 
 void DemSolver::end_step(Particles& p) {
@@ -247,62 +260,89 @@ void DemSolver::end_step(Particles& p) {
     }
 }
 
-void DemSolver::compute_forces(Particles& p) {
-    const std::size_t n = p.size();
-    const double r = law_.radius, k = law_.stiffness, c = law_.damping_pair, mu = law_.friction_pair;
-    const double cw = law_.damping_wall, muw = law_.friction_wall, dt = dt_;
-    const double contact2 = 4.0 * r * r, weight = law_.mass * gravity_;
+namespace {
+
+struct PairLaw {
+    double radius, stiffness, damping, friction, dt;
+};
+
+// The force of every pair m in [begin, end) of the half list on its row particle i (Eqs. A.5-A.7); pairs
+// not touching get zero force and lose their spring history. Returns the largest overlap. Branch-free, so
+// the loop vectorizes (gathers of the partner's state); see core/simd.hpp for the versions.
+HOTBED_SIMD_CLONES
+double pair_forces(std::size_t begin, std::size_t end, const PairLaw& law, const std::int32_t* __restrict row_of,
+                   const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
+                   const double* __restrict vx, const double* __restrict vy, const double* __restrict w,
+                   double* __restrict spring, double* __restrict pfx, double* __restrict pfy,
+                   double* __restrict ptq) {
+    const double r = law.radius, k = law.stiffness, c = law.damping, mu = law.friction, dt = law.dt;
+    const double contact2 = 4.0 * r * r;
+    double max_overlap = 0.0;
+#pragma omp simd reduction(max : max_overlap)
+    for (std::size_t m = begin; m < end; ++m) {
+        const std::int32_t i = row_of[m], j = partner[m];
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double d2 = dx * dx + dy * dy;
+        const bool touching = d2 < contact2;
+        const double d = std::sqrt(d2), inv_d = 1.0 / d;
+        const double nx = dx * inv_d, ny = dy * inv_d;
+        const double overlap = 2.0 * r - d;
+        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+        const double v_n = dvx * nx + dvy * ny;
+        const double v_t = -dvx * ny + dvy * nx + (w[i] + w[j]) * r;
+        const double f_n = k * overlap + c * v_n;  // Eq. (A.5)
+        double xi = spring[m];
+        const double f_t = tangential_force(xi, v_t, f_n, k, c, mu, dt);  // Eqs. (A.6-A.7)
+        // force on i: -f_n n + f_t t with t = (-ny, nx); torque r f_t on both particles
+        spring[m] = touching ? xi : 0.0;
+        pfx[m] = touching ? -f_n * nx - f_t * ny : 0.0;
+        pfy[m] = touching ? -f_n * ny + f_t * nx : 0.0;
+        ptq[m] = touching ? r * f_t : 0.0;
+        const double o = touching ? overlap : 0.0;
+        max_overlap = o > max_overlap ? o : max_overlap;
+    }
+    return max_overlap;
+}
+
+}  // namespace
+
+void DemSolver::forces(Particles& p, bool kick) {
+    const std::size_t n = p.size(), pairs = partner_.size();
+    const double r = law_.radius, k = law_.stiffness, cw = law_.damping_wall, muw = law_.friction_wall, dt = dt_;
+    const double weight = law_.mass * gravity_;
     const double width = box_.width, height = box_.height;
+    const double h = 0.5 * dt_, inv_m = 1.0 / law_.mass, inv_i = 1.0 / law_.inertia;
+    const PairLaw pair_law{r, k, law_.damping_pair, law_.friction_pair, dt};
+    const bool gas = add_gas_force_;
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
-    const double* __restrict vx = p.vx.data();
-    const double* __restrict vy = p.vy.data();
-    const double* __restrict w = p.omega.data();
+    double* __restrict vx = p.vx.data();
+    double* __restrict vy = p.vy.data();
+    double* __restrict w = p.omega.data();
     double* __restrict fx = p.fx.data();
     double* __restrict fy = p.fy.data();
     double* __restrict tq = p.torque.data();
+    const double* __restrict gfx = p.gas_fx.data();
+    const double* __restrict gfy = p.gas_fy.data();
     const std::int32_t* __restrict row = row_start_.data();
-    const std::int32_t* __restrict partner = partner_.data();
     const std::int32_t* __restrict col = col_start_.data();
     const std::int32_t* __restrict col_pair = col_pair_.data();
-    double* __restrict spring = spring_.data();
-    double* __restrict pfx = pair_fx_.data();
-    double* __restrict pfy = pair_fy_.data();
-    double* __restrict ptq = pair_torque_.data();
+    const std::uint8_t* __restrict near_wall = near_wall_.data();
+    double* pfx = pair_fx_.data();  // written by pass 1, read by pass 2
+    double* pfy = pair_fy_.data();
+    double* ptq = pair_torque_.data();
     double max_overlap = 0.0;
 
 #pragma omp parallel num_threads(threads_) reduction(max : max_overlap)
     {
-        // Pass 1: the force of every pair of the half list, on its row particle i.
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-            const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
-            for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
-                const std::int32_t j = partner[m];
-                const double dx = x[j] - xi, dy = y[j] - yi;
-                const double d2 = dx * dx + dy * dy;
-                if (d2 >= contact2) {
-                    spring[m] = 0.0;
-                    pfx[m] = pfy[m] = ptq[m] = 0.0;
-                    continue;
-                }
-                const double d = std::sqrt(d2), inv_d = 1.0 / d;
-                const double nx = dx * inv_d, ny = dy * inv_d;
-                const double overlap = 2.0 * r - d;
-                max_overlap = std::max(max_overlap, overlap);
-                const double dvx = vxi - vx[j], dvy = vyi - vy[j];
-                const double v_n = dvx * nx + dvy * ny;
-                const double v_t = -dvx * ny + dvy * nx + (wi + w[j]) * r;
-                const double f_n = k * overlap + c * v_n;                              // Eq. (A.5)
-                const double f_t = tangential_force(spring[m], v_t, f_n, k, c, mu, dt);  // Eqs. (A.6-A.7)
-                // force on i: -f_n n + f_t t with t = (-ny, nx); torque r f_t on both particles
-                pfx[m] = -f_n * nx - f_t * ny;
-                pfy[m] = -f_n * ny + f_t * nx;
-                ptq[m] = r * f_t;
-            }
-        }
+        // Pass 1: the pairs, split evenly among the threads (each pair's result does not depend on the split).
+        const std::size_t team = std::size_t(omp_get_num_threads()), me = std::size_t(omp_get_thread_num());
+        const std::size_t begin = pairs * me / team, end = pairs * (me + 1) / team;
+        max_overlap = pair_forces(begin, end, pair_law, pair_row_.data(), partner_.data(), x, y, vx, vy, w,
+                                  spring_.data(), pfx, pfy, ptq);
+#pragma omp barrier
         // Pass 2: each particle sums its pairs in a fixed order, then walls (same law, wall of infinite
-        // mass) and gravity.
+        // mass), gravity, the gas force, and the second half kick.
 #pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i) {
             double fxi = 0.0, fyi = 0.0, tqi = 0.0;
@@ -317,30 +357,42 @@ void DemSolver::compute_forces(Particles& p) {
                 fyi -= pfy[m];
                 tqi += ptq[m];
             }
-            const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
             fyi -= weight;
-            auto wall = [&](int which, double overlap, double nx, double ny) {
-                double& xi_t = p.wall_spring[which][i];
-                if (overlap <= 0.0) {
-                    xi_t = 0.0;
-                    return;
-                }
-                max_overlap = std::max(max_overlap, overlap);
-                const double v_n = vxi * nx + vyi * ny;
-                const double v_t = -vxi * ny + vyi * nx + wi * r;
-                const double f_n = k * overlap + cw * v_n;
-                const double f_t = tangential_force(xi_t, v_t, f_n, k, cw, muw, dt);
-                fxi += -f_n * nx - f_t * ny;
-                fyi += -f_n * ny + f_t * nx;
-                tqi += r * f_t;
-            };
-            wall(kWallLeft, r - xi, -1.0, 0.0);
-            wall(kWallRight, xi + r - width, 1.0, 0.0);
-            wall(kWallBottom, r - yi, 0.0, -1.0);
-            wall(kWallTop, yi + r - height, 0.0, 1.0);
+            if (near_wall[i]) {
+                const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
+                auto wall = [&](int which, double overlap, double nx, double ny) {
+                    if (!(near_wall[i] & (1 << which))) return;
+                    double& xi_t = p.wall_spring[which][i];
+                    if (overlap <= 0.0) {
+                        xi_t = 0.0;
+                        return;
+                    }
+                    max_overlap = std::max(max_overlap, overlap);
+                    const double v_n = vxi * nx + vyi * ny;
+                    const double v_t = -vxi * ny + vyi * nx + wi * r;
+                    const double f_n = k * overlap + cw * v_n;
+                    const double f_t = tangential_force(xi_t, v_t, f_n, k, cw, muw, dt);
+                    fxi += -f_n * nx - f_t * ny;
+                    fyi += -f_n * ny + f_t * nx;
+                    tqi += r * f_t;
+                };
+                wall(kWallLeft, r - xi, -1.0, 0.0);
+                wall(kWallRight, xi + r - width, 1.0, 0.0);
+                wall(kWallBottom, r - yi, 0.0, -1.0);
+                wall(kWallTop, yi + r - height, 0.0, 1.0);
+            }
+            if (gas) {
+                fxi += gfx[i];
+                fyi += gfy[i];
+            }
             fx[i] = fxi;
             fy[i] = fyi;
             tq[i] = tqi;
+            if (kick) {
+                vx[i] += h * fxi * inv_m;
+                vy[i] += h * fyi * inv_m;
+                w[i] += h * tqi * inv_i;
+            }
         }
     }
     stats_.max_overlap = max_overlap;

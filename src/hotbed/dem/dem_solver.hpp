@@ -8,11 +8,20 @@
 // spring history of each pair is kept until some particle has moved more than skin/2; then the particles
 // are re-sorted, the list rebuilt and the history of pairs in contact carried over (by persistent id).
 //
-// Threads, and determinism. Each pair's force is computed once (Newton's third law) and stored per pair;
-// a second pass gives every particle the sum of its pairs' forces in a fixed order (its own row of the
-// half list, then the pairs where it is the partner, through a transposed index). Nothing is written by two
-// threads and the summation order does not depend on the number of threads: results are bit-identical for
-// 1, 2 or N threads.
+// Threads, and determinism. Each pair's force is computed once (Newton's third law) and stored per pair,
+// in one flat loop over the pairs that the compiler vectorizes (branch-free contact law, SIMD versions
+// chosen at load time, core/simd.hpp); a second pass gives every particle the sum of its pairs' forces in a
+// fixed order (its own row of the half list, then the pairs where it is the partner, through a transposed
+// index). Nothing is written by two threads and the summation order does not depend on the number of
+// threads: results are bit-identical for 1, 2 or N threads.
+//
+// Walls. Only particles that were within r + skin of a wall when the list was built can touch it before
+// the next rebuild (none moves more than skin/2 in between); they are flagged at the rebuild, and the
+// others skip the wall law.
+//
+// One step touches every particle array three times: begin_step (half kick, drift and the displacement
+// check in one pass), the pair loop, and finish_step (gather, walls, gravity, the gas force if set, and the
+// second half kick in one pass).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -47,16 +56,20 @@ public:
     // First half of velocity Verlet: half kick with the stored forces, drift; rebuild the list if needed
     // (which may reorder the particles). After this, positions are at the new time.
     void begin_step(Particles& p);
-    // Forces at the new positions: contacts, walls, gravity (overwrites fx, fy, torque).
-    void compute_forces(Particles& p);
-    // Second half kick with the forces now in fx, fy, torque (contacts plus whatever was added).
+    // Forces at the new positions: contacts, walls, gravity, and the gas force p.gas_fx, p.gas_fy if
+    // add_gas_force(true) (overwrites fx, fy, torque).
+    void compute_forces(Particles& p) { forces(p, false); }
+    // Second half kick with the forces now in fx, fy, torque.
     void end_step(Particles& p);
-    // All three, for a particle-only step.
+    // compute_forces and end_step in one pass over the particles.
+    void finish_step(Particles& p) { forces(p, true); }
+    // A particle-only step (plus the gas force, if on).
     void step(Particles& p) {
         begin_step(p);
-        compute_forces(p);
-        end_step(p);
+        finish_step(p);
     }
+    // Include p.gas_fx, p.gas_fy in the total force (the coupled simulation; off by default).
+    void add_gas_force(bool on) { add_gas_force_ = on; }
 
     const DemStepStats& stats() const { return stats_; }
     std::int64_t rebuild_count() const { return rebuild_count_; }
@@ -81,15 +94,17 @@ public:
     void load_state(StateReader& r, const Particles& p);
 
 private:
+    void forces(Particles& p, bool kick);
     void build_transpose();
+    void mark_wall_candidates();
     void rebuild(Particles& p);
-    bool needs_rebuild(const Particles& p) const;
     void bin(const Particles& p);
 
     ContactLaw law_;
     Box box_;
     double dt_, gravity_, skin_, cutoff_;
     int threads_;
+    bool add_gas_force_ = false;
     DemStepStats stats_;
     std::int64_t rebuild_count_ = 0;
 
@@ -98,13 +113,15 @@ private:
     double cell_w_ = 0, cell_h_ = 0;
     std::vector<std::int32_t> cell_start_, cell_cursor_, cell_of_, order_;
     // half list, CSR by particle; spring_ is the tangential history of each pair
-    std::vector<std::int32_t> row_start_, partner_;
+    std::vector<std::int32_t> row_start_, partner_, pair_row_;  // pair_row_[m]: the row particle i of pair m
     std::vector<double> spring_;
     std::vector<double> x_built_, y_built_;
     // per-pair force on the row particle i (j receives -force and the same torque), and the transposed
     // list: for each particle, the pairs in which it is the partner j, in increasing i
     std::vector<double> pair_fx_, pair_fy_, pair_torque_;
     std::vector<std::int32_t> col_start_, col_pair_;
+    // per particle: bit w set if it may touch wall w before the next rebuild
+    std::vector<std::uint8_t> near_wall_;
     // scratch (preallocated)
     std::vector<double> scratch_;
     std::vector<std::int32_t> scratch_int_, index_of_id_, row_count_;

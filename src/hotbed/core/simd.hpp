@@ -1,0 +1,12 @@
+#pragma once
+// Hot kernels are compiled three times, for baseline x86-64 (SSE2), x86-64-v3 (AVX2, FMA) and x86-64-v4
+// (AVX-512), and the loader picks the best one the CPU has (GCC function multi-versioning). The release
+// build stays portable to any x86-64 machine, and -ffp-contract=off (CMakeLists.txt) keeps every version
+// bit-identical: no fused multiply-adds, and IEEE sqrt and division are correctly rounded in every lane.
+// Other compilers and CPUs get the plain function.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(HOTBED_NO_CLONES)
+#define HOTBED_SIMD_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define HOTBED_SIMD_CLONES
+#endif
