@@ -136,3 +136,65 @@ TEST(Integrator, FreeFallMatchesParabola) {
 
 }  // namespace
 }  // namespace hotbed::test
+
+namespace hotbed::test {
+namespace {
+
+// The neighbour list holds exactly the pairs closer than 2 r + skin (brute force over all pairs), also where
+// a tight cluster gives some particles more partners than the list builder's slots (its counting fallback).
+std::size_t brute_force_pairs(const Particles& p, double cutoff) {
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+            pairs += dx * dx + dy * dy < cutoff * cutoff ? 1 : 0;
+        }
+    return pairs;
+}
+
+Particles scattered(std::size_t n, double width, double height, std::uint64_t seed) {
+    Particles p;
+    p.resize(n);
+    std::uint64_t s = seed;
+    auto uniform = [&] {  // SplitMix64
+        s += 0x9E3779B97F4A7C15ULL;
+        std::uint64_t z = s;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        p.x[i] = kDiameter * 0.5 + uniform() * (width - kDiameter);
+        p.y[i] = kDiameter * 0.5 + uniform() * (height - kDiameter);
+        p.id[i] = std::int32_t(i);
+    }
+    return p;
+}
+
+TEST(NeighbourList, HoldsExactlyThePairsWithinTheCutoff) {
+    const double width = 0.02, height = 0.03, skin = 0.25 * kDiameter;
+    Particles p = scattered(400, width, height, 7);
+    DemSolver dem(pp_law(), Box{width, height}, 1e-6, 0.0, skin, 1);
+    dem.initialise(p);
+    const std::size_t expected = brute_force_pairs(p, kDiameter + skin);
+    EXPECT_GT(expected, 100u);
+    EXPECT_EQ(dem.pair_count(), expected);
+}
+
+TEST(NeighbourList, ClusterBeyondTheSlotsFallsBackToCounting) {
+    const double width = 0.02, height = 0.03, skin = 0.25 * kDiameter;
+    Particles p = scattered(200, width, height, 11);
+    // 40 particles within 0.2 d of one point: each has 39 partners, more than any slot count.
+    for (std::size_t i = 0; i < 40; ++i) {
+        p.x[i] = 0.01 + 0.2 * kDiameter * std::cos(0.7 * double(i)) * double(i) / 40.0;
+        p.y[i] = 0.015 + 0.2 * kDiameter * std::sin(0.7 * double(i)) * double(i) / 40.0;
+    }
+    DemSolver dem(pp_law(), Box{width, height}, 1e-6, 0.0, skin, 2);
+    dem.initialise(p);
+    const std::size_t expected = brute_force_pairs(p, kDiameter + skin);
+    EXPECT_GE(expected, 40u * 39u / 2u);
+    EXPECT_EQ(dem.pair_count(), expected);
+}
+
+}  // namespace
+}  // namespace hotbed::test

@@ -28,6 +28,7 @@ void DemSolver::initialise(Particles& p) {
     order_.resize(n);
     row_start_.assign(n + 1, 0);
     row_count_.assign(n, 0);
+    candidates_.assign(n * kCandidates, 0);
     x_built_.assign(n, 0.0);
     y_built_.assign(n, 0.0);
     scratch_.assign(n, 0.0);
@@ -107,40 +108,85 @@ void DemSolver::rebuild(Particles& p) {
     for (std::size_t k = 0; k < n; ++k) scratch_int_[k] = cell_of_[order_[k]];
     std::copy(scratch_int_.begin(), scratch_int_.begin() + n, cell_of_.begin());
 
-    // Half list: scan the own cell (j > i), the right neighbour and the three cells of the row above.
+    // Half list: the partners j > i of the own cell and the right neighbour, and the three cells of the row
+    // above. Sorted row by row, both are contiguous ranges of particles: [i+1, end of the right cell) and
+    // [start of the upper-left cell, end of the upper-right cell). One branch-free pass writes each
+    // particle's partners into kCandidates slots of its own; rows are then packed. A row with more
+    // partners than that (impossible for spheres that barely overlap) falls back to a counting pass.
     const double cut2 = cutoff_ * cutoff_;
-    const double* x = p.x.data();
-    const double* y = p.y.data();
-    auto scan = [&](std::size_t i, auto&& emit) {
-        const int c = cell_of_[i], cx = c % ncx_, cy = c / ncx_;
-        auto visit_cell = [&](int qx, int qy, std::int32_t from) {
-            if (qx < 0 || qx >= ncx_ || qy >= ncy_) return;
-            const int q = qx + ncx_ * qy;
-            for (std::int32_t j = std::max(from, cell_start_[q]); j < cell_start_[q + 1]; ++j) {
-                const double dx = x[j] - x[i], dy = y[j] - y[i];
-                if (dx * dx + dy * dy < cut2) emit(j);
-            }
-        };
-        visit_cell(cx, cy, std::int32_t(i) + 1);
-        visit_cell(cx + 1, cy, 0);
-        visit_cell(cx - 1, cy + 1, 0);
-        visit_cell(cx, cy + 1, 0);
-        visit_cell(cx + 1, cy + 1, 0);
+    const double* __restrict x = p.x.data();
+    const double* __restrict y = p.y.data();
+    const std::int32_t* cell_start = cell_start_.data();
+    const int ncx = ncx_, ncy = ncy_;
+    auto ranges = [&](std::size_t i, std::int32_t range[4]) {
+        const int c = cell_of_[i], cx = c % ncx, cy = c / ncx;
+        range[0] = std::int32_t(i) + 1;
+        range[1] = cell_start[c + (cx + 1 < ncx ? 2 : 1)];
+        if (cy + 1 < ncy) {
+            const int up = c + ncx;
+            range[2] = cell_start[up - (cx > 0 ? 1 : 0)];
+            range[3] = cell_start[up + (cx + 1 < ncx ? 2 : 1)];
+        } else {
+            range[2] = range[3] = 0;
+        }
     };
-#pragma omp parallel for num_threads(threads_) schedule(static)
+    std::int32_t* __restrict slots = candidates_.data();
+    int overflow = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow)
     for (std::size_t i = 0; i < n; ++i) {
+        std::int32_t range[4];
+        ranges(i, range);
+        const double xi = x[i], yi = y[i];
+        std::int32_t* out = slots + i * kCandidates;
         std::int32_t count = 0;
-        scan(i, [&](std::int32_t) { ++count; });
+        bool full = false;
+        for (int r = 0; r < 4 && !full; r += 2)
+            for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
+                const double dx = x[j] - xi, dy = y[j] - yi;
+                out[count] = j;
+                count += dx * dx + dy * dy < cut2 ? 1 : 0;
+                if (count == kCandidates) {
+                    full = true;
+                    break;
+                }
+            }
+        if (full) overflow = 1;
         row_count_[i] = count;
+    }
+    if (overflow) {  // count exactly, then fill (two passes, no slot limit)
+#pragma omp parallel for num_threads(threads_) schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            std::int32_t range[4], count = 0;
+            ranges(i, range);
+            for (int r = 0; r < 4; r += 2)
+                for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
+                    const double dx = x[j] - x[i], dy = y[j] - y[i];
+                    count += dx * dx + dy * dy < cut2 ? 1 : 0;
+                }
+            row_count_[i] = count;
+        }
     }
     row_start_[0] = 0;
     for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] = row_start_[i] + row_count_[i];
     partner_.resize(row_start_[n]);
     spring_.assign(row_start_[n], 0.0);
+    std::int32_t* __restrict partner = partner_.data();
+    const std::int32_t* row_start = row_start_.data();
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-        std::int32_t k = row_start_[i];
-        scan(i, [&](std::int32_t j) { partner_[k++] = j; });
+        std::int32_t k = row_start[i];
+        if (!overflow) {
+            const std::int32_t* in = slots + i * kCandidates;
+            for (std::int32_t q = 0; q < row_count_[i]; ++q) partner[k + q] = in[q];
+            continue;
+        }
+        std::int32_t range[4];
+        ranges(i, range);
+        for (int r = 0; r < 4; r += 2)
+            for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
+                const double dx = x[j] - x[i], dy = y[j] - y[i];
+                if (dx * dx + dy * dy < cut2) partner[k++] = j;
+            }
     }
     restore_history(p, saved_);
 

@@ -122,7 +122,9 @@ private:
     std::vector<std::int32_t> col_start_, col_pair_;
     // per particle: bit w set if it may touch wall w before the next rebuild
     std::vector<std::uint8_t> near_wall_;
-    // scratch (preallocated)
+    // scratch (preallocated); candidates_: kCandidates partner slots per particle for the list build
+    static constexpr std::int32_t kCandidates = 15;
+    std::vector<std::int32_t> candidates_;
     std::vector<double> scratch_;
     std::vector<std::int32_t> scratch_int_, index_of_id_, row_count_;
     std::vector<SavedSpring> saved_;
