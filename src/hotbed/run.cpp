@@ -1,6 +1,7 @@
 #include "hotbed/run.hpp"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -27,6 +28,15 @@
 #include "hotbed/simulation.hpp"
 
 namespace hotbed {
+
+namespace {
+// Peak resident set of this process so far (getrusage reports KiB on Linux), bytes.
+long long peak_resident_bytes() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return (long long)usage.ru_maxrss * 1024;
+}
+}  // namespace
 
 namespace fs = std::filesystem;
 
@@ -350,6 +360,8 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("restarts", (long long)(before.restarts + (options.restart ? 1 : 0)))
         .add("last_checkpoint", last_checkpoint)
         .add("neighbour_list_rebuilds", (long long)sim.dem().rebuild_count())
+        .add("neighbour_pairs", (long long)sim.dem().pair_count())
+        .add("peak_resident_bytes", (long long)peak_resident_bytes())
         .add("final_bed_height", final_obs.bed_height)
         .add("final_kinetic_energy", final_obs.kinetic_energy)
         .add("max_overlap_ratio", worst_overlap / c.particles.diameter)
