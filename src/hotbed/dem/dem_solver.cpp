@@ -106,7 +106,7 @@ void DemSolver::rebuild(Particles& p) {
     for (std::size_t i = 0; i < n; ++i) order_[cell_cursor_[cell_of_[i]]++] = std::int32_t(i);
     p.permute(order_, scratch_, scratch_int_);
     for (std::size_t k = 0; k < n; ++k) scratch_int_[k] = cell_of_[order_[k]];
-    std::copy(scratch_int_.begin(), scratch_int_.begin() + n, cell_of_.begin());
+    cell_of_.swap(scratch_int_);
 
     // Half list: the partners j > i of the own cell and the right neighbour, and the three cells of the row
     // above. Sorted row by row, both are contiguous ranges of particles: [i+1, end of the right cell) and

@@ -16,22 +16,22 @@ void Particles::resize(std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) id[i] = std::int32_t(i);
 }
 
-namespace {
-template <class T, class S>
-void gather(std::vector<T>& a, std::span<const std::int32_t> order, std::span<S> scratch) {
-    const std::size_t n = a.size();
-    for (std::size_t k = 0; k < n; ++k) scratch[k] = S(a[order[k]]);
-    for (std::size_t k = 0; k < n; ++k) a[k] = T(scratch[k]);
-}
-}  // namespace
-
-void Particles::permute(std::span<const std::int32_t> order, std::span<double> scratch,
-                        std::span<std::int32_t> scratch_int) {
-    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass, &polymer_mass})
-        gather(*a, order, scratch);
-    for (auto& w : wall_spring) gather(w, order, scratch);
-    gather(id, order, scratch_int);
-    gather(tracer, order, scratch_int);
+void Particles::permute(std::span<const std::int32_t> order, std::vector<double>& spare,
+                        std::vector<std::int32_t>& spare_int) {
+    const std::size_t n = size();
+    // Gather each array into the spare one and swap them: one pass per array, no copy back.
+    auto gather = [&](auto& a, auto& into) {
+        into.resize(n);
+        for (std::size_t k = 0; k < n; ++k) into[k] = a[order[k]];
+        a.swap(into);
+    };
+    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass,
+                    &polymer_mass})
+        gather(*a, spare);
+    for (auto& w : wall_spring) gather(w, spare);
+    gather(id, spare_int);
+    for (std::size_t k = 0; k < n; ++k) spare_int[k] = tracer[order[k]];
+    for (std::size_t k = 0; k < n; ++k) tracer[k] = std::uint8_t(spare_int[k]);
 }
 
 void Particles::save_state(StateWriter& w) const {
