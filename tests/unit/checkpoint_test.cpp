@@ -77,12 +77,13 @@ TEST(Checkpoint, RefusesCorruptTruncatedAndWrongVersionFiles) {
         }
     }
     std::string version = file;
-    version[8] = 2;
+    const std::uint32_t other = kCheckpointVersion + 1;  // a version this build does not read
+    version[8] = char(other);
     try {
         decode_checkpoint(version, "v.bin");
         ADD_FAILURE();
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("version 2"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("version " + std::to_string(other)), std::string::npos) << e.what();
     }
     EXPECT_THROW(decode_checkpoint(file.substr(0, file.size() - 3), "short.bin"), Error);
     EXPECT_THROW(decode_checkpoint(file.substr(0, 10), "tiny.bin"), Error);

@@ -66,13 +66,14 @@ SimpleSolver::SimpleSolver(const StaggeredGrid& grid, double gas_density, Simple
     if (settings_.preconditioner == PressurePreconditioner::mic0) {
         mic_inv_.assign(nc, 0.0);
     } else {
-        band_.assign(nc * std::size_t(grid.nx + 1), 0.0);
+        band_.assign((nc + std::size_t(grid.nx) + 2) * std::size_t(grid.nx + 1), 0.0);
         band_inv_.assign(nc, 0.0);
         band_width_f_ = (grid.nx + 3) / 4 * 4;
-        band_f_.assign(nc * std::size_t(band_width_f_), 0.0f);
-        upper_f_.assign(nc * std::size_t(band_width_f_), 0.0f);
-        band_inv_f_.assign(nc, 0.0f);
-        work_f_.assign(nc + 2 * std::size_t(band_width_f_), 0.0f);  // leading zeros stay zero
+        const std::size_t rows = (nc + 3) / 4 * 4, panel = rows * std::size_t(band_width_f_ + 4);
+        fwd_f_.assign(panel, 0.0f);
+        bwd_f_.assign(panel, 0.0f);
+        inv_f_.assign(rows, 0.0f);
+        work_f_.assign(rows + 2 * std::size_t(band_width_f_) + 4, 0.0f);  // the padding stays zero
     }
 }
 
@@ -365,48 +366,80 @@ void SimpleSolver::build_mic0() {
     }
 }
 
-// Exact Cholesky A = L L^T in band storage (bandwidth nx): row r holds L(r, r-nx+m), m = 0..nx.
+// Exact Cholesky A = L L^T in column band storage (bandwidth b = nx), right-looking: column c of band_ holds
+// L(c + d, c), d = 0..b. Columns are finished two at a time and then update the b + 1 columns after them
+// together (a rank-2 update: one contiguous pass per column, no reductions, half the loads and stores of
+// column-by-column updates). band_ has b + 2 zero columns past the matrix, so that no loop needs a bound at
+// the matrix's end: rows past n stay exactly 0 (they only ever receive products with zeros). Then the factor
+// is cut into the 4-row panels that apply_preconditioner reads, in single precision.
 void SimpleSolver::factor_frozen() {
     const int b = grid_.nx, n = int(grid_.cell_count());
     const int w = b + 1;
-    double* band = band_.data();
+    double* col = band_.data();
     std::fill(band_.begin(), band_.end(), 0.0);
-    for (int r = 0; r < n; ++r) {
-        band[std::size_t(r) * w + b] = diag_[r];
-        if (r % b != 0) band[std::size_t(r) * w + b - 1] = east_[r - 1];
-        if (r >= b) band[std::size_t(r) * w] = north_[r - b];
+    for (int c = 0; c < n; ++c) {
+        col[std::size_t(c) * w] = diag_[c];
+        if (b > 1) col[std::size_t(c) * w + 1] = east_[c];  // 0 on the last column (wall face)
+        col[std::size_t(c) * w + b] += north_[c];           // 0 on the top row (b == 1: east_ is 0)
     }
-    for (int r = 0; r < n; ++r) {
-        double* lr = band + std::size_t(r) * w;  // lr[k - r + b] = L(r, k)
-        const int k0 = std::max(r - b, 0);
-        for (int c = k0; c <= r; ++c) {
-            const double* lc = band + std::size_t(c) * w;  // lc[k - c + b] = L(c, k)
-            double s = lr[c - r + b];
-            const double* x = lr + (k0 - r + b);
-            const double* y = lc + (k0 - c + b);
-            const int len = c - k0;
-            double acc = 0.0;
-#pragma omp simd reduction(+ : acc)
-            for (int k = 0; k < len; ++k) acc += x[k] * y[k];
-            s -= acc;
-            if (c < r) {
-                lr[c - r + b] = s * band_inv_[c];
-            } else {
-                if (!(s > 0.0)) throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
-                lr[b] = std::sqrt(s);
-                band_inv_[r] = 1.0 / lr[b];
-            }
+    auto finish = [&](int c) {  // column c has received all its updates: L(c, c) and the scaled column
+        double* lc = col + std::size_t(c) * w;
+        const double s = lc[0];
+        if (!(s > 0.0)) throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
+        const double l = std::sqrt(s), inv = 1.0 / l;
+        lc[0] = l;
+        band_inv_[c] = inv;
+#pragma omp simd
+        for (int d = 1; d <= b; ++d) lc[d] *= inv;
+    };
+    int c = 0;
+    for (; c + 1 < n; c += 2) {
+        double* l0 = col + std::size_t(c) * w;
+        double* l1 = l0 + w;
+        finish(c);
+        {  // column c+1 from column c
+            const double f = l0[1];
+#pragma omp simd
+            for (int k = 0; k < b; ++k) l1[k] -= f * l0[1 + k];
         }
+        finish(c + 1);
+        // column c+j, j = 2..b: rows c+j+k get L(c+j+k, c) L(c+j, c) + L(c+j+k, c+1) L(c+j, c+1)
+        for (int j = 2; j <= b; ++j) {
+            double* lj = col + std::size_t(c + j) * w;
+            const double f0 = l0[j], f1 = l1[j - 1];
+            const double* s0 = l0 + j;
+            const double* s1 = l1 + j - 1;
+            const int len = b - j + 1;
+#pragma omp simd
+            for (int k = 0; k < len; ++k) lj[k] -= f0 * s0[k] + f1 * s1[k];
+            lj[len] -= f1 * s1[len];  // row c+1+b: only column c+1 reaches it
+        }
+        col[std::size_t(c + b + 1) * w] -= l1[b] * l1[b];  // column c+b+1, its diagonal
     }
-    const int wp = band_width_f_;
-    for (int r = 0; r < n; ++r) {
-        float* row = band_f_.data() + std::size_t(r) * wp;
-        for (int m = 0; m < wp - b; ++m) row[m] = 0.0f;
-        for (int k = 1; k <= b; ++k) row[wp - k] = float(band[std::size_t(r) * w + b - k]);
-        band_inv_f_[r] = float(band_inv_[r]);
-        float* up = upper_f_.data() + std::size_t(r) * wp;  // up[k-1] = L(r+k, r)
-        for (int k = 1; k <= wp; ++k)
-            up[k - 1] = (k <= b && r + k < n) ? float(band[std::size_t(r + k) * w + b - k]) : 0.0f;
+    if (c < n) finish(c);  // the last column (n odd): nothing after it
+    // Panels of 4 rows r0..r0+3, W + 4 floats per row (W = b rounded up to 4), scaled by 1/L(r, r):
+    //   forward  fwd[i][m] = L(r0+i, r0-W+m) / L(r0+i, r0+i)  (m < W + i, else 0)
+    //   backward bwd[i][m] = L(r0+m, r0+i) / L(r0+i, r0+i)    (m > i, else 0)
+    const int wp = band_width_f_, pw = wp + 4;
+    const int blocks = (n + 3) / 4;
+    std::fill(fwd_f_.begin(), fwd_f_.end(), 0.0f);
+    std::fill(bwd_f_.begin(), bwd_f_.end(), 0.0f);
+    std::fill(inv_f_.begin(), inv_f_.end(), 0.0f);
+    auto lower = [&](int r, int k) {  // L(r, k) for k < r, 0 outside the band
+        return (k >= 0 && r < n && r - k <= b) ? col[std::size_t(k) * w + (r - k)] : 0.0;
+    };
+    for (int q = 0; q < blocks; ++q) {
+        const int r0 = 4 * q;
+        for (int i = 0; i < 4; ++i) {
+            const int r = r0 + i;
+            if (r >= n) continue;
+            const double inv = band_inv_[r];
+            inv_f_[r] = float(inv);
+            float* fr = fwd_f_.data() + (std::size_t(q) * 4 + i) * pw;
+            float* br = bwd_f_.data() + (std::size_t(q) * 4 + i) * pw;
+            for (int m = 0; m < wp + i; ++m) fr[m] = float(lower(r, r0 - wp + m) * inv);
+            for (int m = i + 1; m < pw; ++m) br[m] = float(lower(r0 + m, r) * inv);
+        }
     }
     have_factor_ = true;
     refactor_next_ = false;
@@ -437,48 +470,76 @@ void SimpleSolver::apply_preconditioner(const std::vector<double>& r, std::vecto
         }
         return;
     }
-    // Frozen Cholesky, applied in single precision (a preconditioner; halves the memory traffic).
-    // Forward: row r of band_f_ holds L(r, r-W .. r-1) (W = band width rounded up to 4, zero-padded) and
-    // work_f_ holds y with W leading zeros. Backward: row r of upper_f_ holds L(r+1 .. r+W, r) and work_f_
-    // holds x with W trailing zeros. The 4 newest values enter as scalars (no store-to-load stalls), the rest
-    // as whole 4-wide multiply-adds.
-    const int wp = band_width_f_;
-    const float* inv = band_inv_f_.data();
-    float* y = work_f_.data();  // y[wp + k] = y_k = x_k
-    for (int rr = 0; rr < n; ++rr) {  // L y = r
-        const float* lr = band_f_.data() + std::size_t(rr) * wp;
-        const float* yk = y + rr;  // yk[m] = y_{rr - wp + m}
-        Float4 acc0 = {0.0f, 0.0f, 0.0f, 0.0f}, acc1 = acc0;
-        int q = 0;
-        for (; q + 8 <= wp - 4; q += 8) {
-            acc0 += load4(lr + q) * load4(yk + q);
-            acc1 += load4(lr + q + 4) * load4(yk + q + 4);
+    // Frozen Cholesky, applied in single precision (a preconditioner; halves the memory traffic), 4 rows at
+    // a time: the part of the 4 rows' sums that reaches back before the block (W values, as 4-wide
+    // multiply-adds that do not wait for the block) and then the 4 x 4 triangle in scalars, so that the chain
+    // from one row to the next is one multiply and one subtraction. work_f_ holds y (and then x) with W
+    // leading and W + 4 trailing zeros; rows past n (the last block's padding) stay 0.
+    const int wp = band_width_f_, pw = wp + 4;
+    const int blocks = (n + 3) / 4;
+    const float* inv = inv_f_.data();
+    float* y = work_f_.data() + wp;                           // y[k] = y_k (then x_k), y[-wp .. -1] = 0
+    auto sum4 = [](Float4 a, Float4 b, Float4 c, Float4 d) {  // (sum a, sum b, sum c, sum d)
+        const Float4 ab_lo = __builtin_shufflevector(a, b, 0, 4, 1, 5),
+                     ab_hi = __builtin_shufflevector(a, b, 2, 6, 3, 7);
+        const Float4 cd_lo = __builtin_shufflevector(c, d, 0, 4, 1, 5),
+                     cd_hi = __builtin_shufflevector(c, d, 2, 6, 3, 7);
+        const Float4 ab = ab_lo + ab_hi, cd = cd_lo + cd_hi;  // (a0+a2, b0+b2, a1+a3, b1+b3), same for c, d
+        return __builtin_shufflevector(ab, cd, 0, 1, 4, 5) + __builtin_shufflevector(ab, cd, 2, 3, 6, 7);
+    };
+    for (int q = 0; q < blocks; ++q) {  // L y = r
+        const int r0 = 4 * q;
+        const float* p0 = fwd_f_.data() + std::size_t(q) * 4 * pw;
+        const float* p1 = p0 + pw;
+        const float* p2 = p1 + pw;
+        const float* p3 = p2 + pw;
+        const float* yk = y + r0 - wp;
+        Float4 a0 = {0.0f, 0.0f, 0.0f, 0.0f}, a1 = a0, a2 = a0, a3 = a0;
+        for (int m = 0; m < wp; m += 4) {
+            const Float4 v = load4(yk + m);
+            a0 += load4(p0 + m) * v;
+            a1 += load4(p1 + m) * v;
+            a2 += load4(p2 + m) * v;
+            a3 += load4(p3 + m) * v;
         }
-        if (q < wp - 4) acc0 += load4(lr + q) * load4(yk + q);
-        acc0 += acc1;
-        const int t = wp - 4;
-        const float acc = (acc0[0] + acc0[1]) + (acc0[2] + acc0[3]) + lr[t] * yk[t] + lr[t + 1] * yk[t + 1] +
-                          lr[t + 2] * yk[t + 2] + lr[t + 3] * yk[t + 3];
-        y[wp + rr] = (float(r[rr]) - acc) * inv[rr];
+        Float4 t = sum4(a0, a1, a2, a3);
+        for (int i = 0; i < 4; ++i) t[i] = (r0 + i < n ? float(r[r0 + i]) : 0.0f) * inv[r0 + i] - t[i];
+        const float y0 = t[0];
+        const float y1 = t[1] - p1[wp] * y0;
+        const float y2 = t[2] - p2[wp] * y0 - p2[wp + 1] * y1;
+        const float y3 = t[3] - p3[wp] * y0 - p3[wp + 1] * y1 - p3[wp + 2] * y2;
+        y[r0] = y0;
+        y[r0 + 1] = y1;
+        y[r0 + 2] = y2;
+        y[r0 + 3] = y3;
     }
-    for (int k = n; k < n + wp; ++k) y[wp + k] = 0.0f;
-    for (int rr = n - 1; rr >= 0; --rr) {  // L^T x = y
-        const float* ur = upper_f_.data() + std::size_t(rr) * wp;
-        const float* xk = y + wp + rr + 1;  // xk[m] = x_{rr + 1 + m}
-        Float4 acc0 = {0.0f, 0.0f, 0.0f, 0.0f}, acc1 = acc0;
-        int q = 4;
-        for (; q + 8 <= wp; q += 8) {
-            acc0 += load4(ur + q) * load4(xk + q);
-            acc1 += load4(ur + q + 4) * load4(xk + q + 4);
+    for (int q = blocks - 1; q >= 0; --q) {  // L^T x = y
+        const int r0 = 4 * q;
+        const float* p0 = bwd_f_.data() + std::size_t(q) * 4 * pw;
+        const float* p1 = p0 + pw;
+        const float* p2 = p1 + pw;
+        const float* p3 = p2 + pw;
+        const float* xk = y + r0;  // xk[m] = x_{r0 + m}, m >= 4
+        Float4 a0 = {0.0f, 0.0f, 0.0f, 0.0f}, a1 = a0, a2 = a0, a3 = a0;
+        for (int m = 4; m < pw; m += 4) {
+            const Float4 v = load4(xk + m);
+            a0 += load4(p0 + m) * v;
+            a1 += load4(p1 + m) * v;
+            a2 += load4(p2 + m) * v;
+            a3 += load4(p3 + m) * v;
         }
-        if (q < wp) acc0 += load4(ur + q) * load4(xk + q);
-        acc0 += acc1;
-        const float acc = (acc0[0] + acc0[1]) + (acc0[2] + acc0[3]) + ur[0] * xk[0] + ur[1] * xk[1] +
-                          ur[2] * xk[2] + ur[3] * xk[3];
-        const float x = (y[wp + rr] - acc) * inv[rr];
-        y[wp + rr] = x;
-        z[rr] = x;
+        Float4 t = sum4(a0, a1, a2, a3);
+        for (int i = 0; i < 4; ++i) t[i] = y[r0 + i] * inv[r0 + i] - t[i];
+        const float x3 = t[3];
+        const float x2 = t[2] - p2[3] * x3;
+        const float x1 = t[1] - p1[2] * x2 - p1[3] * x3;
+        const float x0 = t[0] - p0[1] * x1 - p0[2] * x2 - p0[3] * x3;
+        y[r0] = x0;
+        y[r0 + 1] = x1;
+        y[r0 + 2] = x2;
+        y[r0 + 3] = x3;
     }
+    for (int c = 0; c < n; ++c) z[c] = y[c];
 }
 
 // PCG on A p' = -r (r = residual_), p' starting from 0; stops when ||b - A p'||_2 <= abs_tolerance.
@@ -638,9 +699,9 @@ void SimpleSolver::save_state(StateWriter& w) const {
     w.vec(p_previous_);
     w.vec(p_last_);
     w.f64(dt_last_);
-    w.vec(band_f_);
-    w.vec(upper_f_);
-    w.vec(band_inv_f_);
+    w.vec(fwd_f_);
+    w.vec(bwd_f_);
+    w.vec(inv_f_);
     w.boolean(have_factor_);
     w.boolean(refactor_next_);
     w.i32(steps_since_factor_);
@@ -657,10 +718,9 @@ void SimpleSolver::load_state(StateReader& r) {
     r.vec_exact(p_previous_, nc, "the previous pressure");
     r.vec_exact(p_last_, nc, "the last pressure");
     dt_last_ = r.f64();
-    const std::size_t band = band_f_.size();
-    r.vec_exact(band_f_, band, "the pressure factor");
-    r.vec_exact(upper_f_, band, "the pressure factor");
-    r.vec_exact(band_inv_f_, band_inv_f_.size(), "the pressure factor");
+    r.vec_exact(fwd_f_, fwd_f_.size(), "the pressure factor");
+    r.vec_exact(bwd_f_, bwd_f_.size(), "the pressure factor");
+    r.vec_exact(inv_f_, inv_f_.size(), "the pressure factor");
     have_factor_ = r.boolean();
     refactor_next_ = r.boolean();
     steps_since_factor_ = r.i32();

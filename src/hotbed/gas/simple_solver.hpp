@@ -65,7 +65,7 @@ struct SimpleSettings {
     int max_linear_iterations = 500;  // PCG iterations per pressure correction
     PressurePreconditioner preconditioner = PressurePreconditioner::frozen_cholesky;
     int refactor_interval = 200;   // frozen_cholesky: refactor at least every this many steps
-    int refactor_iterations = 3;  // frozen_cholesky: refactor for the next step after a solve took more
+    int refactor_iterations = 4;  // frozen_cholesky: refactor for the next step after a solve took more
     double mic_tau = 0.97;        // mic0: modification parameter (0 = plain IC(0))
     // p* of the first predictor: p^n (false) or p^n + (p^n - p^{n-1}) (true, linear extrapolation in time).
     bool extrapolate_pressure = true;
@@ -148,9 +148,11 @@ private:
     double dt_last_ = 0.0;
     // Preconditioners.
     std::vector<double> mic_inv_;    // MIC(0): 1/e_c
-    std::vector<double> band_;       // frozen Cholesky: row r holds L(r, r-nx .. r), (nx+1) per row
+    std::vector<double> band_;       // frozen Cholesky (scratch): column c holds L(c .. c+nx, c)
     std::vector<double> band_inv_;   // 1/L(r, r)
-    std::vector<float> band_f_, upper_f_, band_inv_f_, work_f_;  // the factor in single precision, as applied
+    // The factor in single precision as applied: 4-row panels (forward, backward) and 1/L(r, r); see
+    // factor_frozen and apply_preconditioner.
+    std::vector<float> fwd_f_, bwd_f_, inv_f_, work_f_;
     int band_width_f_ = 0;                             // nx rounded up to a multiple of 4
     bool have_factor_ = false;
     bool refactor_next_ = true;
