@@ -201,5 +201,37 @@ TEST(GasCoupling, PaperBedCarriesItsBuoyantWeight) {
     EXPECT_NEAR(sum / samples, 276.5, 0.03 * 276.5);
 }
 
+TEST(GasCoupling, CoupledRunIsBitIdenticalForOneAndTwoThreads) {
+    // The whole coupled step (deposit, exchange coefficients, SIMPLE, gas forces, particle and gas energy
+    // with the reaction) on a 3 cm slice of the PP bed: the per-cell sums have a fixed order, so 1 and 2
+    // threads give the same bits, particles and gas alike, after 30 gas steps.
+    Case c = pp_gas_case();
+    c.bed.width = 0.03;
+    c.bed.height = 0.15;
+    c.particles.count = 1200;
+    c.grid.nx = 8;
+    c.grid.ny = 41;
+    c.gas.step_interval = 5;
+    c.reaction.enabled = true;
+    c.initial.settle_time = 0.03;
+    auto run = [&](int threads) {
+        Simulation sim(c, threads);
+        while (sim.gas_steps() < 30) sim.step();
+        std::vector<double> state;
+        const Particles& p = sim.particles();  // in the sort's order: the same in both when all is
+        for (const auto* v :
+             {&p.x, &p.y, &p.vx, &p.vy, &p.gas_fx, &p.gas_fy, &p.temperature, &p.polymer_mass})
+            state.insert(state.end(), v->begin(), v->end());
+        const GasFields& g = sim.gas();
+        for (const auto* f : {&g.voidage, &g.pressure, &g.ux, &g.uy})
+            state.insert(state.end(), f->begin(), f->end());
+        state.insert(state.end(), sim.gas_temperature().begin(), sim.gas_temperature().end());
+        return state;
+    };
+    const std::vector<double> one = run(1), two = run(2);
+    ASSERT_EQ(one.size(), two.size());
+    EXPECT_TRUE(one == two) << "1 and 2 threads differ";
+}
+
 }  // namespace
 }  // namespace hotbed::test

@@ -1,5 +1,6 @@
 #include "hotbed/coupling/gas_particle_coupling.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hotbed/core/constants.hpp"
@@ -11,9 +12,10 @@ GasParticleCoupling::GasParticleCoupling(const StaggeredGrid& grid, const Coupli
     : grid_(grid), props_(props), particle_volume_(kPi * props.diameter * props.diameter * props.diameter / 6.0) {
     const std::size_t cells = grid.cell_count();
     for (auto* a : {&solid_volume_, &solid_vx_, &solid_vy_, &beta_, &drag_vx_, &drag_vy_, &gamma_sum_, &gamma_vx_,
-                    &gamma_vy_, &gas_ux_, &gas_uy_})
+                    &gamma_vy_, &gas_ux_, &gas_uy_, &ergun_share_, &wen_yu_re_, &wen_yu_a_, &wen_yu_b_})
         a->assign(cells, 0.0);
     ergun_.assign(cells, 0);
+    cell_force_.assign(cells, CellForce{});
     shares_.resize(particles);
     coefficient_.resize(particles);
     drag_x_.assign(particles, 0.0);
@@ -28,6 +30,13 @@ void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
 void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFields& fields) {
     const double rho = props_.gas_density, mu = props_.gas_viscosity, d = props_.diameter;
     const double cell_volume = grid_.cell_volume();
+    const double inv_vp = 1.0 / particle_volume_;
+    const double law = props_.drag_law == DragLaw::paper ? 1.0 : 0.0;  // one more 1/eps (drag.hpp)
+    // Per cell: the gas velocity at the centre (Eqs. A.13-A.14), the law, and what the per-share work needs:
+    //   Ergun (A.9, A.15): beta from the cell's slip; a share of volume V_k gets V_k * ergun_share_ (kg/s);
+    //   Wen-Yu (A.10-A.12): gamma per particle = wen_yu_a_ (1 + 0.15 Re^0.687) for Re = wen_yu_re_ |w| < 1000,
+    //   else wen_yu_b_ |w|; the share's coefficient is V_k / V_p times that (wen_yu_particle_coefficient's
+    //   formula with the cell's factors taken out of the per-particle loop).
     for (int j = 0; j < grid_.ny; ++j)
         for (int i = 0; i < grid_.nx; ++i) {
             const int c = grid_.cell(i, j);
@@ -35,46 +44,67 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
             gas_ux_[c] = u.x;
             gas_uy_[c] = u.y;
             const double eps = fields.voidage[c];
-            ergun_[c] = uses_ergun(eps) ? 1 : 0;
-            if (ergun_[c]) {
+            const bool ergun = uses_ergun(eps);
+            ergun_[c] = ergun ? 1 : 0;
+            if (ergun) {
                 const double sx = u.x - solid_vx_[c], sy = u.y - solid_vy_[c];
-                beta_[c] = ergun_beta(eps, std::sqrt(sx * sx + sy * sy), rho, mu, d, props_.drag_law);  // (A.9), (A.15)
+                beta_[c] = ergun_beta(eps, std::sqrt(sx * sx + sy * sy), rho, mu, d,
+                                      props_.drag_law);  // (A.9), (A.15)
                 drag_vx_[c] = solid_vx_[c];
                 drag_vy_[c] = solid_vy_[c];
+                ergun_share_[c] = solid_volume_[c] > 0 ? beta_[c] * cell_volume / solid_volume_[c] : 0.0;
+                wen_yu_re_[c] = wen_yu_a_[c] = wen_yu_b_[c] = 0.0;
+            } else {
+                const double voidage_factor =
+                    (eps == 1.0 ? 1.0 : std::pow(eps, -1.65)) * (law > 0 ? 1.0 / eps : 1.0);
+                ergun_share_[c] = 0.0;
+                wen_yu_re_[c] = rho * eps * d / mu;
+                wen_yu_a_[c] = 3.0 * kPi * mu * d / eps * voidage_factor * inv_vp;
+                wen_yu_b_[c] = 0.125 * kPi * d * d * rho * 0.44 * voidage_factor * inv_vp;
             }
-            gamma_sum_[c] = gamma_vx_[c] = gamma_vy_[c] = 0.0;
         }
     const std::size_t n = p.size();
-    const double inv_vp = 1.0 / particle_volume_;
-    // Per particle and share (parallel: the Wen-Yu law's powers are the cost), then the sums per cell in
+    // Per particle and share, in blocks: the branch-free part first (the Wen-Yu coefficient 0), then the
+    // Wen-Yu shares from a list (their sqrt and pow are the cost). Parallel; the sums per cell follow in
     // particle order (serial, so the result does not depend on the number of threads).
+    const int nb = int((n + kBlock - 1) / kBlock);
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
-    for (std::size_t l = 0; l < n; ++l) {
-        const CellShare& s = shares_[l];
-        for (int k = 0; k < 4; ++k) {
-            const int c = s.cell[k];
-            if (s.volume[k] <= 0.0) {
+    for (int blk = 0; blk < nb; ++blk) {
+        const std::size_t start = std::size_t(blk) * kBlock, end = std::min(n, start + kBlock);
+        int list[4 * kBlock];
+        int count = 0;
+        for (std::size_t l = start; l < end; ++l) {
+            const CellShare& s = shares_[l];
+            for (int k = 0; k < 4; ++k) {
                 coefficient_[l][k] = 0.0;
-            } else if (ergun_[c]) {
-                // the cell's drag beta V (u - v_bar), shared by volume
-                coefficient_[l][k] = solid_volume_[c] > 0 ? beta_[c] * cell_volume * s.volume[k] / solid_volume_[c] : 0.0;
-            } else {
-                const double sx = gas_ux_[c] - p.vx[l], sy = gas_uy_[c] - p.vy[l];
-                const double gamma = wen_yu_particle_coefficient(fields.voidage[c], std::sqrt(sx * sx + sy * sy), rho,
-                                                                 mu, d, props_.drag_law);  // (A.10)-(A.12)
-                coefficient_[l][k] = s.volume[k] * inv_vp * gamma;  // weighted by the part inside the cell
+                list[count] = int(4 * (l - start)) + k;
+                count += int(s.volume[k] > 0.0 && !ergun_[s.cell[k]]);
             }
         }
+        for (int q = 0; q < count; ++q) {
+            const std::size_t l = start + std::size_t(list[q] >> 2);
+            const int k = list[q] & 3;
+            const int c = shares_[l].cell[k];
+            const double sx = gas_ux_[c] - p.vx[l], sy = gas_uy_[c] - p.vy[l];
+            const double slip = std::sqrt(sx * sx + sy * sy);
+            const double re = wen_yu_re_[c] * slip;
+            const double gamma = re < kWenYuReynoldsLimit ? wen_yu_a_[c] * (1.0 + 0.15 * std::pow(re, 0.687))
+                                                          : wen_yu_b_[c] * slip;  // (A.10)-(A.12) / V_p
+            coefficient_[l][k] = shares_[l].volume[k] * gamma;  // weighted by the part inside the cell
+        }
     }
-    for (std::size_t l = 0; l < n; ++l) {
+    std::fill(gamma_sum_.begin(), gamma_sum_.end(), 0.0);
+    std::fill(gamma_vx_.begin(), gamma_vx_.end(), 0.0);
+    std::fill(gamma_vy_.begin(), gamma_vy_.end(), 0.0);
+    for (std::size_t l = 0; l < n; ++l) {  // branch-free: Ergun and empty shares add 0
         const CellShare& s = shares_[l];
+        const double vx = p.vx[l], vy = p.vy[l];
         for (int k = 0; k < 4; ++k) {
             const int c = s.cell[k];
-            if (s.volume[k] <= 0.0 || ergun_[c]) continue;
             const double wg = coefficient_[l][k];
             gamma_sum_[c] += wg;
-            gamma_vx_[c] += wg * p.vx[l];
-            gamma_vy_[c] += wg * p.vy[l];
+            gamma_vx_[c] += wg * vx;
+            gamma_vy_[c] += wg * vy;
         }
     }
     const double inv_v = 1.0 / cell_volume;
@@ -88,39 +118,44 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
 
 CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasFields& fields) {
     const double rho = props_.gas_density;
+    // Per cell, per unit share volume (N/m^3): the Ergun drag ergun_share (u - v_bar) (0 in Wen-Yu cells,
+    // where the share's own coefficient multiplies u - v_l) and Eq. (A.16)'s f / eps.
     for (int j = 0; j < grid_.ny; ++j)
         for (int i = 0; i < grid_.nx; ++i) {
             const int c = grid_.cell(i, j);
             const CellVelocity u = cell_gas_velocity(fields, grid_, i, j);
-            gas_ux_[c] = u.x;
-            gas_uy_[c] = u.y;
+            const double eps = fields.voidage[c];
+            const double fx = beta_[c] * (u.x - drag_vx_[c]), fy = beta_[c] * (u.y - drag_vy_[c]);
+            CellForce& f = cell_force_[c];
+            f.ux = u.x;
+            f.uy = u.y;
+            f.drag_x = ergun_share_[c] * (u.x - solid_vx_[c]);
+            f.drag_y = ergun_share_[c] * (u.y - solid_vy_[c]);
+            f.press_x = fx / eps;
+            f.press_y = fy / eps;
         }
     CouplingTotals totals;
     const std::size_t n = p.size();
     const double buoyancy = particle_volume_ * rho * kGravity;
     double* drag_x_out = drag_x_.data();
     double* drag_y_out = drag_y_.data();
+    const CellForce* cf = cell_force_.data();
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
     for (std::size_t l = 0; l < n; ++l) {
         const CellShare& s = shares_[l];
-        double drag_x = 0, drag_y = 0, press_x = 0, press_y = buoyancy;
-        for (int k = 0; k < 4; ++k) {
-            const double coef = coefficient_[l][k];
-            if (s.volume[k] <= 0.0) continue;
-            const int c = s.cell[k];
-            const double vref_x = ergun_[c] ? solid_vx_[c] : p.vx[l];
-            const double vref_y = ergun_[c] ? solid_vy_[c] : p.vy[l];
-            drag_x += coef * (gas_ux_[c] - vref_x);
-            drag_y += coef * (gas_uy_[c] - vref_y);
+        const double vx = p.vx[l], vy = p.vy[l];
+        double drag_x = 0, drag_y = 0, press_x = 0, press_y = 0;
+        for (int k = 0; k < 4; ++k) {  // empty shares: volume and coefficient 0
+            const CellForce& f = cf[s.cell[k]];
+            const double v = s.volume[k], coef = coefficient_[l][k];
+            drag_x += v * f.drag_x + coef * (f.ux - vx);
+            drag_y += v * f.drag_y + coef * (f.uy - vy);
             // Eq. (A.16): -V_p grad p = V_p (f / eps - rho_g g), f the cell's drag per unit volume
-            const double eps = fields.voidage[c];
-            const double fx = beta_[c] * (gas_ux_[c] - drag_vx_[c]);
-            const double fy = beta_[c] * (gas_uy_[c] - drag_vy_[c]);
-            press_x += s.volume[k] * fx / eps;
-            press_y += s.volume[k] * fy / eps;
+            press_x += v * f.press_x;
+            press_y += v * f.press_y;
         }
         p.gas_fx[l] = drag_x + press_x;
-        p.gas_fy[l] = drag_y + press_y;
+        p.gas_fy[l] = drag_y + (press_y + buoyancy);
         drag_x_out[l] = drag_x;
         drag_y_out[l] = drag_y;
     }

@@ -59,7 +59,7 @@ public:
     std::span<const CellShare> shares() const { return shares_; }
     const StaggeredGrid& grid() const { return grid_; }
 
-private:
+  private:
     StaggeredGrid grid_;
     CouplingProperties props_;
     double particle_volume_;
@@ -68,9 +68,18 @@ private:
     std::vector<double> gamma_sum_, gamma_vx_, gamma_vy_;     // per cell, Wen-Yu sums
     std::vector<double> gas_ux_, gas_uy_;                     // cell-centre gas velocity (A.13-A.14)
     std::vector<unsigned char> ergun_;                        // per cell: Ergun (1) or Wen-Yu (0)
-    std::vector<CellShare> shares_;                           // per particle
-    std::vector<std::array<double, 4>> coefficient_;          // per particle and share, kg/s
-    std::vector<double> drag_x_, drag_y_;                     // per particle, N (for the totals)
+    std::vector<double> ergun_share_;                      // per cell: beta V / V_s (Ergun; kg/m^3/s), else 0
+    std::vector<double> wen_yu_re_, wen_yu_a_, wen_yu_b_;  // per cell: Wen-Yu factors (0 in Ergun cells)
+    struct CellForce {                    // per cell, what particle_forces reads (one cache line's worth)
+        double ux = 0, uy = 0;            // gas velocity at the centre, m/s
+        double drag_x = 0, drag_y = 0;    // Ergun drag per unit share volume, N/m^3 (0 in Wen-Yu cells)
+        double press_x = 0, press_y = 0;  // f / eps of Eq. (A.16), N/m^3
+    };
+    std::vector<CellForce> cell_force_;
+    static constexpr int kBlock = 128;                // particles per block of the exchange loop
+    std::vector<CellShare> shares_;                   // per particle
+    std::vector<std::array<double, 4>> coefficient_;  // per particle and share: Wen-Yu, kg/s (else 0)
+    std::vector<double> drag_x_, drag_y_;             // per particle, N (for the totals)
 };
 
 }  // namespace hotbed
