@@ -68,7 +68,9 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     gas_interval_ = c.gas.step_interval;
     grid_ = StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, slab_depth(c));
     gas_ = GasFields::for_grid(grid_, 1.0);
-    solver_ = std::make_unique<SimpleSolver>(grid_, c.gas.density);
+    SimpleSettings gas_settings;
+    gas_settings.threads = dem_.threads();
+    solver_ = std::make_unique<SimpleSolver>(grid_, c.gas.density, gas_settings);
     CouplingProperties props;
     props.gas_density = c.gas.density;
     props.gas_viscosity = c.gas.viscosity;

@@ -9,6 +9,7 @@
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/core/state_io.hpp"
+#include "hotbed/gas/band_cholesky.hpp"
 
 namespace hotbed {
 
@@ -66,14 +67,15 @@ SimpleSolver::SimpleSolver(const StaggeredGrid& grid, double gas_density, Simple
     if (settings_.preconditioner == PressurePreconditioner::mic0) {
         mic_inv_.assign(nc, 0.0);
     } else {
-        band_.assign((nc + std::size_t(grid.nx) + 2) * std::size_t(grid.nx + 1), 0.0);
-        band_inv_.assign(nc, 0.0);
-        band_width_f_ = (grid.nx + 3) / 4 * 4;
-        const std::size_t rows = (nc + 3) / 4 * 4, panel = rows * std::size_t(band_width_f_ + 4);
-        fwd_f_.assign(panel, 0.0f);
-        bwd_f_.assign(panel, 0.0f);
-        inv_f_.assign(rows, 0.0f);
-        work_f_.assign(rows + 2 * std::size_t(band_width_f_) + 4, 0.0f);  // the padding stays zero
+        // the two parts and the separator row of factor_frozen
+        split_ = grid.ny >= 3;
+        split_row_ = split_ ? grid.ny / 2 : grid.ny;
+        const int nb = grid.nx * split_row_, nt = split_ ? grid.nx * (grid.ny - split_row_ - 1) : 0;
+        bottom_.resize(nb, grid.nx);
+        top_.resize(nt, grid.nx);
+        for (auto* v : {&part_diag_, &part_east_, &part_north_}) v->assign(std::size_t(nb + nt), 0.0);
+        for (auto* v : {&w_bottom_, &w_top_, &schur_}) v->assign(std::size_t(grid.nx) * grid.nx, 0.0);
+        separator_.assign(std::size_t(grid.nx), 0.0);
     }
 }
 
@@ -366,79 +368,84 @@ void SimpleSolver::build_mic0() {
     }
 }
 
-// Exact Cholesky A = L L^T in column band storage (bandwidth b = nx), right-looking: column c of band_ holds
-// L(c + d, c), d = 0..b. Columns are finished two at a time and then update the b + 1 columns after them
-// together (a rank-2 update: one contiguous pass per column, no reductions, half the loads and stores of
-// column-by-column updates). band_ has b + 2 zero columns past the matrix, so that no loop needs a bound at
-// the matrix's end: rows past n stay exactly 0 (they only ever receive products with zeros). Then the factor
-// is cut into the 4-row panels that apply_preconditioner reads, in single precision.
+// The frozen factor in two parts and a separator (one level of nested dissection): the rows below the middle
+// row h (ordered upwards), the rows above it (ordered downwards, so that both parts end next to row h), and
+// row h last. Then L = [L_B 0 0; 0 L_T 0; W_B^T W_T^T L_S], with L_B, L_T the banded factors of the two
+// parts, W = L^{-1} A(part, h), nonzero only in the part's last grid row (an nx x nx block), and L_S the
+// dense Cholesky factor of the Schur complement S = A(h, h) - W_B^T W_B - W_T^T W_T. It is the exact
+// Cholesky factor of the matrix in that order, as the single band was, and the two parts are factored and
+// solved independently (on two threads when there are; the same operations for any number, so the same
+// bits). Grids of fewer than 3 rows keep one part.
 void SimpleSolver::factor_frozen() {
-    const int b = grid_.nx, n = int(grid_.cell_count());
-    const int w = b + 1;
-    double* col = band_.data();
-    std::fill(band_.begin(), band_.end(), 0.0);
-    for (int c = 0; c < n; ++c) {
-        col[std::size_t(c) * w] = diag_[c];
-        if (b > 1) col[std::size_t(c) * w + 1] = east_[c];  // 0 on the last column (wall face)
-        col[std::size_t(c) * w + b] += north_[c];           // 0 on the top row (b == 1: east_ is 0)
-    }
-    auto finish = [&](int c) {  // column c has received all its updates: L(c, c) and the scaled column
-        double* lc = col + std::size_t(c) * w;
-        const double s = lc[0];
-        if (!(s > 0.0)) throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
-        const double l = std::sqrt(s), inv = 1.0 / l;
-        lc[0] = l;
-        band_inv_[c] = inv;
-#pragma omp simd
-        for (int d = 1; d <= b; ++d) lc[d] *= inv;
-    };
-    int c = 0;
-    for (; c + 1 < n; c += 2) {
-        double* l0 = col + std::size_t(c) * w;
-        double* l1 = l0 + w;
-        finish(c);
-        {  // column c+1 from column c
-            const double f = l0[1];
-#pragma omp simd
-            for (int k = 0; k < b; ++k) l1[k] -= f * l0[1 + k];
+    const int nx = grid_.nx;
+    const int nb = bottom_.size();
+    auto factor_part = [&](int part) {
+        BandCholesky& f = part == 0 ? bottom_ : top_;
+        const int n = f.size();
+        if (n == 0) return;
+        double* dg = part == 0 ? part_diag_.data() : part_diag_.data() + nb;
+        double* ea = part == 0 ? part_east_.data() : part_east_.data() + nb;
+        double* no = part == 0 ? part_north_.data() : part_north_.data() + nb;
+        for (int l = 0; l < n; ++l) {
+            const int c = part_cell(part, l);
+            dg[l] = diag_[c];
+            ea[l] = east_[c];
+            // the coupling to the next row of the part: north_ of this row (bottom) or of the row below (top)
+            no[l] = l + nx >= n ? 0.0 : part == 0 ? north_[c] : north_[c - nx];
         }
-        finish(c + 1);
-        // column c+j, j = 2..b: rows c+j+k get L(c+j+k, c) L(c+j, c) + L(c+j+k, c+1) L(c+j, c+1)
-        for (int j = 2; j <= b; ++j) {
-            double* lj = col + std::size_t(c + j) * w;
-            const double f0 = l0[j], f1 = l1[j - 1];
-            const double* s0 = l0 + j;
-            const double* s1 = l1 + j - 1;
-            const int len = b - j + 1;
-#pragma omp simd
-            for (int k = 0; k < len; ++k) lj[k] -= f0 * s0[k] + f1 * s1[k];
-            lj[len] -= f1 * s1[len];  // row c+1+b: only column c+1 reaches it
-        }
-        col[std::size_t(c + b + 1) * w] -= l1[b] * l1[b];  // column c+b+1, its diagonal
-    }
-    if (c < n) finish(c);  // the last column (n odd): nothing after it
-    // Panels of 4 rows r0..r0+3, W + 4 floats per row (W = b rounded up to 4), scaled by 1/L(r, r):
-    //   forward  fwd[i][m] = L(r0+i, r0-W+m) / L(r0+i, r0+i)  (m < W + i, else 0)
-    //   backward bwd[i][m] = L(r0+m, r0+i) / L(r0+i, r0+i)    (m > i, else 0)
-    const int wp = band_width_f_, pw = wp + 4;
-    const int blocks = (n + 3) / 4;
-    std::fill(fwd_f_.begin(), fwd_f_.end(), 0.0f);
-    std::fill(bwd_f_.begin(), bwd_f_.end(), 0.0f);
-    std::fill(inv_f_.begin(), inv_f_.end(), 0.0f);
-    auto lower = [&](int r, int k) {  // L(r, k) for k < r, 0 outside the band
-        return (k >= 0 && r < n && r - k <= b) ? col[std::size_t(k) * w + (r - k)] : 0.0;
+        f.factor(dg, ea, no);
     };
-    for (int q = 0; q < blocks; ++q) {
-        const int r0 = 4 * q;
-        for (int i = 0; i < 4; ++i) {
-            const int r = r0 + i;
-            if (r >= n) continue;
-            const double inv = band_inv_[r];
-            inv_f_[r] = float(inv);
-            float* fr = fwd_f_.data() + (std::size_t(q) * 4 + i) * pw;
-            float* br = bwd_f_.data() + (std::size_t(q) * 4 + i) * pw;
-            for (int m = 0; m < wp + i; ++m) fr[m] = float(lower(r, r0 - wp + m) * inv);
-            for (int m = i + 1; m < pw; ++m) br[m] = float(lower(r0 + m, r) * inv);
+    bool failed[2] = {false, false};  // no exception may leave the parallel loop
+#pragma omp parallel for schedule(static) num_threads(settings_.threads)
+    for (int part = 0; part < 2; ++part) {
+        try {
+            factor_part(part);
+        } catch (const Error&) {
+            failed[part] = true;
+        }
+    }
+    if (failed[0] || failed[1])
+        throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
+    if (split_) {
+        // W of each part: L_last w_i = A(part, h) e_i on the part's last nx rows (lower triangular block).
+        auto coupling = [&](const BandCholesky& f, int first_cell_of_h_coupling_row, bool bottom,
+                            std::vector<double>& wm) {
+            const int n = f.size(), base = n - nx;
+            for (int i = 0; i < nx; ++i) {
+                const double v = bottom ? north_[first_cell_of_h_coupling_row + i] : north_[h_row_cell(i)];
+                for (int a = 0; a < nx; ++a) {
+                    double s = a == i ? v : 0.0;
+                    for (int k = i; k < a; ++k) s -= f.lower(base + a, base + k) * wm[std::size_t(k) * nx + i];
+                    wm[std::size_t(a) * nx + i] = a < i ? 0.0 : s / f.lower(base + a, base + a);
+                }
+            }
+        };
+        coupling(bottom_, h_row_cell(0) - nx, true, w_bottom_);
+        coupling(top_, 0, false, w_top_);
+        // S = A(h, h) - W_B^T W_B - W_T^T W_T, then its dense Cholesky factor (lower, row-major).
+        for (int i = 0; i < nx; ++i)
+            for (int k = 0; k <= i; ++k) {
+                const int ci = h_row_cell(i);
+                double s = k == i ? diag_[ci] : k + 1 == i ? east_[ci - 1] : 0.0;
+                for (int a = 0; a < nx; ++a)
+                    s -= w_bottom_[std::size_t(a) * nx + i] * w_bottom_[std::size_t(a) * nx + k] +
+                         w_top_[std::size_t(a) * nx + i] * w_top_[std::size_t(a) * nx + k];
+                schur_[std::size_t(i) * nx + k] = s;
+            }
+        for (int i = 0; i < nx; ++i) {
+            double* li = schur_.data() + std::size_t(i) * nx;
+            for (int k = 0; k <= i; ++k) {
+                const double* lk = schur_.data() + std::size_t(k) * nx;
+                double s = li[k];
+                for (int m = 0; m < k; ++m) s -= li[m] * lk[m];
+                if (k < i) {
+                    li[k] = s / lk[k];
+                } else {
+                    if (!(s > 0.0))
+                        throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
+                    li[i] = std::sqrt(s);
+                }
+            }
         }
     }
     have_factor_ = true;
@@ -470,76 +477,54 @@ void SimpleSolver::apply_preconditioner(const std::vector<double>& r, std::vecto
         }
         return;
     }
-    // Frozen Cholesky, applied in single precision (a preconditioner; halves the memory traffic), 4 rows at
-    // a time: the part of the 4 rows' sums that reaches back before the block (W values, as 4-wide
-    // multiply-adds that do not wait for the block) and then the 4 x 4 triangle in scalars, so that the chain
-    // from one row to the next is one multiply and one subtraction. work_f_ holds y (and then x) with W
-    // leading and W + 4 trailing zeros; rows past n (the last block's padding) stay 0.
-    const int wp = band_width_f_, pw = wp + 4;
-    const int blocks = (n + 3) / 4;
-    const float* inv = inv_f_.data();
-    float* y = work_f_.data() + wp;                           // y[k] = y_k (then x_k), y[-wp .. -1] = 0
-    auto sum4 = [](Float4 a, Float4 b, Float4 c, Float4 d) {  // (sum a, sum b, sum c, sum d)
-        const Float4 ab_lo = __builtin_shufflevector(a, b, 0, 4, 1, 5),
-                     ab_hi = __builtin_shufflevector(a, b, 2, 6, 3, 7);
-        const Float4 cd_lo = __builtin_shufflevector(c, d, 0, 4, 1, 5),
-                     cd_hi = __builtin_shufflevector(c, d, 2, 6, 3, 7);
-        const Float4 ab = ab_lo + ab_hi, cd = cd_lo + cd_hi;  // (a0+a2, b0+b2, a1+a3, b1+b3), same for c, d
-        return __builtin_shufflevector(ab, cd, 0, 1, 4, 5) + __builtin_shufflevector(ab, cd, 2, 3, 6, 7);
-    };
-    for (int q = 0; q < blocks; ++q) {  // L y = r
-        const int r0 = 4 * q;
-        const float* p0 = fwd_f_.data() + std::size_t(q) * 4 * pw;
-        const float* p1 = p0 + pw;
-        const float* p2 = p1 + pw;
-        const float* p3 = p2 + pw;
-        const float* yk = y + r0 - wp;
-        Float4 a0 = {0.0f, 0.0f, 0.0f, 0.0f}, a1 = a0, a2 = a0, a3 = a0;
-        for (int m = 0; m < wp; m += 4) {
-            const Float4 v = load4(yk + m);
-            a0 += load4(p0 + m) * v;
-            a1 += load4(p1 + m) * v;
-            a2 += load4(p2 + m) * v;
-            a3 += load4(p3 + m) * v;
-        }
-        Float4 t = sum4(a0, a1, a2, a3);
-        for (int i = 0; i < 4; ++i) t[i] = (r0 + i < n ? float(r[r0 + i]) : 0.0f) * inv[r0 + i] - t[i];
-        const float y0 = t[0];
-        const float y1 = t[1] - p1[wp] * y0;
-        const float y2 = t[2] - p2[wp] * y0 - p2[wp + 1] * y1;
-        const float y3 = t[3] - p3[wp] * y0 - p3[wp + 1] * y1 - p3[wp + 2] * y2;
-        y[r0] = y0;
-        y[r0 + 1] = y1;
-        y[r0 + 2] = y2;
-        y[r0 + 3] = y3;
+    // Frozen Cholesky (see factor_frozen), the parts in single precision (a preconditioner; halves the
+    // memory traffic), the separator in double.
+    const int threads = split_ ? settings_.threads : 1;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int part = 0; part < 2; ++part) {
+        BandCholesky& f = part == 0 ? bottom_ : top_;
+        float* y = f.work();
+        for (int l = 0; l < f.size(); ++l) y[l] = float(r[part_cell(part, l)]);
+        f.forward();
     }
-    for (int q = blocks - 1; q >= 0; --q) {  // L^T x = y
-        const int r0 = 4 * q;
-        const float* p0 = bwd_f_.data() + std::size_t(q) * 4 * pw;
-        const float* p1 = p0 + pw;
-        const float* p2 = p1 + pw;
-        const float* p3 = p2 + pw;
-        const float* xk = y + r0;  // xk[m] = x_{r0 + m}, m >= 4
-        Float4 a0 = {0.0f, 0.0f, 0.0f, 0.0f}, a1 = a0, a2 = a0, a3 = a0;
-        for (int m = 4; m < pw; m += 4) {
-            const Float4 v = load4(xk + m);
-            a0 += load4(p0 + m) * v;
-            a1 += load4(p1 + m) * v;
-            a2 += load4(p2 + m) * v;
-            a3 += load4(p3 + m) * v;
+    if (split_) {
+        const int nb = bottom_.size(), nt = top_.size();
+        const float* yb = bottom_.work() + (nb - nx);
+        const float* yt = top_.work() + (nt - nx);
+        double* s = separator_.data();
+        for (int i = 0; i < nx; ++i) {  // L_S y_S = r_S - W_B^T y_B - W_T^T y_T
+            double t = r[h_row_cell(i)];
+            for (int a = 0; a < nx; ++a)
+                t -= w_bottom_[std::size_t(a) * nx + i] * yb[a] + w_top_[std::size_t(a) * nx + i] * yt[a];
+            const double* li = schur_.data() + std::size_t(i) * nx;
+            for (int k = 0; k < i; ++k) t -= li[k] * s[k];
+            s[i] = t / li[i];
         }
-        Float4 t = sum4(a0, a1, a2, a3);
-        for (int i = 0; i < 4; ++i) t[i] = y[r0 + i] * inv[r0 + i] - t[i];
-        const float x3 = t[3];
-        const float x2 = t[2] - p2[3] * x3;
-        const float x1 = t[1] - p1[2] * x2 - p1[3] * x3;
-        const float x0 = t[0] - p0[1] * x1 - p0[2] * x2 - p0[3] * x3;
-        y[r0] = x0;
-        y[r0 + 1] = x1;
-        y[r0 + 2] = x2;
-        y[r0 + 3] = x3;
+        for (int i = nx - 1; i >= 0; --i) {  // L_S^T x_S = y_S
+            double t = s[i];
+            for (int k = i + 1; k < nx; ++k) t -= schur_[std::size_t(k) * nx + i] * s[k];
+            s[i] = t / schur_[std::size_t(i) * nx + i];
+        }
+        float* xb = bottom_.work() + (nb - nx);
+        float* xt = top_.work() + (nt - nx);
+        for (int a = 0; a < nx; ++a) {  // y_part -= W x_S on the part's last row
+            double tb = 0.0, tt = 0.0;
+            for (int i = 0; i < nx; ++i) {
+                tb += w_bottom_[std::size_t(a) * nx + i] * s[i];
+                tt += w_top_[std::size_t(a) * nx + i] * s[i];
+            }
+            xb[a] = float(double(xb[a]) - tb);
+            xt[a] = float(double(xt[a]) - tt);
+        }
+        for (int i = 0; i < nx; ++i) z[h_row_cell(i)] = s[i];
     }
-    for (int c = 0; c < n; ++c) z[c] = y[c];
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int part = 0; part < 2; ++part) {
+        BandCholesky& f = part == 0 ? bottom_ : top_;
+        f.backward();
+        const float* x = f.work();
+        for (int l = 0; l < f.size(); ++l) z[part_cell(part, l)] = x[l];
+    }
 }
 
 // PCG on A p' = -r (r = residual_), p' starting from 0; stops when ||b - A p'||_2 <= abs_tolerance.
@@ -699,9 +684,11 @@ void SimpleSolver::save_state(StateWriter& w) const {
     w.vec(p_previous_);
     w.vec(p_last_);
     w.f64(dt_last_);
-    w.vec(fwd_f_);
-    w.vec(bwd_f_);
-    w.vec(inv_f_);
+    bottom_.save_state(w);
+    top_.save_state(w);
+    w.vec(w_bottom_);
+    w.vec(w_top_);
+    w.vec(schur_);
     w.boolean(have_factor_);
     w.boolean(refactor_next_);
     w.i32(steps_since_factor_);
@@ -718,9 +705,11 @@ void SimpleSolver::load_state(StateReader& r) {
     r.vec_exact(p_previous_, nc, "the previous pressure");
     r.vec_exact(p_last_, nc, "the last pressure");
     dt_last_ = r.f64();
-    r.vec_exact(fwd_f_, fwd_f_.size(), "the pressure factor");
-    r.vec_exact(bwd_f_, bwd_f_.size(), "the pressure factor");
-    r.vec_exact(inv_f_, inv_f_.size(), "the pressure factor");
+    bottom_.load_state(r);
+    top_.load_state(r);
+    r.vec_exact(w_bottom_, w_bottom_.size(), "the pressure factor");
+    r.vec_exact(w_top_, w_top_.size(), "the pressure factor");
+    r.vec_exact(schur_, schur_.size(), "the pressure factor");
     have_factor_ = r.boolean();
     refactor_next_ = r.boolean();
     steps_since_factor_ = r.i32();

@@ -44,6 +44,7 @@
 #include <span>
 #include <vector>
 
+#include "hotbed/gas/band_cholesky.hpp"
 #include "hotbed/gas/gas_state.hpp"
 #include "hotbed/gas/staggered_grid.hpp"
 
@@ -69,6 +70,7 @@ struct SimpleSettings {
     double mic_tau = 0.97;        // mic0: modification parameter (0 = plain IC(0))
     // p* of the first predictor: p^n (false) or p^n + (p^n - p^{n-1}) (true, linear extrapolation in time).
     bool extrapolate_pressure = true;
+    int threads = 1;  // OpenMP threads of the frozen factor's two parts (results do not depend on it)
 };
 
 struct GasStepReport {
@@ -148,12 +150,20 @@ private:
     double dt_last_ = 0.0;
     // Preconditioners.
     std::vector<double> mic_inv_;    // MIC(0): 1/e_c
-    std::vector<double> band_;       // frozen Cholesky (scratch): column c holds L(c .. c+nx, c)
-    std::vector<double> band_inv_;   // 1/L(r, r)
-    // The factor in single precision as applied: 4-row panels (forward, backward) and 1/L(r, r); see
-    // factor_frozen and apply_preconditioner.
-    std::vector<float> fwd_f_, bwd_f_, inv_f_, work_f_;
-    int band_width_f_ = 0;                             // nx rounded up to a multiple of 4
+    // Frozen Cholesky (factor_frozen): the rows below split_row_ (bottom_, ordered upwards), the rows
+    // above it (top_, ordered downwards), the separator row split_row_ last.
+    bool split_ = false;
+    int split_row_ = 0;
+    BandCholesky bottom_, top_;
+    std::vector<double> part_diag_, part_east_, part_north_;  // the parts' matrices in their order
+    std::vector<double> w_bottom_, w_top_;  // W[a][i]: L^{-1} A(part, separator) on the part's last row
+    std::vector<double> schur_;             // L_S, row-major lower triangle
+    std::vector<double> separator_;         // y_S, then x_S
+    // Cell of position l in part 0 (bottom) or 1 (top); cell i of the separator row.
+    int part_cell(int part, int l) const {
+        return part == 0 ? l : l % grid_.nx + grid_.nx * (grid_.ny - 1 - l / grid_.nx);
+    }
+    int h_row_cell(int i) const { return i + grid_.nx * split_row_; }
     bool have_factor_ = false;
     bool refactor_next_ = true;
     int steps_since_factor_ = 0;
