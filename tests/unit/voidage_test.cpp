@@ -288,6 +288,49 @@ TEST(DepositSolids, ConservesVolumeAndKeepsSharesNonNegative) {
     EXPECT_NEAR(py, qy, 1e-12 * n * kParticleVolume);
 }
 
+TEST(DepositSolids, ChunkedMatchesSerialAndIsTheSameOnOneAndTwoThreads) {
+    // The coupling's deposit: particles in fixed chunks, per-cell sums in chunk order. Particles sorted by
+    // row as the DEM leaves them, and a few out of order (moved since the sort), so chunks overlap in rows.
+    std::mt19937_64 rng(7);
+    const std::size_t n = 9000;
+    std::uniform_real_distribution<double> ux(kRadius, kGrid.width() - kRadius);
+    std::uniform_real_distribution<double> uy(kRadius, 0.15);
+    std::normal_distribution<double> uv(0.0, 0.3);
+    std::vector<double> y(n);
+    for (double& v : y) v = uy(rng);
+    std::sort(y.begin(), y.end());
+    for (std::size_t p = 0; p < n; p += 97) y[p] = uy(rng);
+    std::vector<double> x(n), vx(n), vy(n);
+    for (std::size_t p = 0; p < n; ++p) {
+        x[p] = ux(rng);
+        vx[p] = uv(rng);
+        vy[p] = uv(rng);
+    }
+    const std::size_t nc = kGrid.cell_count();
+    std::vector<double> volume(nc), svx(nc), svy(nc);
+    std::vector<CellShare> shares(n);
+    deposit_solids(x, y, vx, vy, kRadius, kGrid, volume, svx, svy, shares);
+    ChunkedCellSums sums(n, kGrid);
+    std::vector<double> volume1(nc), svx1(nc), svy1(nc), volume2(nc), svx2(nc), svy2(nc);
+    std::vector<CellShare> shares1(n), shares2(n);
+    for (int pass = 0; pass < 2; ++pass) {  // twice: the chunk arrays must be left zero
+        deposit_solids(x, y, vx, vy, kRadius, kGrid, volume1, svx1, svy1, shares1, sums, 1);
+        deposit_solids(x, y, vx, vy, kRadius, kGrid, volume2, svx2, svy2, shares2, sums, 2);
+        EXPECT_TRUE(volume1 == volume2 && svx1 == svx2 && svy1 == svy2);
+        for (std::size_t c = 0; c < nc; ++c) {
+            EXPECT_NEAR(volume1[c], volume[c], 1e-14 * kParticleVolume);
+            EXPECT_NEAR(svx1[c], svx[c], 1e-12);
+            EXPECT_NEAR(svy1[c], svy[c], 1e-12);
+        }
+        for (std::size_t p = 0; p < n; ++p)
+            for (int k = 0; k < 4; ++k) {
+                EXPECT_EQ(shares1[p].cell[k], shares[p].cell[k]);
+                EXPECT_EQ(shares1[p].volume[k], shares[p].volume[k]);
+                EXPECT_EQ(shares2[p].volume[k], shares[p].volume[k]);
+            }
+    }
+}
+
 TEST(DepositSolids, UniformVelocityIsTheCellMean) {
     std::mt19937_64 rng(3);
     const std::size_t n = 5000;

@@ -17,13 +17,15 @@ GasParticleCoupling::GasParticleCoupling(const StaggeredGrid& grid, const Coupli
     ergun_.assign(cells, 0);
     cell_force_.assign(cells, CellForce{});
     shares_.resize(particles);
+    sums_ = ChunkedCellSums(particles, grid);
     coefficient_.resize(particles);
     drag_x_.assign(particles, 0.0);
     drag_y_.assign(particles, 0.0);
 }
 
 void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
-    deposit_solids(p.x, p.y, p.vx, p.vy, 0.5 * props_.diameter, grid_, solid_volume_, solid_vx_, solid_vy_, shares_);
+    deposit_solids(p.x, p.y, p.vx, p.vy, 0.5 * props_.diameter, grid_, solid_volume_, solid_vx_, solid_vy_, shares_,
+                   sums_, props_.threads);
     voidage_from_solids(solid_volume_, grid_, fields.voidage, props_.min_voidage);
 }
 
@@ -65,48 +67,58 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
         }
     const std::size_t n = p.size();
     // Per particle and share, in blocks: the branch-free part first (the Wen-Yu coefficient 0), then the
-    // Wen-Yu shares from a list (their sqrt and pow are the cost). Parallel; the sums per cell follow in
-    // particle order (serial, so the result does not depend on the number of threads).
-    const int nb = int((n + kBlock - 1) / kBlock);
+    // Wen-Yu shares from a list (their sqrt and pow are the cost); then the block's Wen-Yu sums into its
+    // chunk's cell arrays (Ergun and empty shares add 0). Chunks of sums_ in parallel, added per cell in
+    // chunk order: the result does not depend on the number of threads.
+    const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
+    const int nx = grid_.nx;
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
-    for (int blk = 0; blk < nb; ++blk) {
-        const std::size_t start = std::size_t(blk) * kBlock, end = std::min(n, start + kBlock);
-        int list[4 * kBlock];
-        int count = 0;
-        for (std::size_t l = start; l < end; ++l) {
-            const CellShare& s = shares_[l];
-            for (int k = 0; k < 4; ++k) {
-                coefficient_[l][k] = 0.0;
-                list[count] = int(4 * (l - start)) + k;
-                count += int(s.volume[k] > 0.0 && !ergun_[s.cell[k]]);
+    for (int chunk = 0; chunk < nk; ++chunk) {
+        const std::size_t chunk_begin = std::size_t(chunk) * ChunkedCellSums::kChunk;
+        const std::size_t chunk_end = std::min(n, chunk_begin + ChunkedCellSums::kChunk);
+        double* sums = sums_.chunk(std::size_t(chunk));
+        int lo = grid_.ny, hi = -1;
+        for (std::size_t start = chunk_begin; start < chunk_end; start += kBlock) {
+            const std::size_t end = std::min(chunk_end, start + kBlock);
+            int list[4 * kBlock];
+            int count = 0;
+            for (std::size_t l = start; l < end; ++l) {
+                const CellShare& s = shares_[l];
+                for (int k = 0; k < 4; ++k) {
+                    coefficient_[l][k] = 0.0;
+                    list[count] = int(4 * (l - start)) + k;
+                    count += int(s.volume[k] > 0.0 && !ergun_[s.cell[k]]);
+                }
+            }
+            for (int q = 0; q < count; ++q) {
+                const std::size_t l = start + std::size_t(list[q] >> 2);
+                const int k = list[q] & 3;
+                const int c = shares_[l].cell[k];
+                const double sx = gas_ux_[c] - p.vx[l], sy = gas_uy_[c] - p.vy[l];
+                const double slip = std::sqrt(sx * sx + sy * sy);
+                const double re = wen_yu_re_[c] * slip;
+                const double gamma = re < kWenYuReynoldsLimit
+                                         ? wen_yu_a_[c] * (1.0 + 0.15 * std::pow(re, 0.687))
+                                         : wen_yu_b_[c] * slip;     // (A.10)-(A.12) / V_p
+                coefficient_[l][k] = shares_[l].volume[k] * gamma;  // weighted by the part inside the cell
+            }
+            for (std::size_t l = start; l < end; ++l) {
+                const CellShare& s = shares_[l];
+                const double vx = p.vx[l], vy = p.vy[l];
+                for (int k = 0; k < 4; ++k) {
+                    double* b = sums + 3 * std::size_t(s.cell[k]);
+                    const double wg = coefficient_[l][k];
+                    b[0] += wg;
+                    b[1] += wg * vx;
+                    b[2] += wg * vy;
+                }
+                lo = std::min(lo, s.cell[0] / nx);  // cell[0] is the lowest of the four, cell[3] the highest
+                hi = std::max(hi, s.cell[3] / nx);
             }
         }
-        for (int q = 0; q < count; ++q) {
-            const std::size_t l = start + std::size_t(list[q] >> 2);
-            const int k = list[q] & 3;
-            const int c = shares_[l].cell[k];
-            const double sx = gas_ux_[c] - p.vx[l], sy = gas_uy_[c] - p.vy[l];
-            const double slip = std::sqrt(sx * sx + sy * sy);
-            const double re = wen_yu_re_[c] * slip;
-            const double gamma = re < kWenYuReynoldsLimit ? wen_yu_a_[c] * (1.0 + 0.15 * std::pow(re, 0.687))
-                                                          : wen_yu_b_[c] * slip;  // (A.10)-(A.12) / V_p
-            coefficient_[l][k] = shares_[l].volume[k] * gamma;  // weighted by the part inside the cell
-        }
+        sums_.rows_used(std::size_t(chunk), lo, hi);
     }
-    std::fill(gamma_sum_.begin(), gamma_sum_.end(), 0.0);
-    std::fill(gamma_vx_.begin(), gamma_vx_.end(), 0.0);
-    std::fill(gamma_vy_.begin(), gamma_vy_.end(), 0.0);
-    for (std::size_t l = 0; l < n; ++l) {  // branch-free: Ergun and empty shares add 0
-        const CellShare& s = shares_[l];
-        const double vx = p.vx[l], vy = p.vy[l];
-        for (int k = 0; k < 4; ++k) {
-            const int c = s.cell[k];
-            const double wg = coefficient_[l][k];
-            gamma_sum_[c] += wg;
-            gamma_vx_[c] += wg * vx;
-            gamma_vy_[c] += wg * vy;
-        }
-    }
+    sums_.reduce(gamma_sum_.data(), gamma_vx_.data(), gamma_vy_.data(), props_.threads);
     const double inv_v = 1.0 / cell_volume;
     for (std::size_t c = 0; c < beta_.size(); ++c) {
         if (ergun_[c]) continue;

@@ -78,6 +78,7 @@ public:
     std::vector<CellForce> cell_force_;
     static constexpr int kBlock = 128;                // particles per block of the exchange loop
     std::vector<CellShare> shares_;                   // per particle
+    ChunkedCellSums sums_;                            // the per-cell sums of deposit and Wen-Yu
     std::vector<std::array<double, 4>> coefficient_;  // per particle and share: Wen-Yu, kg/s (else 0)
     std::vector<double> drag_x_, drag_y_;             // per particle, N (for the totals)
 };

@@ -143,38 +143,26 @@ CellShare sphere_cell_shares(double x, double y, double r, const StaggeredGrid& 
                       4.0 / 3.0 * kPi * r * r * r);
 }
 
-void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
-                    std::span<const double> vy, double r, const StaggeredGrid& g,
-                    std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
-                    std::span<CellShare> shares) {
-    const std::size_t n = x.size();
-    assert(y.size() == n && vx.size() == n && vy.size() == n);
-    assert(shares.empty() || shares.size() == n);
-    assert(solid_volume.size() == g.cell_count() && solid_vx.size() == g.cell_count() &&
-           solid_vy.size() == g.cell_count());
-    std::fill(solid_volume.begin(), solid_volume.end(), 0.0);
-    std::fill(solid_vx.begin(), solid_vx.end(), 0.0);
-    std::fill(solid_vy.begin(), solid_vy.end(), 0.0);
+namespace {
+
+// The particles [begin, end) in blocks, in three passes per block, so that no pass has an unpredictable
+// branch and the long but independent arithmetic chains of many particles overlap:
+//   1. the axis splits, the cap fractions, and the list of the particles that need the corner function;
+//   2. the corner function for those (~7 % of the particles on the paper's grid);
+//   3. the four pieces, handed to sink(p, share) (which does the scattered read-modify-writes).
+template <class Sink>
+void split_particles(const double* x, const double* y, std::size_t begin, std::size_t end, double r,
+                     const StaggeredGrid& g, Sink&& sink) {
     const double particle_volume = 4.0 / 3.0 * kPi * r * r * r;
-    const bool keep = !shares.empty();
-    assert(g.dx >= 2.0 * r && g.dy >= 2.0 * r);
     const double inv_dx = 1.0 / g.dx, inv_dy = 1.0 / g.dy, inv_r = 1.0 / r;
-    double* const volume = solid_volume.data();
-    double* const momentum_x = solid_vx.data();  // sum of V v per cell until the division below
-    double* const momentum_y = solid_vy.data();
-    // Blocks of particles in three passes, so that no pass has an unpredictable branch and the long but
-    // independent arithmetic chains of many particles overlap:
-    //   1. the axis splits, the cap fractions, and the list of the particles that need the corner function;
-    //   2. the corner function for those (~7 % of the particles on the paper's grid);
-    //   3. the four pieces and the 12 scattered read-modify-writes.
     constexpr int block = 128;
     int cell0[block], step_x[block], step_y[block], corner_list[block];
     double face_x[block], face_y[block], below_x[block], below_y[block], low_low[block];
     const int nx = g.nx;
-    for (std::size_t start = 0; start < n; start += block) {
-        const int m = int(std::min<std::size_t>(block, n - start));
-        const double* const xb = x.data() + start;
-        const double* const yb = y.data() + start;
+    for (std::size_t start = begin; start < end; start += block) {
+        const int m = int(std::min<std::size_t>(block, end - start));
+        const double* const xb = x + start;
+        const double* const yb = y + start;
         for (int k = 0; k < m; ++k) {
             const AxisSplit ax = split_axis(xb[k], g.dx, inv_dx, inv_r, g.nx);
             const AxisSplit ay = split_axis(yb[k], g.dy, inv_dy, inv_r, g.ny);
@@ -196,29 +184,27 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
             const int k = corner_list[q];
             low_low[k] = low_low_fraction(face_x[k], face_y[k], below_x[k], below_y[k]);
         }
-        for (int k = 0; k < m; ++k) {
-            const std::size_t p = start + std::size_t(k);
-            const CellShare s = make_share(cell0[k], step_x[k], step_y[k], below_x[k], below_y[k], low_low[k],
-                                           particle_volume);
-            if (keep) shares[p] = s;
-            const int c0 = s.cell[0], c1 = s.cell[1], c2 = s.cell[2], c3 = s.cell[3];
-            const double v0 = s.volume[0], v1 = s.volume[1], v2 = s.volume[2], v3 = s.volume[3];
-            // Cells repeat only at the walls, so the read-modify-writes do not chain on each other.
-            const double u = vx[p], v = vy[p];
-            volume[c0] += v0;
-            momentum_x[c0] += v0 * u;
-            momentum_y[c0] += v0 * v;
-            volume[c1] += v1;
-            momentum_x[c1] += v1 * u;
-            momentum_y[c1] += v1 * v;
-            volume[c2] += v2;
-            momentum_x[c2] += v2 * u;
-            momentum_y[c2] += v2 * v;
-            volume[c3] += v3;
-            momentum_x[c3] += v3 * u;
-            momentum_y[c3] += v3 * v;
-        }
+        for (int k = 0; k < m; ++k)
+            sink(start + std::size_t(k), make_share(cell0[k], step_x[k], step_y[k], below_x[k], below_y[k],
+                                                    low_low[k], particle_volume));
     }
+}
+
+// Volume and volume-weighted velocity of one share into cell arrays laid out [3 c + 0..2] or as 3 arrays.
+inline void add_share(const CellShare& s, double u, double v, double* volume, double* momentum_x,
+                      double* momentum_y, int stride) {
+    // Cells repeat only at the walls, so the read-modify-writes do not chain on each other.
+    for (int q = 0; q < 4; ++q) {
+        const std::size_t c = std::size_t(s.cell[q]) * stride;
+        const double w = s.volume[q];
+        volume[c] += w;
+        momentum_x[c] += w * u;
+        momentum_y[c] += w * v;
+    }
+}
+
+void mean_velocities(std::span<const double> solid_volume, std::span<double> solid_vx,
+                     std::span<double> solid_vy) {
     for (std::size_t c = 0; c < solid_volume.size(); ++c) {
         if (solid_volume[c] > 0.0) {
             const double inv = 1.0 / solid_volume[c];
@@ -229,6 +215,106 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
             solid_vy[c] = 0.0;
         }
     }
+}
+
+}  // namespace
+
+void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+                    std::span<const double> vy, double r, const StaggeredGrid& g,
+                    std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
+                    std::span<CellShare> shares) {
+    const std::size_t n = x.size();
+    assert(y.size() == n && vx.size() == n && vy.size() == n);
+    assert(shares.empty() || shares.size() == n);
+    assert(solid_volume.size() == g.cell_count() && solid_vx.size() == g.cell_count() &&
+           solid_vy.size() == g.cell_count());
+    assert(g.dx >= 2.0 * r && g.dy >= 2.0 * r);
+    std::fill(solid_volume.begin(), solid_volume.end(), 0.0);
+    std::fill(solid_vx.begin(), solid_vx.end(), 0.0);
+    std::fill(solid_vy.begin(), solid_vy.end(), 0.0);
+    const bool keep = !shares.empty();
+    double* const volume = solid_volume.data();
+    double* const momentum_x = solid_vx.data();  // sum of V v per cell until the division below
+    double* const momentum_y = solid_vy.data();
+    split_particles(x.data(), y.data(), 0, n, r, g, [&](std::size_t p, const CellShare& s) {
+        if (keep) shares[p] = s;
+        add_share(s, vx[p], vy[p], volume, momentum_x, momentum_y, 1);
+    });
+    mean_velocities(solid_volume, solid_vx, solid_vy);
+}
+
+ChunkedCellSums::ChunkedCellSums(std::size_t particles, const StaggeredGrid& g)
+    : cells_(g.cell_count()), nx_(g.nx), ny_(g.ny) {
+    const std::size_t k = (particles + kChunk - 1) / kChunk;
+    sums_.assign(k * 3 * cells_, 0.0);
+    rows_lo_.assign(k, 0);
+    rows_hi_.assign(k, -1);
+}
+
+void ChunkedCellSums::reduce(double* out0, double* out1, double* out2, int threads) {
+    const int nk = int(chunks());
+    const int nx = nx_;
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp for schedule(static)
+        for (int j = 0; j < ny_; ++j) {
+            // the row's three sums interleaved as in the chunks, the chunks that reach it in chunk order
+            double row[3 * kMaxRow];
+            const int width = 3 * nx;
+            for (int i0 = 0; i0 < width; i0 += 3 * kMaxRow) {  // rows wider than kMaxRow cells in pieces
+                const int len = std::min(3 * kMaxRow, width - i0);
+                std::fill(row, row + len, 0.0);
+                for (int k = 0; k < nk; ++k) {
+                    if (j < rows_lo_[k] || j > rows_hi_[k]) continue;
+                    const double* b = sums_.data() + std::size_t(k) * 3 * cells_ + 3 * std::size_t(nx) * j + i0;
+#pragma omp simd
+                    for (int q = 0; q < len; ++q) row[q] += b[q];
+                }
+                for (int q = 0; q < len; q += 3) {
+                    const std::size_t c = std::size_t(nx) * j + (i0 + q) / 3;
+                    out0[c] = row[q];
+                    out1[c] = row[q + 1];
+                    out2[c] = row[q + 2];
+                }
+            }
+        }
+#pragma omp for schedule(static)
+        for (int k = 0; k < nk; ++k) {  // zero what the chunk touched
+            if (rows_hi_[k] < rows_lo_[k]) continue;
+            double* b = sums_.data() + std::size_t(k) * 3 * cells_;
+            std::fill(b + 3 * std::size_t(nx) * rows_lo_[k], b + 3 * std::size_t(nx) * (rows_hi_[k] + 1), 0.0);
+            rows_lo_[k] = 0;
+            rows_hi_[k] = -1;
+        }
+    }
+}
+
+void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+                    std::span<const double> vy, double r, const StaggeredGrid& g,
+                    std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
+                    std::span<CellShare> shares, ChunkedCellSums& sums, int threads) {
+    const std::size_t n = x.size();
+    assert(y.size() == n && vx.size() == n && vy.size() == n && shares.size() == n);
+    assert(sums.chunks() * ChunkedCellSums::kChunk >= n);
+    assert(g.dx >= 2.0 * r && g.dy >= 2.0 * r);
+    const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
+    const int nx = g.nx;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int k = 0; k < nk; ++k) {
+        const std::size_t begin = std::size_t(k) * ChunkedCellSums::kChunk;
+        const std::size_t end = std::min(n, begin + ChunkedCellSums::kChunk);
+        double* b = sums.chunk(std::size_t(k));
+        int lo = g.ny, hi = -1;
+        split_particles(x.data(), y.data(), begin, end, r, g, [&](std::size_t p, const CellShare& s) {
+            shares[p] = s;
+            add_share(s, vx[p], vy[p], b, b + 1, b + 2, 3);
+            lo = std::min(lo, s.cell[0] / nx);  // cell[0] is the lowest of the four, cell[3] the highest
+            hi = std::max(hi, s.cell[3] / nx);
+        });
+        sums.rows_used(std::size_t(k), lo, hi);
+    }
+    sums.reduce(solid_volume.data(), solid_vx.data(), solid_vy.data(), threads);
+    mean_velocities(solid_volume, solid_vx, solid_vy);
 }
 
 void voidage_from_solids(std::span<const double> solid_volume, const StaggeredGrid& g,

@@ -14,7 +14,9 @@
 // part into the nearest cell, so the total volume is always conserved.
 //
 // The per-step functions take plain spans owned by the caller and allocate nothing.
+#include <cstddef>
 #include <span>
+#include <vector>
 
 #include "hotbed/gas/staggered_grid.hpp"
 
@@ -55,6 +57,42 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
                     std::span<const double> vy, double r, const StaggeredGrid& g,
                     std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
                     std::span<CellShare> shares = {});
+
+// Per-cell sums of three quantities over the particles' shares that do not depend on the number of threads:
+// the particles in fixed chunks of kChunk, each chunk summed in particle order into its own cell arrays over
+// the grid rows it reaches (particles are sorted by DEM cell row, so a chunk reaches a few rows), then per
+// cell the chunks added in chunk order. The chunk arrays are zero between calls.
+class ChunkedCellSums {
+public:
+    static constexpr std::size_t kChunk = 1024;  // particles per chunk
+
+    ChunkedCellSums() = default;
+    ChunkedCellSums(std::size_t particles, const StaggeredGrid& g);
+    std::size_t chunks() const { return rows_lo_.size(); }
+    // Chunk k's arrays, cell c's three sums at [3 c .. 3 c + 2]; rows_used(k, lo, hi): the rows it touched.
+    double* chunk(std::size_t k) { return sums_.data() + k * 3 * cells_; }
+    void rows_used(std::size_t k, int lo, int hi) {
+        rows_lo_[k] = lo;
+        rows_hi_[k] = hi;
+    }
+    // out0..out2 (cell_count values) := the sums; the chunk arrays are zeroed again. Runs on `threads`.
+    void reduce(double* out0, double* out1, double* out2, int threads);
+
+private:
+    static constexpr int kMaxRow = 128;  // cells of a row reduced at once
+    std::size_t cells_ = 0;
+    int nx_ = 0, ny_ = 0;
+    std::vector<double> sums_;
+    std::vector<int> rows_lo_, rows_hi_;
+};
+
+// deposit_solids for the coupling's per-step use: shares kept, the particles in sums' chunks on `threads`
+// OpenMP threads; bit-identical for any number of threads (not to the serial version: another order of the
+// sums per cell). No allocation.
+void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+                    std::span<const double> vy, double r, const StaggeredGrid& g,
+                    std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
+                    std::span<CellShare> shares, ChunkedCellSums& sums, int threads);
 
 // Voidage eps = 1 - V_s / V_cell per cell, clamped below at min_voidage. Why the clamp: soft spheres overlap
 // while in contact, and particles pushed partly outside the grid are clamped into the edge cells, so a cell
