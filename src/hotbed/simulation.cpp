@@ -114,6 +114,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     reaction_heat_.assign(n, 0.0);
     heat_to_gas_.assign(n, 0.0);
     particle_cell_.assign(n, 0);
+    energy_partials_.assign(4 * ((n + 1023) / 1024), 0.0);
     energy_ = std::make_unique<GasEnergySolver>(grid_, c.gas.density, c.gas.specific_heat);
     energy_->remember_voidage(gas_.voidage);
 }
@@ -134,31 +135,59 @@ void Simulation::particle_energy_update(double dt_energy) {
     const bool react = c.reaction.enabled;
     const double e_over_r = c.reaction.activation_energy / kGasConstant;
     const double q_factor = c.reaction.rate_constant * c.gas.pressure * c.reaction.heat_of_polymerization;
-    double generated = 0, polymer = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-        const int i = grid_.column_of(particles_.x[k]), j = grid_.row_of(particles_.y[k]);
-        const int cell = grid_.cell(i, j);
-        particle_cell_[k] = cell;
-        const CellVelocity u = cell_gas_velocity(gas_, grid_, i, j);
-        const double sx = u.x - particles_.vx[k], sy = u.y - particles_.vy[k];
-        const double re = re_per_speed * std::sqrt(sx * sx + sy * sy);             // Eq. (4)
-        conductance_[k] = (2.0 + 0.6 * pr3 * std::sqrt(re)) * lambda / d * surface;  // Eq. (3): h_p S_p
-        const double q = react ? q_factor * std::exp(-e_over_r / particles_.temperature[k]) *
-                                     particles_.catalyst_mass[k]
-                               : 0.0;                                                // Eq. (5) x (-dH_r)
-        reaction_heat_[k] = q;
-        generated += q;
-        if (react) {
-            const double rate = q / c.reaction.heat_of_polymerization * dt_energy;
-            particles_.polymer_mass[k] += rate;
-            polymer += rate;
+    // Per particle on the run's threads, in fixed chunks whose partial sums are added in chunk order (the
+    // totals do not depend on the number of threads).
+    constexpr std::size_t chunk = 1024;
+    const int chunks = int((n + chunk - 1) / chunk);
+    double* partial = energy_partials_.data();  // per chunk: generated, polymer, sum T before, sum T after
+    const double inv_hr = react ? dt_energy / c.reaction.heat_of_polymerization : 0.0;
+    const double h_factor = lambda / d * surface;
+    const double re_factor = 0.6 * pr3;
+#pragma omp parallel for schedule(static) num_threads(dem_.threads())
+    for (int q = 0; q < chunks; ++q) {
+        const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
+        double generated = 0, polymer = 0, t_sum = 0;
+        for (std::size_t k = begin; k < end; ++k) {
+            const int i = grid_.column_of(particles_.x[k]), j = grid_.row_of(particles_.y[k]);
+            const int cell = grid_.cell(i, j);
+            particle_cell_[k] = cell;
+            const CellVelocity u = cell_gas_velocity(gas_, grid_, i, j);
+            const double sx = u.x - particles_.vx[k], sy = u.y - particles_.vy[k];
+            const double re = re_per_speed * std::sqrt(sx * sx + sy * sy);    // Eq. (4)
+            conductance_[k] = (2.0 + re_factor * std::sqrt(re)) * h_factor;  // Eq. (3): h_p S_p
+            const double t = particles_.temperature[k];
+            t_sum += t;
+            const double qr = react ? q_factor * std::exp(-e_over_r / t) * particles_.catalyst_mass[k]
+                                    : 0.0;  // Eq. (5) x (-dH_r)
+            reaction_heat_[k] = qr;
+            generated += qr;
+            if (react) {
+                const double rate = qr * inv_hr;
+                particles_.polymer_mass[k] += rate;
+                polymer += rate;
+            }
         }
+        partial[4 * q] = generated;
+        partial[4 * q + 1] = polymer;
+        partial[4 * q + 2] = t_sum;
     }
-    const double stored_before = std::accumulate(particles_.temperature.begin(), particles_.temperature.end(), 0.0);
     const double heat = advance_particle_temperatures_in_cells(particles_.temperature, particle_cell_, conductance_,
                                                                reaction_heat_, mc, dt_energy, gas_temperature_,
                                                                heat_to_gas_, exchange_a_, cell_heat_b_);
-    const double stored_after = std::accumulate(particles_.temperature.begin(), particles_.temperature.end(), 0.0);
+#pragma omp parallel for schedule(static) num_threads(dem_.threads())
+    for (int q = 0; q < chunks; ++q) {
+        const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
+        double t_sum = 0;
+        for (std::size_t k = begin; k < end; ++k) t_sum += particles_.temperature[k];
+        partial[4 * q + 3] = t_sum;
+    }
+    double generated = 0, polymer = 0, stored_before = 0, stored_after = 0;
+    for (int q = 0; q < chunks; ++q) {
+        generated += partial[4 * q];
+        polymer += partial[4 * q + 1];
+        stored_before += partial[4 * q + 2];
+        stored_after += partial[4 * q + 3];
+    }
     // Deliver the heat as a constant source: A_c = heat_c / dt_energy, B = 0 (explicit in the gas).
     for (std::size_t cidx = 0; cidx < exchange_a_.size(); ++cidx)
         exchange_a_[cidx] -= cell_heat_b_[cidx] * gas_temperature_[cidx];

@@ -156,6 +156,7 @@ private:
     std::vector<double> gas_temperature_, exchange_a_, exchange_b_zero_, cell_heat_b_;  // per cell
     std::vector<double> conductance_, reaction_heat_, heat_to_gas_;                      // per particle
     std::vector<std::int32_t> particle_cell_;
+    std::vector<double> energy_partials_;  // particle_energy_update's sums per chunk of particles
     double heat_rate_generated_ = 0;
     int transit_steps_left_ = 0;
     void gas_step();
