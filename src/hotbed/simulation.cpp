@@ -143,12 +143,15 @@ void Simulation::particle_energy_update(double dt_energy) {
     const double inv_hr = react ? dt_energy / c.reaction.heat_of_polymerization : 0.0;
     const double h_factor = lambda / d * surface;
     const double re_factor = 0.6 * pr3;
+    const double inv_dx = 1.0 / grid_.dx, inv_dy = 1.0 / grid_.dy;
 #pragma omp parallel for schedule(static) num_threads(dem_.threads())
     for (int q = 0; q < chunks; ++q) {
         const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
         double generated = 0, polymer = 0, t_sum = 0;
         for (std::size_t k = begin; k < end; ++k) {
-            const int i = grid_.column_of(particles_.x[k]), j = grid_.row_of(particles_.y[k]);
+            // the cell of the centre, clamped into the grid (int() of a value >= 0 floors; no floor call)
+            const int i = std::min(int(std::max(particles_.x[k] * inv_dx, 0.0)), grid_.nx - 1);
+            const int j = std::min(int(std::max(particles_.y[k] * inv_dy, 0.0)), grid_.ny - 1);
             const int cell = grid_.cell(i, j);
             particle_cell_[k] = cell;
             const CellVelocity u = cell_gas_velocity(gas_, grid_, i, j);

@@ -19,8 +19,7 @@ GasParticleCoupling::GasParticleCoupling(const StaggeredGrid& grid, const Coupli
     shares_.resize(particles);
     sums_ = ChunkedCellSums(particles, grid);
     coefficient_.resize(particles);
-    drag_x_.assign(particles, 0.0);
-    drag_y_.assign(particles, 0.0);
+    chunk_totals_.resize((particles + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
 }
 
 void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
@@ -67,9 +66,9 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
         }
     const std::size_t n = p.size();
     // Per particle and share, in blocks: the branch-free part first (the Wen-Yu coefficient 0), then the
-    // Wen-Yu shares from a list (their sqrt and pow are the cost); then the block's Wen-Yu sums into its
-    // chunk's cell arrays (Ergun and empty shares add 0). Chunks of sums_ in parallel, added per cell in
-    // chunk order: the result does not depend on the number of threads.
+    // Wen-Yu shares from a list (their sqrt and pow are the cost), each added to its chunk's cell arrays.
+    // Chunks of sums_ in parallel, added per cell in chunk order: the result does not depend on the number
+    // of threads.
     const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
     const int nx = grid_.nx;
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
@@ -90,30 +89,26 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
                     count += int(s.volume[k] > 0.0 && !ergun_[s.cell[k]]);
                 }
             }
-            for (int q = 0; q < count; ++q) {
+            for (int q = 0; q < count;
+                 ++q) {  // in particle and share order: the same sums as over all shares
                 const std::size_t l = start + std::size_t(list[q] >> 2);
                 const int k = list[q] & 3;
                 const int c = shares_[l].cell[k];
-                const double sx = gas_ux_[c] - p.vx[l], sy = gas_uy_[c] - p.vy[l];
+                const double vx = p.vx[l], vy = p.vy[l];
+                const double sx = gas_ux_[c] - vx, sy = gas_uy_[c] - vy;
                 const double slip = std::sqrt(sx * sx + sy * sy);
                 const double re = wen_yu_re_[c] * slip;
                 const double gamma = re < kWenYuReynoldsLimit
                                          ? wen_yu_a_[c] * (1.0 + 0.15 * std::pow(re, 0.687))
-                                         : wen_yu_b_[c] * slip;     // (A.10)-(A.12) / V_p
-                coefficient_[l][k] = shares_[l].volume[k] * gamma;  // weighted by the part inside the cell
-            }
-            for (std::size_t l = start; l < end; ++l) {
-                const CellShare& s = shares_[l];
-                const double vx = p.vx[l], vy = p.vy[l];
-                for (int k = 0; k < 4; ++k) {
-                    double* b = sums + 3 * std::size_t(s.cell[k]);
-                    const double wg = coefficient_[l][k];
-                    b[0] += wg;
-                    b[1] += wg * vx;
-                    b[2] += wg * vy;
-                }
-                lo = std::min(lo, s.cell[0] / nx);  // cell[0] is the lowest of the four, cell[3] the highest
-                hi = std::max(hi, s.cell[3] / nx);
+                                         : wen_yu_b_[c] * slip;  // (A.10)-(A.12) / V_p
+                const double wg = shares_[l].volume[k] * gamma;  // weighted by the part inside the cell
+                coefficient_[l][k] = wg;
+                double* b = sums + 3 * std::size_t(c);
+                b[0] += wg;
+                b[1] += wg * vx;
+                b[2] += wg * vy;
+                lo = std::min(lo, c / nx);
+                hi = std::max(hi, c / nx);
             }
         }
         sums_.rows_used(std::size_t(chunk), lo, hi);
@@ -146,37 +141,47 @@ CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasField
             f.press_x = fx / eps;
             f.press_y = fy / eps;
         }
-    CouplingTotals totals;
     const std::size_t n = p.size();
     const double buoyancy = particle_volume_ * rho * kGravity;
-    double* drag_x_out = drag_x_.data();
-    double* drag_y_out = drag_y_.data();
     const CellForce* cf = cell_force_.data();
+    // Per particle in fixed chunks, the totals (diagnostics) summed per chunk and the chunks in chunk order:
+    // independent of the thread count.
+    constexpr std::size_t chunk = ChunkedCellSums::kChunk;
+    const int nk = int((n + chunk - 1) / chunk);
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
-    for (std::size_t l = 0; l < n; ++l) {
-        const CellShare& s = shares_[l];
-        const double vx = p.vx[l], vy = p.vy[l];
-        double drag_x = 0, drag_y = 0, press_x = 0, press_y = 0;
-        for (int k = 0; k < 4; ++k) {  // empty shares: volume and coefficient 0
-            const CellForce& f = cf[s.cell[k]];
-            const double v = s.volume[k], coef = coefficient_[l][k];
-            drag_x += v * f.drag_x + coef * (f.ux - vx);
-            drag_y += v * f.drag_y + coef * (f.uy - vy);
-            // Eq. (A.16): -V_p grad p = V_p (f / eps - rho_g g), f the cell's drag per unit volume
-            press_x += v * f.press_x;
-            press_y += v * f.press_y;
+    for (int q = 0; q < nk; ++q) {
+        const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
+        CouplingTotals t;
+        for (std::size_t l = begin; l < end; ++l) {
+            const CellShare& s = shares_[l];
+            const double vx = p.vx[l], vy = p.vy[l];
+            double drag_x = 0, drag_y = 0, press_x = 0, press_y = 0;
+            for (int k = 0; k < 4; ++k) {  // empty shares: volume and coefficient 0
+                const CellForce& f = cf[s.cell[k]];
+                const double v = s.volume[k], coef = coefficient_[l][k];
+                drag_x += v * f.drag_x + coef * (f.ux - vx);
+                drag_y += v * f.drag_y + coef * (f.uy - vy);
+                // Eq. (A.16): -V_p grad p = V_p (f / eps - rho_g g), f the cell's drag per unit volume
+                press_x += v * f.press_x;
+                press_y += v * f.press_y;
+            }
+            press_y += buoyancy;
+            p.gas_fx[l] = drag_x + press_x;
+            p.gas_fy[l] = drag_y + press_y;
+            t.drag_x += drag_x;
+            t.drag_y += drag_y;
+            t.pressure_x += press_x;
+            t.pressure_y += press_y;
         }
-        p.gas_fx[l] = drag_x + press_x;
-        p.gas_fy[l] = drag_y + (press_y + buoyancy);
-        drag_x_out[l] = drag_x;
-        drag_y_out[l] = drag_y;
+        chunk_totals_[std::size_t(q)] = t;
     }
-    // Totals in particle order (diagnostics; independent of the thread count).
-    for (std::size_t l = 0; l < n; ++l) {
-        totals.drag_x += drag_x_out[l];
-        totals.drag_y += drag_y_out[l];
-        totals.pressure_x += p.gas_fx[l] - drag_x_out[l];
-        totals.pressure_y += p.gas_fy[l] - drag_y_out[l];
+    CouplingTotals totals;
+    for (int q = 0; q < nk; ++q) {
+        const CouplingTotals& t = chunk_totals_[std::size_t(q)];
+        totals.drag_x += t.drag_x;
+        totals.drag_y += t.drag_y;
+        totals.pressure_x += t.pressure_x;
+        totals.pressure_y += t.pressure_y;
     }
     return totals;
 }

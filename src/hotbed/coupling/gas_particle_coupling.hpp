@@ -80,7 +80,7 @@ public:
     std::vector<CellShare> shares_;                   // per particle
     ChunkedCellSums sums_;                            // the per-cell sums of deposit and Wen-Yu
     std::vector<std::array<double, 4>> coefficient_;  // per particle and share: Wen-Yu, kg/s (else 0)
-    std::vector<double> drag_x_, drag_y_;             // per particle, N (for the totals)
+    std::vector<CouplingTotals> chunk_totals_;        // particle_forces' totals per chunk of particles
 };
 
 }  // namespace hotbed

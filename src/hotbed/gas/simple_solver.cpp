@@ -88,6 +88,7 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
     const double dx = grid_.dx, dy = grid_.dy, depth = grid_.depth;
     const double area_x = dy * depth, area_y = dx * depth;  // m^2
     const double rho = rho_, rdt = rho_ / dt;
+    const double rdx = 1.0 / dx, rdy = 1.0 / dy;
     const double* eps = f.voidage.data();
     const double* eps0 = f.voidage_old.data();
     const double* ux = f.ux.data();
@@ -150,9 +151,9 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
             const double gs = 0.5 * (fys[i - 1] + fys[i]);
             const double conv =
                 (std::max(fe, 0.0) * uxr[i] + std::min(fe, 0.0) * uxr[i + 1] - std::max(fw, 0.0) * uxr[i - 1] -
-                 std::min(fw, 0.0) * uxr[i]) / dx +
+                 std::min(fw, 0.0) * uxr[i]) * rdx +
                 (std::max(gn, 0.0) * uxr[i] + std::min(gn, 0.0) * uxn[i] - std::max(gs, 0.0) * uxs[i] -
-                 std::min(gs, 0.0) * uxr[i]) / dy;
+                 std::min(gs, 0.0) * uxr[i]) * rdy;
             const double beta_f = 0.5 * (bt[i - 1] + bt[i]);
             const double bvs = 0.5 * (bt[i - 1] * vs[i - 1] + bt[i] * vs[i]);
             const double e0 = 0.5 * (e0v[i - 1] + e0v[i]);
@@ -189,9 +190,9 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
             const double gw = 0.5 * (fxa[i] + fxb[i]);
             const double conv =
                 (std::max(fn, 0.0) * uyr[i] + std::min(fn, 0.0) * uyr[i + nx] - std::max(fs, 0.0) * uyr[i - nx] -
-                 std::min(fs, 0.0) * uyr[i]) / dy +
+                 std::min(fs, 0.0) * uyr[i]) * rdy +
                 (std::max(ge, 0.0) * uyr[i] + std::min(ge, 0.0) * uyr[i + 1] - std::max(gw, 0.0) * uyr[i - 1] -
-                 std::min(gw, 0.0) * uyr[i]) / dx;
+                 std::min(gw, 0.0) * uyr[i]) * rdx;
             const double beta_f = 0.5 * (bt[fc - nx] + bt[fc]);
             const double bvs = 0.5 * (bt[fc - nx] * vs[fc - nx] + bt[fc] * vs[fc]);
             const double e0 = 0.5 * (eps0[fc - nx] + eps0[fc]);
@@ -249,7 +250,8 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
         const std::size_t n = inv_a.size();
 #pragma omp simd
         for (std::size_t q = 0; q < n; ++q) {
-            ia[q] = ia[q] > 0.0 ? 1.0 / ia[q] : 0.0;
+            const double a = ia[q];
+            ia[q] = a > 0.0 ? 1.0 / (a > 0.0 ? a : 1.0) : 0.0;  // a division for every face: vectorises
             kk[q] = ee[q] * ee[q] * ia[q] * factor;
         }
     };
