@@ -486,7 +486,10 @@ void SimpleSolver::apply_preconditioner(const std::vector<double>& r, std::vecto
     for (int part = 0; part < 2; ++part) {
         BandCholesky& f = part == 0 ? bottom_ : top_;
         float* y = f.work();
-        for (int l = 0; l < f.size(); ++l) y[l] = float(r[part_cell(part, l)]);
+        for (int l0 = 0; l0 < f.size(); l0 += nx) {  // grid row by grid row
+            const double* src = r.data() + part_cell(part, l0);
+            for (int i = 0; i < nx; ++i) y[l0 + i] = float(src[i]);
+        }
         f.forward();
     }
     if (split_) {
@@ -525,7 +528,10 @@ void SimpleSolver::apply_preconditioner(const std::vector<double>& r, std::vecto
         BandCholesky& f = part == 0 ? bottom_ : top_;
         f.backward();
         const float* x = f.work();
-        for (int l = 0; l < f.size(); ++l) z[part_cell(part, l)] = x[l];
+        for (int l0 = 0; l0 < f.size(); l0 += nx) {
+            double* dst = z.data() + part_cell(part, l0);
+            for (int i = 0; i < nx; ++i) dst[i] = x[l0 + i];
+        }
     }
 }
 
