@@ -37,9 +37,13 @@
 //   - bottom y = 0: the distributor: eps_f u_y = inlet_superficial_velocity[i] on face (i, 0) (0 = wall),
 //     eps_f = eps of cell (i, 0); the gas enters with u_x = 0.
 // Linear solver: preconditioned conjugate gradients on the pressure-correction system, no allocation per
-// step. Preconditioner either MIC(0) (rebuilt every step) or an exact banded Cholesky factor of a recent
-// matrix ("frozen", refactored every refactor_interval steps, when dt changes, or when a solve took more than
-// refactor_iterations iterations): the matrix changes little from step to step, so 1-3 iterations suffice.
+// step. Preconditioner either MIC(0) (rebuilt every step) or an exact Cholesky factor of a recent matrix
+// ("frozen", refactored every refactor_interval steps, when dt changes, or when a solve took more than
+// refactor_iterations iterations): the matrix changes little from step to step, so 2-5 iterations suffice
+// (a fresh factor in single precision needs 2-3 for the 1e-10 tolerance; on the Fig. 8 bed ~3.8 per step
+// with a refactor every ~15 steps). The factor is ordered as two banded parts (the rows below and above the
+// middle row) and the middle row last, so that the two parts are factored and solved independently, on two
+// threads when SimpleSettings::threads allows (gas/band_cholesky.hpp, SimpleSolver::factor_frozen).
 #include <cstdint>
 #include <span>
 #include <vector>
