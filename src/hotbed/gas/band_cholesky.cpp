@@ -94,24 +94,20 @@ void BandCholesky::factor(const double* diag, const double* east, const double* 
     //   forward  fwd[i][m] = L(r0+i, r0-W+m) / L(r0+i, r0+i)  (m < W + i, else 0)
     //   backward bwd[i][m] = L(r0+m, r0+i) / L(r0+i, r0+i)    (m > i, else 0)
     const int wp = wp_, pw = wp + 4;
-    const int blocks = (n + 3) / 4;
     std::fill(fwd_.begin(), fwd_.end(), 0.0f);
     std::fill(bwd_.begin(), bwd_.end(), 0.0f);
     std::fill(inv_f_.begin(), inv_f_.end(), 0.0f);
-    auto l_at = [&](int r, int k) {  // L(r, k) for k < r, 0 outside the band and the matrix
-        return (k >= 0 && r < n && r - k <= b) ? lower(r, k) : 0.0;
-    };
-    for (int q = 0; q < blocks; ++q) {
-        const int r0 = 4 * q;
-        for (int i = 0; i < 4 && r0 + i < n; ++i) {
-            const int r = r0 + i;
-            const double inv = inv_[r];
-            inv_f_[r] = float(inv);
-            float* fr = fwd_.data() + (std::size_t(q) * 4 + i) * pw;
-            float* br = bwd_.data() + (std::size_t(q) * 4 + i) * pw;
-            for (int m = 0; m < wp + i; ++m) fr[m] = float(l_at(r, r0 - wp + m) * inv);
-            for (int m = i + 1; m < pw; ++m) br[m] = float(l_at(r0 + m, r) * inv);
-        }
+    for (int r = 0; r < n; ++r) {
+        const int r0 = r / 4 * 4;  // the first row of r's block
+        const double inv = inv_[r];
+        inv_f_[r] = float(inv);
+        float* fr = fwd_.data() + std::size_t(r) * pw;  // the panels are stored row after row
+        float* br = bwd_.data() + std::size_t(r) * pw;
+        for (int k = std::max(0, r - b); k < r; ++k)  // L(r, k), k = r0 - W + m
+            fr[k - r0 + wp] = float(lower(r, k) * inv);
+        const double* lr = col + std::size_t(r) * w;  // L(r + d, r) = lr[d]
+        const int k_end = std::min({n - 1, r + b, r0 + pw - 1});
+        for (int k = r + 1; k <= k_end; ++k) br[k - r0] = float(lr[k - r] * inv);  // m = k - r0 > r - r0
     }
 }
 
