@@ -9,6 +9,7 @@
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/core/state_io.hpp"
+#include "hotbed/gas/band_cholesky.hpp"
 
 namespace hotbed {
 
@@ -66,13 +67,15 @@ SimpleSolver::SimpleSolver(const StaggeredGrid& grid, double gas_density, Simple
     if (settings_.preconditioner == PressurePreconditioner::mic0) {
         mic_inv_.assign(nc, 0.0);
     } else {
-        band_.assign(nc * std::size_t(grid.nx + 1), 0.0);
-        band_inv_.assign(nc, 0.0);
-        band_width_f_ = (grid.nx + 3) / 4 * 4;
-        band_f_.assign(nc * std::size_t(band_width_f_), 0.0f);
-        upper_f_.assign(nc * std::size_t(band_width_f_), 0.0f);
-        band_inv_f_.assign(nc, 0.0f);
-        work_f_.assign(nc + 2 * std::size_t(band_width_f_), 0.0f);  // leading zeros stay zero
+        // the two parts and the separator row of factor_frozen
+        split_ = grid.ny >= 3;
+        split_row_ = split_ ? grid.ny / 2 : grid.ny;
+        const int nb = grid.nx * split_row_, nt = split_ ? grid.nx * (grid.ny - split_row_ - 1) : 0;
+        bottom_.resize(nb, grid.nx);
+        top_.resize(nt, grid.nx);
+        for (auto* v : {&part_diag_, &part_east_, &part_north_}) v->assign(std::size_t(nb + nt), 0.0);
+        for (auto* v : {&w_bottom_, &w_top_, &schur_}) v->assign(std::size_t(grid.nx) * grid.nx, 0.0);
+        separator_.assign(std::size_t(grid.nx), 0.0);
     }
 }
 
@@ -85,6 +88,7 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
     const double dx = grid_.dx, dy = grid_.dy, depth = grid_.depth;
     const double area_x = dy * depth, area_y = dx * depth;  // m^2
     const double rho = rho_, rdt = rho_ / dt;
+    const double rdx = 1.0 / dx, rdy = 1.0 / dy;
     const double* eps = f.voidage.data();
     const double* eps0 = f.voidage_old.data();
     const double* ux = f.ux.data();
@@ -147,9 +151,9 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
             const double gs = 0.5 * (fys[i - 1] + fys[i]);
             const double conv =
                 (std::max(fe, 0.0) * uxr[i] + std::min(fe, 0.0) * uxr[i + 1] - std::max(fw, 0.0) * uxr[i - 1] -
-                 std::min(fw, 0.0) * uxr[i]) / dx +
+                 std::min(fw, 0.0) * uxr[i]) * rdx +
                 (std::max(gn, 0.0) * uxr[i] + std::min(gn, 0.0) * uxn[i] - std::max(gs, 0.0) * uxs[i] -
-                 std::min(gs, 0.0) * uxr[i]) / dy;
+                 std::min(gs, 0.0) * uxr[i]) * rdy;
             const double beta_f = 0.5 * (bt[i - 1] + bt[i]);
             const double bvs = 0.5 * (bt[i - 1] * vs[i - 1] + bt[i] * vs[i]);
             const double e0 = 0.5 * (e0v[i - 1] + e0v[i]);
@@ -186,9 +190,9 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
             const double gw = 0.5 * (fxa[i] + fxb[i]);
             const double conv =
                 (std::max(fn, 0.0) * uyr[i] + std::min(fn, 0.0) * uyr[i + nx] - std::max(fs, 0.0) * uyr[i - nx] -
-                 std::min(fs, 0.0) * uyr[i]) / dy +
+                 std::min(fs, 0.0) * uyr[i]) * rdy +
                 (std::max(ge, 0.0) * uyr[i] + std::min(ge, 0.0) * uyr[i + 1] - std::max(gw, 0.0) * uyr[i - 1] -
-                 std::min(gw, 0.0) * uyr[i]) / dx;
+                 std::min(gw, 0.0) * uyr[i]) * rdx;
             const double beta_f = 0.5 * (bt[fc - nx] + bt[fc]);
             const double bvs = 0.5 * (bt[fc - nx] * vs[fc - nx] + bt[fc] * vs[fc]);
             const double e0 = 0.5 * (eps0[fc - nx] + eps0[fc]);
@@ -246,7 +250,8 @@ void SimpleSolver::assemble(const GasFields& f, std::span<const double> beta, st
         const std::size_t n = inv_a.size();
 #pragma omp simd
         for (std::size_t q = 0; q < n; ++q) {
-            ia[q] = ia[q] > 0.0 ? 1.0 / ia[q] : 0.0;
+            const double a = ia[q];
+            ia[q] = a > 0.0 ? 1.0 / (a > 0.0 ? a : 1.0) : 0.0;  // a division for every face: vectorises
             kk[q] = ee[q] * ee[q] * ia[q] * factor;
         }
     };
@@ -365,48 +370,85 @@ void SimpleSolver::build_mic0() {
     }
 }
 
-// Exact Cholesky A = L L^T in band storage (bandwidth nx): row r holds L(r, r-nx+m), m = 0..nx.
+// The frozen factor in two parts and a separator (one level of nested dissection): the rows below the middle
+// row h (ordered upwards), the rows above it (ordered downwards, so that both parts end next to row h), and
+// row h last. Then L = [L_B 0 0; 0 L_T 0; W_B^T W_T^T L_S], with L_B, L_T the banded factors of the two
+// parts, W = L^{-1} A(part, h), nonzero only in the part's last grid row (an nx x nx block), and L_S the
+// dense Cholesky factor of the Schur complement S = A(h, h) - W_B^T W_B - W_T^T W_T. It is the exact
+// Cholesky factor of the matrix in that order, as the single band was, and the two parts are factored and
+// solved independently (on two threads when there are; the same operations for any number, so the same
+// bits). Grids of fewer than 3 rows keep one part.
 void SimpleSolver::factor_frozen() {
-    const int b = grid_.nx, n = int(grid_.cell_count());
-    const int w = b + 1;
-    double* band = band_.data();
-    std::fill(band_.begin(), band_.end(), 0.0);
-    for (int r = 0; r < n; ++r) {
-        band[std::size_t(r) * w + b] = diag_[r];
-        if (r % b != 0) band[std::size_t(r) * w + b - 1] = east_[r - 1];
-        if (r >= b) band[std::size_t(r) * w] = north_[r - b];
-    }
-    for (int r = 0; r < n; ++r) {
-        double* lr = band + std::size_t(r) * w;  // lr[k - r + b] = L(r, k)
-        const int k0 = std::max(r - b, 0);
-        for (int c = k0; c <= r; ++c) {
-            const double* lc = band + std::size_t(c) * w;  // lc[k - c + b] = L(c, k)
-            double s = lr[c - r + b];
-            const double* x = lr + (k0 - r + b);
-            const double* y = lc + (k0 - c + b);
-            const int len = c - k0;
-            double acc = 0.0;
-#pragma omp simd reduction(+ : acc)
-            for (int k = 0; k < len; ++k) acc += x[k] * y[k];
-            s -= acc;
-            if (c < r) {
-                lr[c - r + b] = s * band_inv_[c];
-            } else {
-                if (!(s > 0.0)) throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
-                lr[b] = std::sqrt(s);
-                band_inv_[r] = 1.0 / lr[b];
-            }
+    const int nx = grid_.nx;
+    const int nb = bottom_.size();
+    auto factor_part = [&](int part) {
+        BandCholesky& f = part == 0 ? bottom_ : top_;
+        const int n = f.size();
+        if (n == 0) return;
+        double* dg = part == 0 ? part_diag_.data() : part_diag_.data() + nb;
+        double* ea = part == 0 ? part_east_.data() : part_east_.data() + nb;
+        double* no = part == 0 ? part_north_.data() : part_north_.data() + nb;
+        for (int l = 0; l < n; ++l) {
+            const int c = part_cell(part, l);
+            dg[l] = diag_[c];
+            ea[l] = east_[c];
+            // the coupling to the next row of the part: north_ of this row (bottom) or of the row below (top)
+            no[l] = l + nx >= n ? 0.0 : part == 0 ? north_[c] : north_[c - nx];
+        }
+        f.factor(dg, ea, no);
+    };
+    bool failed[2] = {false, false};  // no exception may leave the parallel loop
+#pragma omp parallel for schedule(static) num_threads(settings_.threads)
+    for (int part = 0; part < 2; ++part) {
+        try {
+            factor_part(part);
+        } catch (const Error&) {
+            failed[part] = true;
         }
     }
-    const int wp = band_width_f_;
-    for (int r = 0; r < n; ++r) {
-        float* row = band_f_.data() + std::size_t(r) * wp;
-        for (int m = 0; m < wp - b; ++m) row[m] = 0.0f;
-        for (int k = 1; k <= b; ++k) row[wp - k] = float(band[std::size_t(r) * w + b - k]);
-        band_inv_f_[r] = float(band_inv_[r]);
-        float* up = upper_f_.data() + std::size_t(r) * wp;  // up[k-1] = L(r+k, r)
-        for (int k = 1; k <= wp; ++k)
-            up[k - 1] = (k <= b && r + k < n) ? float(band[std::size_t(r + k) * w + b - k]) : 0.0f;
+    if (failed[0] || failed[1])
+        throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
+    if (split_) {
+        // W of each part: L_last w_i = A(part, h) e_i on the part's last nx rows (lower triangular block).
+        auto coupling = [&](const BandCholesky& f, int first_cell_of_h_coupling_row, bool bottom,
+                            std::vector<double>& wm) {
+            const int n = f.size(), base = n - nx;
+            for (int i = 0; i < nx; ++i) {
+                const double v = bottom ? north_[first_cell_of_h_coupling_row + i] : north_[h_row_cell(i)];
+                for (int a = 0; a < nx; ++a) {
+                    double s = a == i ? v : 0.0;
+                    for (int k = i; k < a; ++k) s -= f.lower(base + a, base + k) * wm[std::size_t(k) * nx + i];
+                    wm[std::size_t(a) * nx + i] = a < i ? 0.0 : s / f.lower(base + a, base + a);
+                }
+            }
+        };
+        coupling(bottom_, h_row_cell(0) - nx, true, w_bottom_);
+        coupling(top_, 0, false, w_top_);
+        // S = A(h, h) - W_B^T W_B - W_T^T W_T, then its dense Cholesky factor (lower, row-major).
+        for (int i = 0; i < nx; ++i)
+            for (int k = 0; k <= i; ++k) {
+                const int ci = h_row_cell(i);
+                double s = k == i ? diag_[ci] : k + 1 == i ? east_[ci - 1] : 0.0;
+                for (int a = 0; a < nx; ++a)
+                    s -= w_bottom_[std::size_t(a) * nx + i] * w_bottom_[std::size_t(a) * nx + k] +
+                         w_top_[std::size_t(a) * nx + i] * w_top_[std::size_t(a) * nx + k];
+                schur_[std::size_t(i) * nx + k] = s;
+            }
+        for (int i = 0; i < nx; ++i) {
+            double* li = schur_.data() + std::size_t(i) * nx;
+            for (int k = 0; k <= i; ++k) {
+                const double* lk = schur_.data() + std::size_t(k) * nx;
+                double s = li[k];
+                for (int m = 0; m < k; ++m) s -= li[m] * lk[m];
+                if (k < i) {
+                    li[k] = s / lk[k];
+                } else {
+                    if (!(s > 0.0))
+                        throw Error("SimpleSolver: the pressure-correction matrix is not positive definite");
+                    li[i] = std::sqrt(s);
+                }
+            }
+        }
     }
     have_factor_ = true;
     refactor_next_ = false;
@@ -437,47 +479,59 @@ void SimpleSolver::apply_preconditioner(const std::vector<double>& r, std::vecto
         }
         return;
     }
-    // Frozen Cholesky, applied in single precision (a preconditioner; halves the memory traffic).
-    // Forward: row r of band_f_ holds L(r, r-W .. r-1) (W = band width rounded up to 4, zero-padded) and
-    // work_f_ holds y with W leading zeros. Backward: row r of upper_f_ holds L(r+1 .. r+W, r) and work_f_
-    // holds x with W trailing zeros. The 4 newest values enter as scalars (no store-to-load stalls), the rest
-    // as whole 4-wide multiply-adds.
-    const int wp = band_width_f_;
-    const float* inv = band_inv_f_.data();
-    float* y = work_f_.data();  // y[wp + k] = y_k = x_k
-    for (int rr = 0; rr < n; ++rr) {  // L y = r
-        const float* lr = band_f_.data() + std::size_t(rr) * wp;
-        const float* yk = y + rr;  // yk[m] = y_{rr - wp + m}
-        Float4 acc0 = {0.0f, 0.0f, 0.0f, 0.0f}, acc1 = acc0;
-        int q = 0;
-        for (; q + 8 <= wp - 4; q += 8) {
-            acc0 += load4(lr + q) * load4(yk + q);
-            acc1 += load4(lr + q + 4) * load4(yk + q + 4);
+    // Frozen Cholesky (see factor_frozen), the parts in single precision (a preconditioner; halves the
+    // memory traffic), the separator in double.
+    const int threads = split_ ? settings_.threads : 1;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int part = 0; part < 2; ++part) {
+        BandCholesky& f = part == 0 ? bottom_ : top_;
+        float* y = f.work();
+        for (int l0 = 0; l0 < f.size(); l0 += nx) {  // grid row by grid row
+            const double* src = r.data() + part_cell(part, l0);
+            for (int i = 0; i < nx; ++i) y[l0 + i] = float(src[i]);
         }
-        if (q < wp - 4) acc0 += load4(lr + q) * load4(yk + q);
-        acc0 += acc1;
-        const int t = wp - 4;
-        const float acc = (acc0[0] + acc0[1]) + (acc0[2] + acc0[3]) + lr[t] * yk[t] + lr[t + 1] * yk[t + 1] +
-                          lr[t + 2] * yk[t + 2] + lr[t + 3] * yk[t + 3];
-        y[wp + rr] = (float(r[rr]) - acc) * inv[rr];
+        f.forward();
     }
-    for (int k = n; k < n + wp; ++k) y[wp + k] = 0.0f;
-    for (int rr = n - 1; rr >= 0; --rr) {  // L^T x = y
-        const float* ur = upper_f_.data() + std::size_t(rr) * wp;
-        const float* xk = y + wp + rr + 1;  // xk[m] = x_{rr + 1 + m}
-        Float4 acc0 = {0.0f, 0.0f, 0.0f, 0.0f}, acc1 = acc0;
-        int q = 4;
-        for (; q + 8 <= wp; q += 8) {
-            acc0 += load4(ur + q) * load4(xk + q);
-            acc1 += load4(ur + q + 4) * load4(xk + q + 4);
+    if (split_) {
+        const int nb = bottom_.size(), nt = top_.size();
+        const float* yb = bottom_.work() + (nb - nx);
+        const float* yt = top_.work() + (nt - nx);
+        double* s = separator_.data();
+        for (int i = 0; i < nx; ++i) {  // L_S y_S = r_S - W_B^T y_B - W_T^T y_T
+            double t = r[h_row_cell(i)];
+            for (int a = 0; a < nx; ++a)
+                t -= w_bottom_[std::size_t(a) * nx + i] * yb[a] + w_top_[std::size_t(a) * nx + i] * yt[a];
+            const double* li = schur_.data() + std::size_t(i) * nx;
+            for (int k = 0; k < i; ++k) t -= li[k] * s[k];
+            s[i] = t / li[i];
         }
-        if (q < wp) acc0 += load4(ur + q) * load4(xk + q);
-        acc0 += acc1;
-        const float acc = (acc0[0] + acc0[1]) + (acc0[2] + acc0[3]) + ur[0] * xk[0] + ur[1] * xk[1] +
-                          ur[2] * xk[2] + ur[3] * xk[3];
-        const float x = (y[wp + rr] - acc) * inv[rr];
-        y[wp + rr] = x;
-        z[rr] = x;
+        for (int i = nx - 1; i >= 0; --i) {  // L_S^T x_S = y_S
+            double t = s[i];
+            for (int k = i + 1; k < nx; ++k) t -= schur_[std::size_t(k) * nx + i] * s[k];
+            s[i] = t / schur_[std::size_t(i) * nx + i];
+        }
+        float* xb = bottom_.work() + (nb - nx);
+        float* xt = top_.work() + (nt - nx);
+        for (int a = 0; a < nx; ++a) {  // y_part -= W x_S on the part's last row
+            double tb = 0.0, tt = 0.0;
+            for (int i = 0; i < nx; ++i) {
+                tb += w_bottom_[std::size_t(a) * nx + i] * s[i];
+                tt += w_top_[std::size_t(a) * nx + i] * s[i];
+            }
+            xb[a] = float(double(xb[a]) - tb);
+            xt[a] = float(double(xt[a]) - tt);
+        }
+        for (int i = 0; i < nx; ++i) z[h_row_cell(i)] = s[i];
+    }
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int part = 0; part < 2; ++part) {
+        BandCholesky& f = part == 0 ? bottom_ : top_;
+        f.backward();
+        const float* x = f.work();
+        for (int l0 = 0; l0 < f.size(); l0 += nx) {
+            double* dst = z.data() + part_cell(part, l0);
+            for (int i = 0; i < nx; ++i) dst[i] = x[l0 + i];
+        }
     }
 }
 
@@ -638,9 +692,11 @@ void SimpleSolver::save_state(StateWriter& w) const {
     w.vec(p_previous_);
     w.vec(p_last_);
     w.f64(dt_last_);
-    w.vec(band_f_);
-    w.vec(upper_f_);
-    w.vec(band_inv_f_);
+    bottom_.save_state(w);
+    top_.save_state(w);
+    w.vec(w_bottom_);
+    w.vec(w_top_);
+    w.vec(schur_);
     w.boolean(have_factor_);
     w.boolean(refactor_next_);
     w.i32(steps_since_factor_);
@@ -657,10 +713,11 @@ void SimpleSolver::load_state(StateReader& r) {
     r.vec_exact(p_previous_, nc, "the previous pressure");
     r.vec_exact(p_last_, nc, "the last pressure");
     dt_last_ = r.f64();
-    const std::size_t band = band_f_.size();
-    r.vec_exact(band_f_, band, "the pressure factor");
-    r.vec_exact(upper_f_, band, "the pressure factor");
-    r.vec_exact(band_inv_f_, band_inv_f_.size(), "the pressure factor");
+    bottom_.load_state(r);
+    top_.load_state(r);
+    r.vec_exact(w_bottom_, w_bottom_.size(), "the pressure factor");
+    r.vec_exact(w_top_, w_top_.size(), "the pressure factor");
+    r.vec_exact(schur_, schur_.size(), "the pressure factor");
     have_factor_ = r.boolean();
     refactor_next_ = r.boolean();
     steps_since_factor_ = r.i32();

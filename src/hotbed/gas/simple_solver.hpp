@@ -37,13 +37,18 @@
 //   - bottom y = 0: the distributor: eps_f u_y = inlet_superficial_velocity[i] on face (i, 0) (0 = wall),
 //     eps_f = eps of cell (i, 0); the gas enters with u_x = 0.
 // Linear solver: preconditioned conjugate gradients on the pressure-correction system, no allocation per
-// step. Preconditioner either MIC(0) (rebuilt every step) or an exact banded Cholesky factor of a recent
-// matrix ("frozen", refactored every refactor_interval steps, when dt changes, or when a solve took more than
-// refactor_iterations iterations): the matrix changes little from step to step, so 1-3 iterations suffice.
+// step. Preconditioner either MIC(0) (rebuilt every step) or an exact Cholesky factor of a recent matrix
+// ("frozen", refactored every refactor_interval steps, when dt changes, or when a solve took more than
+// refactor_iterations iterations): the matrix changes little from step to step, so 2-5 iterations suffice
+// (a fresh factor in single precision needs 2-3 for the 1e-10 tolerance; on the Fig. 8 bed ~3.8 per step
+// with a refactor every ~15 steps). The factor is ordered as two banded parts (the rows below and above the
+// middle row) and the middle row last, so that the two parts are factored and solved independently, on two
+// threads when SimpleSettings::threads allows (gas/band_cholesky.hpp, SimpleSolver::factor_frozen).
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "hotbed/gas/band_cholesky.hpp"
 #include "hotbed/gas/gas_state.hpp"
 #include "hotbed/gas/staggered_grid.hpp"
 
@@ -65,10 +70,11 @@ struct SimpleSettings {
     int max_linear_iterations = 500;  // PCG iterations per pressure correction
     PressurePreconditioner preconditioner = PressurePreconditioner::frozen_cholesky;
     int refactor_interval = 200;   // frozen_cholesky: refactor at least every this many steps
-    int refactor_iterations = 3;  // frozen_cholesky: refactor for the next step after a solve took more
+    int refactor_iterations = 4;  // frozen_cholesky: refactor for the next step after a solve took more
     double mic_tau = 0.97;        // mic0: modification parameter (0 = plain IC(0))
     // p* of the first predictor: p^n (false) or p^n + (p^n - p^{n-1}) (true, linear extrapolation in time).
     bool extrapolate_pressure = true;
+    int threads = 1;  // OpenMP threads of the frozen factor's two parts (results do not depend on it)
 };
 
 struct GasStepReport {
@@ -148,10 +154,20 @@ private:
     double dt_last_ = 0.0;
     // Preconditioners.
     std::vector<double> mic_inv_;    // MIC(0): 1/e_c
-    std::vector<double> band_;       // frozen Cholesky: row r holds L(r, r-nx .. r), (nx+1) per row
-    std::vector<double> band_inv_;   // 1/L(r, r)
-    std::vector<float> band_f_, upper_f_, band_inv_f_, work_f_;  // the factor in single precision, as applied
-    int band_width_f_ = 0;                             // nx rounded up to a multiple of 4
+    // Frozen Cholesky (factor_frozen): the rows below split_row_ (bottom_, ordered upwards), the rows
+    // above it (top_, ordered downwards), the separator row split_row_ last.
+    bool split_ = false;
+    int split_row_ = 0;
+    BandCholesky bottom_, top_;
+    std::vector<double> part_diag_, part_east_, part_north_;  // the parts' matrices in their order
+    std::vector<double> w_bottom_, w_top_;  // W[a][i]: L^{-1} A(part, separator) on the part's last row
+    std::vector<double> schur_;             // L_S, row-major lower triangle
+    std::vector<double> separator_;         // y_S, then x_S
+    // Cell of position l in part 0 (bottom) or 1 (top); cell i of the separator row.
+    int part_cell(int part, int l) const {
+        return part == 0 ? l : l % grid_.nx + grid_.nx * (grid_.ny - 1 - l / grid_.nx);
+    }
+    int h_row_cell(int i) const { return i + grid_.nx * split_row_; }
     bool have_factor_ = false;
     bool refactor_next_ = true;
     int steps_since_factor_ = 0;
