@@ -30,6 +30,8 @@ class BandCholesky {
     void factor(const double* diag, const double* east, const double* north);
     // L(r, k) in double for k <= r, r - k <= b, after factor() (until the next one).
     double lower(int r, int k) const { return col_[std::size_t(k) * (b_ + 1) + std::size_t(r - k)]; }
+    // Column k of L in double, L(k + d, k) at [d] for d = 0..b (zero past the matrix), after factor().
+    const double* column(int k) const { return col_.data() + std::size_t(k) * (b_ + 1); }
 
     // The work vector of the solves: y(k) for k = 0..n-1 (its padding stays zero).
     float* work() { return work_.data() + pad_; }
