@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "hotbed/core/error.hpp"
 #include "hotbed/core/state_io.hpp"
@@ -52,6 +53,16 @@ void band_backward(const BandCholesky& f, double* y) {
         const double inv = 1.0 / lk[0];
         for (int q = 0; q < R; ++q) yk[q] = acc[q] * inv;
     }
+}
+
+using Float4 = float __attribute__((vector_size(16)));
+inline Float4 load4(const float* p) {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+inline void store4(float* p, Float4 v) {
+    std::memcpy(p, &v, sizeof v);
 }
 
 template <class T>
@@ -111,7 +122,11 @@ void StripCholesky::resize(int nx, int ny, int max_width, int threads) {
     ny_ = ny;
     set_threads(threads);
     // m strips and m - 1 separators: m W + m - 1 >= nx.
-    const int m = nx <= max_width ? 1 : (nx + 1 + max_width) / (max_width + 1);
+    int m = nx <= max_width ? 1 : (nx + 1 + max_width) / (max_width + 1);
+    if (m > 1) {  // a multiple of the lanes where every strip keeps a column
+        const int rounded = (m + kLanes - 1) / kLanes * kLanes;
+        if (nx - (rounded - 1) >= rounded) m = rounded;
+    }
     const int interior = nx - (m - 1), base = interior / m, extra = interior % m;
     x0_.assign(std::size_t(m), 0);
     width_.assign(std::size_t(m), 0);
@@ -139,6 +154,11 @@ void StripCholesky::resize(int nx, int ny, int max_width, int threads) {
     sep_d_.assign(k * ny, 0.0);
     work_d_.assign(n_i, 0.0);
     failed_.assign(std::size_t(m), 0);
+    wmax_ = *std::max_element(width_.begin(), width_.end());
+    group_rows_ = wmax_ * ny;
+    const std::size_t groups = m > 1 ? std::size_t(m + kLanes - 1) / kLanes : 0;
+    group_l_.assign(groups * group_rows_ * std::size_t(wmax_ + 1) * kLanes, 0.0f);
+    group_y_.assign(groups * std::size_t(group_rows_ + wmax_ + 1) * kLanes, 0.0f);
 }
 
 // Strip s: its band factor, then Z_s (the inverse on its boundary columns) from unit solves.
@@ -199,8 +219,7 @@ void StripCholesky::factor_strip(int s, const double* diag, const double* east, 
 }
 
 // S from the strips' Z and its block Cholesky factor, separator by separator (in order: each depends on the
-// one before). The row loops of the dense updates are split over the threads; every entry is computed by
-// one thread in the same order, so the bits do not depend on their number.
+// one before), on one thread.
 void StripCholesky::factor_separators() {
     const int ny = ny_, count = separators();
     const std::size_t bs = std::size_t(ny) * ny;
@@ -212,7 +231,6 @@ void StripCholesky::factor_separators() {
         const double* zl = z_left_.data() + (k + 1) * bs;  // strip k+1, east of it
         // S(k, k) less L(k, k-1) L(k, k-1)^T (lower triangle), on top of A(k, k) already in d.
         const double* xs = k > 0 ? l_sub_.data() + k * bs : nullptr;
-#pragma omp parallel for schedule(static) num_threads(threads_)
         for (int i = 0; i < ny; ++i) {
             double* di = d + std::size_t(i) * ny;
             for (int j = 0; j <= i; ++j) {
@@ -238,7 +256,6 @@ void StripCholesky::factor_separators() {
             double* x = l_sub_.data() + (k + 1) * bs;
             const double* awn = a_w_.data() + std::size_t(k + 1) * ny;
             const double* zx = z_cross_.data() + (k + 1) * bs;
-#pragma omp parallel for schedule(static) num_threads(threads_)
             for (int i = 0; i < ny; ++i) {
                 double* xi = x + std::size_t(i) * ny;
                 for (int j = 0; j < ny; ++j) {
@@ -268,6 +285,9 @@ void StripCholesky::factor(const double* diag, const double* east, const double*
     }
     if (std::find(failed_.begin(), failed_.end(), char(1)) != failed_.end()) throw Error(kNotPositive);
     if (m == 1) return;
+    const int groups = (m + kLanes - 1) / kLanes;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int g = 0; g < groups; ++g) build_group(g);
     const std::size_t bs = std::size_t(ny) * ny;
     for (int k = 0; k < m - 1; ++k) {  // A(k, k) (tridiagonal, lower part) and the couplings
         const int xs = x0_[k] + width_[k];
@@ -284,60 +304,128 @@ void StripCholesky::factor(const double* diag, const double* east, const double*
     factor_separators();
 }
 
-void StripCholesky::solve(const double* r, double* z) {
-    const int m = strips(), ny = ny_, nx = nx_, count = m - 1;
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int s = 0; s < m; ++s) {  // y_I = A_II^{-1} r_I
-        BandCholesky& f = band_[s];
+// The single-precision panels of group g from its strips' double factors (see the header).
+void StripCholesky::build_group(int g) {
+    const int b = wmax_, n = group_rows_, ny = ny_, m = strips();
+    float* gl = group_l_.data() + std::size_t(g) * n * (b + 1) * kLanes;
+    std::fill(gl, gl + std::size_t(n) * (b + 1) * kLanes, 0.0f);
+    for (int ln = 0; ln < kLanes; ++ln) {
+        const int s = g * kLanes + ln;
+        if (s >= m) continue;
         const int w = width_[s];
-        float* y = f.work();
+        const BandCholesky& f = band_[s];
         for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < w; ++i) y[i + w * j] = float(r[x0_[s] + i + nx * j]);
+            for (int i = 0; i < w; ++i) {
+                const int l = i + b * j, k = i + w * j;  // padded and strip unknown
+                float* row = gl + std::size_t(l) * (b + 1) * kLanes;
+                row[ln] = float(1.0 / f.lower(k, k));
+                // L(l + d, l): the unknowns of rows j and j + 1 within the band
+                for (int d = 1; d <= b; ++d) {
+                    const int lp = l + d, ip = lp % b, jp = lp / b;
+                    if (ip >= w || jp >= ny) continue;  // a dummy column or past the strip
+                    const int kp = ip + w * jp;
+                    if (kp - k > w) continue;
+                    row[std::size_t(d) * kLanes + ln] = float(f.lower(kp, k));
+                }
+            }
+    }
+}
+
+// y := L^{-T} L^{-1} y on the group's kLanes strips at once: forward column by column (each row's update
+// of the b rows after it, contiguous), backward row by row (four partial sums, the newest term last).
+void StripCholesky::group_sweeps(int g) {
+    const int b = wmax_, n = group_rows_, pitch = (b + 1) * kLanes;
+    const float* gl = group_l_.data() + std::size_t(g) * n * pitch;
+    float* y = group_y(g);
+    for (int l = 0; l < n; ++l) {
+        const float* cl = gl + std::size_t(l) * pitch;
+        float* yl = y + std::size_t(l) * kLanes;
+        const Float4 v = load4(yl) * load4(cl);
+        store4(yl, v);
+        for (int d = 1; d <= b; ++d) {
+            float* yd = yl + std::size_t(d) * kLanes;
+            store4(yd, load4(yd) - load4(cl + d * kLanes) * v);
+        }
+    }
+    for (int l = n - 1; l >= 0; --l) {
+        const float* cl = gl + std::size_t(l) * pitch;
+        float* yl = y + std::size_t(l) * kLanes;
+        Float4 a0 = load4(yl), a1 = {0.0f, 0.0f, 0.0f, 0.0f}, a2 = a1, a3 = a1;
+        int d = 2;
+        for (; d + 3 <= b; d += 4) {
+            a0 -= load4(cl + d * kLanes) * load4(yl + d * kLanes);
+            a1 -= load4(cl + (d + 1) * kLanes) * load4(yl + (d + 1) * kLanes);
+            a2 -= load4(cl + (d + 2) * kLanes) * load4(yl + (d + 2) * kLanes);
+            a3 -= load4(cl + (d + 3) * kLanes) * load4(yl + (d + 3) * kLanes);
+        }
+        for (; d <= b; ++d) a1 -= load4(cl + d * kLanes) * load4(yl + d * kLanes);
+        Float4 t = (a0 + a1) + (a2 + a3);
+        if (b >= 1) t -= load4(cl + kLanes) * load4(yl + kLanes);
+        store4(yl, t * load4(cl));
+    }
+}
+
+void StripCholesky::solve(const double* r, double* z) {
+    const int m = strips(), ny = ny_, nx = nx_, count = m - 1, b = wmax_;
+    if (m == 1) {  // the plain band factor
+        BandCholesky& f = band_[0];
+        float* y = f.work();
+        const int n = f.size();
+        for (int c = 0; c < n; ++c) y[c] = float(r[c]);
         f.forward();
         f.backward();
-        if (m == 1)
-            for (int j = 0; j < ny; ++j)
-                for (int i = 0; i < w; ++i) z[x0_[s] + i + nx * j] = y[i + w * j];
+        for (int c = 0; c < n; ++c) z[c] = y[c];
+        return;
     }
-    if (m == 1) return;
+    const int groups = (m + kLanes - 1) / kLanes;
+    // strip s's unknown (i, j) in its group's vector
+    auto at = [&](int s, int i, int j) -> float& { return group_y(s / kLanes)[(i + b * j) * kLanes + s % kLanes]; };
+    // y_I = A_II^{-1} (r_I - A_IS x_S), x_S = 0 (first pass) or the separators' solution (second pass)
+    auto strip_solves = [&](bool with_separators) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+        for (int g = 0; g < groups; ++g) {
+            float* y = group_y(g);
+            std::fill(y, y + std::size_t(group_rows_) * kLanes, 0.0f);
+            for (int s = g * kLanes; s < std::min(m, (g + 1) * kLanes); ++s) {
+                const int w = width_[s], x0 = x0_[s];
+                for (int j = 0; j < ny; ++j) {
+                    const double* rj = r + x0 + nx * j;
+                    for (int i = 0; i < w; ++i) at(s, i, j) = float(rj[i]);
+                    if (!with_separators) continue;
+                    double v0 = rj[0], v1 = rj[w - 1];  // the same cell when w == 1
+                    if (s > 0) {
+                        const std::size_t e = std::size_t(s - 1) * ny + j;
+                        v0 -= a_e_[e] * double(sep_f_[e]);
+                        if (w == 1) v1 = v0;
+                    }
+                    if (s + 1 < m) {
+                        const std::size_t e = std::size_t(s) * ny + j;
+                        v1 -= a_w_[e] * double(sep_f_[e]);
+                        if (w == 1) v0 = v1;
+                    }
+                    at(s, 0, j) = float(v0);
+                    at(s, w - 1, j) = float(v1);
+                }
+            }
+            group_sweeps(g);
+        }
+    };
+    strip_solves(false);
     for (int k = 0; k < count; ++k) {  // r_S - A_SI y_I
-        const int xs = x0_[k] + width_[k], ww = width_[k], we = width_[k + 1];
-        const float* yw = band_[k].work();
-        const float* ye = band_[k + 1].work();
+        const int xs = x0_[k] + width_[k];
         for (int i = 0; i < ny; ++i) {
             const std::size_t e = std::size_t(k) * ny + i;
-            sep_f_[e] = float(r[xs + nx * i] - a_w_[e] * double(yw[i * ww + ww - 1]) -
-                              a_e_[e] * double(ye[i * we]));
+            sep_f_[e] = float(r[xs + nx * i] - a_w_[e] * double(at(k, width_[k] - 1, i)) -
+                              a_e_[e] * double(at(k + 1, 0, i)));
         }
     }
     separator_solve(l_diag_f_.data(), l_sub_f_.data(), sep_f_.data(), count, ny);
+    strip_solves(true);
 #pragma omp parallel for schedule(static) num_threads(threads_)
-    for (int s = 0; s < m; ++s) {  // z_I = A_II^{-1} (r_I - A_IS x_S)
-        BandCholesky& f = band_[s];
+    for (int s = 0; s < m; ++s) {
         const int w = width_[s], x0 = x0_[s];
-        float* y = f.work();
-        for (int j = 0; j < ny; ++j) {
-            const double* rj = r + x0 + nx * j;
-            float* yj = y + w * j;
-            for (int i = 0; i < w; ++i) yj[i] = float(rj[i]);
-            double first = rj[0], last = rj[w - 1];  // the same cell when w == 1
-            if (s > 0) {
-                const std::size_t e = std::size_t(s - 1) * ny + j;
-                first -= a_e_[e] * double(sep_f_[e]);
-                if (w == 1) last = first;
-            }
-            if (s + 1 < m) {
-                const std::size_t e = std::size_t(s) * ny + j;
-                last -= a_w_[e] * double(sep_f_[e]);
-                if (w == 1) first = last;
-            }
-            yj[0] = float(first);
-            yj[w - 1] = float(last);
-        }
-        f.forward();
-        f.backward();
         for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < w; ++i) z[x0 + i + nx * j] = y[i + w * j];
+            for (int i = 0; i < w; ++i) z[x0 + i + nx * j] = at(s, i, j);
     }
     for (int k = 0; k < count; ++k) {
         const int xs = x0_[k] + width_[k];
@@ -388,7 +476,8 @@ void StripCholesky::solve_double(const double* r, double* z) {
 }
 
 void StripCholesky::save_state(StateWriter& w) const {
-    for (const BandCholesky& f : band_) f.save_state(w);
+    if (strips() == 1) band_[0].save_state(w);
+    w.vec(group_l_);
     w.vec(a_w_);
     w.vec(a_e_);
     w.vec(l_diag_f_);
@@ -396,7 +485,8 @@ void StripCholesky::save_state(StateWriter& w) const {
 }
 
 void StripCholesky::load_state(StateReader& r) {
-    for (BandCholesky& f : band_) f.load_state(r);
+    if (strips() == 1) band_[0].load_state(r);
+    r.vec_exact(group_l_, group_l_.size(), "the pressure factor");
     r.vec_exact(a_w_, a_w_.size(), "the pressure factor");
     r.vec_exact(a_e_, a_e_.size(), "the pressure factor");
     r.vec_exact(l_diag_f_, l_diag_f_.size(), "the pressure factor");

@@ -19,7 +19,10 @@
 //     L(k, k) L(k, k)^T = S(k, k) - L(k, k-1) L(k, k-1)^T,   L(k+1, k) = S(k+1, k) L(k, k)^{-T}.
 // Solve (r -> z):  y_I = A_II^{-1} r_I;  x_S = S^{-1} (r_S - A_SI y_I);  z_I = A_II^{-1} (r_I - A_IS x_S).
 // Four band sweeps per strip cell (two per strip solve) and ~3 ny^2 multiply-adds per separator.
-// With nx <= W there is one strip and no separator: a plain band factor (two sweeps).
+// The sweeps of a narrow band are latency-bound (each row waits for the one before), so they run on
+// kLanes = 4 strips at once, one per SIMD lane (the number of strips is rounded up to a multiple of 4 where
+// the grid is wide enough): ~W vector operations per grid row of 4 strips, without horizontal sums.
+// With nx <= W there is one strip and no separator: a plain band factor (two sweeps, BandCholesky's).
 //
 // The strips are factored and solved in parallel (OpenMP, `threads`); each strip's and each separator's
 // arithmetic is the same for any number of threads, so the results are bit-identical. The factor is
@@ -59,9 +62,13 @@ class StripCholesky {
     void load_state(StateReader& r);
 
   private:
-    static constexpr int kRhs = 8;  // unit right-hand sides per pass in the Schur complement
+    static constexpr int kRhs = 8;    // unit right-hand sides per pass in the Schur complement
+    static constexpr int kLanes = 4;  // strips side by side in the single-precision application
     void factor_strip(int s, const double* diag, const double* east, const double* north);
     void factor_separators();
+    void build_group(int g);
+    void group_sweeps(int g);  // the group's y := A^{-1} y, forward then backward
+    float* group_y(int g) { return group_y_.data() + std::size_t(g) * (group_rows_ + wmax_ + 1) * kLanes; }
     int cell(int s, int l) const { return x0_[s] + l % width_[s] + nx_ * (l / width_[s]); }
 
     int nx_ = 0, ny_ = 0, threads_ = 1;
@@ -76,6 +83,12 @@ class StripCholesky {
     std::vector<float> l_diag_f_, l_sub_f_, sep_f_;  // the same in float; the separator vector (solve)
     std::vector<double> sep_d_, work_d_;             // solve_double: separator vector, strip unknowns
     std::vector<char> failed_;                       // per strip: its band factor failed
+    // Application (more than one strip): groups of kLanes strips padded to the widest one (wmax_; the
+    // narrower ones get a last dummy column, decoupled, 0 in y), unknown l = i + wmax_ j, one strip per
+    // lane. group_l_[((g rows + l) (wmax_ + 1) + d) lanes + lane] = L(l + d, l) for d = 1..wmax_, 1/L(l, l)
+    // at d = 0; group_y_: rows + wmax_ + 1 values per lane (the padding stays 0).
+    int wmax_ = 0, group_rows_ = 0;
+    std::vector<float> group_l_, group_y_;
 };
 
 }  // namespace hotbed
