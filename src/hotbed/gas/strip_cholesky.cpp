@@ -331,21 +331,32 @@ void StripCholesky::build_group(int g) {
     }
 }
 
-// y := L^{-T} L^{-1} y on the group's kLanes strips at once: forward column by column (each row's update
-// of the b rows after it, contiguous), backward row by row (four partial sums, the newest term last).
+// y := L^{-T} L^{-1} y on the group's kLanes strips at once, both sweeps as sums over the band in four
+// partial sums with the newest term last (so that the chain from row to row is one multiply-subtract and
+// the scaling; a column-oriented update would chain through stores and loads).
 void StripCholesky::group_sweeps(int g) {
     const int b = wmax_, n = group_rows_, pitch = (b + 1) * kLanes;
     const float* gl = group_l_.data() + std::size_t(g) * n * pitch;
     float* y = group_y(g);
+    // forward, row by row: y(l) = (y(l) - sum_d L(l, l - d) y(l - d)) / L(l, l), L(l, l - d) read down the
+    // columns (stride pitch - kLanes); rows before 0 are skipped by starting d at the first one inside.
+    const std::ptrdiff_t down = pitch - kLanes;
     for (int l = 0; l < n; ++l) {
-        const float* cl = gl + std::size_t(l) * pitch;
+        const float* cl = gl + std::size_t(l) * pitch;  // cl - d down = L(l, l - d)
         float* yl = y + std::size_t(l) * kLanes;
-        const Float4 v = load4(yl) * load4(cl);
-        store4(yl, v);
-        for (int d = 1; d <= b; ++d) {
-            float* yd = yl + std::size_t(d) * kLanes;
-            store4(yd, load4(yd) - load4(cl + d * kLanes) * v);
+        Float4 a0 = load4(yl), a1 = {0.0f, 0.0f, 0.0f, 0.0f}, a2 = a1, a3 = a1;
+        const int dmax = std::min(b, l);
+        int d = dmax;
+        for (; d - 3 >= 2; d -= 4) {  // the oldest first
+            a0 -= load4(cl - d * down) * load4(yl - d * kLanes);
+            a1 -= load4(cl - (d - 1) * down) * load4(yl - (d - 1) * kLanes);
+            a2 -= load4(cl - (d - 2) * down) * load4(yl - (d - 2) * kLanes);
+            a3 -= load4(cl - (d - 3) * down) * load4(yl - (d - 3) * kLanes);
         }
+        for (; d >= 2; --d) a1 -= load4(cl - d * down) * load4(yl - d * kLanes);
+        Float4 t = (a0 + a1) + (a2 + a3);
+        if (dmax >= 1) t -= load4(cl - down) * load4(yl - kLanes);
+        store4(yl, t * load4(cl));
     }
     for (int l = n - 1; l >= 0; --l) {
         const float* cl = gl + std::size_t(l) * pitch;
