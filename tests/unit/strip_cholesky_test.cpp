@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 #include "hotbed/gas/band_cholesky.hpp"
+#include "hotbed/gas/simple_solver.hpp"
 #include "hotbed/gas/strip_cholesky.hpp"
 
 namespace {
@@ -253,6 +255,87 @@ TEST(StripCholesky, RejectsAnIndefiniteMatrix) {
     PressureMatrix b(nx, ny, 2);
     b.diag[3] = -1.0;  // a strip cell
     EXPECT_THROW(f.factor(b.diag.data(), b.east.data(), b.north.data()), Error);
+}
+
+// SimpleSolver on a wide grid takes StripCholesky as its frozen factor: the same pressure as the two-part
+// band factor to the solver's tolerance, as few PCG iterations, and a restart from its saved state that is
+// bit-identical.
+struct WideBed {
+    StaggeredGrid grid = StaggeredGrid::over_bed(100, 30, 0.4, 0.12, 1.0e-3);
+    std::vector<double> beta, vx, vy, inlet;
+    WideBed() : beta(grid.cell_count()), vx(grid.cell_count()), vy(grid.cell_count()), inlet(100, 0.15) {}
+    void fill(double t, GasFields& f) {  // a dense bed with two rising bubbles
+        for (int j = 0; j < grid.ny; ++j)
+            for (int i = 0; i < grid.nx; ++i) {
+                const double x = (i + 0.5) * grid.dx, y = (j + 0.5) * grid.dy;
+                double w = 0.0;
+                for (double x0 : {0.1, 0.27}) {
+                    const double y0 = 0.03 + 0.3 * t, r = 0.012;
+                    w = std::max(w, std::exp(-((x - x0) * (x - x0) + (y - y0) * (y - y0)) / (r * r)));
+                }
+                const int c = grid.cell(i, j);
+                const double eps = y < 0.08 ? 0.45 + 0.5 * w : 1.0;
+                f.voidage[c] = eps;
+                beta[c] = eps < 0.999 ? 150.0 * (1 - eps) * (1 - eps) * 1e-5 / (eps * 1e-6) +
+                                            1.75 * (1 - eps) * 74.84 * 0.15 / (eps * 1e-3)
+                                      : 0.0;
+                vy[c] = 0.2 * w;
+            }
+    }
+};
+
+TEST(StripCholesky, SimpleSolverOnAWideGrid) {
+    WideBed bed;
+    SimpleSettings strips, band;
+    strips.threads = band.threads = 2;
+    band.strip_above_nx = 1000;
+    SimpleSolver a(bed.grid, 74.84, strips), b(bed.grid, 74.84, band);
+    GasFields fa = GasFields::for_grid(bed.grid, 1.0), fb = fa;
+    bed.fill(0.0, fa);
+    bed.fill(0.0, fb);
+    a.initialise_hydrostatic(fa, bed.inlet, 900.0);
+    b.initialise_hydrostatic(fb, bed.inlet, 900.0);
+    const double dt = 2e-5;
+    int its_a = 0, its_b = 0;
+    for (int n = 1; n <= 30; ++n) {
+        bed.fill(n * dt, fa);
+        bed.fill(n * dt, fb);
+        const GasStepReport ra = a.step(fa, bed.beta, bed.vx, bed.vy, bed.inlet, dt);
+        const GasStepReport rb = b.step(fb, bed.beta, bed.vx, bed.vy, bed.inlet, dt);
+        ASSERT_TRUE(ra.converged && rb.converged) << n;
+        its_a += ra.linear_iterations;
+        its_b += rb.linear_iterations;
+    }
+    EXPECT_LE(its_a, its_b + 3);
+    double dp = 0.0, pmax = 0.0;
+    for (std::size_t c = 0; c < fa.pressure.size(); ++c) {
+        dp = std::max(dp, std::abs(fa.pressure[c] - fb.pressure[c]));
+        pmax = std::max(pmax, std::abs(fb.pressure[c]));
+    }
+    EXPECT_LE(dp, 1e-6 * pmax);
+
+    // save, run on; restore into a fresh solver, run on: the same bits
+    StateWriter w;
+    a.save_state(w);
+    GasFields saved = fa;
+    std::vector<double> pressure_after;
+    for (int pass = 0; pass < 2; ++pass) {
+        SimpleSolver c(bed.grid, 74.84, strips);
+        StateReader r(w.bytes(), "test state");
+        c.load_state(r);
+        GasFields fc = saved;
+        for (int n = 31; n <= 40; ++n) {
+            bed.fill(n * dt, fc);
+            c.step(fc, bed.beta, bed.vx, bed.vy, bed.inlet, dt);
+        }
+        if (pass == 0) pressure_after = fc.pressure;
+        else EXPECT_EQ(std::memcmp(pressure_after.data(), fc.pressure.data(), fc.pressure.size() * 8), 0);
+    }
+    for (int n = 31; n <= 40; ++n) {
+        bed.fill(n * dt, fa);
+        a.step(fa, bed.beta, bed.vx, bed.vy, bed.inlet, dt);
+    }
+    EXPECT_EQ(std::memcmp(pressure_after.data(), fa.pressure.data(), fa.pressure.size() * 8), 0);
 }
 
 }  // namespace

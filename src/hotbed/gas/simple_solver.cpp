@@ -66,6 +66,9 @@ SimpleSolver::SimpleSolver(const StaggeredGrid& grid, double gas_density, Simple
         v->assign(nc, 0.0);
     if (settings_.preconditioner == PressurePreconditioner::mic0) {
         mic_inv_.assign(nc, 0.0);
+    } else if (grid.nx > settings_.strip_above_nx) {
+        strips_ = true;
+        strip_.resize(grid.nx, grid.ny, settings_.strip_width, settings_.threads);
     } else {
         // the two parts and the separator row of factor_frozen
         split_ = grid.ny >= 3;
@@ -377,6 +380,15 @@ void SimpleSolver::build_mic0() {
 // solved independently (on two threads when there are; the same operations for any number, so the same
 // bits). Grids of fewer than 3 rows keep one part.
 void SimpleSolver::factor_frozen() {
+    if (strips_) {
+        strip_.set_threads(settings_.threads);
+        strip_.factor(diag_.data(), east_.data(), north_.data());
+        have_factor_ = true;
+        refactor_next_ = false;
+        steps_since_factor_ = 0;
+        ++factorizations_;
+        return;
+    }
     const int nx = grid_.nx;
     const int nb = bottom_.size();
     auto factor_part = [&](int part) {
@@ -475,6 +487,11 @@ void SimpleSolver::apply_preconditioner(const std::vector<double>& r, std::vecto
             if (c + nx < n) t -= no[c] * m[c] * z[c + nx];
             z[c] = t * m[c];
         }
+        return;
+    }
+    if (strips_) {
+        strip_.set_threads(settings_.threads);
+        strip_.solve(r.data(), z.data());
         return;
     }
     // Frozen Cholesky (see factor_frozen), the parts in single precision (a preconditioner; halves the
@@ -689,6 +706,7 @@ void SimpleSolver::save_state(StateWriter& w) const {
     w.vec(w_bottom_);
     w.vec(w_top_);
     w.vec(schur_);
+    strip_.save_state(w);
     w.boolean(have_factor_);
     w.boolean(refactor_next_);
     w.i32(steps_since_factor_);
@@ -710,6 +728,7 @@ void SimpleSolver::load_state(StateReader& r) {
     r.vec_exact(w_bottom_, w_bottom_.size(), "the pressure factor");
     r.vec_exact(w_top_, w_top_.size(), "the pressure factor");
     r.vec_exact(schur_, schur_.size(), "the pressure factor");
+    strip_.load_state(r);
     have_factor_ = r.boolean();
     refactor_next_ = r.boolean();
     steps_since_factor_ = r.i32();

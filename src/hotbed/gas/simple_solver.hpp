@@ -40,6 +40,8 @@
 // step. Preconditioner either MIC(0) (rebuilt every step) or an exact banded Cholesky factor of a recent
 // matrix ("frozen", refactored every refactor_interval steps, when dt changes, or when a solve took more than
 // refactor_iterations iterations): the matrix changes little from step to step, so 1-3 iterations suffice.
+// On grids wider than strip_above_nx the frozen factor is a StripCholesky (vertical separators; its cost per
+// cell does not grow with nx), otherwise two band parts and a separator row (factor_frozen).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -47,6 +49,7 @@
 #include "hotbed/gas/band_cholesky.hpp"
 #include "hotbed/gas/gas_state.hpp"
 #include "hotbed/gas/staggered_grid.hpp"
+#include "hotbed/gas/strip_cholesky.hpp"
 
 namespace hotbed {
 
@@ -71,6 +74,11 @@ struct SimpleSettings {
     // p* of the first predictor: p^n (false) or p^n + (p^n - p^{n-1}) (true, linear extrapolation in time).
     bool extrapolate_pressure = true;
     int threads = 1;  // OpenMP threads of the frozen factor's two parts (results do not depend on it)
+    // frozen_cholesky on grids wider than strip_above_nx columns: StripCholesky (gas/strip_cholesky.hpp),
+    // vertical separators between strips of at most strip_width columns, so that the factor's cost per cell
+    // does not grow with nx (the band factor's grows as nx^2, its solve as nx).
+    int strip_above_nx = 48;
+    int strip_width = 16;
 };
 
 struct GasStepReport {
@@ -164,6 +172,8 @@ private:
         return part == 0 ? l : l % grid_.nx + grid_.nx * (grid_.ny - 1 - l / grid_.nx);
     }
     int h_row_cell(int i) const { return i + grid_.nx * split_row_; }
+    bool strips_ = false;  // the frozen factor is strip_ (wide grids), not the two parts above
+    StripCholesky strip_;
     bool have_factor_ = false;
     bool refactor_next_ = true;
     int steps_since_factor_ = 0;
