@@ -122,9 +122,9 @@ void band_args(benchmark::internal::Benchmark* b) {
     for (int nx : {41, 82, 164, 328}) b->Args({nx, 0, 1});
 }
 void strip_args(benchmark::internal::Benchmark* b) {
-    for (int w : {16, 20, 24, 40})
+    for (int w : {16, 20, 40})
         for (int nx : {41, 82, 164, 328}) b->Args({nx, w, 1});
-    for (int nx : {41, 82, 164, 328}) b->Args({nx, 20, 2});
+    for (int nx : {41, 82, 164, 328}) b->Args({nx, 16, 2});
 }
 
 }  // namespace

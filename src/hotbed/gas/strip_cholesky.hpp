@@ -41,7 +41,7 @@ class StateWriter;
 class StripCholesky {
   public:
     // Sizes everything for an nx x ny grid with strips of at most max_width columns (allocates).
-    void resize(int nx, int ny, int max_width = 20, int threads = 1);
+    void resize(int nx, int ny, int max_width = 16, int threads = 1);
     void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
 
     int nx() const { return nx_; }
