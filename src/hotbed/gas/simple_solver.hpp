@@ -44,6 +44,8 @@
 // with a refactor every ~15 steps). The factor is ordered as two banded parts (the rows below and above the
 // middle row) and the middle row last, so that the two parts are factored and solved independently, on two
 // threads when SimpleSettings::threads allows (gas/band_cholesky.hpp, SimpleSolver::factor_frozen).
+// On grids wider than strip_above_nx the frozen factor is a StripCholesky instead (vertical separators;
+// its cost per cell does not grow with nx, gas/strip_cholesky.hpp).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -51,6 +53,7 @@
 #include "hotbed/gas/band_cholesky.hpp"
 #include "hotbed/gas/gas_state.hpp"
 #include "hotbed/gas/staggered_grid.hpp"
+#include "hotbed/gas/strip_cholesky.hpp"
 
 namespace hotbed {
 
@@ -75,6 +78,11 @@ struct SimpleSettings {
     // p* of the first predictor: p^n (false) or p^n + (p^n - p^{n-1}) (true, linear extrapolation in time).
     bool extrapolate_pressure = true;
     int threads = 1;  // OpenMP threads of the frozen factor's two parts (results do not depend on it)
+    // frozen_cholesky on grids wider than strip_above_nx columns: StripCholesky (gas/strip_cholesky.hpp),
+    // vertical separators between strips of at most strip_width columns, so that the factor's cost per cell
+    // does not grow with nx (the band factor's grows as nx^2, its solve as nx).
+    int strip_above_nx = 48;
+    int strip_width = 16;
 };
 
 struct GasStepReport {
@@ -168,6 +176,8 @@ private:
         return part == 0 ? l : l % grid_.nx + grid_.nx * (grid_.ny - 1 - l / grid_.nx);
     }
     int h_row_cell(int i) const { return i + grid_.nx * split_row_; }
+    bool strips_ = false;  // the frozen factor is strip_ (wide grids), not the two parts above
+    StripCholesky strip_;
     bool have_factor_ = false;
     bool refactor_next_ = true;
     int steps_since_factor_ = 0;
