@@ -219,6 +219,21 @@ void DemSolver::build_transpose() {
     for (std::size_t i = 0; i < n; ++i) col_start_[i + 1] += col_start_[i];
     std::copy(col_start_.begin(), col_start_.end() - 1, row_count_.begin());  // insertion cursors
     for (std::size_t m = 0; m < pairs; ++m) col_pair_[row_count_[partner_[m]]++] = std::int32_t(m);
+    balance_threads();
+}
+
+void DemSolver::balance_threads() {
+    // Thread t takes particles [thread_first_[t], thread_first_[t+1]): equal shares of particles + pairs
+    // (a particle's integration and gather cost about what a pair's force does).
+    const std::int64_t n = std::int64_t(row_start_.size()) - 1, total = n + row_start_[n];
+    thread_first_.assign(std::size_t(threads_) + 1, std::int32_t(n));
+    thread_first_[0] = 0;
+    std::int64_t i = 0;
+    for (int t = 1; t < threads_; ++t) {
+        const std::int64_t target = total * t / threads_;
+        while (i < n && i + row_start_[i] < target) ++i;
+        thread_first_[t] = std::int32_t(i);
+    }
 }
 
 void DemSolver::save_state(StateWriter& w) const {
@@ -261,7 +276,6 @@ std::size_t DemSolver::contact_count() const {
 
 void DemSolver::begin_step(Particles& p) {
     stats_.rebuilds = 0;
-    const std::size_t n = p.size();
     const double h = 0.5 * dt_, inv_m = 1.0 / law_.mass, inv_i = 1.0 / law_.inertia;
     double* __restrict x = p.x.data();
     double* __restrict y = p.y.data();
@@ -274,17 +288,23 @@ void DemSolver::begin_step(Particles& p) {
     const double* __restrict x0 = x_built_.data();
     const double* __restrict y0 = y_built_.data();
     const double dt = dt_;
+    const std::int32_t* first = thread_first_.data();
+    const int parts = threads_;
     double worst = 0.0;  // largest squared displacement since the list was built
-#pragma omp parallel for simd num_threads(threads_) schedule(static) reduction(max : worst)
-    for (std::size_t i = 0; i < n; ++i) {
-        vx[i] += h * fx[i] * inv_m;
-        vy[i] += h * fy[i] * inv_m;
-        w[i] += h * tq[i] * inv_i;
-        x[i] += dt * vx[i];
-        y[i] += dt * vy[i];
-        const double dx = x[i] - x0[i], dy = y[i] - y0[i];
-        const double moved2 = dx * dx + dy * dy;
-        worst = moved2 > worst ? moved2 : worst;
+#pragma omp parallel num_threads(threads_) reduction(max : worst)
+    for (int part = omp_get_thread_num(); part < parts; part += omp_get_num_threads()) {
+        const std::size_t i0 = std::size_t(first[part]), i1 = std::size_t(first[part + 1]);
+#pragma omp simd reduction(max : worst)
+        for (std::size_t i = i0; i < i1; ++i) {
+            vx[i] += h * fx[i] * inv_m;
+            vy[i] += h * fy[i] * inv_m;
+            w[i] += h * tq[i] * inv_i;
+            x[i] += dt * vx[i];
+            y[i] += dt * vy[i];
+            const double dx = x[i] - x0[i], dy = y[i] - y0[i];
+            const double moved2 = dx * dx + dy * dy;
+            worst = moved2 > worst ? moved2 : worst;
+        }
     }
     if (worst > 0.25 * skin_ * skin_) rebuild(p);
 }
@@ -353,7 +373,8 @@ double pair_forces(std::size_t begin, std::size_t end, const PairLaw& law, const
 }  // namespace
 
 void DemSolver::forces(Particles& p, bool kick) {
-    const std::size_t n = p.size(), pairs = partner_.size();
+    const std::int32_t* first = thread_first_.data();
+    const int parts = threads_;
     const double r = law_.radius, k = law_.stiffness, cw = law_.damping_wall, muw = law_.friction_wall, dt = dt_;
     const double weight = law_.mass * gravity_;
     const double width = box_.width, height = box_.height;
@@ -381,16 +402,20 @@ void DemSolver::forces(Particles& p, bool kick) {
 
 #pragma omp parallel num_threads(threads_) reduction(max : max_overlap)
     {
-        // Pass 1: the pairs, split evenly among the threads (each pair's result does not depend on the split).
-        const std::size_t team = std::size_t(omp_get_num_threads()), me = std::size_t(omp_get_thread_num());
-        const std::size_t begin = pairs * me / team, end = pairs * (me + 1) / team;
-        max_overlap = pair_forces(begin, end, pair_law, pair_row_.data(), partner_.data(), x, y, vx, vy, w,
-                                  spring_.data(), pfx, pfy, ptq);
+        // The same share of the particles for every thread in every pass (balance_threads), so that what a
+        // thread writes in one pass it reads in the next from its own cache. Each pair's and particle's
+        // result does not depend on the split.
+        const int team = omp_get_num_threads(), me = omp_get_thread_num();
+        // Pass 1: the pairs of the thread's rows.
+        for (int part = me; part < parts; part += team)
+            max_overlap = std::max(max_overlap, pair_forces(std::size_t(row[first[part]]), std::size_t(row[first[part + 1]]),
+                                                            pair_law, pair_row_.data(), partner_.data(), x, y, vx, vy, w,
+                                                            spring_.data(), pfx, pfy, ptq));
 #pragma omp barrier
         // Pass 2: each particle sums its pairs in a fixed order, then walls (same law, wall of infinite
         // mass), gravity, the gas force, and the second half kick.
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
+        for (int part = me; part < parts; part += team)
+        for (std::size_t i = std::size_t(first[part]); i < std::size_t(first[part + 1]); ++i) {
             double fxi = 0.0, fyi = 0.0, tqi = 0.0;
             for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
                 fxi += pfx[m];

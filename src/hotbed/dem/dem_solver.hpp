@@ -96,6 +96,7 @@ public:
 private:
     void forces(Particles& p, bool kick);
     void build_transpose();
+    void balance_threads();
     void mark_wall_candidates();
     void rebuild(Particles& p);
     void bin(const Particles& p);
@@ -122,6 +123,8 @@ private:
     std::vector<std::int32_t> col_start_, col_pair_;
     // per particle: bit w set if it may touch wall w before the next rebuild
     std::vector<std::uint8_t> near_wall_;
+    // the particles of each thread in every pass: [thread_first_[t], thread_first_[t+1])
+    std::vector<std::int32_t> thread_first_;
     // scratch (preallocated); candidates_: kCandidates partner slots per particle for the list build
     static constexpr std::int32_t kCandidates = 15;
     std::vector<std::int32_t> candidates_;
