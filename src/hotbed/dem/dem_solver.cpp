@@ -31,15 +31,16 @@ void DemSolver::initialise(Particles& p) {
     candidates_.assign(n * kCandidates, 0);
     x_built_.assign(n, 0.0);
     y_built_.assign(n, 0.0);
-    scratch_.assign(n, 0.0);
+    spares_.assign(std::size_t(threads_), std::vector<double>(n, 0.0));
     scratch_int_.assign(n, 0);
-    index_of_id_.assign(n, 0);
     // Room for ~8 half-list partners per particle before the first rebuild grows it.
     partner_.reserve(8 * n);
     pair_row_.reserve(8 * n);
     spring_.reserve(8 * n);
     near_wall_.assign(n, 0);
-    saved_.reserve(4 * n);
+    old_row_start_.assign(n + 1, 0);
+    old_partner_.reserve(8 * n);
+    old_spring_.reserve(8 * n);
     col_start_.assign(n + 1, 0);
     pair_fx_.reserve(8 * n);
     pair_fy_.reserve(8 * n);
@@ -52,6 +53,7 @@ void DemSolver::initialise(Particles& p) {
 void DemSolver::mark_wall_candidates() {
     const std::size_t n = x_built_.size();
     const double reach = law_.radius + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
+#pragma omp parallel for num_threads(threads_) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
         const double xi = x_built_[i], yi = y_built_[i];
         near_wall_[i] = std::uint8_t((xi < reach ? 1 << kWallLeft : 0) | (xi > box_.width - reach ? 1 << kWallRight : 0) |
@@ -73,38 +75,19 @@ void DemSolver::bin(const Particles& p) {
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
 }
 
-void DemSolver::save_history(const Particles& p, std::vector<SavedSpring>& out) const {
-    out.clear();
-    const std::size_t n = p.size();
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k)
-            if (spring_[k] != 0.0) out.push_back({p.id[i], p.id[partner_[k]], spring_[k]});
-}
-
-void DemSolver::restore_history(const Particles& p, std::span<const SavedSpring> saved) {
-    const std::size_t n = p.size();
-    for (std::size_t i = 0; i < n; ++i) index_of_id_[p.id[i]] = std::int32_t(i);
-    for (const SavedSpring& s : saved) {
-        std::int32_t i = index_of_id_[s.id_a], j = index_of_id_[s.id_b];
-        if (i > j) std::swap(i, j);
-        for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k)
-            if (partner_[k] == j) {
-                spring_[k] = s.spring;
-                break;
-            }
-    }
-}
-
 void DemSolver::rebuild(Particles& p) {
     const std::size_t n = p.size();
-    if (!partner_.empty()) save_history(p, saved_);
-    else saved_.clear();
+    // The list as it was, in the old order, to carry the spring history over.
+    const bool carry = !partner_.empty();
+    old_row_start_.swap(row_start_);
+    old_partner_.swap(partner_);
+    old_spring_.swap(spring_);
 
     // Sort by cell (counting sort, stable): order_[k] = old index of the particle that goes to k.
     bin(p);
     std::copy(cell_start_.begin(), cell_start_.end() - 1, cell_cursor_.begin());
     for (std::size_t i = 0; i < n; ++i) order_[cell_cursor_[cell_of_[i]]++] = std::int32_t(i);
-    p.permute(order_, scratch_, scratch_int_);
+    p.permute(order_, spares_, scratch_int_);
     for (std::size_t k = 0; k < n; ++k) scratch_int_[k] = cell_of_[order_[k]];
     cell_of_.swap(scratch_int_);
 
@@ -169,7 +152,7 @@ void DemSolver::rebuild(Particles& p) {
     row_start_[0] = 0;
     for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] = row_start_[i] + row_count_[i];
     partner_.resize(row_start_[n]);
-    spring_.assign(row_start_[n], 0.0);
+    spring_.resize(row_start_[n]);
     std::int32_t* __restrict partner = partner_.data();
     const std::int32_t* row_start = row_start_.data();
 #pragma omp parallel for num_threads(threads_) schedule(static)
@@ -188,7 +171,28 @@ void DemSolver::rebuild(Particles& p) {
                 if (dx * dx + dy * dy < cut2) partner[k++] = j;
             }
     }
-    restore_history(p, saved_);
+    // The spring history of every pair that was in the old list: pair (i, j) was pair (order[i], order[j]),
+    // in the row of the smaller of the two old indices.
+    const std::int32_t* __restrict order = order_.data();
+    const std::int32_t* __restrict old_row = old_row_start_.data();
+    const std::int32_t* __restrict old_partner = old_partner_.data();
+    const double* __restrict old_spring = old_spring_.data();
+    double* __restrict spring = spring_.data();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
+            double xi = 0.0;
+            if (carry) {
+                std::int32_t a = order[i], b = order[partner[m]];
+                if (a > b) std::swap(a, b);
+                for (std::int32_t q = old_row[a]; q < old_row[a + 1]; ++q)
+                    if (old_partner[q] == b) {
+                        xi = old_spring[q];
+                        break;
+                    }
+            }
+            spring[m] = xi;
+        }
 
     std::copy(p.x.begin(), p.x.end(), x_built_.begin());
     std::copy(p.y.begin(), p.y.end(), y_built_.begin());
@@ -196,9 +200,13 @@ void DemSolver::rebuild(Particles& p) {
     // Particles away from the walls skip the wall law until the next rebuild; their wall springs are zero
     // (they are not touching a wall now).
     mark_wall_candidates();
-    for (int wall = 0; wall < kWallCount; ++wall)
-        for (std::size_t i = 0; i < n; ++i)
-            if (!(near_wall_[i] & (1 << wall))) p.wall_spring[wall][i] = 0.0;
+    double* wall_spring[kWallCount] = {p.wall_spring[0].data(), p.wall_spring[1].data(), p.wall_spring[2].data(),
+                                       p.wall_spring[3].data()};
+    const std::uint8_t* near_wall = near_wall_.data();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+        for (int wall = 0; wall < kWallCount; ++wall)
+            if (!(near_wall[i] & (1 << wall))) wall_spring[wall][i] = 0.0;
     ++rebuild_count_;
     ++stats_.rebuilds;
 }
@@ -212,6 +220,7 @@ void DemSolver::build_transpose() {
     pair_torque_.resize(pairs);
     col_pair_.resize(pairs);
     pair_row_.resize(pairs);
+#pragma omp parallel for num_threads(threads_) schedule(static)
     for (std::size_t i = 0; i < n; ++i)
         for (std::int32_t m = row_start_[i]; m < row_start_[i + 1]; ++m) pair_row_[m] = std::int32_t(i);
     std::fill(col_start_.begin(), col_start_.end(), 0);

@@ -79,14 +79,6 @@ public:
     double dt() const { return dt_; }
     const ContactLaw& law() const { return law_; }
 
-    // Contact history access for checkpoints: (id_i, id_j, xi) of every pair with nonzero history.
-    struct SavedSpring {
-        std::int32_t id_a, id_b;
-        double spring;
-    };
-    void save_history(const Particles& p, std::vector<SavedSpring>& out) const;
-    void restore_history(const Particles& p, std::span<const SavedSpring> saved);
-
     // Checkpoints: the pair list exactly as it is (rows, partners, spring history, the positions it was
     // built at), so that the next rebuild comes at the same step and the forces sum in the same order.
     // load_state needs initialise() to have been called for the same number of particles.
@@ -128,9 +120,11 @@ private:
     // scratch (preallocated); candidates_: kCandidates partner slots per particle for the list build
     static constexpr std::int32_t kCandidates = 15;
     std::vector<std::int32_t> candidates_;
-    std::vector<double> scratch_;
-    std::vector<std::int32_t> scratch_int_, index_of_id_, row_count_;
-    std::vector<SavedSpring> saved_;
+    std::vector<std::vector<double>> spares_;  // one per thread, for Particles::permute
+    std::vector<std::int32_t> scratch_int_, row_count_;
+    // the previous list during a rebuild (the spring history is carried over from it)
+    std::vector<std::int32_t> old_row_start_, old_partner_;
+    std::vector<double> old_spring_;
 };
 
 }  // namespace hotbed

@@ -39,10 +39,12 @@ struct Particles {
     std::size_t size() const { return x.size(); }
     void resize(std::size_t n);
 
-    // Reorders every array so that new index k holds old particle order[k]. Each array is gathered into
-    // `spare` (or `spare_int`) and swapped with it, so the arrays' storage changes: take data pointers
-    // again after a call. No allocation once the spares have size().
-    void permute(std::span<const std::int32_t> order, std::vector<double>& spare, std::vector<std::int32_t>& spare_int);
+    // Reorders every array so that new index k holds old particle order[k], on spares.size() threads.
+    // Each array is gathered into a spare (one per thread; `spare_int` for the ids) and swapped with it, so
+    // the arrays' storage changes: take data pointers again after a call. No allocation once the spares
+    // have size().
+    void permute(std::span<const std::int32_t> order, std::span<std::vector<double>> spares,
+                 std::vector<std::int32_t>& spare_int);
 
     // Checkpoints: every array, in the current order. load_state requires `expected_count` particles.
     void save_state(StateWriter& w) const;
