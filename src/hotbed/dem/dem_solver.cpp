@@ -64,14 +64,18 @@ void DemSolver::mark_wall_candidates() {
 void DemSolver::bin(const Particles& p) {
     const std::size_t n = p.size();
     const double inv_w = 1.0 / cell_w_, inv_h = 1.0 / cell_h_;
-    std::fill(cell_start_.begin(), cell_start_.end(), 0);
+    const double* __restrict x = p.x.data();
+    const double* __restrict y = p.y.data();
+    std::int32_t* __restrict cell_of = cell_of_.data();
+    const int ncx = ncx_, ncy = ncy_;
+#pragma omp parallel for simd num_threads(threads_) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-        const int cx = std::clamp(int(p.x[i] * inv_w), 0, ncx_ - 1);
-        const int cy = std::clamp(int(p.y[i] * inv_h), 0, ncy_ - 1);
-        const int c = cx + ncx_ * cy;
-        cell_of_[i] = c;
-        ++cell_start_[c + 1];
+        const int cx = std::clamp(int(x[i] * inv_w), 0, ncx - 1);
+        const int cy = std::clamp(int(y[i] * inv_h), 0, ncy - 1);
+        cell_of[i] = cx + ncx * cy;
     }
+    std::fill(cell_start_.begin(), cell_start_.end(), 0);
+    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of[i] + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
 }
 
@@ -194,8 +198,13 @@ void DemSolver::rebuild(Particles& p) {
             spring[m] = xi;
         }
 
-    std::copy(p.x.begin(), p.x.end(), x_built_.begin());
-    std::copy(p.y.begin(), p.y.end(), y_built_.begin());
+    double* __restrict x0 = x_built_.data();
+    double* __restrict y0 = y_built_.data();
+#pragma omp parallel for simd num_threads(threads_) schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        x0[i] = x[i];
+        y0[i] = y[i];
+    }
     build_transpose();
     // Particles away from the walls skip the wall law until the next rebuild; their wall springs are zero
     // (they are not touching a wall now).

@@ -118,7 +118,7 @@ private:
     // the particles of each thread in every pass: [thread_first_[t], thread_first_[t+1])
     std::vector<std::int32_t> thread_first_;
     // scratch (preallocated); candidates_: kCandidates partner slots per particle for the list build
-    static constexpr std::int32_t kCandidates = 15;
+    static constexpr std::int32_t kCandidates = 8;  // 2-D half list: 3 in a packed bed
     std::vector<std::int32_t> candidates_;
     std::vector<std::vector<double>> spares_;  // one per thread, for Particles::permute
     std::vector<std::int32_t> scratch_int_, row_count_;
