@@ -75,7 +75,8 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
     for (int chunk = 0; chunk < nk; ++chunk) {
         const std::size_t chunk_begin = std::size_t(chunk) * ChunkedCellSums::kChunk;
         const std::size_t chunk_end = std::min(n, chunk_begin + ChunkedCellSums::kChunk);
-        double* sums = sums_.chunk(std::size_t(chunk));
+        double* sums = sums_.chunk(std::size_t(chunk));  // the window of the deposit's prepare (same positions)
+        const std::size_t first = sums_.first_cell(std::size_t(chunk));
         int lo = grid_.ny, hi = -1;
         for (std::size_t start = chunk_begin; start < chunk_end; start += kBlock) {
             const std::size_t end = std::min(chunk_end, start + kBlock);
@@ -103,7 +104,7 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
                                          : wen_yu_b_[c] * slip;  // (A.10)-(A.12) / V_p
                 const double wg = shares_[l].volume[k] * gamma;  // weighted by the part inside the cell
                 coefficient_[l][k] = wg;
-                double* b = sums + 3 * std::size_t(c);
+                double* b = sums + 3 * (std::size_t(c) - first);
                 b[0] += wg;
                 b[1] += wg * vx;
                 b[2] += wg * vy;

@@ -192,10 +192,10 @@ void split_particles(const double* x, const double* y, std::size_t begin, std::s
 
 // Volume and volume-weighted velocity of one share into cell arrays laid out [3 c + 0..2] or as 3 arrays.
 inline void add_share(const CellShare& s, double u, double v, double* volume, double* momentum_x,
-                      double* momentum_y, int stride) {
+                      double* momentum_y, int stride, std::size_t first_cell = 0) {
     // Cells repeat only at the walls, so the read-modify-writes do not chain on each other.
     for (int q = 0; q < 4; ++q) {
-        const std::size_t c = std::size_t(s.cell[q]) * stride;
+        const std::size_t c = (std::size_t(s.cell[q]) - first_cell) * stride;
         const double w = s.volume[q];
         volume[c] += w;
         momentum_x[c] += w * u;
@@ -246,9 +246,33 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
 ChunkedCellSums::ChunkedCellSums(std::size_t particles, const StaggeredGrid& g)
     : cells_(g.cell_count()), nx_(g.nx), ny_(g.ny) {
     const std::size_t k = (particles + kChunk - 1) / kChunk;
-    sums_.assign(k * 3 * cells_, 0.0);
+    sums_.assign(k * 3 * std::size_t(nx_) * std::size_t(std::min(ny_, 8)), 0.0);  // 8 rows a chunk to start
+    offset_.assign(k + 1, 0);
+    window_lo_.assign(k, 0);
+    window_hi_.assign(k, -1);
     rows_lo_.assign(k, 0);
     rows_hi_.assign(k, -1);
+}
+
+void ChunkedCellSums::prepare(std::span<const double> y, const StaggeredGrid& g, int threads) {
+    const std::size_t n = y.size(), nk = chunks();
+    const double inv_dy = 1.0 / g.dy;
+    const int ny = ny_;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t k = 0; k < nk; ++k) {
+        const std::size_t begin = k * kChunk, end = std::min(n, begin + kChunk);
+        double lo = 1e300, hi = -1e300;
+        for (std::size_t p = begin; p < end; ++p) {
+            lo = std::min(lo, y[p]);
+            hi = std::max(hi, y[p]);
+        }
+        // split_axis puts a share at most one row beyond the particle's own
+        window_lo_[k] = begin < end ? std::max(0, std::clamp(int(lo * inv_dy), 0, ny - 1) - 1) : 0;
+        window_hi_[k] = begin < end ? std::min(ny - 1, std::clamp(int(hi * inv_dy), 0, ny - 1) + 1) : -1;
+    }
+    for (std::size_t k = 0; k < nk; ++k)
+        offset_[k + 1] = offset_[k] + 3 * std::size_t(nx_) * std::size_t(window_hi_[k] - window_lo_[k] + 1);
+    if (offset_[nk] > sums_.size()) sums_.resize(offset_[nk], 0.0);  // zeros; the rest stays zero
 }
 
 void ChunkedCellSums::reduce(double* out0, double* out1, double* out2, int threads) {
@@ -266,7 +290,7 @@ void ChunkedCellSums::reduce(double* out0, double* out1, double* out2, int threa
                 std::fill(row, row + len, 0.0);
                 for (int k = 0; k < nk; ++k) {
                     if (j < rows_lo_[k] || j > rows_hi_[k]) continue;
-                    const double* b = sums_.data() + std::size_t(k) * 3 * cells_ + 3 * std::size_t(nx) * j + i0;
+                    const double* b = sums_.data() + offset_[k] + 3 * std::size_t(nx) * (j - window_lo_[k]) + i0;
 #pragma omp simd
                     for (int q = 0; q < len; ++q) row[q] += b[q];
                 }
@@ -281,7 +305,7 @@ void ChunkedCellSums::reduce(double* out0, double* out1, double* out2, int threa
 #pragma omp for schedule(static)
         for (int k = 0; k < nk; ++k) {  // zero what the chunk touched
             if (rows_hi_[k] < rows_lo_[k]) continue;
-            double* b = sums_.data() + std::size_t(k) * 3 * cells_;
+            double* b = sums_.data() + offset_[k] - 3 * std::size_t(nx) * window_lo_[k];
             std::fill(b + 3 * std::size_t(nx) * rows_lo_[k], b + 3 * std::size_t(nx) * (rows_hi_[k] + 1), 0.0);
             rows_lo_[k] = 0;
             rows_hi_[k] = -1;
@@ -299,15 +323,17 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
     assert(g.dx >= 2.0 * r && g.dy >= 2.0 * r);
     const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
     const int nx = g.nx;
+    sums.prepare(y, g, threads);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int k = 0; k < nk; ++k) {
         const std::size_t begin = std::size_t(k) * ChunkedCellSums::kChunk;
         const std::size_t end = std::min(n, begin + ChunkedCellSums::kChunk);
         double* b = sums.chunk(std::size_t(k));
+        const std::size_t first = sums.first_cell(std::size_t(k));
         int lo = g.ny, hi = -1;
         split_particles(x.data(), y.data(), begin, end, r, g, [&](std::size_t p, const CellShare& s) {
             shares[p] = s;
-            add_share(s, vx[p], vy[p], b, b + 1, b + 2, 3);
+            add_share(s, vx[p], vy[p], b, b + 1, b + 2, 3, first);
             lo = std::min(lo, s.cell[0] / nx);  // cell[0] is the lowest of the four, cell[3] the highest
             hi = std::max(hi, s.cell[3] / nx);
         });
