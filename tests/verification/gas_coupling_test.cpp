@@ -184,10 +184,11 @@ namespace {
 TEST(GasCoupling, PaperBedCarriesItsBuoyantWeight) {
     // The 14,000-particle PP bed of cases/fig3_pp_pressure.toml (REFERENCE.md: 276.5 Pa of buoyant weight
     // per distributor area), settled for 0.15 s, fluidized at 3 u_mf; the pressure drop averaged over
-    // 0.15-0.45 s, once the initial lift of the packed bed has broken up.
+    // 0.15-0.45 s, once the initial lift of the packed bed has broken up. The gas every 10th particle step,
+    // as in the paper cases.
     Case c;
     c.time.step = 1.298e-5;
-    c.gas.step_interval = 5;
+    c.gas.step_interval = 10;
     c.initial.settle_time = 0.15;
     Simulation sim(c, 1);
     double sum = 0;
