@@ -99,7 +99,7 @@ void DemSolver::rebuild(Particles& p) {
     // above. Sorted row by row, both are contiguous ranges of particles: [i+1, end of the right cell) and
     // [start of the upper-left cell, end of the upper-right cell). One branch-free pass writes each
     // particle's partners into kCandidates slots of its own; rows are then packed. A row with more
-    // partners than that (impossible for spheres that barely overlap) falls back to a counting pass.
+    // partners than that (a tight cluster; a packed 2-D bed has 3) falls back to a counting pass.
     const double cut2 = cutoff_ * cutoff_;
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
