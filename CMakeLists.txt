@@ -66,6 +66,7 @@ if(HOTBED_BUILD_BENCH)
   foreach(src ${bench_sources})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support
     target_link_libraries(${name} PRIVATE hotbed_lib benchmark::benchmark)
     target_compile_definitions(${name} PRIVATE HOTBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()

@@ -13,6 +13,7 @@
 
 #include "hotbed/gas/band_cholesky.hpp"
 #include "hotbed/gas/strip_cholesky.hpp"
+#include "support/pressure_matrix.hpp"
 
 namespace {
 
@@ -26,9 +27,6 @@ struct Matrix {
 
     Matrix(int nx_, int ny_) : nx(nx_), ny(ny_) {
         const std::size_t n = std::size_t(nx) * ny;
-        diag.assign(n, 0.0);
-        east.assign(n, 0.0);
-        north.assign(n, 0.0);
         z.assign(n, 0.0);
         std::mt19937 rng(4321);
         std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -40,25 +38,7 @@ struct Matrix {
                 const double w = j > 2 * ny / 3 ? 1.0 : bubble;
                 g[i + nx * j] = std::pow(10.0, -3.0 + 3.0 * w) * (0.5 + u(rng));
             }
-        auto face = [&](int a, int b) { return 2.0 / (1.0 / g[a] + 1.0 / g[b]); };
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i) {
-                const int c = i + nx * j;
-                if (i + 1 < nx) {
-                    const double k = face(c, c + 1);
-                    east[c] = -k;
-                    diag[c] += k;
-                    diag[c + 1] += k;
-                }
-                if (j + 1 < ny) {
-                    const double k = face(c, c + nx);
-                    north[c] = -k;
-                    diag[c] += k;
-                    diag[c + nx] += k;
-                } else {
-                    diag[c] += 2.0 * g[c];
-                }
-            }
+        test::assemble_pressure_matrix(nx, ny, g, diag, east, north);
         r.resize(n);
         std::uniform_real_distribution<double> ur(-1.0, 1.0);
         for (double& x : r) x = ur(rng);

@@ -16,6 +16,7 @@
 #include "hotbed/gas/band_cholesky.hpp"
 #include "hotbed/gas/simple_solver.hpp"
 #include "hotbed/gas/strip_cholesky.hpp"
+#include "support/pressure_matrix.hpp"
 
 namespace {
 
@@ -30,9 +31,6 @@ struct PressureMatrix {
 
     PressureMatrix(int nx_, int ny_, unsigned seed) : nx(nx_), ny(ny_) {
         const std::size_t n = std::size_t(nx) * ny;
-        diag.assign(n, 0.0);
-        east.assign(n, 0.0);
-        north.assign(n, 0.0);
         std::mt19937 rng(seed);
         std::uniform_real_distribution<double> u(0.0, 1.0);
         const int blobs = 6;
@@ -52,25 +50,7 @@ struct PressureMatrix {
                 }
                 g[i + nx * j] = std::pow(10.0, -3.0 + 3.0 * w) * (0.5 + u(rng));
             }
-        auto face = [&](int a, int b) { return 2.0 / (1.0 / g[a] + 1.0 / g[b]); };
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i) {
-                const int c = i + nx * j;
-                if (i + 1 < nx) {
-                    const double k = face(c, c + 1);
-                    east[c] = -k;
-                    diag[c] += k;
-                    diag[c + 1] += k;
-                }
-                if (j + 1 < ny) {
-                    const double k = face(c, c + nx);
-                    north[c] = -k;
-                    diag[c] += k;
-                    diag[c + nx] += k;
-                } else {
-                    diag[c] += 2.0 * g[c];  // the outlet, p' = 0 on the top face
-                }
-            }
+        test::assemble_pressure_matrix(nx, ny, g, diag, east, north);
     }
 
     std::vector<double> times(const std::vector<double>& x) const {

@@ -10,3 +10,28 @@
 #else
 #define HOTBED_SIMD_CLONES
 #endif
+
+#include <cstddef>
+#include <cstring>
+
+namespace hotbed {
+
+// Four floats as one SSE register (GCC/Clang vector extension), with unaligned loads and stores.
+using Float4 = float __attribute__((vector_size(16)));
+inline Float4 load4(const float* p) {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+
+// sum a[i] b[i], i < n (vectorized: the order of the sum is the compiler's, the same on every call).
+template <class T>
+T dot(const T* a, const T* b, std::size_t n) {
+    T s = T(0);
+#pragma omp simd reduction(+ : s)
+    for (std::size_t i = 0; i < n; ++i) s += a[i] * b[i];
+    return s;
+}
+
+}  // namespace hotbed

@@ -70,14 +70,12 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
     // Chunks of sums_ in parallel, added per cell in chunk order: the result does not depend on the number
     // of threads.
     const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
-    const int nx = grid_.nx;
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
     for (int chunk = 0; chunk < nk; ++chunk) {
         const std::size_t chunk_begin = std::size_t(chunk) * ChunkedCellSums::kChunk;
         const std::size_t chunk_end = std::min(n, chunk_begin + ChunkedCellSums::kChunk);
         double* sums = sums_.chunk(std::size_t(chunk));  // the window of the deposit's prepare (same positions)
         const std::size_t first = sums_.first_cell(std::size_t(chunk));
-        int lo = grid_.ny, hi = -1;
         for (std::size_t start = chunk_begin; start < chunk_end; start += kBlock) {
             const std::size_t end = std::min(chunk_end, start + kBlock);
             int list[4 * kBlock];
@@ -108,11 +106,8 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
                 b[0] += wg;
                 b[1] += wg * vx;
                 b[2] += wg * vy;
-                lo = std::min(lo, c / nx);
-                hi = std::max(hi, c / nx);
             }
         }
-        sums_.rows_used(std::size_t(chunk), lo, hi);
     }
     sums_.reduce(gamma_sum_.data(), gamma_vx_.data(), gamma_vy_.data(), props_.threads);
     const double inv_v = 1.0 / cell_volume;

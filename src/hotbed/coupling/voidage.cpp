@@ -244,14 +244,12 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
 }
 
 ChunkedCellSums::ChunkedCellSums(std::size_t particles, const StaggeredGrid& g)
-    : cells_(g.cell_count()), nx_(g.nx), ny_(g.ny) {
+    : nx_(g.nx), ny_(g.ny) {
     const std::size_t k = (particles + kChunk - 1) / kChunk;
     sums_.assign(k * 3 * std::size_t(nx_) * std::size_t(std::min(ny_, 8)), 0.0);  // 8 rows a chunk to start
     offset_.assign(k + 1, 0);
     window_lo_.assign(k, 0);
     window_hi_.assign(k, -1);
-    rows_lo_.assign(k, 0);
-    rows_hi_.assign(k, -1);
 }
 
 void ChunkedCellSums::prepare(std::span<const double> y, const StaggeredGrid& g, int threads) {
@@ -289,7 +287,7 @@ void ChunkedCellSums::reduce(double* out0, double* out1, double* out2, int threa
                 const int len = std::min(3 * kMaxRow, width - i0);
                 std::fill(row, row + len, 0.0);
                 for (int k = 0; k < nk; ++k) {
-                    if (j < rows_lo_[k] || j > rows_hi_[k]) continue;
+                    if (j < window_lo_[k] || j > window_hi_[k]) continue;
                     const double* b = sums_.data() + offset_[k] + 3 * std::size_t(nx) * (j - window_lo_[k]) + i0;
 #pragma omp simd
                     for (int q = 0; q < len; ++q) row[q] += b[q];
@@ -303,13 +301,8 @@ void ChunkedCellSums::reduce(double* out0, double* out1, double* out2, int threa
             }
         }
 #pragma omp for schedule(static)
-        for (int k = 0; k < nk; ++k) {  // zero what the chunk touched
-            if (rows_hi_[k] < rows_lo_[k]) continue;
-            double* b = sums_.data() + offset_[k] - 3 * std::size_t(nx) * window_lo_[k];
-            std::fill(b + 3 * std::size_t(nx) * rows_lo_[k], b + 3 * std::size_t(nx) * (rows_hi_[k] + 1), 0.0);
-            rows_lo_[k] = 0;
-            rows_hi_[k] = -1;
-        }
+        for (int k = 0; k < nk; ++k)  // zero the chunk's window
+            std::fill(sums_.data() + offset_[k], sums_.data() + offset_[k + 1], 0.0);
     }
 }
 
@@ -322,7 +315,6 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
     assert(sums.chunks() * ChunkedCellSums::kChunk >= n);
     assert(g.dx >= 2.0 * r && g.dy >= 2.0 * r);
     const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
-    const int nx = g.nx;
     sums.prepare(y, g, threads);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int k = 0; k < nk; ++k) {
@@ -330,14 +322,10 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
         const std::size_t end = std::min(n, begin + ChunkedCellSums::kChunk);
         double* b = sums.chunk(std::size_t(k));
         const std::size_t first = sums.first_cell(std::size_t(k));
-        int lo = g.ny, hi = -1;
         split_particles(x.data(), y.data(), begin, end, r, g, [&](std::size_t p, const CellShare& s) {
             shares[p] = s;
             add_share(s, vx[p], vy[p], b, b + 1, b + 2, 3, first);
-            lo = std::min(lo, s.cell[0] / nx);  // cell[0] is the lowest of the four, cell[3] the highest
-            hi = std::max(hi, s.cell[3] / nx);
         });
-        sums.rows_used(std::size_t(k), lo, hi);
     }
     sums.reduce(solid_volume.data(), solid_vx.data(), solid_vy.data(), threads);
     mean_velocities(solid_volume, solid_vx, solid_vy);

@@ -68,31 +68,25 @@ public:
 
     ChunkedCellSums() = default;
     ChunkedCellSums(std::size_t particles, const StaggeredGrid& g);
-    std::size_t chunks() const { return rows_lo_.size(); }
+    std::size_t chunks() const { return window_lo_.size(); }
     // Each chunk's window: the rows of cells its particles can reach (their rows +- 1), from the particles'
     // heights y and radius r. Particles are sorted by cell row by row, so a chunk's window is a few rows:
     // the storage is about chunks x (a few rows), not chunks x cells. Grows the storage only if a window
     // is taller than ever before (allocation then, never in a steady run).
     void prepare(std::span<const double> y, const StaggeredGrid& g, int threads);
-    // Chunk k's arrays: cell c's three sums at [3 (c - first_cell(k)) .. + 2], for c in the window;
-    // rows_used(k, lo, hi): the rows it touched.
+    // Chunk k's arrays: cell c's three sums at [3 (c - first_cell(k)) .. + 2], for c in the window.
     double* chunk(std::size_t k) { return sums_.data() + offset_[k]; }
     std::size_t first_cell(std::size_t k) const { return std::size_t(window_lo_[k]) * std::size_t(nx_); }
-    void rows_used(std::size_t k, int lo, int hi) {
-        rows_lo_[k] = lo;
-        rows_hi_[k] = hi;
-    }
-    // out0..out2 (cell_count values) := the sums; the chunk arrays are zeroed again. Runs on `threads`.
+    // out0..out2 (cell_count values) := the sums; the windows are zeroed again (they stay as they are until
+    // the next prepare). Runs on `threads`.
     void reduce(double* out0, double* out1, double* out2, int threads);
 
 private:
     static constexpr int kMaxRow = 128;  // cells of a row reduced at once
-    std::size_t cells_ = 0;
     int nx_ = 0, ny_ = 0;
     std::vector<double> sums_;
     std::vector<std::size_t> offset_;        // per chunk: start of its window in sums_
     std::vector<int> window_lo_, window_hi_;  // per chunk: its window's rows
-    std::vector<int> rows_lo_, rows_hi_;
 };
 
 // deposit_solids for the coupling's per-step use: shares kept, the particles in sums' chunks on `threads`

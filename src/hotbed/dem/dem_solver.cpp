@@ -327,23 +327,6 @@ void DemSolver::begin_step(Particles& p) {
     if (worst > 0.25 * skin_ * skin_) rebuild(p);
 }
 
-void DemSolver::end_step(Particles& p) {
-    const std::size_t n = p.size();
-    const double h = 0.5 * dt_, inv_m = 1.0 / law_.mass, inv_i = 1.0 / law_.inertia;
-    double* __restrict vx = p.vx.data();
-    double* __restrict vy = p.vy.data();
-    double* __restrict w = p.omega.data();
-    const double* __restrict fx = p.fx.data();
-    const double* __restrict fy = p.fy.data();
-    const double* __restrict tq = p.torque.data();
-#pragma omp parallel for simd num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        vx[i] += h * fx[i] * inv_m;
-        vy[i] += h * fy[i] * inv_m;
-        w[i] += h * tq[i] * inv_i;
-    }
-}
-
 namespace {
 
 struct PairLaw {

@@ -59,9 +59,7 @@ public:
     // Forces at the new positions: contacts, walls, gravity, and the gas force p.gas_fx, p.gas_fy if
     // add_gas_force(true) (overwrites fx, fy, torque).
     void compute_forces(Particles& p) { forces(p, false); }
-    // Second half kick with the forces now in fx, fy, torque.
-    void end_step(Particles& p);
-    // compute_forces and end_step in one pass over the particles.
+    // compute_forces and the second half kick (with those forces) in one pass over the particles.
     void finish_step(Particles& p) { forces(p, true); }
     // A particle-only step (plus the gas force, if on).
     void step(Particles& p) {

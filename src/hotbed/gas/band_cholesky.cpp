@@ -3,24 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/simd.hpp"
 #include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 
 namespace {
 
-using Float4 = float __attribute__((vector_size(16)));
-inline Float4 load4(const float* p) {
-    Float4 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
-inline void store4(float* p, Float4 v) {
-    std::memcpy(p, &v, sizeof v);
-}
 // (sum a, sum b, sum c, sum d) of four 4-wide vectors.
 inline Float4 sum4(Float4 a, Float4 b, Float4 c, Float4 d) {
     const Float4 ab = __builtin_shufflevector(a, b, 0, 4, 1, 5) + __builtin_shufflevector(a, b, 2, 6, 3, 7);

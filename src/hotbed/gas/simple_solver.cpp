@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <string>
 
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/simd.hpp"
 #include "hotbed/core/state_io.hpp"
 #include "hotbed/gas/band_cholesky.hpp"
 
@@ -15,23 +15,7 @@ namespace hotbed {
 
 namespace {
 
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-    const std::size_t n = a.size();
-    const double* pa = a.data();
-    const double* pb = b.data();
-    double s = 0.0;
-#pragma omp simd reduction(+ : s)
-    for (std::size_t k = 0; k < n; ++k) s += pa[k] * pb[k];
-    return s;
-}
-
-using Float4 = float __attribute__((vector_size(16)));
-inline Float4 load4(const float* p) {
-    Float4 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
-inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+double dot(const std::vector<double>& a, const std::vector<double>& b) { return hotbed::dot(a.data(), b.data(), a.size()); }
 
 void require_size(std::size_t got, std::size_t want, const char* what) {
     if (got != want)

@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/simd.hpp"
 #include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
@@ -55,23 +55,6 @@ void band_backward(const BandCholesky& f, double* y) {
     }
 }
 
-using Float4 = float __attribute__((vector_size(16)));
-inline Float4 load4(const float* p) {
-    Float4 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
-inline void store4(float* p, Float4 v) {
-    std::memcpy(p, &v, sizeof v);
-}
-
-template <class T>
-T dot(const T* a, const T* b, int n) {
-    T s = T(0);
-#pragma omp simd reduction(+ : s)
-    for (int i = 0; i < n; ++i) s += a[i] * b[i];
-    return s;
-}
 
 // The block-tridiagonal solve S x = t in place on the separators' vector (K blocks of ny):
 // forward L u = t, then backward L^T x = u, L(k, k) lower row-major, L(k, k-1) full row-major.
