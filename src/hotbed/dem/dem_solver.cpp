@@ -31,7 +31,6 @@ void DemSolver::initialise(Particles& p) {
     candidates_.assign(n * kCandidates, 0);
     x_built_.assign(n, 0.0);
     y_built_.assign(n, 0.0);
-    spares_.assign(std::size_t(threads_), std::vector<double>(n, 0.0));
     scratch_int_.assign(n, 0);
     // Room for ~8 half-list partners per particle before the first rebuild grows it.
     partner_.reserve(8 * n);
@@ -42,6 +41,7 @@ void DemSolver::initialise(Particles& p) {
     old_partner_.reserve(8 * n);
     old_spring_.reserve(8 * n);
     col_start_.assign(n + 1, 0);
+    part_total_.assign(std::size_t(threads_), 0);
     pair_fx_.reserve(8 * n);
     pair_fy_.reserve(8 * n);
     pair_torque_.reserve(8 * n);
@@ -91,7 +91,12 @@ void DemSolver::rebuild(Particles& p) {
     bin(p);
     std::copy(cell_start_.begin(), cell_start_.end() - 1, cell_cursor_.begin());
     for (std::size_t i = 0; i < n; ++i) order_[cell_cursor_[cell_of_[i]]++] = std::int32_t(i);
-    p.permute(order_, spares_, scratch_int_);
+    // the previous split, or equal shares before the first list: the new one is close to it
+    if (thread_first_.size() != std::size_t(threads_) + 1 || std::size_t(thread_first_.back()) != n) {
+        thread_first_.resize(std::size_t(threads_) + 1);
+        for (int t = 0; t <= threads_; ++t) thread_first_[std::size_t(t)] = std::int32_t(n * std::size_t(t) / std::size_t(threads_));
+    }
+    p.permute(order_, spares_, thread_first_);
     for (std::size_t k = 0; k < n; ++k) scratch_int_[k] = cell_of_[order_[k]];
     cell_of_.swap(scratch_int_);
 
@@ -155,89 +160,158 @@ void DemSolver::rebuild(Particles& p) {
     }
     row_start_[0] = 0;
     for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] = row_start_[i] + row_count_[i];
-    partner_.resize(row_start_[n]);
-    spring_.resize(row_start_[n]);
+    resize_pair_arrays();
+    balance_threads();
+    // Per particle, in one pass on the threads' shares: its row of partners; the spring history of every
+    // pair that was in the old list (pair (i, j) was pair (order[i], order[j]), in the row of the smaller of
+    // the two old indices); the positions of the build; the walls it may reach before the next rebuild
+    // (the others skip the wall law and their wall springs are zero: not touching a wall now).
     std::int32_t* __restrict partner = partner_.data();
     const std::int32_t* row_start = row_start_.data();
-#pragma omp parallel for num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        std::int32_t k = row_start[i];
-        if (!overflow) {
-            const std::int32_t* in = slots + i * kCandidates;
-            for (std::int32_t q = 0; q < row_count_[i]; ++q) partner[k + q] = in[q];
-            continue;
-        }
-        std::int32_t range[4];
-        ranges(i, range);
-        for (int r = 0; r < 4; r += 2)
-            for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
-                const double dx = x[j] - x[i], dy = y[j] - y[i];
-                if (dx * dx + dy * dy < cut2) partner[k++] = j;
-            }
-    }
-    // The spring history of every pair that was in the old list: pair (i, j) was pair (order[i], order[j]),
-    // in the row of the smaller of the two old indices.
     const std::int32_t* __restrict order = order_.data();
     const std::int32_t* __restrict old_row = old_row_start_.data();
     const std::int32_t* __restrict old_partner = old_partner_.data();
     const double* __restrict old_spring = old_spring_.data();
     double* __restrict spring = spring_.data();
-#pragma omp parallel for num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
-            double xi = 0.0;
-            if (carry) {
-                std::int32_t a = order[i], b = order[partner[m]];
-                if (a > b) std::swap(a, b);
-                for (std::int32_t q = old_row[a]; q < old_row[a + 1]; ++q)
-                    if (old_partner[q] == b) {
-                        xi = old_spring[q];
-                        break;
-                    }
-            }
-            spring[m] = xi;
-        }
-
+    std::int32_t* __restrict pair_row = pair_row_.data();
     double* __restrict x0 = x_built_.data();
     double* __restrict y0 = y_built_.data();
-#pragma omp parallel for simd num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        x0[i] = x[i];
-        y0[i] = y[i];
-    }
-    build_transpose();
-    // Particles away from the walls skip the wall law until the next rebuild; their wall springs are zero
-    // (they are not touching a wall now).
-    mark_wall_candidates();
+    std::uint8_t* __restrict near_wall = near_wall_.data();
     double* wall_spring[kWallCount] = {p.wall_spring[0].data(), p.wall_spring[1].data(), p.wall_spring[2].data(),
                                        p.wall_spring[3].data()};
-    const std::uint8_t* near_wall = near_wall_.data();
-#pragma omp parallel for num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-        for (int wall = 0; wall < kWallCount; ++wall)
-            if (!(near_wall[i] & (1 << wall))) wall_spring[wall][i] = 0.0;
+    const double reach = law_.radius + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
+    const double width = box_.width, height = box_.height;
+    const std::int32_t* first = thread_first_.data();
+    const int parts = threads_;
+    std::int32_t span = 0;  // the largest partner - row distance (build_transpose)
+#pragma omp parallel num_threads(threads_) reduction(max : span)
+    {
+        const int team = omp_get_num_threads(), me = omp_get_thread_num();
+        for (int part = me; part < parts; part += team)
+            for (std::int32_t i = first[part]; i < first[part + 1]; ++i) {
+                std::int32_t k = row_start[i];
+                if (!overflow) {
+                    const std::int32_t* in = slots + std::size_t(i) * kCandidates;
+                    for (std::int32_t q = 0; q < row_count_[i]; ++q) partner[k + q] = in[q];
+                } else {
+                    std::int32_t range[4];
+                    ranges(std::size_t(i), range);
+                    for (int r = 0; r < 4; r += 2)
+                        for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
+                            const double dx = x[j] - x[i], dy = y[j] - y[i];
+                            if (dx * dx + dy * dy < cut2) partner[k++] = j;
+                        }
+                }
+                for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
+                    double xi = 0.0;
+                    if (carry) {
+                        std::int32_t a = order[i], b = order[partner[m]];
+                        if (a > b) std::swap(a, b);
+                        for (std::int32_t q = old_row[a]; q < old_row[a + 1]; ++q)
+                            if (old_partner[q] == b) {
+                                xi = old_spring[q];
+                                break;
+                            }
+                    }
+                    spring[m] = xi;
+                    pair_row[m] = i;
+                    span = std::max(span, partner[m] - i);
+                }
+                const double xb = x[i], yb = y[i];
+                x0[i] = xb;
+                y0[i] = yb;
+                const int flags = (xb < reach ? 1 << kWallLeft : 0) | (xb > width - reach ? 1 << kWallRight : 0) |
+                                  (yb < reach ? 1 << kWallBottom : 0) | (yb > height - reach ? 1 << kWallTop : 0);
+                near_wall[i] = std::uint8_t(flags);
+                for (int wall = 0; wall < kWallCount; ++wall)
+                    if (!(flags & (1 << wall))) wall_spring[wall][i] = 0.0;
+            }
+    }
+    transpose(span);
     ++rebuild_count_;
     ++stats_.rebuilds;
 }
 
-void DemSolver::build_transpose() {
-    const std::size_t n = row_start_.size() - 1;
-    // Transposed list (counting sort of the pairs by partner; pairs are visited in increasing i).
-    const std::size_t pairs = partner_.size();
+void DemSolver::resize_pair_arrays() {
+    const std::size_t pairs = std::size_t(row_start_.back());
+    partner_.resize(pairs);
+    spring_.resize(pairs);
     pair_fx_.resize(pairs);
     pair_fy_.resize(pairs);
     pair_torque_.resize(pairs);
-    col_pair_.resize(pairs);
     pair_row_.resize(pairs);
-#pragma omp parallel for num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::int32_t m = row_start_[i]; m < row_start_[i + 1]; ++m) pair_row_[m] = std::int32_t(i);
-    std::fill(col_start_.begin(), col_start_.end(), 0);
-    for (std::size_t m = 0; m < pairs; ++m) ++col_start_[partner_[m] + 1];
-    for (std::size_t i = 0; i < n; ++i) col_start_[i + 1] += col_start_[i];
-    std::copy(col_start_.begin(), col_start_.end() - 1, row_count_.begin());  // insertion cursors
-    for (std::size_t m = 0; m < pairs; ++m) col_pair_[row_count_[partner_[m]]++] = std::int32_t(m);
+    col_pair_.resize(pairs);
+}
+
+void DemSolver::build_transpose() {
+    resize_pair_arrays();
     balance_threads();
+    const std::int32_t* __restrict row = row_start_.data();
+    const std::int32_t* __restrict partner = partner_.data();
+    std::int32_t* __restrict pair_row = pair_row_.data();
+    const std::int32_t* first = thread_first_.data();
+    const int parts = threads_;
+    std::int32_t span = 0;
+#pragma omp parallel num_threads(threads_) reduction(max : span)
+    {
+        const int team = omp_get_num_threads(), me = omp_get_thread_num();
+        for (int part = me; part < parts; part += team)
+            for (std::int32_t i = first[part]; i < first[part + 1]; ++i)
+                for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
+                    pair_row[m] = i;
+                    span = std::max(span, partner[m] - i);
+                }
+    }
+    transpose(span);
+}
+
+void DemSolver::transpose(std::int32_t span) {
+    // The transposed list: for each particle j, the pairs m in which it is the partner, in increasing m
+    // (what a counting sort of the pairs by partner gives). Each thread builds it for its own particles
+    // [a, b): their pairs come from the rows i in [a - span, b), span the largest partner - row distance.
+    const std::size_t n = row_start_.size() - 1;
+    const std::int32_t* __restrict row = row_start_.data();
+    const std::int32_t* __restrict partner = partner_.data();
+    std::int32_t* __restrict col_start = col_start_.data();
+    std::int32_t* __restrict col_pair = col_pair_.data();
+    std::int32_t* __restrict count = row_count_.data();  // pairs as partner, then the insertion cursor
+    const std::int32_t* first = thread_first_.data();
+    const int parts = threads_;
+    std::int64_t* part_total = part_total_.data();
+#pragma omp parallel num_threads(threads_)
+    {
+        const int team = omp_get_num_threads(), me = omp_get_thread_num();
+        for (int part = me; part < parts; part += team) {
+            const std::int32_t a = first[part], b = first[part + 1];
+            part_total[part] = 0;
+            if (a == b) continue;
+            for (std::int32_t j = a; j < b; ++j) count[j] = 0;
+            for (std::int32_t m = row[std::max<std::int32_t>(0, a - span)]; m < row[b]; ++m) {
+                const std::int32_t j = partner[m];
+                const bool ours = std::uint32_t(j - a) < std::uint32_t(b - a);
+                count[ours ? j : a] += ours ? 1 : 0;  // no branch, and no write outside [a, b)
+            }
+            std::int64_t total = 0;
+            for (std::int32_t j = a; j < b; ++j) total += count[j];
+            part_total[part] = total;
+        }
+#pragma omp barrier
+        for (int part = me; part < parts; part += team) {
+            const std::int32_t a = first[part], b = first[part + 1];
+            std::int64_t start = 0;  // the pairs whose partner comes before a
+            for (int q = 0; q < part; ++q) start += part_total[q];
+            for (std::int32_t j = a; j < b; ++j) {
+                col_start[j] = std::int32_t(start);
+                start += count[j];
+                count[j] = col_start[j];
+            }
+            for (std::int32_t m = row[std::max<std::int32_t>(0, a - span)]; m < row[b]; ++m) {
+                const std::int32_t j = partner[m];
+                if (std::uint32_t(j - a) < std::uint32_t(b - a)) col_pair[count[j]++] = m;
+            }
+        }
+    }
+    col_start_[n] = row_start_[n];
 }
 
 void DemSolver::balance_threads() {

@@ -86,6 +86,8 @@ public:
 private:
     void forces(Particles& p, bool kick);
     void build_transpose();
+    void transpose(std::int32_t span);
+    void resize_pair_arrays();
     void balance_threads();
     void mark_wall_candidates();
     void rebuild(Particles& p);
@@ -111,6 +113,7 @@ private:
     // list: for each particle, the pairs in which it is the partner j, in increasing i
     std::vector<double> pair_fx_, pair_fy_, pair_torque_;
     std::vector<std::int32_t> col_start_, col_pair_;
+    std::vector<std::int64_t> part_total_;  // scratch of build_transpose, one per thread part
     // per particle: bit w set if it may touch wall w before the next rebuild
     std::vector<std::uint8_t> near_wall_;
     // the particles of each thread in every pass: [thread_first_[t], thread_first_[t+1])
@@ -118,7 +121,7 @@ private:
     // scratch (preallocated); candidates_: kCandidates partner slots per particle for the list build
     static constexpr std::int32_t kCandidates = 8;  // 2-D half list: 3 in a packed bed
     std::vector<std::int32_t> candidates_;
-    std::vector<std::vector<double>> spares_;  // one per thread, for Particles::permute
+    Particles::Spares spares_;  // for Particles::permute
     std::vector<std::int32_t> scratch_int_, row_count_;
     // the previous list during a rebuild (the spring history is carried over from it)
     std::vector<std::int32_t> old_row_start_, old_partner_;

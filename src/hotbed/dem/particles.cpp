@@ -18,34 +18,37 @@ void Particles::resize(std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) id[i] = std::int32_t(i);
 }
 
-void Particles::permute(std::span<const std::int32_t> order, std::span<std::vector<double>> spares,
-                        std::vector<std::int32_t>& spare_int) {
+void Particles::permute(std::span<const std::int32_t> order, Spares& spares, std::span<const std::int32_t> first) {
     const std::size_t n = size();
-    // Gather each array into a spare one and swap them: one pass per array, no copy back. The arrays are
-    // shared among the threads, one spare each.
     std::vector<double>* arrays[] = {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature,
                                      &catalyst_mass, &polymer_mass, &wall_spring[0], &wall_spring[1],
                                      &wall_spring[2], &wall_spring[3]};
     constexpr int kArrays = int(sizeof(arrays) / sizeof(arrays[0]));
-    const int threads = int(spares.size());
-#pragma omp parallel num_threads(threads)
+    static_assert(kArrays == std::tuple_size_v<decltype(spares.real)>);
+    for (auto& a : spares.real) a.resize(n);
+    spares.id.resize(n);
+    spares.tracer.resize(n);
+    const int parts = int(first.size()) - 1;
+    const std::int32_t* __restrict from = order.data();
+#pragma omp parallel num_threads(parts)
     {
         const int me = omp_get_thread_num(), team = omp_get_num_threads();
-        std::vector<double>& spare = spares[std::size_t(me)];
-        spare.resize(n);
-        for (int a = me; a < kArrays; a += team) {
-            std::vector<double>& array = *arrays[a];
-            for (std::size_t k = 0; k < n; ++k) spare[k] = array[order[k]];
-            array.swap(spare);
-        }
-        if (me == team - 1) {
-            spare_int.resize(n);
-            for (std::size_t k = 0; k < n; ++k) spare_int[k] = id[order[k]];
-            id.swap(spare_int);
-            for (std::size_t k = 0; k < n; ++k) spare_int[k] = tracer[order[k]];
-            for (std::size_t k = 0; k < n; ++k) tracer[k] = std::uint8_t(spare_int[k]);
+        for (int part = me; part < parts; part += team) {
+            const std::size_t k0 = std::size_t(first[std::size_t(part)]), k1 = std::size_t(first[std::size_t(part) + 1]);
+            for (int a = 0; a < kArrays; ++a) {
+                const double* __restrict src = arrays[a]->data();
+                double* __restrict dst = spares.real[std::size_t(a)].data();
+                for (std::size_t k = k0; k < k1; ++k) dst[k] = src[from[k]];
+            }
+            for (std::size_t k = k0; k < k1; ++k) {
+                spares.id[k] = id[std::size_t(from[k])];
+                spares.tracer[k] = tracer[std::size_t(from[k])];
+            }
         }
     }
+    for (int a = 0; a < kArrays; ++a) arrays[a]->swap(spares.real[std::size_t(a)]);
+    id.swap(spares.id);
+    tracer.swap(spares.tracer);
 }
 
 void Particles::save_state(StateWriter& w) const {

@@ -39,12 +39,17 @@ struct Particles {
     std::size_t size() const { return x.size(); }
     void resize(std::size_t n);
 
-    // Reorders every array so that new index k holds old particle order[k], on spares.size() threads.
-    // Each array is gathered into a spare (one per thread; `spare_int` for the ids) and swapped with it, so
-    // the arrays' storage changes: take data pointers again after a call. No allocation once the spares
-    // have size().
-    void permute(std::span<const std::int32_t> order, std::span<std::vector<double>> spares,
-                 std::vector<std::int32_t>& spare_int);
+    // A second set of the arrays that permute() gathers into and then swaps with (kept between calls).
+    struct Spares {
+        std::array<std::vector<double>, 17> real;
+        std::vector<std::int32_t> id;
+        std::vector<std::uint8_t> tracer;
+    };
+    // Reorders every array so that new index k holds old particle order[k]. Thread t fills the new
+    // indices [first[t], first[t+1]) of every array (first: threads + 1 bounds, the split its later passes
+    // use, so that what it writes stays in its cache). The arrays' storage changes (swapped with the
+    // spares): take data pointers again after a call. No allocation once the spares have size().
+    void permute(std::span<const std::int32_t> order, Spares& spares, std::span<const std::int32_t> first);
 
     // Checkpoints: every array, in the current order. load_state requires `expected_count` particles.
     void save_state(StateWriter& w) const;
