@@ -42,6 +42,8 @@ void DemSolver::initialise(Particles& p) {
     old_spring_.reserve(8 * n);
     col_start_.assign(n + 1, 0);
     part_total_.assign(std::size_t(threads_), 0);
+    speed_.assign(std::size_t(threads_), ThreadSpeed{});
+    share_.assign(std::size_t(threads_), 0.0);
     pair_fx_.reserve(8 * n);
     pair_fy_.reserve(8 * n);
     pair_torque_.reserve(8 * n);
@@ -315,14 +317,39 @@ void DemSolver::transpose(std::int32_t span) {
 }
 
 void DemSolver::balance_threads() {
-    // Thread t takes particles [thread_first_[t], thread_first_[t+1]): equal shares of particles + pairs
-    // (a particle's integration and gather cost about what a pair's force does).
+    // Thread t takes particles [thread_first_[t], thread_first_[t+1]): shares of the work (particles +
+    // pairs; a particle's integration and gather cost about what a pair's force does) in proportion to the
+    // speed each thread showed in forces() since the last split. Cores are not equally fast (a virtual
+    // machine's neighbours, a laptop's efficiency cores): on this project's VM one core ran 35 % slower
+    // than the other for minutes, and the other waited a third of the time. Only the split follows the
+    // clock; every result is the same for any split.
     const std::int64_t n = std::int64_t(row_start_.size()) - 1, total = n + row_start_[n];
+    const int parts = threads_;
+    bool measured = parts > 1;
+    for (int t = 0; t < parts; ++t) measured = measured && speed_[std::size_t(t)].busy > 0.0;
+    double rate_sum = 0.0;
+    for (int t = 0; t < parts; ++t) {
+        ThreadSpeed& s = speed_[std::size_t(t)];
+        if (measured) {
+            const double rate = s.work / s.busy;
+            s.rate = s.rate > 0.0 ? 0.5 * (s.rate + rate) : rate;  // smoothed over two splits
+        }
+        s.busy = s.work = 0.0;
+        rate_sum += s.rate;
+    }
+    std::vector<double>& share = share_;  // cumulative, preallocated
+    double cumulative = 0.0;
+    for (int t = 0; t < parts; ++t) {
+        const double even = 1.0 / parts;
+        const double r = rate_sum > 0.0 ? speed_[std::size_t(t)].rate / rate_sum : even;
+        cumulative += std::clamp(r, 0.5 * even, 1.5 * even);
+        share[std::size_t(t)] = cumulative;
+    }
     thread_first_.assign(std::size_t(threads_) + 1, std::int32_t(n));
     thread_first_[0] = 0;
     std::int64_t i = 0;
-    for (int t = 1; t < threads_; ++t) {
-        const std::int64_t target = total * t / threads_;
+    for (int t = 1; t < parts; ++t) {
+        const std::int64_t target = std::int64_t(double(total) * share[std::size_t(t - 1)] / cumulative);
         while (i < n && i + row_start_[i] < target) ++i;
         thread_first_[t] = std::int32_t(i);
     }
@@ -481,12 +508,15 @@ void DemSolver::forces(Particles& p, bool kick) {
         // thread writes in one pass it reads in the next from its own cache. Each pair's and particle's
         // result does not depend on the split.
         const int team = omp_get_num_threads(), me = omp_get_thread_num();
+        const double start = omp_get_wtime();
         // Pass 1: the pairs of the thread's rows.
         for (int part = me; part < parts; part += team)
             max_overlap = std::max(max_overlap, pair_forces(std::size_t(row[first[part]]), std::size_t(row[first[part + 1]]),
                                                             pair_law, pair_row_.data(), partner_.data(), x, y, vx, vy, w,
                                                             spring_.data(), pfx, pfy, ptq));
+        const double pass1_end = omp_get_wtime();
 #pragma omp barrier
+        const double pass2_start = omp_get_wtime();
         // Pass 2: each particle sums its pairs in a fixed order, then walls (same law, wall of infinite
         // mass), gravity, the gas force, and the second half kick.
         for (int part = me; part < parts; part += team)
@@ -539,6 +569,11 @@ void DemSolver::forces(Particles& p, bool kick) {
                 vy[i] += h * fyi * inv_m;
                 w[i] += h * tqi * inv_i;
             }
+        }
+        if (team == parts) {  // the speed of this thread on its part (balance_threads)
+            ThreadSpeed& s = speed_[std::size_t(me)];
+            s.busy += (pass1_end - start) + (omp_get_wtime() - pass2_start);  // not the wait between
+            s.work += double(first[me + 1] - first[me]) + double(row[first[me + 1]] - row[first[me]]);
         }
     }
     stats_.max_overlap = max_overlap;

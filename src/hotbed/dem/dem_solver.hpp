@@ -118,6 +118,13 @@ private:
     std::vector<std::uint8_t> near_wall_;
     // the particles of each thread in every pass: [thread_first_[t], thread_first_[t+1])
     std::vector<std::int32_t> thread_first_;
+    // per thread: seconds in forces() and work done (particles + pairs) since the last split, and the
+    // smoothed work per second; one cache line each (written every step by its own thread)
+    struct alignas(64) ThreadSpeed {
+        double busy = 0, work = 0, rate = 0;
+    };
+    std::vector<ThreadSpeed> speed_;
+    std::vector<double> share_;
     // scratch (preallocated); candidates_: kCandidates partner slots per particle for the list build
     static constexpr std::int32_t kCandidates = 8;  // 2-D half list: 3 in a packed bed
     std::vector<std::int32_t> candidates_;
