@@ -234,6 +234,47 @@ TEST(SimpleSolver, WarmStartNeedsFewerIterations) {
     EXPECT_LE(cold.outer_iterations, 2);
 }
 
+// The frozen factor is renewed when the iterations spent beyond the fewest since the last factor add up to
+// refactor_cost_iterations: on a bed whose voidage drifts step by step, a cheap factor is renewed more
+// often (fewer iterations per step), a dear one less often, and the steps converge either way.
+TEST(SimpleSolver, FrozenFactorIsRenewedWhenTheExtraIterationsPayForIt) {
+    auto run = [](double cost, double& iterations_per_step) {
+        Column col(41, 105, 0.154, 0.3825, 0.156);
+        const auto& g = col.grid;
+        SimpleSettings s = with(PressurePreconditioner::frozen_cholesky);
+        s.refactor_cost_iterations = cost;
+        s.refactor_iterations = 1000;  // only the amortisation rule
+        SimpleSolver solver(g, kRhoG, s);
+        GasFields f = GasFields::for_grid(g, 1.0);
+        auto set_bed = [&](int n) {  // a voidage pattern that moves slowly across the bottom third
+            for (int j = 0; j < g.ny / 3; ++j)
+                for (int i = 0; i < g.nx; ++i) {
+                    const int c = g.cell(i, j);
+                    f.voidage[c] = 0.5 + 0.1 * std::sin(0.3 * i + 0.2 * j + 0.01 * n);
+                    col.beta[c] = ergun_beta(f.voidage[c], 0.156 / f.voidage[c]);
+                }
+        };
+        set_bed(0);
+        f.voidage_old = f.voidage;
+        solver.initialise_hydrostatic(f, col.inlet);
+        const int steps = 60;
+        long iterations = 0;
+        for (int n = 1; n <= steps; ++n) {
+            set_bed(n);
+            const GasStepReport rep = solver.step(f, col.beta, col.vx, col.vy, col.inlet, 1e-3);
+            EXPECT_TRUE(rep.converged) << "step " << n;
+            iterations += rep.linear_iterations;
+        }
+        iterations_per_step = double(iterations) / steps;
+        return solver.factorizations();
+    };
+    double its_cheap = 0, its_dear = 0;
+    const std::int64_t cheap = run(2.0, its_cheap), dear = run(50.0, its_dear);
+    EXPECT_GT(cheap, dear);  // 28 and 3 factors, 2.2 and 3.8 iterations a step when written
+    EXPECT_GE(dear, 1);
+    EXPECT_LT(its_cheap, its_dear);
+}
+
 TEST(SimpleSolver, RejectsWrongSizes) {
     Column col(4, 6, 0.01, 0.02, 0.1);
     SimpleSolver solver(col.grid, kRhoG);

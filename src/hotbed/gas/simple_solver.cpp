@@ -631,6 +631,8 @@ GasStepReport SimpleSolver::step(GasFields& f, std::span<const double> beta, std
         factor_frozen();
         factor_dt_ = dt;
         rep.refactored = true;
+        fewest_iterations_ = -1;
+        excess_iterations_ = 0.0;
     }
     ++steps_since_factor_;
 
@@ -666,6 +668,13 @@ GasStepReport SimpleSolver::step(GasFields& f, std::span<const double> beta, std
     }
     rep.continuity_residual = res / q_ref_;
     rep.converged = res <= tol_abs;
+    if (settings_.preconditioner == PressurePreconditioner::frozen_cholesky) {
+        // amortise the factor: refactor once the iterations beyond the fewest have cost as much as one
+        const int its = rep.linear_iterations;
+        if (fewest_iterations_ < 0 || its < fewest_iterations_) fewest_iterations_ = its;
+        excess_iterations_ += double(its - fewest_iterations_);
+        if (excess_iterations_ >= settings_.refactor_cost_iterations) refactor_next_ = true;
+    }
 
     double q_out = 0.0;
     const std::size_t top = grid_.face_y(0, ny);
@@ -702,6 +711,8 @@ void SimpleSolver::save_state(StateWriter& w) const {
     w.boolean(have_factor_);
     w.boolean(refactor_next_);
     w.i32(steps_since_factor_);
+    w.i32(fewest_iterations_);
+    w.f64(excess_iterations_);
     w.f64(factor_dt_);
     w.i64(factorizations_);
     w.boolean(have_previous_pressure_);
@@ -724,6 +735,8 @@ void SimpleSolver::load_state(StateReader& r) {
     have_factor_ = r.boolean();
     refactor_next_ = r.boolean();
     steps_since_factor_ = r.i32();
+    fewest_iterations_ = r.i32();
+    excess_iterations_ = r.f64();
     factor_dt_ = r.f64();
     factorizations_ = r.i64();
     have_previous_pressure_ = r.boolean();

@@ -38,10 +38,12 @@
 //     eps_f = eps of cell (i, 0); the gas enters with u_x = 0.
 // Linear solver: preconditioned conjugate gradients on the pressure-correction system, no allocation per
 // step. Preconditioner either MIC(0) (rebuilt every step) or an exact Cholesky factor of a recent matrix
-// ("frozen", refactored every refactor_interval steps, when dt changes, or when a solve took more than
-// refactor_iterations iterations): the matrix changes little from step to step, so 2-5 iterations suffice
-// (a fresh factor in single precision needs 2-3 for the 1e-10 tolerance; on the Fig. 8 bed ~3.8 per step
-// with a refactor every ~15 steps). The factor is ordered as two banded parts (the rows below and above the
+// ("frozen", refactored every refactor_interval steps, when dt changes, when a solve took more than
+// refactor_iterations iterations, or when the iterations spent beyond the fewest since the last factor add
+// up to what a factor costs, refactor_cost_iterations: for extra iterations that grow linearly with the
+// age of the factor this minimises factor + iterations per step): the matrix changes little from step to
+// step, so 2-6 iterations suffice (a fresh factor in single precision needs 2-3 for the 1e-10 tolerance;
+// on the Fig. 8 bed with the gas every 20th particle step ~4.5 per step with a refactor every ~10 steps). The factor is ordered as two banded parts (the rows below and above the
 // middle row) and the middle row last, so that the two parts are factored and solved independently, on two
 // threads when SimpleSettings::threads allows (gas/band_cholesky.hpp, SimpleSolver::factor_frozen).
 // On grids wider than strip_above_nx the frozen factor is a StripCholesky instead (vertical separators;
@@ -73,7 +75,10 @@ struct SimpleSettings {
     int max_linear_iterations = 500;  // PCG iterations per pressure correction
     PressurePreconditioner preconditioner = PressurePreconditioner::frozen_cholesky;
     int refactor_interval = 200;   // frozen_cholesky: refactor at least every this many steps
-    int refactor_iterations = 4;  // frozen_cholesky: refactor for the next step after a solve took more
+    int refactor_iterations = 12;  // frozen_cholesky: refactor for the next step after a solve took more
+    // frozen_cholesky: a factor's cost in PCG iterations (measured on the Fig. 8 grid, 41 x 105, 2 threads:
+    // ~870 us against ~70 us an iteration)
+    double refactor_cost_iterations = 12.0;
     double mic_tau = 0.97;        // mic0: modification parameter (0 = plain IC(0))
     // p* of the first predictor: p^n (false) or p^n + (p^n - p^{n-1}) (true, linear extrapolation in time).
     bool extrapolate_pressure = true;
@@ -181,6 +186,8 @@ private:
     bool have_factor_ = false;
     bool refactor_next_ = true;
     int steps_since_factor_ = 0;
+    int fewest_iterations_ = 0;     // the fewest PCG iterations of a step since the last factor
+    double excess_iterations_ = 0;  // the sum of (iterations - fewest) over those steps
     double factor_dt_ = 0.0;
     std::int64_t factorizations_ = 0;
     bool have_previous_pressure_ = false;
