@@ -269,6 +269,7 @@ TEST(StripCholesky, SimpleSolverOnAWideGrid) {
     SimpleSettings strips, band;
     strips.threads = band.threads = 2;
     band.strip_above_nx = 1000;
+    strips.refactor_cost_iterations = band.refactor_cost_iterations = 12.0;  // the same refactor schedule
     SimpleSolver a(bed.grid, 74.84, strips), b(bed.grid, 74.84, band);
     GasFields fa = GasFields::for_grid(bed.grid, 1.0), fb = fa;
     bed.fill(0.0, fa);

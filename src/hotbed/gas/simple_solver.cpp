@@ -673,7 +673,10 @@ GasStepReport SimpleSolver::step(GasFields& f, std::span<const double> beta, std
         const int its = rep.linear_iterations;
         if (fewest_iterations_ < 0 || its < fewest_iterations_) fewest_iterations_ = its;
         excess_iterations_ += double(its - fewest_iterations_);
-        if (excess_iterations_ >= settings_.refactor_cost_iterations) refactor_next_ = true;
+        const double cost = settings_.refactor_cost_iterations > 0.0 ? settings_.refactor_cost_iterations
+                            : strips_                                ? 40.0
+                                                                     : 12.0;
+        if (excess_iterations_ >= cost) refactor_next_ = true;
     }
 
     double q_out = 0.0;

@@ -76,9 +76,10 @@ struct SimpleSettings {
     PressurePreconditioner preconditioner = PressurePreconditioner::frozen_cholesky;
     int refactor_interval = 200;   // frozen_cholesky: refactor at least every this many steps
     int refactor_iterations = 12;  // frozen_cholesky: refactor for the next step after a solve took more
-    // frozen_cholesky: a factor's cost in PCG iterations (measured on the Fig. 8 grid, 41 x 105, 2 threads:
-    // ~870 us against ~70 us an iteration)
-    double refactor_cost_iterations = 12.0;
+    // frozen_cholesky: a factor's cost in PCG iterations; 0 = what was measured on the Fig. 8 grids
+    // (2 threads): 12 for the band factor (41 x 105: ~870 us against ~70 us an iteration), 40 for the strip
+    // factor of wide grids (328 x 105: ~25 ms against ~0.6 ms)
+    double refactor_cost_iterations = 0.0;
     double mic_tau = 0.97;        // mic0: modification parameter (0 = plain IC(0))
     // p* of the first predictor: p^n (false) or p^n + (p^n - p^{n-1}) (true, linear extrapolation in time).
     bool extrapolate_pressure = true;
