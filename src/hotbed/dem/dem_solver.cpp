@@ -112,8 +112,11 @@ void DemSolver::rebuild(Particles& p) {
     const double* __restrict y = p.y.data();
     const std::int32_t* cell_start = cell_start_.data();
     const int ncx = ncx_, ncy = ncy_;
+    const double inv_w = 1.0 / cell_w_, inv_h = 1.0 / cell_h_;
     auto ranges = [&](std::size_t i, std::int32_t range[4]) {
-        const int c = cell_of_[i], cx = c % ncx, cy = c / ncx;
+        // the cell's column and row as bin() computed them (cheaper than dividing cell_of_[i] by ncx)
+        const int cx = std::clamp(int(x[i] * inv_w), 0, ncx - 1), cy = std::clamp(int(y[i] * inv_h), 0, ncy - 1);
+        const int c = cx + ncx * cy;
         range[0] = std::int32_t(i) + 1;
         range[1] = cell_start[c + (cx + 1 < ncx ? 2 : 1)];
         if (cy + 1 < ncy) {
