@@ -52,15 +52,15 @@ void DemSolver::initialise(Particles& p) {
     compute_forces(p);
 }
 
+int DemSolver::wall_flags(double x, double y) const {
+    const double reach = law_.radius + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
+    return (x < reach ? 1 << kWallLeft : 0) | (x > box_.width - reach ? 1 << kWallRight : 0) |
+           (y < reach ? 1 << kWallBottom : 0) | (y > box_.height - reach ? 1 << kWallTop : 0);
+}
+
 void DemSolver::mark_wall_candidates() {
     const std::size_t n = x_built_.size();
-    const double reach = law_.radius + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
-#pragma omp parallel for num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        const double xi = x_built_[i], yi = y_built_[i];
-        near_wall_[i] = std::uint8_t((xi < reach ? 1 << kWallLeft : 0) | (xi > box_.width - reach ? 1 << kWallRight : 0) |
-                                     (yi < reach ? 1 << kWallBottom : 0) | (yi > box_.height - reach ? 1 << kWallTop : 0));
-    }
+    for (std::size_t i = 0; i < n; ++i) near_wall_[i] = std::uint8_t(wall_flags(x_built_[i], y_built_[i]));
 }
 
 void DemSolver::bin(const Particles& p) {
@@ -184,11 +184,9 @@ void DemSolver::rebuild(Particles& p) {
     std::uint8_t* __restrict near_wall = near_wall_.data();
     double* wall_spring[kWallCount] = {p.wall_spring[0].data(), p.wall_spring[1].data(), p.wall_spring[2].data(),
                                        p.wall_spring[3].data()};
-    const double reach = law_.radius + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
-    const double width = box_.width, height = box_.height;
     const std::int32_t* first = thread_first_.data();
     const int parts = threads_;
-    std::int32_t span = 0;  // the largest partner - row distance (build_transpose)
+    std::int32_t span = 0;  // the largest partner - row distance (transpose)
 #pragma omp parallel num_threads(threads_) reduction(max : span)
     {
         const int team = omp_get_num_threads(), me = omp_get_thread_num();
@@ -225,8 +223,7 @@ void DemSolver::rebuild(Particles& p) {
                 const double xb = x[i], yb = y[i];
                 x0[i] = xb;
                 y0[i] = yb;
-                const int flags = (xb < reach ? 1 << kWallLeft : 0) | (xb > width - reach ? 1 << kWallRight : 0) |
-                                  (yb < reach ? 1 << kWallBottom : 0) | (yb > height - reach ? 1 << kWallTop : 0);
+                const int flags = wall_flags(xb, yb);
                 near_wall[i] = std::uint8_t(flags);
                 for (int wall = 0; wall < kWallCount; ++wall)
                     if (!(flags & (1 << wall))) wall_spring[wall][i] = 0.0;

@@ -89,6 +89,7 @@ private:
     void transpose(std::int32_t span);
     void resize_pair_arrays();
     void balance_threads();
+    int wall_flags(double x, double y) const;  // bit w: the particle may reach wall w before the next rebuild
     void mark_wall_candidates();
     void rebuild(Particles& p);
     void bin(const Particles& p);

@@ -187,7 +187,7 @@ private:
     bool have_factor_ = false;
     bool refactor_next_ = true;
     int steps_since_factor_ = 0;
-    int fewest_iterations_ = 0;     // the fewest PCG iterations of a step since the last factor
+    int fewest_iterations_ = -1;    // the fewest PCG iterations of a step since the last factor (-1: none yet)
     double excess_iterations_ = 0;  // the sum of (iterations - fewest) over those steps
     double factor_dt_ = 0.0;
     std::int64_t factorizations_ = 0;
