@@ -31,7 +31,6 @@ void DemSolver::initialise(Particles& p) {
     candidates_.assign(n * kCandidates, 0);
     x_built_.assign(n, 0.0);
     y_built_.assign(n, 0.0);
-    scratch_int_.assign(n, 0);
     // Room for ~8 half-list partners per particle before the first rebuild grows it.
     partner_.reserve(8 * n);
     pair_row_.reserve(8 * n);
@@ -99,8 +98,6 @@ void DemSolver::rebuild(Particles& p) {
         for (int t = 0; t <= threads_; ++t) thread_first_[std::size_t(t)] = std::int32_t(n * std::size_t(t) / std::size_t(threads_));
     }
     p.permute(order_, spares_, thread_first_);
-    for (std::size_t k = 0; k < n; ++k) scratch_int_[k] = cell_of_[order_[k]];
-    cell_of_.swap(scratch_int_);
 
     // Half list: the partners j > i of the own cell and the right neighbour, and the three cells of the row
     // above. Sorted row by row, both are contiguous ranges of particles: [i+1, end of the right cell) and
@@ -114,7 +111,7 @@ void DemSolver::rebuild(Particles& p) {
     const int ncx = ncx_, ncy = ncy_;
     const double inv_w = 1.0 / cell_w_, inv_h = 1.0 / cell_h_;
     auto ranges = [&](std::size_t i, std::int32_t range[4]) {
-        // the cell's column and row as bin() computed them (cheaper than dividing cell_of_[i] by ncx)
+        // the cell's column and row as bin() computed them (cell_of_ is in the order before the sort)
         const int cx = std::clamp(int(x[i] * inv_w), 0, ncx - 1), cy = std::clamp(int(y[i] * inv_h), 0, ncy - 1);
         const int c = cx + ncx * cy;
         range[0] = std::int32_t(i) + 1;

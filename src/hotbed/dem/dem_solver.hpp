@@ -105,6 +105,7 @@ private:
     // cell grid of the neighbour search
     int ncx_ = 0, ncy_ = 0;
     double cell_w_ = 0, cell_h_ = 0;
+    // cell_of_: each particle's cell as bin() found it, in the order before the sort (order_)
     std::vector<std::int32_t> cell_start_, cell_cursor_, cell_of_, order_;
     // half list, CSR by particle; spring_ is the tangential history of each pair
     std::vector<std::int32_t> row_start_, partner_, pair_row_;  // pair_row_[m]: the row particle i of pair m
@@ -130,7 +131,7 @@ private:
     static constexpr std::int32_t kCandidates = 8;  // 2-D half list: 3 in a packed bed
     std::vector<std::int32_t> candidates_;
     Particles::Spares spares_;  // for Particles::permute
-    std::vector<std::int32_t> scratch_int_, row_count_;
+    std::vector<std::int32_t> row_count_;
     // the previous list during a rebuild (the spring history is carried over from it)
     std::vector<std::int32_t> old_row_start_, old_partner_;
     std::vector<double> old_spring_;
