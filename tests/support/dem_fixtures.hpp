@@ -32,6 +32,7 @@ inline ContactLaw pp_law(double friction = 0.3, double restitution = kRestitutio
 inline Particles particles_at(std::initializer_list<std::array<double, 4>> states) {
     Particles p;
     p.resize(states.size());
+    p.set_spheres(0.5 * kDiameter, kDensity);
     std::size_t i = 0;
     for (const auto& s : states) {
         p.x[i] = s[0];

@@ -59,6 +59,7 @@ TEST(GasCoupling, FixedPackedBedGivesErgunPressureDrop) {
     const StaggeredGrid g = StaggeredGrid::over_bed(nx, ny, nx * 4 * d, ny * 4 * d, d);
     Particles p;
     p.resize(std::size_t(nx * 4) * rows * 4);
+    p.set_spheres(0.5 * d, 667.0);
     std::size_t n = 0;
     for (int a = 0; a < rows * 4; ++a)
         for (int b = 0; b < nx * 4; ++b, ++n) {

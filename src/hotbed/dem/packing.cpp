@@ -40,6 +40,7 @@ void place_particles(const Case& c, Random& rng, Particles& p) {
     // Jitter only where neighbours leave room: the gap between lattice sites is pitch - d.
     const double jitter = std::min(c.initial.jitter * d, 0.49 * std::max(0.0, std::min(f.pitch_x, f.pitch_y) - d));
     p.resize(std::size_t(c.particles.count));
+    p.set_spheres(r, c.particles.density);
     for (int n = 0; n < c.particles.count; ++n) {
         const int row = n / f.columns, col = n % f.columns;
         const double x = r + col * f.pitch_x;

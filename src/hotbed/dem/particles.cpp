@@ -1,44 +1,118 @@
 #include "hotbed/dem/particles.hpp"
 
 #include <algorithm>
-#include <cstring>
+#include <unordered_set>
 
 #include <omp.h>
 
+#include "hotbed/core/constants.hpp"
 #include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 
-void Particles::resize(std::size_t n) {
-    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass, &polymer_mass})
-        a->resize(n, 0.0);
-    for (auto& w : wall_spring) w.resize(n, 0.0);
-    id.resize(n);
-    tracer.resize(n, 0);
-    for (std::size_t i = 0; i < n; ++i) id[i] = std::int32_t(i);
+namespace {
+
+// clang-format off
+#define HOTBED_PARTICLE_FIELD(member) #member, [](Particles& p) -> auto& { return p.member; }
+#define HOTBED_WALL_SPRING(wall, name) name, [](Particles& p) -> auto& { return p.wall_spring[wall]; }
+// clang-format on
+
+struct Row {  // the table's rows without the variant's conversions spelt out
+    std::string_view name;
+    std::variant<ParticleField::RealRef, ParticleField::IdRef, ParticleField::FlagRef> field;
+    std::string_view unit;
+    FieldTemperature temperature;
+    bool checkpointed, exported;
+};
+
+using enum FieldTemperature;
+const Row kRows[] = {
+    {HOTBED_PARTICLE_FIELD(x), "m", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(y), "m", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(vx), "m/s", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(vy), "m/s", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(omega), "1/s", hot, true, true},
+    {HOTBED_PARTICLE_FIELD(fx), "N", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(fy), "N", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(torque), "N m", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(radius), "m", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(mass), "kg", hot, true, true},
+    {HOTBED_PARTICLE_FIELD(inertia), "kg m^2", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(gas_fx), "N", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(gas_fy), "N", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(temperature), "K", warm, true, true},
+    {HOTBED_PARTICLE_FIELD(catalyst_mass), "kg", warm, true, true},
+    {HOTBED_PARTICLE_FIELD(polymer_mass), "kg", warm, true, true},
+    {HOTBED_WALL_SPRING(kWallLeft, "wall_spring_left"), "m", hot, true, false},
+    {HOTBED_WALL_SPRING(kWallRight, "wall_spring_right"), "m", hot, true, false},
+    {HOTBED_WALL_SPRING(kWallBottom, "wall_spring_bottom"), "m", hot, true, false},
+    {HOTBED_WALL_SPRING(kWallTop, "wall_spring_top"), "m", hot, true, false},
+    {HOTBED_PARTICLE_FIELD(id), "", cold, true, true},
+    {HOTBED_PARTICLE_FIELD(tracer), "", cold, true, false},
+};
+
+std::vector<ParticleField> make_table() {
+    std::vector<ParticleField> t;
+    for (const Row& r : kRows) t.push_back(ParticleField{r.name, r.unit, r.temperature, r.checkpointed, r.exported, r.field});
+    return t;
 }
+
+// Calls f(array) for every field of p, with the array's element type.
+template <class F>
+void for_each_array(Particles& p, F&& f) {
+    for (const ParticleField& row : particle_fields()) std::visit([&](auto ref) { f(ref(p)); }, row.field);
+}
+
+}  // namespace
+
+std::span<const ParticleField> particle_fields() {
+    static const std::vector<ParticleField> table = make_table();
+    return table;
+}
+
+void Particles::resize(std::size_t n) {
+    const std::size_t old = size();
+    for_each_array(*this, [&](auto& a) { a.resize(n, {}); });
+    for (std::size_t i = old; i < n; ++i) id[i] = std::int32_t(i);
+}
+
+void Particles::set_sphere(std::size_t i, double r, double density) {
+    radius[i] = r;
+    mass[i] = density * 4.0 / 3.0 * kPi * r * r * r;
+    inertia[i] = 0.4 * mass[i] * r * r;
+}
+
+void Particles::set_spheres(double r, double density) {
+    for (std::size_t i = 0; i < size(); ++i) set_sphere(i, r, density);
+}
+
+double Particles::max_radius() const { return radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end()); }
+double Particles::min_radius() const { return radius.empty() ? 0.0 : *std::min_element(radius.begin(), radius.end()); }
 
 void Particles::permute(std::span<const std::int32_t> order, Spares& spares, std::span<const std::int32_t> first) {
     const std::size_t n = size();
-    std::vector<double>* arrays[] = {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature,
-                                     &catalyst_mass, &polymer_mass, &wall_spring[0], &wall_spring[1],
-                                     &wall_spring[2], &wall_spring[3]};
-    constexpr int kArrays = int(sizeof(arrays) / sizeof(arrays[0]));
-    static_assert(kArrays == std::tuple_size_v<decltype(spares.real)>);
+    // the real arrays of the table, in its order (no allocation after the first call)
+    std::size_t reals = 0;
+    for (const ParticleField& row : particle_fields()) reals += std::holds_alternative<ParticleField::RealRef>(row.field);
+    if (spares.real.size() != reals) spares.real.resize(reals);
     for (auto& a : spares.real) a.resize(n);
     spares.id.resize(n);
     spares.tracer.resize(n);
     const int parts = int(first.size()) - 1;
     const std::int32_t* __restrict from = order.data();
+    const auto fields = particle_fields();
 #pragma omp parallel num_threads(parts)
     {
         const int me = omp_get_thread_num(), team = omp_get_num_threads();
         for (int part = me; part < parts; part += team) {
             const std::size_t k0 = std::size_t(first[std::size_t(part)]), k1 = std::size_t(first[std::size_t(part) + 1]);
-            for (int a = 0; a < kArrays; ++a) {
-                const double* __restrict src = arrays[a]->data();
-                double* __restrict dst = spares.real[std::size_t(a)].data();
-                for (std::size_t k = k0; k < k1; ++k) dst[k] = src[from[k]];
+            std::size_t a = 0;
+            for (const ParticleField& row : fields) {
+                if (const auto* ref = std::get_if<ParticleField::RealRef>(&row.field)) {
+                    const double* __restrict src = (*ref)(*this).data();
+                    double* __restrict dst = spares.real[a++].data();
+                    for (std::size_t k = k0; k < k1; ++k) dst[k] = src[from[k]];
+                }
             }
             for (std::size_t k = k0; k < k1; ++k) {
                 spares.id[k] = id[std::size_t(from[k])];
@@ -46,34 +120,29 @@ void Particles::permute(std::span<const std::int32_t> order, Spares& spares, std
             }
         }
     }
-    for (int a = 0; a < kArrays; ++a) arrays[a]->swap(spares.real[std::size_t(a)]);
+    std::size_t a = 0;
+    for (const ParticleField& row : fields)
+        if (const auto* ref = std::get_if<ParticleField::RealRef>(&row.field)) (*ref)(*this).swap(spares.real[a++]);
     id.swap(spares.id);
     tracer.swap(spares.tracer);
 }
 
 void Particles::save_state(StateWriter& w) const {
     w.tag("PART");
-    for (const auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass,
-                          &polymer_mass})
-        w.vec(*a);
-    for (const auto& s : wall_spring) w.vec(s);
-    w.vec(id);
-    w.vec(tracer);
+    w.u64(particle_fields().size());
+    for (const ParticleField& row : particle_fields())
+        if (row.checkpointed) std::visit([&](auto ref) { w.vec(ref(const_cast<Particles&>(*this))); }, row.field);
 }
 
 void Particles::load_state(StateReader& r, std::size_t expected_count) {
     r.expect_tag("PART");
-    for (auto* a : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &gas_fx, &gas_fy, &temperature, &catalyst_mass,
-                    &polymer_mass})
-        r.vec_exact(*a, expected_count, "a particle array");
-    for (auto& s : wall_spring) r.vec_exact(s, expected_count, "a wall spring array");
-    r.vec_exact(id, expected_count, "the particle ids");
-    r.vec_exact(tracer, expected_count, "the tracer flags");
-    std::vector<std::uint8_t> seen(expected_count, 0);
-    for (std::int32_t v : id) {
-        if (v < 0 || std::size_t(v) >= expected_count || seen[v]) r.fail("particle ids are not a permutation");
-        seen[v] = 1;
-    }
+    if (r.u64() != particle_fields().size()) r.fail("the particle field table differs from this build's");
+    for (const ParticleField& row : particle_fields())
+        if (row.checkpointed) std::visit([&](auto ref) { r.vec_exact(ref(*this), expected_count, row.name); }, row.field);
+    std::unordered_set<std::int32_t> seen;
+    seen.reserve(expected_count);
+    for (std::int32_t v : id)
+        if (v < 0 || !seen.insert(v).second) r.fail("particle ids are not unique");
 }
 
 }  // namespace hotbed

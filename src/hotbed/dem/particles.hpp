@@ -1,16 +1,20 @@
 #pragma once
 // The particle phase as a structure of arrays (DESIGN.md): every per-particle quantity is one contiguous
-// array, so the force and integration loops stream through memory. All particles are spheres of one
-// diameter (assumption 2) moving in the x-y plane (x horizontal, y up) and spinning about z.
+// array, so the force and integration loops stream through memory. Each particle is a sphere of its own
+// radius, mass and moment of inertia, moving in the x-y plane (x horizontal, y up) and spinning about z.
 //
-// Hot arrays (touched every step): x, y, vx, vy, omega, fx, fy, torque.
-// Warm: temperature, catalyst_mass, polymer_mass (energy issue). Cold: id, tracer.
-// The order of particles changes when they are sorted by cell (see NeighborList); `id` is the persistent
-// identity used in outputs.
+// One table, particle_fields(), lists every array with its name, unit, temperature (hot: touched every
+// step; warm: every energy step; cold: outputs), whether a checkpoint saves it and whether the VTK writer
+// exports it. resize(), permute(), save_state()/load_state() and the VTK writer walk that table: a new
+// per-particle quantity is one member and one row.
+//
+// The order of particles changes when they are sorted by cell (see DemSolver); `id` is the persistent
+// identity used in outputs: unique, but not necessarily 0..n-1 (particles may be inserted and removed).
 #include <array>
-#include <initializer_list>
 #include <cstdint>
 #include <span>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 namespace hotbed {
@@ -27,21 +31,32 @@ struct Particles {
     std::vector<double> omega;       // angular velocity about z, 1/s (counter-clockwise positive)
     std::vector<double> fx, fy;      // total force, N (contacts + gravity + gas)
     std::vector<double> torque;      // about z, N m
+    std::vector<double> radius;      // r_p, m
+    std::vector<double> mass;        // m_p, kg
+    std::vector<double> inertia;     // I_p = 2/5 m_p r_p^2, kg m^2
     std::vector<double> gas_fx, gas_fy;  // force of the gas (drag, pressure gradient, buoyancy), N
     std::vector<double> temperature;     // K
     std::vector<double> catalyst_mass;   // w_c, kg
     std::vector<double> polymer_mass;    // polymer produced since t = 0, kg
-    std::vector<std::int32_t> id;        // persistent identity, 0..n-1
+    std::vector<std::int32_t> id;        // persistent identity, unique
     std::vector<std::uint8_t> tracer;    // 1 = tracer particle of the mixing index
     // Tangential spring displacement against each wall (Eq. A.6 history), m.
     std::array<std::vector<double>, kWallCount> wall_spring;
 
     std::size_t size() const { return x.size(); }
+    // n particles; new ones get zeros and the ids 0..n-1 where they are new.
     void resize(std::size_t n);
+    // Particle i becomes a sphere of this radius (m) and density (kg/m^3): radius, mass, inertia.
+    void set_sphere(std::size_t i, double r, double density);
+    // Every particle a sphere of this radius and density.
+    void set_spheres(double r, double density);
+    // The largest and smallest radius (0 for no particles).
+    double max_radius() const;
+    double min_radius() const;
 
     // A second set of the arrays that permute() gathers into and then swaps with (kept between calls).
     struct Spares {
-        std::array<std::vector<double>, 17> real;
+        std::vector<std::vector<double>> real;
         std::vector<std::int32_t> id;
         std::vector<std::uint8_t> tracer;
     };
@@ -51,9 +66,34 @@ struct Particles {
     // spares): take data pointers again after a call. No allocation once the spares have size().
     void permute(std::span<const std::int32_t> order, Spares& spares, std::span<const std::int32_t> first);
 
-    // Checkpoints: every array, in the current order. load_state requires `expected_count` particles.
+    // Checkpoints: every checkpointed array, in the current order. load_state requires `expected_count`
+    // particles with unique ids.
     void save_state(StateWriter& w) const;
     void load_state(StateReader& r, std::size_t expected_count);
 };
+
+enum class FieldTemperature { hot, warm, cold };
+
+// One row of the particle field table.
+struct ParticleField {
+    using RealRef = std::vector<double>& (*)(Particles&);
+    using IdRef = std::vector<std::int32_t>& (*)(Particles&);
+    using FlagRef = std::vector<std::uint8_t>& (*)(Particles&);
+    std::string_view name;  // as in VTK and the docs
+    std::string_view unit;  // SI, "" = dimensionless
+    FieldTemperature temperature;
+    bool checkpointed;  // saved and restored by checkpoints
+    bool exported;      // written to VTK snapshots as a point field
+    std::variant<RealRef, IdRef, FlagRef> field;
+};
+
+// Every per-particle array, in a fixed order (the checkpoint's order).
+std::span<const ParticleField> particle_fields();
+
+// The real-valued array of a field row (nullptr if the row is not real-valued).
+inline const std::vector<double>* real_field(const ParticleField& f, const Particles& p) {
+    if (const auto* r = std::get_if<ParticleField::RealRef>(&f.field)) return &(*r)(const_cast<Particles&>(p));
+    return nullptr;
+}
 
 }  // namespace hotbed
