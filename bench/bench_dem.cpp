@@ -35,7 +35,7 @@ void BM_SettledBed(benchmark::State& state) {
     const SettledBed& bed = settled_bed();
     hotbed::Particles p = bed.particles;
     const int threads = int(state.range(0));
-    hotbed::DemSolver dem(hotbed::contact_law_for(bed.c), hotbed::Box{bed.c.bed.width, bed.c.bed.height},
+    hotbed::DemSolver dem(hotbed::contact_model_for(bed.c), hotbed::Box{bed.c.bed.width, bed.c.bed.height},
                           hotbed::time_step(bed.c), hotbed::kGravity,
                           bed.c.particles.neighbour_skin * bed.c.particles.diameter, threads);
     dem.initialise(p);

@@ -70,7 +70,7 @@ std::string describe_case(const Case& c) {
     const double m = particle_mass(c);
     const double dt = time_step(c);
     const double t_c = collision_time(c);
-    const double t_pair = contact_duration(c.particles.restitution, 0.5 * m, c.particles.spring_constant);
+    const double t_pair = contact_duration(c.particles.restitution, 0.5 * m, time_step_stiffness(c));
     const LatticeFit fit = fit_lattice(c);
     std::string s;
     s += fmt::format("case {} ({})\n", c.name, c.source);
@@ -299,9 +299,9 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                 max_residual = std::max(max_residual, g.continuity_residual);
             }
         }
-        worst_overlap = std::max(worst_overlap, sim.dem().stats().max_overlap);
+        worst_overlap = std::max(worst_overlap, sim.dem().stats().max_overlap_ratio);
         const bool row_due = s % steps_per_row == 0 || s == total_steps;
-        if (row_due || sim.dem().stats().max_overlap > options.max_overlap_ratio * c.particles.diameter ||
+        if (row_due || sim.dem().stats().max_overlap_ratio > options.max_overlap_ratio ||
             s % 200 == 0) {
             std::string problem = sim.health_problem(options.max_overlap_ratio);
             if (!problem.empty()) {
@@ -364,7 +364,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("peak_resident_bytes", (long long)peak_resident_bytes())
         .add("final_bed_height", final_obs.bed_height)
         .add("final_kinetic_energy", final_obs.kinetic_energy)
-        .add("max_overlap_ratio", worst_overlap / c.particles.diameter)
+        .add("max_overlap_ratio", worst_overlap)
         .add_bool("gas", sim.has_gas())
         .add("u_mf_wen_yu", sim.wen_yu_umf())
         .add("superficial_velocity", c.gas.enabled ? mean_superficial_velocity(c) : 0.0)

@@ -19,17 +19,33 @@
 
 namespace hotbed {
 
-ContactLaw contact_law_for(const Case& c) {
-    ContactLaw law;
-    law.radius = particle_radius(c);
-    law.mass = particle_mass(c);
-    law.inertia = 0.4 * law.mass * law.radius * law.radius;
-    law.stiffness = c.particles.spring_constant;
-    law.damping_pair = dashpot_coefficient(c.particles.restitution, 0.5 * law.mass, law.stiffness);
-    law.damping_wall = dashpot_coefficient(c.particles.wall_restitution, law.mass, law.stiffness);
-    law.friction_pair = c.particles.friction;
-    law.friction_wall = c.particles.wall_friction;
-    return law;
+ContactModel contact_model_for(const Case& c) {
+    const ParticleSpec& p = c.particles;
+    const ContactSpec& k = c.contact;
+    ContactModel model;
+    model.normal = k.normal == "hertz" ? NormalModel::hertz : NormalModel::linear;
+    if (model.normal == NormalModel::linear) {
+        // Eq. (A.5)-(A.6): one k normal and tangential; c = eta sqrt(m* k), eta from Eq. (A.8)
+        model.pair.stiffness = model.pair.tangential_stiffness = p.spring_constant;
+        model.pair.damping = damping_eta(p.restitution);
+        model.wall.damping = damping_eta(p.wall_restitution);
+    } else {
+        if (!(k.youngs_modulus > 0))
+            throw Error(fmt::format("{}: contact.normal = \"hertz\" needs contact.youngs_modulus > 0 Pa (got {})",
+                                    c.source, k.youngs_modulus));
+        model.pair.stiffness = 4.0 / 3.0 * hertz_effective_modulus(k.youngs_modulus, k.poisson_ratio);
+        model.pair.tangential_stiffness = 8.0 * mindlin_effective_shear_modulus(k.youngs_modulus, k.poisson_ratio);
+        model.pair.damping = hertz_damping_for_restitution(p.restitution);
+        model.wall.damping = hertz_damping_for_restitution(p.wall_restitution);
+    }
+    model.wall.stiffness = model.pair.stiffness;
+    model.wall.tangential_stiffness = model.pair.tangential_stiffness;
+    model.pair.friction = p.friction;
+    model.wall.friction = p.wall_friction;
+    model.pair.rolling_friction = k.rolling_friction;
+    model.wall.rolling_friction = k.wall_rolling_friction;
+    model.rolling = k.rolling_friction > 0 || k.wall_rolling_friction > 0;
+    return model;
 }
 
 namespace {
@@ -52,7 +68,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     : case_(c),
       dt_(time_step(c)),
       particles_(placed(c)),
-      dem_(contact_law_for(c), box_for(c), dt_, kGravity, skin_for(c), threads) {
+      dem_(contact_model_for(c), box_for(c), dt_, kGravity, skin_for(c), threads) {
     dem_.initialise(particles_);
     // Settle the placed particles under gravity (no gas); t = 0 is the end of settling.
     const auto n_settle = settle ? std::int64_t(std::ceil(c.initial.settle_time / dt_ - 1e-9)) : 0;
@@ -390,21 +406,18 @@ double bed_surface_height(const Particles& p, double width, double diameter) {
     return top[columns / 2];
 }
 
-double kinetic_energy(const Particles& p, double mass, double inertia) {
-    double translational = 0, rotational = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        translational += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
-        rotational += p.omega[i] * p.omega[i];
-    }
-    return 0.5 * mass * translational + 0.5 * inertia * rotational;
+double kinetic_energy(const Particles& p) {
+    double energy = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        energy += p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + p.inertia[i] * p.omega[i] * p.omega[i];
+    return 0.5 * energy;
 }
 
 BedObservations Simulation::observe() const {
-    const ContactLaw& law = dem_.law();
     BedObservations o;
     o.bed_height = bed_surface_height(particles_, case_.bed.width, case_.particles.diameter);
-    o.kinetic_energy = kinetic_energy(particles_, law.mass, law.inertia);
-    o.max_overlap_ratio = dem_.stats().max_overlap / case_.particles.diameter;
+    o.kinetic_energy = kinetic_energy(particles_);
+    o.max_overlap_ratio = dem_.stats().max_overlap_ratio;
     if (gas_on_) {
         o.pressure_drop = distributor_pressure_drop(gas_, grid_, case_.gas.density);
         o.mass_imbalance = gas_report_.relative_mass_imbalance;
@@ -463,7 +476,7 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
         return fmt::format("the gas solve did not converge at t = {:.6g} s (step {}): continuity residual {:.3g} "
                            "after {} SIMPLE iterations",
                            time_, steps_, gas_report_.continuity_residual, gas_report_.outer_iterations);
-    const double ratio = dem_.stats().max_overlap / case_.particles.diameter;
+    const double ratio = dem_.stats().max_overlap_ratio;
     if (ratio > max_overlap_ratio)
         return fmt::format("overlap of {:.3g} particle diameters (limit {:.3g}) at t = {:.6g} s (step {}): the "
                            "time step {:.4g} s is too large for the contact stiffness",

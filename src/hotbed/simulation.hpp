@@ -42,7 +42,7 @@ struct StageProfile {
 struct BedObservations {
     double bed_height = 0;        // m, see bed_surface_height()
     double kinetic_energy = 0;    // J, translational + rotational
-    double max_overlap_ratio = 0; // largest overlap this step over d_p
+    double max_overlap_ratio = 0; // largest overlap this step over the smaller diameter of the pair
     double pressure_drop = 0;     // Pa, distributor minus outlet less the gas's own head (0 without gas)
     double mass_imbalance = 0;    // relative gas volume imbalance of the last gas step
     // energy (gas phase on)
@@ -162,7 +162,8 @@ private:
     void particle_energy_update(double dt_energy);
 };
 
-ContactLaw contact_law_for(const Case& c);
+// The case's contact model (dem/contact_model.hpp); throws hotbed::Error for a part without its coefficients.
+ContactModel contact_model_for(const Case& c);
 
 // The bed's free surface: the width is cut into columns five particle diameters wide; in each the top of
 // the highest particle is taken, and the bed height is the median of these, so that a few particles
@@ -170,6 +171,6 @@ ContactLaw contact_law_for(const Case& c);
 double bed_surface_height(const Particles& p, double width, double diameter);
 
 // Translational plus rotational kinetic energy, J.
-double kinetic_energy(const Particles& p, double mass, double inertia);
+double kinetic_energy(const Particles& p);
 
 }  // namespace hotbed

@@ -16,16 +16,27 @@ inline constexpr double kRestitution = 0.9;
 
 inline double pp_mass() { return kDensity * kPi * kDiameter * kDiameter * kDiameter / 6.0; }
 
-inline ContactLaw pp_law(double friction = 0.3, double restitution = kRestitution) {
-    ContactLaw law;
+// The paper's linear contact as the model's parts, with the numbers that tests compare against; converts to
+// the ContactModel that DemSolver takes.
+struct PpLaw {
+    ContactModel model;
+    double radius, mass, inertia, stiffness, damping_pair, damping_wall;
+    operator const ContactModel&() const { return model; }
+};
+
+inline PpLaw pp_law(double friction = 0.3, double restitution = kRestitution) {
+    PpLaw law;
+    law.model.normal = NormalModel::linear;
+    law.model.pair.stiffness = law.model.pair.tangential_stiffness = kStiffness;
+    law.model.pair.damping = damping_eta(restitution);
+    law.model.pair.friction = friction;
+    law.model.wall = law.model.pair;
     law.radius = 0.5 * kDiameter;
     law.mass = pp_mass();
     law.inertia = 0.4 * law.mass * law.radius * law.radius;
     law.stiffness = kStiffness;
     law.damping_pair = dashpot_coefficient(restitution, 0.5 * law.mass, kStiffness);
     law.damping_wall = dashpot_coefficient(restitution, law.mass, kStiffness);
-    law.friction_pair = friction;
-    law.friction_wall = friction;
     return law;
 }
 

@@ -80,7 +80,7 @@ TEST(SettledBed, ContactForcesConserveMomentum) {
         p.vx[i] = rng.uniform(-0.05, 0.05);
         p.vy[i] = rng.uniform(-0.05, 0.05);
     }
-    DemSolver dem(contact_law_for(c), Box{0.2, 0.2}, 1e-5, 0.0, 1e-4, 2);
+    DemSolver dem(contact_model_for(c), Box{0.2, 0.2}, 1e-5, 0.0, 1e-4, 2);
     dem.initialise(p);
     auto momentum = [&] {
         double px = 0, py = 0;

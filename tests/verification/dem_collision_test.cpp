@@ -14,7 +14,7 @@ constexpr double kTable1Step = 1.298e-5;  // s, the paper's PP time step (Table 
 
 // Two equal particles approaching head-on; returns the measured restitution (separation over approach speed).
 double binary_restitution(double dt) {
-    const ContactLaw law = pp_law();
+    const PpLaw law = pp_law();
     const double v0 = 0.5;  // m/s each
     Particles p = particles_at({{0.05 - 0.5005e-3, 0.05, v0, 0.0}, {0.05 + 0.5005e-3, 0.05, -v0, 0.0}});
     DemSolver dem(law, Box{0.1, 0.1}, dt, 0.0, 0.2e-3, 1);
@@ -27,7 +27,7 @@ double binary_restitution(double dt) {
 }
 
 double wall_restitution(double dt) {
-    const ContactLaw law = pp_law();
+    const PpLaw law = pp_law();
     const double v0 = 0.5;
     Particles p = particles_at({{0.05, 0.5005e-3, 0.0, -v0}});
     DemSolver dem(law, Box{0.1, 0.1}, dt, 0.0, 0.2e-3, 1);
@@ -39,7 +39,7 @@ double wall_restitution(double dt) {
 }
 
 TEST(ContactLaw, DashpotCoefficientsMatchReference) {
-    const ContactLaw law = pp_law();
+    const PpLaw law = pp_law();
     // REFERENCE.md: 7.923e-4 N s/m (pair, m_eff = m/2) and 1.1205e-3 N s/m (wall, m_eff = m) for PP.
     EXPECT_NEAR(law.damping_pair, 7.923e-4, 0.0005 * 7.923e-4);
     EXPECT_NEAR(law.damping_wall, 1.1205e-3, 0.0005 * 1.1205e-3);
@@ -77,7 +77,7 @@ struct Impact {
 };
 // A particle hits the bottom plate with normal speed vn and tangential speed vt (no spin, no gravity).
 Impact oblique_impact(double friction, double vn, double vt, int steps_per_collision) {
-    const ContactLaw law = pp_law(friction);
+    const PpLaw law = pp_law(friction);
     const double t_c = contact_duration(kRestitution, law.mass, law.stiffness);
     const double dt = t_c / steps_per_collision;
     Particles p = particles_at({{0.05, 0.5e-3 + 0.5 * vn * dt, vt, -vn}});
@@ -104,7 +104,7 @@ TEST(ContactLaw, ObliqueImpactSticking) {
     // m_t u'' + c u' + k u = 0 with m_t = m / (1 + m r^2 / I) = 2 m / 7, during the normal contact time
     // t_c; the tangential impulse is m_t (u(t_c) - u0).
     const double vn = 0.5, vt = 0.05, r = 0.5 * kDiameter;
-    const ContactLaw law = pp_law(1.0e6);
+    const PpLaw law = pp_law(1.0e6);
     const double m = law.mass, k = law.stiffness, c = law.damping_wall;
     const double m_t = m / (1.0 + m * r * r / law.inertia);
     const double t_c = contact_duration(kRestitution, m, k);
@@ -122,7 +122,7 @@ TEST(ContactLaw, ObliqueImpactSticking) {
 }
 
 TEST(Integrator, FreeFallMatchesParabola) {
-    const ContactLaw law = pp_law();
+    const PpLaw law = pp_law();
     const double dt = 1.0e-5, g = 9.81, y0 = 0.09;
     Particles p = particles_at({{0.05, y0, 0.0, 0.0}});
     DemSolver dem(law, Box{0.1, 0.1}, dt, g, 0.2e-3, 1);
@@ -155,6 +155,7 @@ std::size_t brute_force_pairs(const Particles& p, double cutoff) {
 Particles scattered(std::size_t n, double width, double height, std::uint64_t seed) {
     Particles p;
     p.resize(n);
+    p.set_spheres(0.5 * kDiameter, kDensity);
     std::uint64_t s = seed;
     auto uniform = [&] {  // SplitMix64
         s += 0x9E3779B97F4A7C15ULL;

@@ -107,6 +107,18 @@ struct MixingSpec {
     int min_count = 10;              // a sampling cell counts when it holds more than this many particles
 };
 
+// The contact model's parts (dem/contact_model.hpp). The linear part's stiffness, the restitutions and the
+// friction coefficients are particles.spring_constant, restitution, wall_restitution, friction and
+// wall_friction (the paper's keys), for every normal part.
+struct ContactSpec {
+    std::string normal = "linear";      // "linear" (Eq. A.5) or "hertz" (with Mindlin's tangential stiffness)
+    double youngs_modulus = 0.0;        // E, Pa (hertz; required there)
+    double poisson_ratio = 0.3;         // nu (hertz)
+    double impact_velocity = 1.0;       // m/s: the Hertz contact time for the time step and validate
+    double rolling_friction = 0.0;      // mu_r particle-particle; 0 = no rolling resistance
+    double wall_rolling_friction = 0.0; // mu_r particle-wall
+};
+
 struct RandomSpec {
     std::uint64_t seed = 1;
 };
@@ -124,6 +136,7 @@ struct Case {
     TimeSpec time;
     OutputSpec output;
     MixingSpec mixing;
+    ContactSpec contact;
     RandomSpec random;
 };
 

@@ -11,8 +11,33 @@
 
 namespace hotbed {
 
+namespace {
+// The contact model's parts: a coefficient of a part that is not chosen is named (never silently ignored),
+// and the chosen part must have its own.
+void check_contact_parts(const Case& c, std::vector<std::string>& warnings) {
+    const ContactSpec& k = c.contact;
+    const ContactSpec defaults;
+    auto unused = [&](bool given, std::string_view key, std::string_view why) {
+        if (given) warnings.push_back(fmt::format("{} is set but {}: it is not used", key, why));
+    };
+    if (k.normal == "hertz") {
+        if (!(k.youngs_modulus > 0))
+            throw Error(fmt::format("{}: contact.normal = \"hertz\" needs contact.youngs_modulus > 0 Pa (got {})",
+                                    c.source, k.youngs_modulus));
+        unused(c.particles.spring_constant != ParticleSpec{}.spring_constant, "particles.spring_constant",
+               "contact.normal = \"hertz\" (the stiffness follows from contact.youngs_modulus)");
+    } else {
+        const std::string_view why = "contact.normal = \"linear\" (it belongs to \"hertz\")";
+        unused(k.youngs_modulus != defaults.youngs_modulus, "contact.youngs_modulus", why);
+        unused(k.poisson_ratio != defaults.poisson_ratio, "contact.poisson_ratio", why);
+        unused(k.impact_velocity != defaults.impact_velocity, "contact.impact_velocity", why);
+    }
+}
+}  // namespace
+
 std::vector<std::string> check_case_physics(const Case& c) {
     std::vector<std::string> warnings;
+    check_contact_parts(c, warnings);
     const double d = c.particles.diameter;
     if (d <= 0) throw Error(fmt::format("{}: particles.diameter must be > 0 m (got {})", c.source, d));
     if (c.bed.width <= d || c.bed.height <= d)
@@ -26,7 +51,7 @@ std::vector<std::string> check_case_physics(const Case& c) {
         throw Error(fmt::format("{}: particles of {} m at {} kg/m^3 have no usable mass ({} kg); check "
                                 "particles.diameter and particles.density",
                                 c.source, d, c.particles.density, m));
-    const double t_pair = contact_duration(c.particles.restitution, 0.5 * m, c.particles.spring_constant);
+    const double t_pair = contact_duration(c.particles.restitution, 0.5 * m, time_step_stiffness(c));
     const double per_contact = t_pair / dt;
     if (!(per_contact >= 2.0))  // NaN (inf / inf) is refused too
         throw Error(fmt::format(

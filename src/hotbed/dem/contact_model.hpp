@@ -1,18 +1,26 @@
 #pragma once
-// The soft-sphere contact law of Appendix A: Hookean spring and dashpot, normal and tangential, with the
-// tangential spring history kept per contact and Coulomb's limit (Eqs. A.5-A.8). Particle-wall contacts use
-// the same law with the wall as a body of infinite mass.
+// The soft-sphere contact model, built from parts (in the spirit of LAMMPS GRANULAR's sub-models, done at
+// compile time): a normal part, its damping from the restitution, a tangential part with spring history and
+// Coulomb's limit, an optional rolling resistance, and slots for cohesion and contact heat (the issues that
+// follow fill them). A composition is chosen once per run (ContactModel::kernel()) and instantiated as one
+// branch-free kernel (dem_solver.cpp); particle-wall contacts call the same functions with the wall as a
+// body of infinite radius and mass.
 //
 // Conventions (2-D, rotation about z). For a contact of particle i with j, n points from i to j and the
 // tangent is t = (-n_y, n_x). With the relative velocity of i's contact point w.r.t. j's
-//     v_n = (v_i - v_j) . n                      (> 0 approaching)
-//     v_t = (v_i - v_j) . t + (omega_i + omega_j) r
-// the normal force magnitude is F_n = k delta + c v_n (Eq. A.5, delta the overlap; not clamped at zero, so a
-// binary collision's restitution is exactly e), the tangential spring grows as xi += v_t dt and
-//     F_t = -k xi - c v_t,  |F_t| <= mu |F_n|   (Eqs. A.6-A.7; when sliding, xi is reset so that the
+//     v_n = (v_i - v_j) . n                          (> 0 approaching)
+//     v_t = (v_i - v_j) . t + omega_i r_i + omega_j r_j
+// the normal force magnitude is F_n = k_n delta + c_n v_n (not clamped at zero, so a binary collision's
+// restitution is exactly e), the tangential spring grows as xi += v_t dt and
+//     F_t = -k_t xi - c_t v_t,  |F_t| <= mu |F_n|   (Eqs. A.6-A.7; when sliding, xi is reset so that the
 //     spring and dashpot together give exactly the Coulomb force).
-// Particle i receives -F_n n + F_t t and torque r F_t; j receives the opposite force and the same torque.
+// Particle i receives -F_n n + F_t t and torque r_i F_t; j receives the opposite force and torque r_j F_t.
 // v_t is symmetric in i and j, so the stored history xi needs no sign flip when a pair's order changes.
+//
+// Where a new part goes: a normal law is a struct with evaluate() (below: LinearNormal, HertzNormal) and a
+// row in NormalModel and ContactModel::kernel(); a rolling, cohesion or heat part is a template flag of the
+// kernel and its function here. Each part's coefficients are checked in ContactModel::from_case-like
+// construction (contact_model_for in simulation.cpp), with the key named.
 #include <cmath>
 
 #include "hotbed/core/constants.hpp"
@@ -38,19 +46,75 @@ inline double contact_duration(double restitution, double effective_mass, double
     return kPi / (std::sqrt(stiffness / effective_mass) * std::sqrt(1.0 - zeta * zeta));
 }
 
-struct ContactLaw {
-    double radius = 0;           // r_p, m
-    double mass = 0;             // m, kg
-    double inertia = 0;          // I = 2/5 m r^2, kg m^2
-    double stiffness = 0;        // k, N/m (normal and tangential, as in Eqs. A.5-A.6)
-    double damping_pair = 0;     // c for particle-particle (m_eff = m/2), N s/m
-    double damping_wall = 0;     // c for particle-wall (m_eff = m), N s/m
-    double friction_pair = 0;    // mu
-    double friction_wall = 0;    // mu against walls
+// Effective radius and mass of a pair: R* = r_i r_j / (r_i + r_j), m* = m_i m_j / (m_i + m_j); a wall is a
+// body of infinite radius and mass (R* = r_i, m* = m_i).
+inline double effective(double a, double b) { return a * b / (a + b); }
+
+// Hertz: the effective modulus of two bodies of one material, E* = E / (2 (1 - nu^2)), and the effective
+// shear modulus of Mindlin's tangential stiffness, G* = G / (2 (2 - nu)), G = E / (2 (1 + nu)). The walls are
+// of the particles' material.
+inline double hertz_effective_modulus(double youngs_modulus, double poisson_ratio) {
+    return youngs_modulus / (2.0 * (1.0 - poisson_ratio * poisson_ratio));
+}
+inline double mindlin_effective_shear_modulus(double youngs_modulus, double poisson_ratio) {
+    const double g = youngs_modulus / (2.0 * (1.0 + poisson_ratio));
+    return g / (2.0 * (2.0 - poisson_ratio));
+}
+
+// Duration of an undamped Hertz impact (Johnson 1985, Eq. 11.24): 2.868 (m*^2 / (R* E*^2 v))^(1/5), v the
+// normal impact velocity.
+inline double hertz_contact_duration(double effective_mass, double effective_radius, double effective_modulus,
+                                     double impact_velocity) {
+    return 2.868 * std::pow(effective_mass * effective_mass /
+                                (effective_radius * effective_modulus * effective_modulus * impact_velocity),
+                            0.2);
+}
+
+// Hertz damping factor alpha (c_n = alpha sqrt(m* S_n), S_n = 2 E* sqrt(R* delta), the same form as
+// LIGGGHTS' 2 sqrt(5/6) beta) that gives exactly the restitution e. With this damping the restitution does
+// not depend on the impact velocity (Tsuji et al. 1992), so alpha(e) is found once from the dimensionless
+// impact x'' = -x^(3/2) - alpha sqrt(3/2) x^(1/4) x' (RK4 + bisection). 1 >= e > 0.
+double hertz_damping_for_restitution(double restitution);
+
+// Coefficients of one kind of contact (particle-particle or particle-wall).
+struct ContactCoefficients {
+    double stiffness = 0;             // linear: k (N/m); Hertz: 4/3 E* (Pa), k_n = that x sqrt(R* delta)
+    double tangential_stiffness = 0;  // linear: k (Eq. A.6 uses the normal k); Hertz: 8 G* (Pa)
+    double damping = 0;               // linear: eta of Eq. (A.8); Hertz: alpha (hertz_damping_for_restitution)
+    double friction = 0;              // Coulomb mu (Eq. A.7)
+    double rolling_friction = 0;      // mu_r: rolling torque up to mu_r R* |F_n| (with rolling on)
+};
+
+// The normal part's result for one contact: the normal force and the tangential spring and dashpot.
+struct NormalForce {
+    double f_n, k_t, c_t;
+};
+
+// Linear spring-dashpot, Eq. (A.5): F_n = k delta + c v_n, c = eta sqrt(m* k); tangential k_t = k, c_t = c
+// (Eq. A.6 uses the same k and eta).
+struct LinearNormal {
+    static NormalForce evaluate(const ContactCoefficients& k, double overlap, double v_n, double m_eff,
+                                double /*r_eff*/) {
+        const double c = k.damping * std::sqrt(m_eff * k.stiffness);
+        return {k.stiffness * overlap + c * v_n, k.stiffness, c};
+    }
+};
+
+// Hertz with Mindlin's tangential stiffness: F_n = 4/3 E* sqrt(R*) delta^(3/2) + c_n v_n, c_n = alpha
+// sqrt(m* S_n), S_n = 2 E* sqrt(R* delta); k_t = 8 G* sqrt(R* delta), c_t = alpha sqrt(m* k_t). Branch-free:
+// a negative overlap (not touching) gives zero stiffness; the caller discards that contact's force.
+struct HertzNormal {
+    static NormalForce evaluate(const ContactCoefficients& k, double overlap, double v_n, double m_eff,
+                                double r_eff) {
+        const double a = std::sqrt(r_eff * (overlap > 0.0 ? overlap : 0.0));  // the contact radius
+        const double k_n = k.stiffness * a, k_t = k.tangential_stiffness * a;
+        const double c_n = k.damping * std::sqrt(m_eff * 1.5 * k_n), c_t = k.damping * std::sqrt(m_eff * k_t);
+        return {k_n * overlap + c_n * v_n, k_t, c_t};
+    }
 };
 
 // Tangential force with Coulomb's limit (Eqs. A.6-A.7). Updates the spring xi; returns F_t. Written without
-// branches (selects), so that the pair loop that inlines it vectorizes.
+// branches (selects), so that the pair loop that inlines it vectorizes. k > 0 where the contact touches.
 inline double tangential_force(double& xi, double v_t, double f_n, double k, double c, double mu, double dt) {
     const double xi_trial = xi + v_t * dt;
     const double f_trial = -k * xi_trial - c * v_t;
@@ -60,5 +124,36 @@ inline double tangential_force(double& xi, double v_t, double f_n, double k, dou
     xi = sliding ? -(f_t + c * v_t) / k : xi_trial;
     return f_t;
 }
+
+// Rolling resistance, a constant torque (model A of Ai et al. 2011): up to mu_r R* |F_n|, against the
+// relative rolling w_rel = omega_i - omega_j (wall: omega_i), and never more than stops w_rel within the
+// step (the torque that brings w_rel to zero in dt with the pair's rotational inertia I_rel). Returns the
+// torque on i (j receives the opposite). Branch-free.
+inline double rolling_torque(double w_rel, double f_n, double r_eff, double mu_r, double inertia_rel, double dt) {
+    const double limit = mu_r * r_eff * std::fabs(f_n);
+    const double stop = inertia_rel * w_rel / dt;  // the torque that stops the rolling in one step
+    return -(std::fabs(stop) < limit ? stop : std::copysign(limit, w_rel));
+}
+
+// One contact's forces: the chosen normal part, then the tangential part (and the spring update).
+struct ContactForce {
+    double f_n, f_t;
+};
+template <class Normal>
+inline ContactForce contact_force(const ContactCoefficients& k, double overlap, double v_n, double v_t, double& xi,
+                                  double m_eff, double r_eff, double dt) {
+    const NormalForce n = Normal::evaluate(k, overlap, v_n, m_eff, r_eff);
+    const double f_t = tangential_force(xi, v_t, n.f_n, n.k_t, n.c_t, k.friction, dt);
+    return {n.f_n, f_t};
+}
+
+enum class NormalModel { linear, hertz };
+
+// The run's contact model: the composition and the coefficients of each kind of contact.
+struct ContactModel {
+    NormalModel normal = NormalModel::linear;
+    bool rolling = false;  // rolling resistance on
+    ContactCoefficients pair, wall;
+};
 
 }  // namespace hotbed

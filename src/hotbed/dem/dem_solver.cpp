@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "hotbed/core/error.hpp"
 #include "hotbed/core/simd.hpp"
@@ -11,19 +12,41 @@
 
 namespace hotbed {
 
-DemSolver::DemSolver(const ContactLaw& law, const Box& box, double dt, double gravity, double skin, int threads)
-    : law_(law), box_(box), dt_(dt), gravity_(gravity), skin_(skin), cutoff_(2.0 * law.radius + skin),
-      threads_(threads > 0 ? threads : omp_get_max_threads()) {
+DemSolver::DemSolver(const ContactModel& model, const Box& box, double dt, double gravity, double skin, int threads)
+    : model_(model), box_(box), dt_(dt), gravity_(gravity), skin_(skin),
+      threads_(threads > 0 ? threads : omp_get_max_threads()) {}
+
+void DemSolver::choose_kernel(const Particles& p) {
+    // Equal spheres (the paper's assumption 2) take the sizes as constants; the composition's kernel is
+    // picked here, once: no branch on the model inside the loops.
+    const std::size_t n = p.size();
+    uniform_ = true;
+    for (std::size_t i = 1; i < n && uniform_; ++i)
+        uniform_ = p.radius[i] == p.radius[0] && p.mass[i] == p.mass[0] && p.inertia[i] == p.inertia[0];
+    uniform_radius_ = n ? p.radius[0] : 0.0;
+    uniform_mass_ = n ? p.mass[0] : 0.0;
+    uniform_inertia_ = n ? p.inertia[0] : 0.0;
+    using Kernel = void (DemSolver::*)(Particles&, bool);
+    // [normal][uniform][rolling]: the compositions that cases use (docs/architecture.md)
+    static constexpr Kernel kernels[2][2][2] = {
+        {{&DemSolver::forces_of<LinearNormal, false, false>, &DemSolver::forces_of<LinearNormal, false, true>},
+         {&DemSolver::forces_of<LinearNormal, true, false>, &DemSolver::forces_of<LinearNormal, true, true>}},
+        {{&DemSolver::forces_of<HertzNormal, false, false>, &DemSolver::forces_of<HertzNormal, false, true>},
+         {&DemSolver::forces_of<HertzNormal, true, false>, &DemSolver::forces_of<HertzNormal, true, true>}}};
+    forces_ = kernels[model_.normal == NormalModel::hertz][uniform_][model_.rolling];
+}
+
+void DemSolver::initialise(Particles& p) {
+    const std::size_t n = p.size();
+    choose_kernel(p);
+    // Cells no smaller than the longest list distance, 2 r_max + skin.
+    cutoff_ = 2.0 * p.max_radius() + skin_;
     ncx_ = std::max(1, int(std::floor(box_.width / cutoff_)));
     ncy_ = std::max(1, int(std::floor(box_.height / cutoff_)));
     cell_w_ = box_.width / ncx_;
     cell_h_ = box_.height / ncy_;
     cell_start_.assign(std::size_t(ncx_) * ncy_ + 1, 0);
     cell_cursor_.assign(std::size_t(ncx_) * ncy_, 0);
-}
-
-void DemSolver::initialise(Particles& p) {
-    const std::size_t n = p.size();
     cell_of_.resize(n);
     order_.resize(n);
     row_start_.assign(n + 1, 0);
@@ -45,21 +68,22 @@ void DemSolver::initialise(Particles& p) {
     share_.assign(std::size_t(threads_), 0.0);
     pair_fx_.reserve(8 * n);
     pair_fy_.reserve(8 * n);
-    pair_torque_.reserve(8 * n);
+    pair_ft_.reserve(8 * n);
+    if (model_.rolling) pair_roll_.reserve(8 * n);
     col_pair_.reserve(8 * n);
     rebuild(p);
     compute_forces(p);
 }
 
-int DemSolver::wall_flags(double x, double y) const {
-    const double reach = law_.radius + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
+int DemSolver::wall_flags(double x, double y, double r) const {
+    const double reach = r + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
     return (x < reach ? 1 << kWallLeft : 0) | (x > box_.width - reach ? 1 << kWallRight : 0) |
            (y < reach ? 1 << kWallBottom : 0) | (y > box_.height - reach ? 1 << kWallTop : 0);
 }
 
-void DemSolver::mark_wall_candidates() {
+void DemSolver::mark_wall_candidates(const double* radius) {
     const std::size_t n = x_built_.size();
-    for (std::size_t i = 0; i < n; ++i) near_wall_[i] = std::uint8_t(wall_flags(x_built_[i], y_built_[i]));
+    for (std::size_t i = 0; i < n; ++i) near_wall_[i] = std::uint8_t(wall_flags(x_built_[i], y_built_[i], radius[i]));
 }
 
 void DemSolver::bin(const Particles& p) {
@@ -104,7 +128,13 @@ void DemSolver::rebuild(Particles& p) {
     // [start of the upper-left cell, end of the upper-right cell). One branch-free pass writes each
     // particle's partners into kCandidates slots of its own; rows are then packed. A row with more
     // partners than that (a tight cluster; a packed 2-D bed has 3) falls back to a counting pass.
-    const double cut2 = cutoff_ * cutoff_;
+    // a pair is listed when closer than r_i + r_j + skin (for equal spheres, 2 r + skin)
+    const double* __restrict rad = p.radius.data();
+    const double skin = skin_;
+    auto reach2 = [rad, skin](std::size_t i, std::int32_t j) {
+        const double c = rad[i] + rad[j] + skin;
+        return c * c;
+    };
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     const std::int32_t* cell_start = cell_start_.data();
@@ -138,7 +168,7 @@ void DemSolver::rebuild(Particles& p) {
             for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                 const double dx = x[j] - xi, dy = y[j] - yi;
                 out[count] = j;
-                count += dx * dx + dy * dy < cut2 ? 1 : 0;
+                count += dx * dx + dy * dy < reach2(i, j) ? 1 : 0;
                 if (count == kCandidates) {
                     full = true;
                     break;
@@ -155,7 +185,7 @@ void DemSolver::rebuild(Particles& p) {
             for (int r = 0; r < 4; r += 2)
                 for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                     const double dx = x[j] - x[i], dy = y[j] - y[i];
-                    count += dx * dx + dy * dy < cut2 ? 1 : 0;
+                    count += dx * dx + dy * dy < reach2(i, j) ? 1 : 0;
                 }
             row_count_[i] = count;
         }
@@ -199,7 +229,7 @@ void DemSolver::rebuild(Particles& p) {
                     for (int r = 0; r < 4; r += 2)
                         for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                             const double dx = x[j] - x[i], dy = y[j] - y[i];
-                            if (dx * dx + dy * dy < cut2) partner[k++] = j;
+                            if (dx * dx + dy * dy < reach2(std::size_t(i), j)) partner[k++] = j;
                         }
                 }
                 for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
@@ -220,7 +250,7 @@ void DemSolver::rebuild(Particles& p) {
                 const double xb = x[i], yb = y[i];
                 x0[i] = xb;
                 y0[i] = yb;
-                const int flags = wall_flags(xb, yb);
+                const int flags = wall_flags(xb, yb, rad[i]);
                 near_wall[i] = std::uint8_t(flags);
                 for (int wall = 0; wall < kWallCount; ++wall)
                     if (!(flags & (1 << wall))) wall_spring[wall][i] = 0.0;
@@ -237,7 +267,8 @@ void DemSolver::resize_pair_arrays() {
     spring_.resize(pairs);
     pair_fx_.resize(pairs);
     pair_fy_.resize(pairs);
-    pair_torque_.resize(pairs);
+    pair_ft_.resize(pairs);
+    if (model_.rolling) pair_roll_.resize(pairs);
     pair_row_.resize(pairs);
     col_pair_.resize(pairs);
 }
@@ -360,7 +391,7 @@ void DemSolver::save_state(StateWriter& w) const {
     w.vec(x_built_);
     w.vec(y_built_);
     w.i64(rebuild_count_);
-    w.f64(stats_.max_overlap);
+    w.f64(stats_.max_overlap_ratio);
     w.i32(stats_.rebuilds);
 }
 
@@ -380,10 +411,10 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
             if (partner_[k] <= std::int32_t(i) || std::size_t(partner_[k]) >= n) r.fail("a pair partner out of range");
     }
     rebuild_count_ = r.i64();
-    stats_.max_overlap = r.f64();
+    stats_.max_overlap_ratio = r.f64();
     stats_.rebuilds = r.i32();
     build_transpose();
-    mark_wall_candidates();
+    mark_wall_candidates(p.radius.data());
 }
 
 std::size_t DemSolver::contact_count() const {
@@ -392,7 +423,15 @@ std::size_t DemSolver::contact_count() const {
 
 void DemSolver::begin_step(Particles& p) {
     stats_.rebuilds = 0;
-    const double h = 0.5 * dt_, inv_m = 1.0 / law_.mass, inv_i = 1.0 / law_.inertia;
+    if (uniform_)
+        begin_step_of<true>(p);
+    else
+        begin_step_of<false>(p);
+}
+
+template <bool kUniform>
+void DemSolver::begin_step_of(Particles& p) {
+    const double h = 0.5 * dt_, inv_m = 1.0 / uniform_mass_, inv_i = 1.0 / uniform_inertia_;
     double* __restrict x = p.x.data();
     double* __restrict y = p.y.data();
     double* __restrict vx = p.vx.data();
@@ -401,6 +440,8 @@ void DemSolver::begin_step(Particles& p) {
     const double* __restrict fx = p.fx.data();
     const double* __restrict fy = p.fy.data();
     const double* __restrict tq = p.torque.data();
+    const double* __restrict mass = p.mass.data();
+    const double* __restrict inertia = p.inertia.data();
     const double* __restrict x0 = x_built_.data();
     const double* __restrict y0 = y_built_.data();
     const double dt = dt_;
@@ -412,9 +453,15 @@ void DemSolver::begin_step(Particles& p) {
         const std::size_t i0 = std::size_t(first[part]), i1 = std::size_t(first[part + 1]);
 #pragma omp simd reduction(max : worst)
         for (std::size_t i = i0; i < i1; ++i) {
-            vx[i] += h * fx[i] * inv_m;
-            vy[i] += h * fy[i] * inv_m;
-            w[i] += h * tq[i] * inv_i;
+            if constexpr (kUniform) {
+                vx[i] += h * fx[i] * inv_m;
+                vy[i] += h * fy[i] * inv_m;
+                w[i] += h * tq[i] * inv_i;
+            } else {
+                vx[i] += h * fx[i] / mass[i];
+                vy[i] += h * fy[i] / mass[i];
+                w[i] += h * tq[i] / inertia[i];
+            }
             x[i] += dt * vx[i];
             y[i] += dt * vy[i];
             const double dx = x[i] - x0[i], dy = y[i] - y0[i];
@@ -427,58 +474,108 @@ void DemSolver::begin_step(Particles& p) {
 
 namespace {
 
-struct PairLaw {
-    double radius, stiffness, damping, friction, dt;
+// The particle arrays and the per-pair outputs of the pair kernel.
+struct PairArrays {
+    const std::int32_t* __restrict row_of;
+    const std::int32_t* __restrict partner;
+    const double *__restrict x, *__restrict y, *__restrict vx, *__restrict vy, *__restrict w;
+    const double *__restrict radius, *__restrict mass, *__restrict inertia;
+    double* __restrict spring;
+    double *__restrict fx, *__restrict fy, *__restrict ft, *__restrict roll;
+};
+struct PairConstants {
+    ContactCoefficients k;
+    double dt;
+    double radius, mass, inertia;  // of every particle, when the sizes are uniform
 };
 
-// The force of every pair m in [begin, end) of the half list on its row particle i (Eqs. A.5-A.7); pairs
-// not touching get zero force and lose their spring history. Returns the largest overlap. Branch-free, so
-// the loop vectorizes (gathers of the partner's state); see core/simd.hpp for the versions.
-HOTBED_SIMD_CLONES
-double pair_forces(std::size_t begin, std::size_t end, const PairLaw& law, const std::int32_t* __restrict row_of,
-                   const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
-                   const double* __restrict vx, const double* __restrict vy, const double* __restrict w,
-                   double* __restrict spring, double* __restrict pfx, double* __restrict pfy,
-                   double* __restrict ptq) {
-    const double r = law.radius, k = law.stiffness, c = law.damping, mu = law.friction, dt = law.dt;
-    const double contact2 = 4.0 * r * r;
+// The force of every pair m in [begin, end) of the half list on its row particle i (the normal part, then
+// Eqs. A.6-A.7; contact_model.hpp); pairs not touching get zero force and lose their spring history.
+// Returns the largest overlap (m) for uniform sizes, else the largest overlap over the smaller diameter.
+// Branch-free, so the loop vectorizes (gathers of the partner's state); see core/simd.hpp for the versions.
+template <class Normal, bool kUniform, bool kRolling>
+[[gnu::always_inline]] inline double pair_forces_body(std::size_t begin, std::size_t end, const PairConstants& c,
+                                                      const PairArrays& a) {
+    const double dt = c.dt;
     double max_overlap = 0.0;
 #pragma omp simd reduction(max : max_overlap)
     for (std::size_t m = begin; m < end; ++m) {
-        const std::int32_t i = row_of[m], j = partner[m];
-        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        const std::int32_t i = a.row_of[m], j = a.partner[m];
+        const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i];
         const double d2 = dx * dx + dy * dy;
-        const bool touching = d2 < contact2;
+        const double ri = kUniform ? c.radius : a.radius[i], rj = kUniform ? c.radius : a.radius[j];
+        const double contact = kUniform ? 2.0 * c.radius : ri + rj;
+        const bool touching = d2 < contact * contact;
         const double d = std::sqrt(d2), inv_d = 1.0 / d;
         const double nx = dx * inv_d, ny = dy * inv_d;
-        const double overlap = 2.0 * r - d;
-        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+        const double overlap = contact - d;
+        const double dvx = a.vx[i] - a.vx[j], dvy = a.vy[i] - a.vy[j];
         const double v_n = dvx * nx + dvy * ny;
-        const double v_t = -dvx * ny + dvy * nx + (w[i] + w[j]) * r;
-        const double f_n = k * overlap + c * v_n;  // Eq. (A.5)
-        double xi = spring[m];
-        const double f_t = tangential_force(xi, v_t, f_n, k, c, mu, dt);  // Eqs. (A.6-A.7)
-        // force on i: -f_n n + f_t t with t = (-ny, nx); torque r f_t on both particles
-        spring[m] = touching ? xi : 0.0;
-        pfx[m] = touching ? -f_n * nx - f_t * ny : 0.0;
-        pfy[m] = touching ? -f_n * ny + f_t * nx : 0.0;
-        ptq[m] = touching ? r * f_t : 0.0;
-        const double o = touching ? overlap : 0.0;
+        const double v_t = kUniform ? -dvx * ny + dvy * nx + (a.w[i] + a.w[j]) * c.radius
+                                    : -dvx * ny + dvy * nx + a.w[i] * ri + a.w[j] * rj;
+        const double m_eff = kUniform ? 0.5 * c.mass : effective(a.mass[i], a.mass[j]);
+        const double r_eff = kUniform ? 0.5 * c.radius : effective(ri, rj);
+        double xi = a.spring[m];
+        const ContactForce f = contact_force<Normal>(c.k, overlap, v_n, v_t, xi, m_eff, r_eff, dt);
+        // force on i: -f_n n + f_t t with t = (-ny, nx); torque r f_t on both particles (gather)
+        a.spring[m] = touching ? xi : 0.0;
+        a.fx[m] = touching ? -f.f_n * nx - f.f_t * ny : 0.0;
+        a.fy[m] = touching ? -f.f_n * ny + f.f_t * nx : 0.0;
+        a.ft[m] = touching ? f.f_t : 0.0;
+        if constexpr (kRolling) {
+            const double i_rel = kUniform ? 0.5 * c.inertia : effective(a.inertia[i], a.inertia[j]);
+            const double t_roll = rolling_torque(a.w[i] - a.w[j], f.f_n, r_eff, c.k.rolling_friction, i_rel, dt);
+            a.roll[m] = touching ? t_roll : 0.0;
+        }
+        const double o = touching ? (kUniform ? overlap : overlap / (2.0 * (ri < rj ? ri : rj))) : 0.0;
         max_overlap = o > max_overlap ? o : max_overlap;
     }
     return max_overlap;
 }
 
+using PairKernel = double (*)(std::size_t, std::size_t, const PairConstants&, const PairArrays&);
+
+// One SIMD-cloned function per composition (target_clones does not apply to templates).
+#define HOTBED_PAIR_KERNEL(name, Normal, uniform, rolling)                                                       \
+    HOTBED_SIMD_CLONES double name(std::size_t begin, std::size_t end, const PairConstants& c,                 \
+                                   const PairArrays& a) {                                                        \
+        return pair_forces_body<Normal, uniform, rolling>(begin, end, c, a);                                     \
+    }
+HOTBED_PAIR_KERNEL(pairs_linear_uniform, LinearNormal, true, false)
+HOTBED_PAIR_KERNEL(pairs_linear_sized, LinearNormal, false, false)
+HOTBED_PAIR_KERNEL(pairs_linear_uniform_rolling, LinearNormal, true, true)
+HOTBED_PAIR_KERNEL(pairs_linear_sized_rolling, LinearNormal, false, true)
+HOTBED_PAIR_KERNEL(pairs_hertz_uniform, HertzNormal, true, false)
+HOTBED_PAIR_KERNEL(pairs_hertz_sized, HertzNormal, false, false)
+HOTBED_PAIR_KERNEL(pairs_hertz_uniform_rolling, HertzNormal, true, true)
+HOTBED_PAIR_KERNEL(pairs_hertz_sized_rolling, HertzNormal, false, true)
+#undef HOTBED_PAIR_KERNEL
+
+template <class Normal, bool kUniform, bool kRolling>
+constexpr PairKernel pair_kernel() {
+    constexpr bool hertz = std::is_same_v<Normal, HertzNormal>;
+    if constexpr (hertz)
+        return kUniform ? (kRolling ? pairs_hertz_uniform_rolling : pairs_hertz_uniform)
+                        : (kRolling ? pairs_hertz_sized_rolling : pairs_hertz_sized);
+    else
+        return kUniform ? (kRolling ? pairs_linear_uniform_rolling : pairs_linear_uniform)
+                        : (kRolling ? pairs_linear_sized_rolling : pairs_linear_sized);
+}
+
 }  // namespace
 
-void DemSolver::forces(Particles& p, bool kick) {
+template <class Normal, bool kUniform, bool kRolling>
+void DemSolver::forces_of(Particles& p, bool kick) {
+    constexpr PairKernel kernel = pair_kernel<Normal, kUniform, kRolling>();
     const std::int32_t* first = thread_first_.data();
     const int parts = threads_;
-    const double r = law_.radius, k = law_.stiffness, cw = law_.damping_wall, muw = law_.friction_wall, dt = dt_;
-    const double weight = law_.mass * gravity_;
+    const double dt = dt_;
     const double width = box_.width, height = box_.height;
-    const double h = 0.5 * dt_, inv_m = 1.0 / law_.mass, inv_i = 1.0 / law_.inertia;
-    const PairLaw pair_law{r, k, law_.damping_pair, law_.friction_pair, dt};
+    const double h = 0.5 * dt_, inv_m = 1.0 / uniform_mass_, inv_i = 1.0 / uniform_inertia_;
+    const double uniform_weight = uniform_mass_ * gravity_;
+    const double g = gravity_;
+    const PairConstants constants{model_.pair, dt, uniform_radius_, uniform_mass_, uniform_inertia_};
+    const ContactCoefficients wall_k = model_.wall;
     const bool gas = add_gas_force_;
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
@@ -488,6 +585,9 @@ void DemSolver::forces(Particles& p, bool kick) {
     double* __restrict fx = p.fx.data();
     double* __restrict fy = p.fy.data();
     double* __restrict tq = p.torque.data();
+    const double* __restrict radius = p.radius.data();
+    const double* __restrict mass = p.mass.data();
+    const double* __restrict inertia = p.inertia.data();
     const double* __restrict gfx = p.gas_fx.data();
     const double* __restrict gfy = p.gas_fy.data();
     const std::int32_t* __restrict row = row_start_.data();
@@ -496,8 +596,11 @@ void DemSolver::forces(Particles& p, bool kick) {
     const std::uint8_t* __restrict near_wall = near_wall_.data();
     double* pfx = pair_fx_.data();  // written by pass 1, read by pass 2
     double* pfy = pair_fy_.data();
-    double* ptq = pair_torque_.data();
-    double max_overlap = 0.0;
+    double* pft = pair_ft_.data();
+    double* proll = pair_roll_.data();
+    const PairArrays arrays{pair_row_.data(), partner_.data(), x, y, vx, vy, w, radius, mass, inertia,
+                            spring_.data(), pfx, pfy, pft, proll};
+    double max_overlap = 0.0;  // m for uniform sizes, else over the smaller diameter
 
 #pragma omp parallel num_threads(threads_) reduction(max : max_overlap)
     {
@@ -508,31 +611,34 @@ void DemSolver::forces(Particles& p, bool kick) {
         const double start = omp_get_wtime();
         // Pass 1: the pairs of the thread's rows.
         for (int part = me; part < parts; part += team)
-            max_overlap = std::max(max_overlap, pair_forces(std::size_t(row[first[part]]), std::size_t(row[first[part + 1]]),
-                                                            pair_law, pair_row_.data(), partner_.data(), x, y, vx, vy, w,
-                                                            spring_.data(), pfx, pfy, ptq));
+            max_overlap = std::max(max_overlap, kernel(std::size_t(row[first[part]]), std::size_t(row[first[part + 1]]),
+                                                       constants, arrays));
         const double pass1_end = omp_get_wtime();
 #pragma omp barrier
         const double pass2_start = omp_get_wtime();
-        // Pass 2: each particle sums its pairs in a fixed order, then walls (same law, wall of infinite
-        // mass), gravity, the gas force, and the second half kick.
+        // Pass 2: each particle sums its pairs in a fixed order, then walls (the same model, a wall of
+        // infinite radius and mass), gravity, the gas force, and the second half kick.
         for (int part = me; part < parts; part += team)
         for (std::size_t i = std::size_t(first[part]); i < std::size_t(first[part + 1]); ++i) {
+            const double ri = kUniform ? uniform_radius_ : radius[i];
             double fxi = 0.0, fyi = 0.0, tqi = 0.0;
             for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
                 fxi += pfx[m];
                 fyi += pfy[m];
-                tqi += ptq[m];
+                tqi += ri * pft[m];
+                if constexpr (kRolling) tqi += proll[m];
             }
             for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
                 const std::int32_t m = col_pair[q];
                 fxi -= pfx[m];
                 fyi -= pfy[m];
-                tqi += ptq[m];
+                tqi += ri * pft[m];
+                if constexpr (kRolling) tqi -= proll[m];
             }
-            fyi -= weight;
+            fyi -= kUniform ? uniform_weight : mass[i] * g;
             if (near_wall[i]) {
                 const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], wi = w[i];
+                const double mi = kUniform ? uniform_mass_ : mass[i];
                 auto wall = [&](int which, double overlap, double nx, double ny) {
                     if (!(near_wall[i] & (1 << which))) return;
                     double& xi_t = p.wall_spring[which][i];
@@ -540,19 +646,21 @@ void DemSolver::forces(Particles& p, bool kick) {
                         xi_t = 0.0;
                         return;
                     }
-                    max_overlap = std::max(max_overlap, overlap);
+                    max_overlap = std::max(max_overlap, kUniform ? overlap : overlap / (2.0 * ri));
                     const double v_n = vxi * nx + vyi * ny;
-                    const double v_t = -vxi * ny + vyi * nx + wi * r;
-                    const double f_n = k * overlap + cw * v_n;
-                    const double f_t = tangential_force(xi_t, v_t, f_n, k, cw, muw, dt);
-                    fxi += -f_n * nx - f_t * ny;
-                    fyi += -f_n * ny + f_t * nx;
-                    tqi += r * f_t;
+                    const double v_t = -vxi * ny + vyi * nx + wi * ri;
+                    const ContactForce f = contact_force<Normal>(wall_k, overlap, v_n, v_t, xi_t, mi, ri, dt);
+                    fxi += -f.f_n * nx - f.f_t * ny;
+                    fyi += -f.f_n * ny + f.f_t * nx;
+                    tqi += ri * f.f_t;
+                    if constexpr (kRolling)
+                        tqi += rolling_torque(wi, f.f_n, ri, wall_k.rolling_friction,
+                                              kUniform ? uniform_inertia_ : inertia[i], dt);
                 };
-                wall(kWallLeft, r - xi, -1.0, 0.0);
-                wall(kWallRight, xi + r - width, 1.0, 0.0);
-                wall(kWallBottom, r - yi, 0.0, -1.0);
-                wall(kWallTop, yi + r - height, 0.0, 1.0);
+                wall(kWallLeft, ri - xi, -1.0, 0.0);
+                wall(kWallRight, xi + ri - width, 1.0, 0.0);
+                wall(kWallBottom, ri - yi, 0.0, -1.0);
+                wall(kWallTop, yi + ri - height, 0.0, 1.0);
             }
             if (gas) {
                 fxi += gfx[i];
@@ -562,9 +670,15 @@ void DemSolver::forces(Particles& p, bool kick) {
             fy[i] = fyi;
             tq[i] = tqi;
             if (kick) {
-                vx[i] += h * fxi * inv_m;
-                vy[i] += h * fyi * inv_m;
-                w[i] += h * tqi * inv_i;
+                if constexpr (kUniform) {
+                    vx[i] += h * fxi * inv_m;
+                    vy[i] += h * fyi * inv_m;
+                    w[i] += h * tqi * inv_i;
+                } else {
+                    vx[i] += h * fxi / mass[i];
+                    vy[i] += h * fyi / mass[i];
+                    w[i] += h * tqi / inertia[i];
+                }
             }
         }
         if (team == parts) {  // the speed of this thread on its part (balance_threads)
@@ -573,7 +687,7 @@ void DemSolver::forces(Particles& p, bool kick) {
             s.work += double(first[me + 1] - first[me]) + double(row[first[me + 1]] - row[first[me]]);
         }
     }
-    stats_.max_overlap = max_overlap;
+    stats_.max_overlap_ratio = kUniform ? max_overlap / (2.0 * uniform_radius_) : max_overlap;
 }
 
 }  // namespace hotbed

@@ -2,11 +2,17 @@
 // The particle phase's step: neighbour list (cell list + Verlet skin), contact forces, walls, gravity, and
 // velocity-Verlet integration of translation and rotation (Eqs. A.3-A.4).
 //
-// Neighbour search. Particles are binned into square cells no smaller than the list cutoff 2 r + skin and
-// sorted by cell (row by row, y-major), so neighbours sit together in memory and each thread's contiguous
-// range of particles is a horizontal strip of the bed. A half list (partners j > i) with the tangential
-// spring history of each pair is kept until some particle has moved more than skin/2; then the particles
-// are re-sorted, the list rebuilt and the history of pairs in contact carried over (by persistent id).
+// Neighbour search. Particles are binned into square cells no smaller than the list cutoff 2 r_max + skin
+// (r_max the largest particle) and sorted by cell (row by row, y-major), so neighbours sit together in
+// memory and each thread's contiguous range of particles is a horizontal strip of the bed. A half list
+// (partners j > i closer than r_i + r_j + skin) with the tangential spring history of each pair is kept
+// until some particle has moved more than skin/2; then the particles are re-sorted, the list rebuilt and
+// the history of pairs in contact carried over.
+//
+// The contact model (dem/contact_model.hpp) is a composition of parts; initialise() picks the kernel of
+// the composition (normal part x sizes x rolling) once, so the pair loop has no branch on the model. When
+// every particle has the same radius and mass (the paper's beds) the kernels take them as constants, which
+// keeps the paper's cases as fast as before and bit-identical to the equal-sphere code.
 //
 // Threads, and determinism. Each pair's force is computed once (Newton's third law) and stored per pair,
 // in one flat loop over the pairs that the compiler vectorizes (branch-free contact law, SIMD versions
@@ -15,7 +21,7 @@
 // index). Nothing is written by two threads and the summation order does not depend on the number of
 // threads: results are bit-identical for 1, 2 or N threads.
 //
-// Walls. Only particles that were within r + skin of a wall when the list was built can touch it before
+// Walls. Only particles that were within r_i + skin of a wall when the list was built can touch it before
 // the next rebuild (none moves more than skin/2 in between); they are flagged at the rebuild, and the
 // others skip the wall law.
 //
@@ -40,17 +46,17 @@ struct Box {
 };
 
 struct DemStepStats {
-    double max_overlap = 0;  // largest overlap this step (pairs and walls), m
-    int rebuilds = 0;        // neighbour-list rebuilds this step (0 or 1)
+    double max_overlap_ratio = 0;  // largest overlap this step over the smaller diameter (pairs and walls)
+    int rebuilds = 0;              // neighbour-list rebuilds this step (0 or 1)
 };
 
 class DemSolver {
 public:
-    // skin: Verlet skin, m (the list keeps pairs closer than 2 r + skin).
-    DemSolver(const ContactLaw& law, const Box& box, double dt, double gravity, double skin, int threads = 0);
+    // skin: Verlet skin, m (the list keeps pairs closer than r_i + r_j + skin).
+    DemSolver(const ContactModel& model, const Box& box, double dt, double gravity, double skin, int threads = 0);
 
-    // Prepare the list for these particles (sorts them). Call once before stepping and after any external
-    // change of positions.
+    // Prepare the cells and the list for these particles (sorts them) and choose the kernel for their
+    // sizes. Call once before stepping and after any external change of positions or sizes.
     void initialise(Particles& p);
 
     // First half of velocity Verlet: half kick with the stored forces, drift; rebuild the list if needed
@@ -75,7 +81,8 @@ public:
     std::size_t contact_count() const;  // pairs with nonzero spring history or overlap
     int threads() const { return threads_; }
     double dt() const { return dt_; }
-    const ContactLaw& law() const { return law_; }
+    const ContactModel& model() const { return model_; }
+    bool uniform_sizes() const { return uniform_; }
 
     // Checkpoints: the pair list exactly as it is (rows, partners, spring history, the positions it was
     // built at), so that the next rebuild comes at the same step and the forces sum in the same order.
@@ -84,19 +91,30 @@ public:
     void load_state(StateReader& r, const Particles& p);
 
 private:
-    void forces(Particles& p, bool kick);
+    void forces(Particles& p, bool kick) { (this->*forces_)(p, kick); }
+    template <class Normal, bool kUniform, bool kRolling>
+    void forces_of(Particles& p, bool kick);
+    template <bool kUniform>
+    void begin_step_of(Particles& p);
+    template <bool kUniform>
+    int scan_candidates(const Particles& p, double cut2, const double* radius);
+    void choose_kernel(const Particles& p);
     void build_transpose();
     void transpose(std::int32_t span);
     void resize_pair_arrays();
     void balance_threads();
-    int wall_flags(double x, double y) const;  // bit w: the particle may reach wall w before the next rebuild
-    void mark_wall_candidates();
+    int wall_flags(double x, double y, double r) const;  // bit w: may reach wall w before the next rebuild
+    void mark_wall_candidates(const double* radius);
     void rebuild(Particles& p);
     void bin(const Particles& p);
 
-    ContactLaw law_;
+    ContactModel model_;
     Box box_;
-    double dt_, gravity_, skin_, cutoff_;
+    double dt_, gravity_, skin_, cutoff_ = 0;
+    // the kernel of the run's composition (choose_kernel), and the sizes when all particles are equal
+    void (DemSolver::*forces_)(Particles&, bool) = nullptr;
+    bool uniform_ = true;
+    double uniform_radius_ = 0, uniform_mass_ = 0, uniform_inertia_ = 0;
     int threads_;
     bool add_gas_force_ = false;
     DemStepStats stats_;
@@ -111,9 +129,10 @@ private:
     std::vector<std::int32_t> row_start_, partner_, pair_row_;  // pair_row_[m]: the row particle i of pair m
     std::vector<double> spring_;
     std::vector<double> x_built_, y_built_;
-    // per-pair force on the row particle i (j receives -force and the same torque), and the transposed
-    // list: for each particle, the pairs in which it is the partner j, in increasing i
-    std::vector<double> pair_fx_, pair_fy_, pair_torque_;
+    // the transposed list: for each particle, the pairs in which it is the partner j, in increasing i
+    // per-pair force on the row particle i and the tangential force F_t (torque r F_t on each particle);
+    // with rolling resistance, the rolling torque on i (j receives the opposite)
+    std::vector<double> pair_fx_, pair_fy_, pair_ft_, pair_roll_;
     std::vector<std::int32_t> col_start_, col_pair_;
     std::vector<std::int64_t> part_total_;  // scratch of build_transpose, one per thread part
     // per particle: bit w set if it may touch wall w before the next rebuild

@@ -78,7 +78,8 @@ void Particles::resize(std::size_t n) {
 
 void Particles::set_sphere(std::size_t i, double r, double density) {
     radius[i] = r;
-    mass[i] = density * 4.0 / 3.0 * kPi * r * r * r;
+    const double d = 2.0 * r;
+    mass[i] = density * (kPi * d * d * d / 6.0);  // as particle_mass() (core/derived.hpp), to the bit
     inertia[i] = 0.4 * mass[i] * r * r;
 }
 

@@ -166,6 +166,7 @@ constexpr Param with_default_doc(Param p, std::string_view default_doc) {
 
 constexpr std::array<std::string_view, 4> distributor_types{"none", "porous", "perforated", "profile"};
 constexpr std::array<std::string_view, 2> drag_laws{"gidaspow", "paper"};
+constexpr std::array<std::string_view, 2> normal_parts{"linear", "hertz"};
 
 // superficial_velocity (m/s) is in force only when superficial_velocity_umf is unset.
 constexpr bool velocity_is_unset(const Case& c) {
@@ -293,6 +294,21 @@ constexpr auto param_table = std::to_array<Param>({
     integer(HOTBED_FIELD(mixing, min_count), at_least(0), "particles",
         "a sampling cell counts when it holds more than this many particles (paper: 10)"),
 
+    choice(HOTBED_FIELD(contact, normal), normal_parts,
+        "normal part of the contact model: linear spring-dashpot (Eq. A.5, particles.spring_constant) or "
+        "hertz (contact.youngs_modulus, contact.poisson_ratio; Mindlin's tangential stiffness)"),
+    real(HOTBED_FIELD(contact, youngs_modulus), at_least(0), "Pa",
+        "Young's modulus E of the particles and walls (hertz; required there)"),
+    real(HOTBED_FIELD(contact, poisson_ratio), Range{Bound{0.0, true}, Bound{0.5, false}}, "",
+        "Poisson ratio nu (hertz)"),
+    real(HOTBED_FIELD(contact, impact_velocity), above(0), "m/s",
+        "normal impact velocity at which the Hertz contact time sets the time step (Eq. 8's equivalent) and "
+        "validate's collision check"),
+    real(HOTBED_FIELD(contact, rolling_friction), at_least(0), "",
+        "rolling resistance mu_r particle-particle: a torque up to mu_r R* |F_n| against the relative rolling; "
+        "0 = none (with wall_rolling_friction 0, the rolling part is off)"),
+    real(HOTBED_FIELD(contact, wall_rolling_friction), at_least(0), "", "rolling resistance mu_r particle-wall"),
+
     seed(HOTBED_FIELD(random, seed), "seed of the random generator (initial jitter); same seed, same run"),
 });
 // clang-format on
@@ -337,6 +353,12 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "Table 1's steps (1.298e-5 s PP, 1.346e-5 s PE) are 0.494 of Eq. (8); set `step` to pin one."},
     {"output", "output cadence", ""},
     {"mixing", "the degree of mixing (Section 4.4, Eqs. 9-12)", ""},
+    {"contact", "the contact model, built from parts (dem/contact_model.hpp)",
+     "The normal part is chosen by `normal`; the tangential part (Coulomb with spring history, Eqs. A.6-A.7) "
+     "follows it (the linear spring's k, or Mindlin's stiffness with hertz); rolling resistance is on when "
+     "either rolling coefficient is above 0. A coefficient of a part that is not chosen draws a warning from "
+     "`validate` and `run`. Particle-wall contacts use the same model, the wall as a body of infinite radius "
+     "and mass of the particles' material."},
     {"random", "random numbers",
      "The seed is a TOML integer (0 to 2^63-1) or a string of decimal digits (up to 2^64-1)."},
 });
