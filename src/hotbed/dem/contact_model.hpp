@@ -6,7 +6,7 @@
 // branch-free kernel (dem_solver.cpp); particle-wall contacts call the same functions with the wall as a
 // body of infinite radius and mass.
 //
-// Conventions (2-D, rotation about z). For a contact of particle i with j, n points from i to j and the
+// Conventions (2-D, rotation about z; the 3-D form below). For a contact of particle i with j, n points from i to j and the
 // tangent is t = (-n_y, n_x). With the relative velocity of i's contact point w.r.t. j's
 //     v_n = (v_i - v_j) . n                          (> 0 approaching)
 //     v_t = (v_i - v_j) . t + omega_i r_i + omega_j r_j
@@ -16,6 +16,9 @@
 //     spring and dashpot together give exactly the Coulomb force).
 // Particle i receives -F_n n + F_t t and torque r_i F_t; j receives the opposite force and torque r_j F_t.
 // v_t is symmetric in i and j, so the stored history xi needs no sign flip when a pair's order changes.
+// In 3-D: v_rel = v_i - v_j + (r_i omega_i + r_j omega_j) x n, v_n = v_rel . n, v_t = v_rel - v_n n (a
+// vector); i receives -F_n n + F_t and torque r_i n x F_t, j the opposite force and torque r_j n x F_t. With
+// omega along z this is the 2-D law (omega x n = omega t).
 //
 // Where a new part goes: a normal law is a struct with evaluate() (below: LinearNormal, HertzNormal) and a
 // row in NormalModel and ContactModel::kernel(); a rolling, cohesion or heat part is a template flag of the
@@ -125,6 +128,26 @@ inline double tangential_force(double& xi, double v_t, double f_n, double k, dou
     return f_t;
 }
 
+// The same law for a 3-D contact: the spring xi and the tangential velocity v_t are vectors in the contact's
+// tangent plane, and Coulomb's limit bounds the magnitude of F_t = -k xi - c v_t (when sliding, F_t keeps
+// its direction and xi is reset as in 2-D). Branch-free.
+struct Vec3 {
+    double x, y, z;
+};
+inline Vec3 tangential_force(Vec3& xi, const Vec3& v_t, double f_n, double k, double c, double mu, double dt) {
+    const Vec3 trial{xi.x + v_t.x * dt, xi.y + v_t.y * dt, xi.z + v_t.z * dt};
+    const Vec3 f{-k * trial.x - c * v_t.x, -k * trial.y - c * v_t.y, -k * trial.z - c * v_t.z};
+    const double limit = mu * std::fabs(f_n);
+    const double magnitude = std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
+    const bool sliding = magnitude > limit;
+    const double scale = sliding ? limit / magnitude : 1.0;
+    const Vec3 f_t{f.x * scale, f.y * scale, f.z * scale};
+    xi.x = sliding ? -(f_t.x + c * v_t.x) / k : trial.x;
+    xi.y = sliding ? -(f_t.y + c * v_t.y) / k : trial.y;
+    xi.z = sliding ? -(f_t.z + c * v_t.z) / k : trial.z;
+    return f_t;
+}
+
 // Rolling resistance, a constant torque (model A of Ai et al. 2011): up to mu_r R* |F_n|, against the
 // relative rolling w_rel = omega_i - omega_j (wall: omega_i), and never more than stops w_rel within the
 // step (the torque that brings w_rel to zero in dt with the pair's rotational inertia I_rel). Returns the
@@ -133,6 +156,18 @@ inline double rolling_torque(double w_rel, double f_n, double r_eff, double mu_r
     const double limit = mu_r * r_eff * std::fabs(f_n);
     const double stop = inertia_rel * w_rel / dt;  // the torque that stops the rolling in one step
     return -(std::fabs(stop) < limit ? stop : std::copysign(limit, w_rel));
+}
+
+// 3-D rolling resistance: the torque on i against the rolling part of w_rel = omega_i - omega_j (its
+// component normal to n), up to mu_r R* |F_n| and never more than stops it within the step.
+inline Vec3 rolling_torque(const Vec3& w_rel, const Vec3& n, double f_n, double r_eff, double mu_r,
+                           double inertia_rel, double dt) {
+    const double along = w_rel.x * n.x + w_rel.y * n.y + w_rel.z * n.z;
+    const Vec3 w{w_rel.x - along * n.x, w_rel.y - along * n.y, w_rel.z - along * n.z};
+    const double speed = std::sqrt(w.x * w.x + w.y * w.y + w.z * w.z);
+    const double limit = mu_r * r_eff * std::fabs(f_n), stop = inertia_rel * speed / dt;
+    const double scale = -(stop < limit ? inertia_rel / dt : (speed > 0.0 ? limit / speed : 0.0));
+    return {scale * w.x, scale * w.y, scale * w.z};
 }
 
 // One contact's forces: the chosen normal part, then the tangential part (and the spring update).
@@ -146,6 +181,17 @@ inline ContactForce contact_force(const ContactCoefficients& k, double overlap, 
     const double f_t = tangential_force(xi, v_t, n.f_n, n.k_t, n.c_t, k.friction, dt);
     return {n.f_n, f_t};
 }
+struct ContactForce3 {
+    double f_n;
+    Vec3 f_t;
+};
+template <class Normal>
+inline ContactForce3 contact_force(const ContactCoefficients& k, double overlap, double v_n, const Vec3& v_t,
+                                   Vec3& xi, double m_eff, double r_eff, double dt) {
+    const NormalForce n = Normal::evaluate(k, overlap, v_n, m_eff, r_eff);
+    const Vec3 f_t = tangential_force(xi, v_t, n.f_n, n.k_t, n.c_t, k.friction, dt);
+    return {n.f_n, f_t};
+}
 
 enum class NormalModel { linear, hertz };
 
@@ -154,6 +200,7 @@ struct ContactModel {
     NormalModel normal = NormalModel::linear;
     bool rolling = false;  // rolling resistance on
     ContactCoefficients pair, wall;
+    ContactCoefficients front_back;  // the front and back walls of a 3-D slab (the paper's are frictionless)
 };
 
 }  // namespace hotbed

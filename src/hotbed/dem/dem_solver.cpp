@@ -1,5 +1,6 @@
 #include "hotbed/dem/dem_solver.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -27,13 +28,16 @@ void DemSolver::choose_kernel(const Particles& p) {
     uniform_mass_ = n ? p.mass[0] : 0.0;
     uniform_inertia_ = n ? p.inertia[0] : 0.0;
     using Kernel = void (DemSolver::*)(Particles&, bool);
-    // [normal][uniform][rolling]: the compositions that cases use (docs/architecture.md)
-    static constexpr Kernel kernels[2][2][2] = {
-        {{&DemSolver::forces_of<LinearNormal, false, false>, &DemSolver::forces_of<LinearNormal, false, true>},
-         {&DemSolver::forces_of<LinearNormal, true, false>, &DemSolver::forces_of<LinearNormal, true, true>}},
-        {{&DemSolver::forces_of<HertzNormal, false, false>, &DemSolver::forces_of<HertzNormal, false, true>},
-         {&DemSolver::forces_of<HertzNormal, true, false>, &DemSolver::forces_of<HertzNormal, true, true>}}};
-    forces_ = kernels[model_.normal == NormalModel::hertz][uniform_][model_.rolling];
+    // [dimension 3][normal][uniform][rolling]: the compositions that cases use (docs/architecture.md)
+#define HOTBED_KERNELS(dim)                                                                                     \
+    {{{&DemSolver::forces_of<LinearNormal, false, false, dim>, &DemSolver::forces_of<LinearNormal, false, true, dim>}, \
+      {&DemSolver::forces_of<LinearNormal, true, false, dim>, &DemSolver::forces_of<LinearNormal, true, true, dim>}},  \
+     {{&DemSolver::forces_of<HertzNormal, false, false, dim>, &DemSolver::forces_of<HertzNormal, false, true, dim>},   \
+      {&DemSolver::forces_of<HertzNormal, true, false, dim>, &DemSolver::forces_of<HertzNormal, true, true, dim>}}}
+    static constexpr Kernel kernels[2][2][2][2] = {HOTBED_KERNELS(2), HOTBED_KERNELS(3)};
+#undef HOTBED_KERNELS
+    dimension_ = p.dimension;
+    forces_ = kernels[dimension_ == 3][model_.normal == NormalModel::hertz][uniform_][model_.rolling];
 }
 
 void DemSolver::initialise(Particles& p) {
@@ -54,6 +58,7 @@ void DemSolver::initialise(Particles& p) {
     candidates_.assign(n * kCandidates, 0);
     x_built_.assign(n, 0.0);
     y_built_.assign(n, 0.0);
+    z_built_.assign(dimension_ == 3 ? n : 0, 0.0);
     // Room for ~8 half-list partners per particle before the first rebuild grows it.
     partner_.reserve(8 * n);
     pair_row_.reserve(8 * n);
@@ -70,20 +75,31 @@ void DemSolver::initialise(Particles& p) {
     pair_fy_.reserve(8 * n);
     pair_ft_.reserve(8 * n);
     if (model_.rolling) pair_roll_.reserve(8 * n);
+    if (dimension_ == 3) {
+        if (!(box_.depth >= 2.0 * p.max_radius()))
+            throw Error(fmt::format("the slab ({} m deep) is thinner than its largest particle ({} m)", box_.depth,
+                                    2.0 * p.max_radius()));
+        for (auto* a : {&spring_y_, &spring_z_, &old_spring_y_, &old_spring_z_, &pair_fz_, &pair_tx_, &pair_ty_})
+            a->reserve(8 * n);
+        if (model_.rolling) pair_roll_x_.reserve(8 * n), pair_roll_y_.reserve(8 * n);
+    }
     col_pair_.reserve(8 * n);
     rebuild(p);
     compute_forces(p);
 }
 
-int DemSolver::wall_flags(double x, double y, double r) const {
+int DemSolver::wall_flags(double x, double y, double z, double r) const {
     const double reach = r + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
+    const int slab = dimension_ == 3 ? (z < reach ? 1 << kWallFront : 0) | (z > box_.depth - reach ? 1 << kWallBack : 0)
+                                     : 0;
     return (x < reach ? 1 << kWallLeft : 0) | (x > box_.width - reach ? 1 << kWallRight : 0) |
-           (y < reach ? 1 << kWallBottom : 0) | (y > box_.height - reach ? 1 << kWallTop : 0);
+           (y < reach ? 1 << kWallBottom : 0) | (y > box_.height - reach ? 1 << kWallTop : 0) | slab;
 }
 
-void DemSolver::mark_wall_candidates(const double* radius) {
+void DemSolver::mark_wall_candidates(const Particles& p) {
     const std::size_t n = x_built_.size();
-    for (std::size_t i = 0; i < n; ++i) near_wall_[i] = std::uint8_t(wall_flags(x_built_[i], y_built_[i], radius[i]));
+    for (std::size_t i = 0; i < n; ++i)
+        near_wall_[i] = std::uint8_t(wall_flags(x_built_[i], y_built_[i], dimension_ == 3 ? z_built_[i] : 0.0, p.radius[i]));
 }
 
 void DemSolver::bin(const Particles& p) {
@@ -111,6 +127,8 @@ void DemSolver::rebuild(Particles& p) {
     old_row_start_.swap(row_start_);
     old_partner_.swap(partner_);
     old_spring_.swap(spring_);
+    old_spring_y_.swap(spring_y_);
+    old_spring_z_.swap(spring_z_);
 
     // Sort by cell (counting sort, stable): order_[k] = old index of the particle that goes to k.
     bin(p);
@@ -137,6 +155,13 @@ void DemSolver::rebuild(Particles& p) {
     };
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
+    // in a 3-D slab the cells are columns through the depth (the slab is a few diameters deep): the same
+    // ranges, and z in the distance
+    const double* __restrict zp = dimension_ == 3 ? p.z.data() : nullptr;
+    auto dz2 = [zp](std::size_t i, std::int32_t j) {
+        const double dz = zp ? zp[j] - zp[i] : 0.0;
+        return dz * dz;
+    };
     const std::int32_t* cell_start = cell_start_.data();
     const int ncx = ncx_, ncy = ncy_;
     const double inv_w = 1.0 / cell_w_, inv_h = 1.0 / cell_h_;
@@ -168,7 +193,7 @@ void DemSolver::rebuild(Particles& p) {
             for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                 const double dx = x[j] - xi, dy = y[j] - yi;
                 out[count] = j;
-                count += dx * dx + dy * dy < reach2(i, j) ? 1 : 0;
+                count += dx * dx + dy * dy + dz2(i, j) < reach2(i, j) ? 1 : 0;
                 if (count == kCandidates) {
                     full = true;
                     break;
@@ -185,7 +210,7 @@ void DemSolver::rebuild(Particles& p) {
             for (int r = 0; r < 4; r += 2)
                 for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                     const double dx = x[j] - x[i], dy = y[j] - y[i];
-                    count += dx * dx + dy * dy < reach2(i, j) ? 1 : 0;
+                    count += dx * dx + dy * dy + dz2(i, j) < reach2(i, j) ? 1 : 0;
                 }
             row_count_[i] = count;
         }
@@ -211,6 +236,21 @@ void DemSolver::rebuild(Particles& p) {
     std::uint8_t* __restrict near_wall = near_wall_.data();
     double* wall_spring[kWallCount] = {p.wall_spring[0].data(), p.wall_spring[1].data(), p.wall_spring[2].data(),
                                        p.wall_spring[3].data()};
+    // 3-D: the spring's y and z components, the build's z, the slab walls' springs (each wall's springs are
+    // zeroed together with its flag)
+    const bool slab = dimension_ == 3;
+    double* __restrict spring_y = spring_y_.data();
+    double* __restrict spring_z = spring_z_.data();
+    const double* __restrict old_spring_y = old_spring_y_.data();
+    const double* __restrict old_spring_z = old_spring_z_.data();
+    double* __restrict z0 = z_built_.data();
+    double* wall_spring_z[kWallCount] = {};
+    double* slab_spring[2][2] = {};
+    if (slab) {
+        for (int wall = 0; wall < kWallCount; ++wall) wall_spring_z[wall] = p.wall_spring_z[wall].data();
+        slab_spring[0][0] = p.front_spring_x.data(), slab_spring[0][1] = p.front_spring_y.data();
+        slab_spring[1][0] = p.back_spring_x.data(), slab_spring[1][1] = p.back_spring_y.data();
+    }
     const std::int32_t* first = thread_first_.data();
     const int parts = threads_;
     std::int32_t span = 0;  // the largest partner - row distance (transpose)
@@ -229,31 +269,40 @@ void DemSolver::rebuild(Particles& p) {
                     for (int r = 0; r < 4; r += 2)
                         for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                             const double dx = x[j] - x[i], dy = y[j] - y[i];
-                            if (dx * dx + dy * dy < reach2(std::size_t(i), j)) partner[k++] = j;
+                            if (dx * dx + dy * dy + dz2(std::size_t(i), j) < reach2(std::size_t(i), j)) partner[k++] = j;
                         }
                 }
                 for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
-                    double xi = 0.0;
+                    double xi = 0.0, xi_y = 0.0, xi_z = 0.0;
                     if (carry) {
                         std::int32_t a = order[i], b = order[partner[m]];
                         if (a > b) std::swap(a, b);
                         for (std::int32_t q = old_row[a]; q < old_row[a + 1]; ++q)
                             if (old_partner[q] == b) {
                                 xi = old_spring[q];
+                                if (slab) xi_y = old_spring_y[q], xi_z = old_spring_z[q];
                                 break;
                             }
                     }
                     spring[m] = xi;
+                    if (slab) spring_y[m] = xi_y, spring_z[m] = xi_z;
                     pair_row[m] = i;
                     span = std::max(span, partner[m] - i);
                 }
-                const double xb = x[i], yb = y[i];
+                const double xb = x[i], yb = y[i], zb = slab ? zp[i] : 0.0;
                 x0[i] = xb;
                 y0[i] = yb;
-                const int flags = wall_flags(xb, yb, rad[i]);
+                if (slab) z0[i] = zb;
+                const int flags = wall_flags(xb, yb, zb, rad[i]);
                 near_wall[i] = std::uint8_t(flags);
                 for (int wall = 0; wall < kWallCount; ++wall)
-                    if (!(flags & (1 << wall))) wall_spring[wall][i] = 0.0;
+                    if (!(flags & (1 << wall))) {
+                        wall_spring[wall][i] = 0.0;
+                        if (slab) wall_spring_z[wall][i] = 0.0;
+                    }
+                if (slab)
+                    for (int side = 0; side < 2; ++side)
+                        if (!(flags & (1 << (kWallFront + side)))) slab_spring[side][0][i] = slab_spring[side][1][i] = 0.0;
             }
     }
     transpose(span);
@@ -269,6 +318,10 @@ void DemSolver::resize_pair_arrays() {
     pair_fy_.resize(pairs);
     pair_ft_.resize(pairs);
     if (model_.rolling) pair_roll_.resize(pairs);
+    if (dimension_ == 3) {
+        for (auto* a : {&spring_y_, &spring_z_, &pair_fz_, &pair_tx_, &pair_ty_}) a->resize(pairs);
+        if (model_.rolling) pair_roll_x_.resize(pairs), pair_roll_y_.resize(pairs);
+    }
     pair_row_.resize(pairs);
     col_pair_.resize(pairs);
 }
@@ -390,6 +443,9 @@ void DemSolver::save_state(StateWriter& w) const {
     w.vec(spring_);
     w.vec(x_built_);
     w.vec(y_built_);
+    w.vec(z_built_);
+    w.vec(spring_y_);
+    w.vec(spring_z_);
     w.i64(rebuild_count_);
     w.f64(stats_.max_overlap_ratio);
     w.i32(stats_.rebuilds);
@@ -404,6 +460,10 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     r.vec_exact(spring_, partner_.size(), "the spring history");
     r.vec_exact(x_built_, n, "the list positions");
     r.vec_exact(y_built_, n, "the list positions");
+    const std::size_t slab_n = dimension_ == 3 ? n : 0, slab_pairs = dimension_ == 3 ? partner_.size() : 0;
+    r.vec_exact(z_built_, slab_n, "the list positions");
+    r.vec_exact(spring_y_, slab_pairs, "the spring history");
+    r.vec_exact(spring_z_, slab_pairs, "the spring history");
     if (row_start_[0] != 0 || std::size_t(row_start_[n]) != partner_.size()) r.fail("inconsistent pair list");
     for (std::size_t i = 0; i < n; ++i) {
         if (row_start_[i + 1] < row_start_[i]) r.fail("inconsistent pair list");
@@ -414,22 +474,25 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     stats_.max_overlap_ratio = r.f64();
     stats_.rebuilds = r.i32();
     build_transpose();
-    mark_wall_candidates(p.radius.data());
+    mark_wall_candidates(p);
 }
 
 std::size_t DemSolver::contact_count() const {
-    return std::size_t(std::count_if(spring_.begin(), spring_.end(), [](double s) { return s != 0.0; }));
+    std::size_t count = 0;
+    for (std::size_t m = 0; m < spring_.size(); ++m)
+        count += spring_[m] != 0.0 || (dimension_ == 3 && (spring_y_[m] != 0.0 || spring_z_[m] != 0.0));
+    return count;
 }
 
 void DemSolver::begin_step(Particles& p) {
     stats_.rebuilds = 0;
-    if (uniform_)
-        begin_step_of<true>(p);
+    if (dimension_ == 3)
+        uniform_ ? begin_step_of<true, 3>(p) : begin_step_of<false, 3>(p);
     else
-        begin_step_of<false>(p);
+        uniform_ ? begin_step_of<true, 2>(p) : begin_step_of<false, 2>(p);
 }
 
-template <bool kUniform>
+template <bool kUniform, int kDim>
 void DemSolver::begin_step_of(Particles& p) {
     const double h = 0.5 * dt_, inv_m = 1.0 / uniform_mass_, inv_i = 1.0 / uniform_inertia_;
     double* __restrict x = p.x.data();
@@ -444,6 +507,15 @@ void DemSolver::begin_step_of(Particles& p) {
     const double* __restrict inertia = p.inertia.data();
     const double* __restrict x0 = x_built_.data();
     const double* __restrict y0 = y_built_.data();
+    // 3-D slab
+    double* __restrict z = p.z.data();
+    double* __restrict vz = p.vz.data();
+    double* __restrict wx = p.omega_x.data();
+    double* __restrict wy = p.omega_y.data();
+    const double* __restrict fz = p.fz.data();
+    const double* __restrict tqx = p.torque_x.data();
+    const double* __restrict tqy = p.torque_y.data();
+    const double* __restrict z0 = z_built_.data();
     const double dt = dt_;
     const std::int32_t* first = thread_first_.data();
     const int parts = threads_;
@@ -465,7 +537,16 @@ void DemSolver::begin_step_of(Particles& p) {
             x[i] += dt * vx[i];
             y[i] += dt * vy[i];
             const double dx = x[i] - x0[i], dy = y[i] - y0[i];
-            const double moved2 = dx * dx + dy * dy;
+            double moved2 = dx * dx + dy * dy;
+            if constexpr (kDim == 3) {
+                const double inv_mi = kUniform ? inv_m : 1.0 / mass[i], inv_ii = kUniform ? inv_i : 1.0 / inertia[i];
+                vz[i] += h * fz[i] * inv_mi;
+                wx[i] += h * tqx[i] * inv_ii;
+                wy[i] += h * tqy[i] * inv_ii;
+                z[i] += dt * vz[i];
+                const double dz = z[i] - z0[i];
+                moved2 += dz * dz;
+            }
             worst = moved2 > worst ? moved2 : worst;
         }
     }
@@ -482,6 +563,10 @@ struct PairArrays {
     const double *__restrict radius, *__restrict mass, *__restrict inertia;
     double* __restrict spring;
     double *__restrict fx, *__restrict fy, *__restrict ft, *__restrict roll;
+    // 3-D slab: the third components (ft is the z component of n x F_t, spring its x component)
+    const double *__restrict z, *__restrict vz, *__restrict wx, *__restrict wy;
+    double *__restrict spring_y, *__restrict spring_z;
+    double *__restrict fz, *__restrict tx, *__restrict ty, *__restrict roll_x, *__restrict roll_y;
 };
 struct PairConstants {
     ContactCoefficients k;
@@ -533,40 +618,97 @@ template <class Normal, bool kUniform, bool kRolling>
     return max_overlap;
 }
 
+// The same in a 3-D slab (contact_model.hpp's 3-D form): the spring is a vector, turned into the contact's
+// tangent plane each step (its normal part dropped) before the Coulomb law; the torque on each particle is
+// its radius times n x F_t.
+template <class Normal, bool kUniform, bool kRolling>
+[[gnu::always_inline]] inline double pair_forces_body_3d(std::size_t begin, std::size_t end, const PairConstants& c,
+                                                         const PairArrays& a) {
+    const double dt = c.dt;
+    double max_overlap = 0.0;
+#pragma omp simd reduction(max : max_overlap)
+    for (std::size_t m = begin; m < end; ++m) {
+        const std::int32_t i = a.row_of[m], j = a.partner[m];
+        const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const double ri = kUniform ? c.radius : a.radius[i], rj = kUniform ? c.radius : a.radius[j];
+        const double contact = kUniform ? 2.0 * c.radius : ri + rj;
+        const bool touching = d2 < contact * contact;
+        const double d = std::sqrt(d2), inv_d = 1.0 / d;
+        const Vec3 n{dx * inv_d, dy * inv_d, dz * inv_d};
+        const double overlap = contact - d;
+        // the contact points' relative velocity: v_i - v_j + (r_i w_i + r_j w_j) x n
+        const Vec3 ws{ri * a.wx[i] + rj * a.wx[j], ri * a.wy[i] + rj * a.wy[j], ri * a.w[i] + rj * a.w[j]};
+        const Vec3 vr{a.vx[i] - a.vx[j] + ws.y * n.z - ws.z * n.y, a.vy[i] - a.vy[j] + ws.z * n.x - ws.x * n.z,
+                      a.vz[i] - a.vz[j] + ws.x * n.y - ws.y * n.x};
+        const double v_n = vr.x * n.x + vr.y * n.y + vr.z * n.z;
+        const Vec3 v_t{vr.x - v_n * n.x, vr.y - v_n * n.y, vr.z - v_n * n.z};
+        const double m_eff = kUniform ? 0.5 * c.mass : effective(a.mass[i], a.mass[j]);
+        const double r_eff = kUniform ? 0.5 * c.radius : effective(ri, rj);
+        Vec3 xi{a.spring[m], a.spring_y[m], a.spring_z[m]};
+        const double along = xi.x * n.x + xi.y * n.y + xi.z * n.z;
+        xi = {xi.x - along * n.x, xi.y - along * n.y, xi.z - along * n.z};
+        const ContactForce3 f = contact_force<Normal>(c.k, overlap, v_n, v_t, xi, m_eff, r_eff, dt);
+        a.spring[m] = touching ? xi.x : 0.0;
+        a.spring_y[m] = touching ? xi.y : 0.0;
+        a.spring_z[m] = touching ? xi.z : 0.0;
+        a.fx[m] = touching ? -f.f_n * n.x + f.f_t.x : 0.0;
+        a.fy[m] = touching ? -f.f_n * n.y + f.f_t.y : 0.0;
+        a.fz[m] = touching ? -f.f_n * n.z + f.f_t.z : 0.0;
+        a.tx[m] = touching ? n.y * f.f_t.z - n.z * f.f_t.y : 0.0;
+        a.ty[m] = touching ? n.z * f.f_t.x - n.x * f.f_t.z : 0.0;
+        a.ft[m] = touching ? n.x * f.f_t.y - n.y * f.f_t.x : 0.0;
+        if constexpr (kRolling) {
+            const double i_rel = kUniform ? 0.5 * c.inertia : effective(a.inertia[i], a.inertia[j]);
+            const Vec3 w_rel{a.wx[i] - a.wx[j], a.wy[i] - a.wy[j], a.w[i] - a.w[j]};
+            const Vec3 t = rolling_torque(w_rel, n, f.f_n, r_eff, c.k.rolling_friction, i_rel, dt);
+            a.roll_x[m] = touching ? t.x : 0.0;
+            a.roll_y[m] = touching ? t.y : 0.0;
+            a.roll[m] = touching ? t.z : 0.0;
+        }
+        const double o = touching ? (kUniform ? overlap : overlap / (2.0 * (ri < rj ? ri : rj))) : 0.0;
+        max_overlap = o > max_overlap ? o : max_overlap;
+    }
+    return max_overlap;
+}
+
 using PairKernel = double (*)(std::size_t, std::size_t, const PairConstants&, const PairArrays&);
 
 // One SIMD-cloned function per composition (target_clones does not apply to templates).
-#define HOTBED_PAIR_KERNEL(name, Normal, uniform, rolling)                                                       \
+#define HOTBED_PAIR_KERNEL(name, body, Normal, uniform, rolling)                                                 \
     HOTBED_SIMD_CLONES double name(std::size_t begin, std::size_t end, const PairConstants& c,                 \
                                    const PairArrays& a) {                                                        \
-        return pair_forces_body<Normal, uniform, rolling>(begin, end, c, a);                                     \
+        return body<Normal, uniform, rolling>(begin, end, c, a);                                                 \
     }
-HOTBED_PAIR_KERNEL(pairs_linear_uniform, LinearNormal, true, false)
-HOTBED_PAIR_KERNEL(pairs_linear_sized, LinearNormal, false, false)
-HOTBED_PAIR_KERNEL(pairs_linear_uniform_rolling, LinearNormal, true, true)
-HOTBED_PAIR_KERNEL(pairs_linear_sized_rolling, LinearNormal, false, true)
-HOTBED_PAIR_KERNEL(pairs_hertz_uniform, HertzNormal, true, false)
-HOTBED_PAIR_KERNEL(pairs_hertz_sized, HertzNormal, false, false)
-HOTBED_PAIR_KERNEL(pairs_hertz_uniform_rolling, HertzNormal, true, true)
-HOTBED_PAIR_KERNEL(pairs_hertz_sized_rolling, HertzNormal, false, true)
+#define HOTBED_PAIR_KERNELS(prefix, body)                                                                        \
+    HOTBED_PAIR_KERNEL(prefix##_linear_uniform, body, LinearNormal, true, false)                               \
+    HOTBED_PAIR_KERNEL(prefix##_linear_sized, body, LinearNormal, false, false)                                \
+    HOTBED_PAIR_KERNEL(prefix##_linear_uniform_rolling, body, LinearNormal, true, true)                        \
+    HOTBED_PAIR_KERNEL(prefix##_linear_sized_rolling, body, LinearNormal, false, true)                         \
+    HOTBED_PAIR_KERNEL(prefix##_hertz_uniform, body, HertzNormal, true, false)                                 \
+    HOTBED_PAIR_KERNEL(prefix##_hertz_sized, body, HertzNormal, false, false)                                  \
+    HOTBED_PAIR_KERNEL(prefix##_hertz_uniform_rolling, body, HertzNormal, true, true)                          \
+    HOTBED_PAIR_KERNEL(prefix##_hertz_sized_rolling, body, HertzNormal, false, true)
+HOTBED_PAIR_KERNELS(pairs2, pair_forces_body)
+HOTBED_PAIR_KERNELS(pairs3, pair_forces_body_3d)
+#undef HOTBED_PAIR_KERNELS
 #undef HOTBED_PAIR_KERNEL
 
-template <class Normal, bool kUniform, bool kRolling>
+template <class Normal, bool kUniform, bool kRolling, int kDim>
 constexpr PairKernel pair_kernel() {
-    constexpr bool hertz = std::is_same_v<Normal, HertzNormal>;
-    if constexpr (hertz)
-        return kUniform ? (kRolling ? pairs_hertz_uniform_rolling : pairs_hertz_uniform)
-                        : (kRolling ? pairs_hertz_sized_rolling : pairs_hertz_sized);
-    else
-        return kUniform ? (kRolling ? pairs_linear_uniform_rolling : pairs_linear_uniform)
-                        : (kRolling ? pairs_linear_sized_rolling : pairs_linear_sized);
+    constexpr PairKernel table[2][2][2][2] = {
+        {{{pairs2_linear_sized, pairs2_linear_sized_rolling}, {pairs2_linear_uniform, pairs2_linear_uniform_rolling}},
+         {{pairs2_hertz_sized, pairs2_hertz_sized_rolling}, {pairs2_hertz_uniform, pairs2_hertz_uniform_rolling}}},
+        {{{pairs3_linear_sized, pairs3_linear_sized_rolling}, {pairs3_linear_uniform, pairs3_linear_uniform_rolling}},
+         {{pairs3_hertz_sized, pairs3_hertz_sized_rolling}, {pairs3_hertz_uniform, pairs3_hertz_uniform_rolling}}}};
+    return table[kDim == 3][std::is_same_v<Normal, HertzNormal>][kUniform][kRolling];
 }
 
 }  // namespace
 
-template <class Normal, bool kUniform, bool kRolling>
+template <class Normal, bool kUniform, bool kRolling, int kDim>
 void DemSolver::forces_of(Particles& p, bool kick) {
-    constexpr PairKernel kernel = pair_kernel<Normal, kUniform, kRolling>();
+    constexpr PairKernel kernel = pair_kernel<Normal, kUniform, kRolling, kDim>();
     const std::int32_t* first = thread_first_.data();
     const int parts = threads_;
     const double dt = dt_;
@@ -598,8 +740,25 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     double* pfy = pair_fy_.data();
     double* pft = pair_ft_.data();
     double* proll = pair_roll_.data();
+    // 3-D slab
+    const double* __restrict z = p.z.data();
+    double* __restrict vz = p.vz.data();
+    double* __restrict wx = p.omega_x.data();
+    double* __restrict wy = p.omega_y.data();
+    double* __restrict fz = p.fz.data();
+    double* __restrict tqx = p.torque_x.data();
+    double* __restrict tqy = p.torque_y.data();
+    const double* __restrict gfz = p.gas_fz.data();
+    double* pfz = pair_fz_.data();
+    double* ptx = pair_tx_.data();
+    double* pty = pair_ty_.data();
+    double* prollx = pair_roll_x_.data();
+    double* prolly = pair_roll_y_.data();
+    const double depth = box_.depth;
+    const ContactCoefficients slab_k = model_.front_back;
     const PairArrays arrays{pair_row_.data(), partner_.data(), x, y, vx, vy, w, radius, mass, inertia,
-                            spring_.data(), pfx, pfy, pft, proll};
+                            spring_.data(), pfx, pfy, pft, proll, z, vz, wx, wy, spring_y_.data(), spring_z_.data(),
+                            pfz, ptx, pty, prollx, prolly};
     double max_overlap = 0.0;  // m for uniform sizes, else over the smaller diameter
 
 #pragma omp parallel num_threads(threads_) reduction(max : max_overlap)
@@ -621,6 +780,73 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         for (int part = me; part < parts; part += team)
         for (std::size_t i = std::size_t(first[part]); i < std::size_t(first[part + 1]); ++i) {
             const double ri = kUniform ? uniform_radius_ : radius[i];
+            if constexpr (kDim == 3) {
+                Vec3 f{0.0, 0.0, 0.0}, t{0.0, 0.0, 0.0};  // t: the torque, N m
+                for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
+                    f = {f.x + pfx[m], f.y + pfy[m], f.z + pfz[m]};
+                    t = {t.x + ri * ptx[m], t.y + ri * pty[m], t.z + ri * pft[m]};
+                    if constexpr (kRolling) t = {t.x + prollx[m], t.y + prolly[m], t.z + proll[m]};
+                }
+                for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
+                    const std::int32_t m = col_pair[q];
+                    f = {f.x - pfx[m], f.y - pfy[m], f.z - pfz[m]};
+                    t = {t.x + ri * ptx[m], t.y + ri * pty[m], t.z + ri * pft[m]};
+                    if constexpr (kRolling) t = {t.x - prollx[m], t.y - prolly[m], t.z - proll[m]};
+                }
+                const double mi = kUniform ? uniform_mass_ : mass[i], ii = kUniform ? uniform_inertia_ : inertia[i];
+                f.y -= mi * g;
+                if (near_wall[i]) {
+                    const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
+                    // wall `which` with outward normal n; its spring lies in the wall plane, s1 e1 + s2 e2
+                    auto wall = [&](int which, double overlap, Vec3 n, double* s1, Vec3 e1, double* s2, Vec3 e2,
+                                    const ContactCoefficients& k) {
+                        if (!(near_wall[i] & (1 << which))) return;
+                        if (overlap <= 0.0) {
+                            s1[i] = s2[i] = 0.0;
+                            return;
+                        }
+                        max_overlap = std::max(max_overlap, kUniform ? overlap : overlap / (2.0 * ri));
+                        const Vec3 vr{v.x + ri * (wi.y * n.z - wi.z * n.y), v.y + ri * (wi.z * n.x - wi.x * n.z),
+                                      v.z + ri * (wi.x * n.y - wi.y * n.x)};
+                        const double v_n = vr.x * n.x + vr.y * n.y + vr.z * n.z;
+                        const Vec3 v_t{vr.x - v_n * n.x, vr.y - v_n * n.y, vr.z - v_n * n.z};
+                        Vec3 xi{s1[i] * e1.x + s2[i] * e2.x, s1[i] * e1.y + s2[i] * e2.y, s1[i] * e1.z + s2[i] * e2.z};
+                        const ContactForce3 c = contact_force<Normal>(k, overlap, v_n, v_t, xi, mi, ri, dt);
+                        s1[i] = xi.x * e1.x + xi.y * e1.y + xi.z * e1.z;
+                        s2[i] = xi.x * e2.x + xi.y * e2.y + xi.z * e2.z;
+                        f = {f.x - c.f_n * n.x + c.f_t.x, f.y - c.f_n * n.y + c.f_t.y, f.z - c.f_n * n.z + c.f_t.z};
+                        t = {t.x + ri * (n.y * c.f_t.z - n.z * c.f_t.y), t.y + ri * (n.z * c.f_t.x - n.x * c.f_t.z),
+                             t.z + ri * (n.x * c.f_t.y - n.y * c.f_t.x)};
+                        if constexpr (kRolling) {
+                            const Vec3 r = rolling_torque(wi, n, c.f_n, ri, k.rolling_friction, ii, dt);
+                            t = {t.x + r.x, t.y + r.y, t.z + r.z};
+                        }
+                    };
+                    const Vec3 ex{1, 0, 0}, ey{0, 1, 0}, ez{0, 0, 1};
+                    // walls 0-3: the spring along the 2-D tangent t = (-n_y, n_x, 0) and along z
+                    wall(kWallLeft, ri - x[i], {-1, 0, 0}, p.wall_spring[kWallLeft].data(), {0, -1, 0},
+                         p.wall_spring_z[kWallLeft].data(), ez, wall_k);
+                    wall(kWallRight, x[i] + ri - width, {1, 0, 0}, p.wall_spring[kWallRight].data(), ey,
+                         p.wall_spring_z[kWallRight].data(), ez, wall_k);
+                    wall(kWallBottom, ri - y[i], {0, -1, 0}, p.wall_spring[kWallBottom].data(), ex,
+                         p.wall_spring_z[kWallBottom].data(), ez, wall_k);
+                    wall(kWallTop, y[i] + ri - height, {0, 1, 0}, p.wall_spring[kWallTop].data(), {-1, 0, 0},
+                         p.wall_spring_z[kWallTop].data(), ez, wall_k);
+                    wall(kWallFront, ri - z[i], {0, 0, -1}, p.front_spring_x.data(), ex, p.front_spring_y.data(), ey,
+                         slab_k);
+                    wall(kWallBack, z[i] + ri - depth, {0, 0, 1}, p.back_spring_x.data(), ex, p.back_spring_y.data(), ey,
+                         slab_k);
+                }
+                if (gas) f = {f.x + gfx[i], f.y + gfy[i], f.z + gfz[i]};
+                fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+                tqx[i] = t.x, tqy[i] = t.y, tq[i] = t.z;
+                if (kick) {
+                    const double inv_mi = kUniform ? inv_m : 1.0 / mi, inv_ii = kUniform ? inv_i : 1.0 / ii;
+                    vx[i] += h * f.x * inv_mi, vy[i] += h * f.y * inv_mi, vz[i] += h * f.z * inv_mi;
+                    wx[i] += h * t.x * inv_ii, wy[i] += h * t.y * inv_ii, w[i] += h * t.z * inv_ii;
+                }
+                continue;
+            }
             double fxi = 0.0, fyi = 0.0, tqi = 0.0;
             for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
                 fxi += pfx[m];

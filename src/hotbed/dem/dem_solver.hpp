@@ -43,6 +43,7 @@ class StateWriter;
 struct Box {
     double width = 0;   // m, walls at x = 0 and x = width
     double height = 0;  // m, bottom plate at y = 0, top at y = height
+    double depth = 0;   // m, a 3-D slab's front (z = 0) and back (z = depth) walls; unused in 2-D
 };
 
 struct DemStepStats {
@@ -92,9 +93,9 @@ public:
 
 private:
     void forces(Particles& p, bool kick) { (this->*forces_)(p, kick); }
-    template <class Normal, bool kUniform, bool kRolling>
+    template <class Normal, bool kUniform, bool kRolling, int kDim>
     void forces_of(Particles& p, bool kick);
-    template <bool kUniform>
+    template <bool kUniform, int kDim>
     void begin_step_of(Particles& p);
     template <bool kUniform>
     int scan_candidates(const Particles& p, double cut2, const double* radius);
@@ -103,8 +104,9 @@ private:
     void transpose(std::int32_t span);
     void resize_pair_arrays();
     void balance_threads();
-    int wall_flags(double x, double y, double r) const;  // bit w: may reach wall w before the next rebuild
-    void mark_wall_candidates(const double* radius);
+    // bit w: the particle may reach wall w (Wall, SlabWall) before the next rebuild
+    int wall_flags(double x, double y, double z, double r) const;
+    void mark_wall_candidates(const Particles& p);
     void rebuild(Particles& p);
     void bin(const Particles& p);
 
@@ -114,6 +116,7 @@ private:
     // the kernel of the run's composition (choose_kernel), and the sizes when all particles are equal
     void (DemSolver::*forces_)(Particles&, bool) = nullptr;
     bool uniform_ = true;
+    int dimension_ = 2;
     double uniform_radius_ = 0, uniform_mass_ = 0, uniform_inertia_ = 0;
     int threads_;
     bool add_gas_force_ = false;
@@ -127,12 +130,15 @@ private:
     std::vector<std::int32_t> cell_start_, cell_cursor_, cell_of_, order_;
     // half list, CSR by particle; spring_ is the tangential history of each pair
     std::vector<std::int32_t> row_start_, partner_, pair_row_;  // pair_row_[m]: the row particle i of pair m
-    std::vector<double> spring_;
-    std::vector<double> x_built_, y_built_;
+    std::vector<double> spring_;               // 2-D: along t; 3-D: the x component of the spring vector
+    std::vector<double> spring_y_, spring_z_;  // 3-D: its y and z components
+    std::vector<double> x_built_, y_built_, z_built_;
     // the transposed list: for each particle, the pairs in which it is the partner j, in increasing i
-    // per-pair force on the row particle i and the tangential force F_t (torque r F_t on each particle);
-    // with rolling resistance, the rolling torque on i (j receives the opposite)
+    // per-pair force on the row particle i and n x F_t (the torque on each particle is its radius times
+    // that; in 2-D only the z component, F_t); with rolling resistance, the rolling torque on i (j receives
+    // the opposite). The x and y torque components and fz exist in 3-D only.
     std::vector<double> pair_fx_, pair_fy_, pair_ft_, pair_roll_;
+    std::vector<double> pair_fz_, pair_tx_, pair_ty_, pair_roll_x_, pair_roll_y_;
     std::vector<std::int32_t> col_start_, col_pair_;
     std::vector<std::int64_t> part_total_;  // scratch of build_transpose, one per thread part
     // per particle: bit w set if it may touch wall w before the next rebuild
@@ -153,7 +159,7 @@ private:
     std::vector<std::int32_t> row_count_;
     // the previous list during a rebuild (the spring history is carried over from it)
     std::vector<std::int32_t> old_row_start_, old_partner_;
-    std::vector<double> old_spring_;
+    std::vector<double> old_spring_, old_spring_y_, old_spring_z_;
 };
 
 }  // namespace hotbed

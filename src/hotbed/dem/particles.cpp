@@ -15,6 +15,7 @@ namespace {
 // clang-format off
 #define HOTBED_PARTICLE_FIELD(member) #member, [](Particles& p) -> auto& { return p.member; }
 #define HOTBED_WALL_SPRING(wall, name) name, [](Particles& p) -> auto& { return p.wall_spring[wall]; }
+#define HOTBED_WALL_SPRING_Z(wall, name) name, [](Particles& p) -> auto& { return p.wall_spring_z[wall]; }
 // clang-format on
 
 struct Row {  // the table's rows without the variant's conversions spelt out
@@ -23,6 +24,7 @@ struct Row {  // the table's rows without the variant's conversions spelt out
     std::string_view unit;
     FieldTemperature temperature;
     bool checkpointed, exported;
+    bool slab_only = false;
 };
 
 using enum FieldTemperature;
@@ -49,18 +51,36 @@ const Row kRows[] = {
     {HOTBED_WALL_SPRING(kWallTop, "wall_spring_top"), "m", hot, true, false},
     {HOTBED_PARTICLE_FIELD(id), "", cold, true, true},
     {HOTBED_PARTICLE_FIELD(tracer), "", cold, true, false},
+    // 3-D slab
+    {HOTBED_PARTICLE_FIELD(z), "m", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(vz), "m/s", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(omega_x), "1/s", hot, true, true, true},
+    {HOTBED_PARTICLE_FIELD(omega_y), "1/s", hot, true, true, true},
+    {HOTBED_PARTICLE_FIELD(fz), "N", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(torque_x), "N m", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(torque_y), "N m", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(gas_fz), "N", hot, true, false, true},
+    {HOTBED_WALL_SPRING_Z(kWallLeft, "wall_spring_z_left"), "m", hot, true, false, true},
+    {HOTBED_WALL_SPRING_Z(kWallRight, "wall_spring_z_right"), "m", hot, true, false, true},
+    {HOTBED_WALL_SPRING_Z(kWallBottom, "wall_spring_z_bottom"), "m", hot, true, false, true},
+    {HOTBED_WALL_SPRING_Z(kWallTop, "wall_spring_z_top"), "m", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(front_spring_x), "m", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(front_spring_y), "m", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(back_spring_x), "m", hot, true, false, true},
+    {HOTBED_PARTICLE_FIELD(back_spring_y), "m", hot, true, false, true},
 };
 
 std::vector<ParticleField> make_table() {
     std::vector<ParticleField> t;
-    for (const Row& r : kRows) t.push_back(ParticleField{r.name, r.unit, r.temperature, r.checkpointed, r.exported, r.field});
+    for (const Row& r : kRows)
+        t.push_back(ParticleField{r.name, r.unit, r.temperature, r.checkpointed, r.exported, r.slab_only, r.field});
     return t;
 }
 
-// Calls f(array) for every field of p, with the array's element type.
+// Calls f(array, row) for every field of p, with the array's element type.
 template <class F>
 void for_each_array(Particles& p, F&& f) {
-    for (const ParticleField& row : particle_fields()) std::visit([&](auto ref) { f(ref(p)); }, row.field);
+    for (const ParticleField& row : particle_fields()) std::visit([&](auto ref) { f(ref(p), row); }, row.field);
 }
 
 }  // namespace
@@ -72,7 +92,7 @@ std::span<const ParticleField> particle_fields() {
 
 void Particles::resize(std::size_t n) {
     const std::size_t old = size();
-    for_each_array(*this, [&](auto& a) { a.resize(n, {}); });
+    for_each_array(*this, [&](auto& a, const ParticleField& row) { a.resize(row.slab_only && dimension != 3 ? 0 : n, {}); });
     for (std::size_t i = old; i < n; ++i) id[i] = std::int32_t(i);
 }
 
@@ -96,7 +116,12 @@ void Particles::permute(std::span<const std::int32_t> order, Spares& spares, std
     std::size_t reals = 0;
     for (const ParticleField& row : particle_fields()) reals += std::holds_alternative<ParticleField::RealRef>(row.field);
     if (spares.real.size() != reals) spares.real.resize(reals);
-    for (auto& a : spares.real) a.resize(n);
+    {
+        std::size_t a = 0;
+        for (const ParticleField& row : particle_fields())
+            if (const auto* ref = std::get_if<ParticleField::RealRef>(&row.field))
+                spares.real[a++].resize((*ref)(*this).size() == n ? n : 0);
+    }
     spares.id.resize(n);
     spares.tracer.resize(n);
     const int parts = int(first.size()) - 1;
@@ -110,6 +135,10 @@ void Particles::permute(std::span<const std::int32_t> order, Spares& spares, std
             std::size_t a = 0;
             for (const ParticleField& row : fields) {
                 if (const auto* ref = std::get_if<ParticleField::RealRef>(&row.field)) {
+                    if ((*ref)(*this).size() != n) {  // a 3-D-only array of a 2-D bed
+                        ++a;
+                        continue;
+                    }
                     const double* __restrict src = (*ref)(*this).data();
                     double* __restrict dst = spares.real[a++].data();
                     for (std::size_t k = k0; k < k1; ++k) dst[k] = src[from[k]];
@@ -123,7 +152,10 @@ void Particles::permute(std::span<const std::int32_t> order, Spares& spares, std
     }
     std::size_t a = 0;
     for (const ParticleField& row : fields)
-        if (const auto* ref = std::get_if<ParticleField::RealRef>(&row.field)) (*ref)(*this).swap(spares.real[a++]);
+        if (const auto* ref = std::get_if<ParticleField::RealRef>(&row.field)) {
+            if ((*ref)(*this).size() == n) (*ref)(*this).swap(spares.real[a]);
+            ++a;
+        }
     id.swap(spares.id);
     tracer.swap(spares.tracer);
 }
@@ -131,6 +163,7 @@ void Particles::permute(std::span<const std::int32_t> order, Spares& spares, std
 void Particles::save_state(StateWriter& w) const {
     w.tag("PART");
     w.u64(particle_fields().size());
+    w.i32(dimension);
     for (const ParticleField& row : particle_fields())
         if (row.checkpointed) std::visit([&](auto ref) { w.vec(ref(const_cast<Particles&>(*this))); }, row.field);
 }
@@ -138,8 +171,11 @@ void Particles::save_state(StateWriter& w) const {
 void Particles::load_state(StateReader& r, std::size_t expected_count) {
     r.expect_tag("PART");
     if (r.u64() != particle_fields().size()) r.fail("the particle field table differs from this build's");
+    if (r.i32() != dimension) r.fail("the bed's dimension differs from the case's");
     for (const ParticleField& row : particle_fields())
-        if (row.checkpointed) std::visit([&](auto ref) { r.vec_exact(ref(*this), expected_count, row.name); }, row.field);
+        if (row.checkpointed)
+            std::visit([&](auto ref) { r.vec_exact(ref(*this), row.slab_only && dimension != 3 ? 0 : expected_count, row.name); },
+                       row.field);
     std::unordered_set<std::int32_t> seen;
     seen.reserve(expected_count);
     for (std::int32_t v : id)

@@ -22,10 +22,13 @@ namespace hotbed {
 class StateReader;
 class StateWriter;
 
-// Walls of the box, in the order used for per-wall tangential spring history.
+// Walls of the box, in the order used for per-wall tangential spring history; front (z = 0) and back
+// (z = depth) only in a 3-D slab.
 enum Wall : int { kWallLeft = 0, kWallRight = 1, kWallBottom = 2, kWallTop = 3, kWallCount = 4 };
+enum SlabWall : int { kWallFront = 4, kWallBack = 5 };
 
 struct Particles {
+    int dimension = 2;               // 2: the x-y plane; 3: a slab (the 3-D-only arrays below have size())
     std::vector<double> x, y;        // centre, m
     std::vector<double> vx, vy;      // velocity, m/s
     std::vector<double> omega;       // angular velocity about z, 1/s (counter-clockwise positive)
@@ -40,11 +43,19 @@ struct Particles {
     std::vector<double> polymer_mass;    // polymer produced since t = 0, kg
     std::vector<std::int32_t> id;        // persistent identity, unique
     std::vector<std::uint8_t> tracer;    // 1 = tracer particle of the mixing index
-    // Tangential spring displacement against each wall (Eq. A.6 history), m.
+    // Tangential spring displacement against each wall (Eq. A.6 history), m: for the side walls, plate and
+    // top, its component along the 2-D tangent t = (-n_y, n_x) (and in 3-D its z component in wall_spring_z).
     std::array<std::vector<double>, kWallCount> wall_spring;
+    // 3-D slab only
+    std::vector<double> z, vz;                // m, m/s (0 <= z <= depth)
+    std::vector<double> omega_x, omega_y;     // 1/s (omega is the z component)
+    std::vector<double> fz, torque_x, torque_y, gas_fz;  // N, N m (torque is the z component)
+    std::array<std::vector<double>, kWallCount> wall_spring_z;  // z component of the spring at walls 0-3, m
+    std::vector<double> front_spring_x, front_spring_y, back_spring_x, back_spring_y;  // at z = 0, z = depth, m
 
     std::size_t size() const { return x.size(); }
-    // n particles; new ones get zeros and the ids 0..n-1 where they are new.
+    // n particles; new ones get zeros and the ids 0..n-1 where they are new. The 3-D-only arrays get n
+    // values when dimension is 3, none otherwise.
     void resize(std::size_t n);
     // Particle i becomes a sphere of this radius (m) and density (kg/m^3): radius, mass, inertia.
     void set_sphere(std::size_t i, double r, double density);
@@ -84,6 +95,7 @@ struct ParticleField {
     FieldTemperature temperature;
     bool checkpointed;  // saved and restored by checkpoints
     bool exported;      // written to VTK snapshots as a point field
+    bool slab_only;     // exists only in a 3-D slab (dimension 3); empty in 2-D
     std::variant<RealRef, IdRef, FlagRef> field;
 };
 

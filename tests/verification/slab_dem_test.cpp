@@ -1,0 +1,164 @@
+// Verification of the 3-D slab DEM (particles moving in x, y and z, spinning about every axis) against the
+// closed forms of the 2-D tests, in directions that no 2-D bed has: oblique impacts whose tangential
+// velocity is tilted out of the x-y plane (gross sliding and sticking), on the plate and on the front wall,
+// a head-on collision along a tilted line of centres, and 1 vs 2 threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hotbed/dem/packing.hpp"
+#include "support/dem_fixtures.hpp"
+
+namespace hotbed::test {
+namespace {
+
+constexpr double kDepth = 0.01;  // m
+
+Particles slab_particles(std::size_t n) {
+    Particles p;
+    p.dimension = 3;
+    p.resize(n);
+    p.set_spheres(0.5 * kDiameter, kDensity);
+    return p;
+}
+
+struct Impact3 {
+    Vec3 v, w;
+};
+
+// A particle hits the wall with normal `n_wall` (outward) at normal speed vn and tangential velocity vt along
+// the unit vector `along` (no spin, no gravity).
+Impact3 wall_impact(const PpLaw& law, Vec3 n_wall, Vec3 along, double vn, double vt, int steps_per_collision) {
+    const double t_c = contact_duration(kRestitution, law.mass, law.stiffness);
+    const double dt = t_c / steps_per_collision, r = 0.5 * kDiameter;
+    Particles p = slab_particles(1);
+    // start just off the wall, moving into it
+    const double centre[3] = {0.05, 0.05, 0.5 * kDepth};
+    double pos[3] = {centre[0], centre[1], centre[2]};
+    const double nv[3] = {n_wall.x, n_wall.y, n_wall.z};
+    const double box[3] = {0.1, 0.1, kDepth};
+    for (int a = 0; a < 3; ++a)
+        if (nv[a] != 0.0) pos[a] = nv[a] < 0 ? r + 0.5 * vn * dt : box[a] - r - 0.5 * vn * dt;
+    p.x[0] = pos[0], p.y[0] = pos[1], p.z[0] = pos[2];
+    p.vx[0] = vn * n_wall.x + vt * along.x;
+    p.vy[0] = vn * n_wall.y + vt * along.y;
+    p.vz[0] = vn * n_wall.z + vt * along.z;
+    DemSolver dem(law, Box{0.1, 0.1, kDepth}, dt, 0.0, 0.2e-3, 1);
+    dem.initialise(p);
+    for (int s = 0; s < 3 * steps_per_collision; ++s) dem.step(p);
+    return {{p.vx[0], p.vy[0], p.vz[0]}, {p.omega_x[0], p.omega_y[0], p.omega[0]}};
+}
+
+double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+
+PpLaw slab_law(double friction) {
+    PpLaw law = pp_law(friction);
+    law.model.front_back = law.model.wall;
+    return law;
+}
+
+TEST(SlabDem, ObliqueImpactGrossSlidingOnATiltedAxis) {
+    // As the 2-D test: v_t' = v_t - mu (1 + e) v_n along the tangential direction, and the spin about
+    // n x t: |omega'| = 5/2 mu (1 + e) v_n / r, here with t tilted 30 degrees out of the x-y plane.
+    const double mu = 0.3, vn = 0.5, vt = 2.0, r = 0.5 * kDiameter;
+    const double dvt = mu * (1 + kRestitution) * vn;
+    struct Case {
+        Vec3 n, t;
+    };
+    const double c30 = std::cos(kPi / 6), s30 = std::sin(kPi / 6);
+    for (const Case& k : {Case{{0, -1, 0}, {c30, 0, s30}}, Case{{0, 0, -1}, {c30, s30, 0}}}) {
+        const Impact3 out = wall_impact(slab_law(mu), k.n, k.t, vn, vt, 200);
+        EXPECT_NEAR(-dot(out.v, k.n), kRestitution * vn, 0.01 * kRestitution * vn);
+        EXPECT_NEAR(dot(out.v, k.t), vt - dvt, 0.01 * dvt);
+        const Vec3 side = cross(k.n, k.t);  // velocity across the impact plane stays zero
+        EXPECT_NEAR(dot(out.v, side), 0.0, 1e-9);
+        // friction on the contact point (at r n) acts along -t: torque r n x (-F t) = -r F (n x t)
+        EXPECT_NEAR(dot(out.w, cross(k.n, k.t)), -2.5 * dvt / r, 0.01 * 2.5 * dvt / r);
+    }
+}
+
+TEST(SlabDem, ObliqueImpactStickingOnATiltedAxis) {
+    // No sliding: the contact point's tangential velocity u = v . t + (omega x r n) . t follows the damped
+    // oscillator m_t u'' + c u' + k u = 0, m_t = 2 m / 7, over the normal contact time (the 2-D test's form).
+    const double vn = 0.5, vt = 0.05, r = 0.5 * kDiameter;
+    const PpLaw law = slab_law(1.0e6);
+    const double m = law.mass, k = law.stiffness, c = law.damping_wall;
+    const double m_t = m / (1.0 + m * r * r / law.inertia);
+    const double t_c = contact_duration(kRestitution, m, k);
+    const double w0 = std::sqrt(k / m_t), zeta = c / (2.0 * std::sqrt(k * m_t));
+    const double wd = w0 * std::sqrt(1.0 - zeta * zeta);
+    const double u_end =
+        vt * std::exp(-zeta * w0 * t_c) * (std::cos(wd * t_c) - zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t_c));
+    const double c30 = std::cos(kPi / 6), s30 = std::sin(kPi / 6);
+    const Vec3 n{0, -1, 0}, t{c30, 0, s30};
+    const Impact3 out = wall_impact(law, n, t, vn, vt, 400);
+    const double impulse = m_t * (u_end - vt);
+    EXPECT_NEAR(dot(out.v, t), vt + impulse / m, 0.01 * vt);
+    const Vec3 wxn = cross(out.w, n);
+    EXPECT_NEAR((dot(out.v, t) + r * dot(wxn, t)) / vt, u_end / vt, 0.02);
+}
+
+TEST(SlabDem, HeadOnAlongATiltedLineOfCentres) {
+    const PpLaw law = pp_law();
+    const double t_c = contact_duration(kRestitution, 0.5 * law.mass, law.stiffness);
+    const double dt = t_c / 200, v0 = 0.5, r = 0.5 * kDiameter;
+    const Vec3 n{1 / std::sqrt(3.0), 1 / std::sqrt(3.0), 1 / std::sqrt(3.0)};
+    Particles p = slab_particles(2);
+    const double half = r + 0.5e-6;
+    const double c[3] = {0.05, 0.05, 0.5 * kDepth};
+    p.x[0] = c[0] - half * n.x, p.y[0] = c[1] - half * n.y, p.z[0] = c[2] - half * n.z;
+    p.x[1] = c[0] + half * n.x, p.y[1] = c[1] + half * n.y, p.z[1] = c[2] + half * n.z;
+    p.vx[0] = v0 * n.x, p.vy[0] = v0 * n.y, p.vz[0] = v0 * n.z;
+    p.vx[1] = -v0 * n.x, p.vy[1] = -v0 * n.y, p.vz[1] = -v0 * n.z;
+    DemSolver dem(law, Box{0.1, 0.1, kDepth}, dt, 0.0, 0.2e-3, 1);
+    dem.initialise(p);
+    for (int s = 0; s < 600; ++s) dem.step(p);
+    const std::size_t a = index_of(p, 0), b = index_of(p, 1);
+    const Vec3 dv{p.vx[b] - p.vx[a], p.vy[b] - p.vy[a], p.vz[b] - p.vz[a]};
+    EXPECT_NEAR(dot(dv, n) / (2 * v0), kRestitution, 0.01 * kRestitution);
+    EXPECT_NEAR(std::sqrt(dot(cross(dv, n), cross(dv, n))), 0.0, 1e-9) << "no tangential motion from a head-on impact";
+}
+
+TEST(SlabDem, SlabIsTheSameOnOneAndTwoThreads) {
+    // A polydisperse slab falling into a heap with friction and rolling resistance, 5 diameters deep.
+    Random rng(9);
+    const std::size_t n = 1500;
+    Particles a = slab_particles(n);
+    const double pitch = 1.25e-3, width = 0.03, depth = 5e-3;
+    const int nx = int(width / pitch), nz = int(depth / pitch);
+    for (std::size_t i = 0; i < n; ++i) {
+        a.set_sphere(i, rng.uniform(0.35e-3, 0.6e-3), kDensity);
+        a.x[i] = pitch * (0.5 + double(i % std::size_t(nx)));
+        a.z[i] = pitch * (0.5 + double((i / std::size_t(nx)) % std::size_t(nz))) + 0.1e-3;
+        a.y[i] = pitch * (0.5 + double(i / std::size_t(nx * nz)));
+        a.vx[i] = rng.uniform(-0.3, 0.3), a.vy[i] = rng.uniform(-0.3, 0.3), a.vz[i] = rng.uniform(-0.3, 0.3);
+    }
+    Particles b = a;
+    PpLaw law = slab_law(0.3);
+    law.model.rolling = true;
+    law.model.pair.rolling_friction = law.model.wall.rolling_friction = law.model.front_back.rolling_friction = 0.02;
+    const Box box{width, 0.05, depth};
+    DemSolver one(law, box, 2e-6, 9.81, 0.2e-3, 1), two(law, box, 2e-6, 9.81, 0.2e-3, 2);
+    one.initialise(a);
+    two.initialise(b);
+    std::size_t contact_steps = 0;  // contacts summed over the steps: the run exercises the contact law
+    for (int s = 0; s < 3000; ++s) {
+        one.step(a);
+        two.step(b);
+        contact_steps += one.contact_count();
+    }
+    EXPECT_GT(one.rebuild_count(), 1);
+    EXPECT_GT(contact_steps, 20 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(a.id[i], b.id[i]);
+        ASSERT_EQ(a.x[i], b.x[i]) << "particle " << a.id[i];
+        ASSERT_EQ(a.z[i], b.z[i]);
+        ASSERT_EQ(a.omega_x[i], b.omega_x[i]);
+        ASSERT_GE(a.z[i], 0.0);
+        ASSERT_LE(a.z[i], depth);
+    }
+}
+
+}  // namespace
+}  // namespace hotbed::test
