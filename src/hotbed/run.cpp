@@ -19,6 +19,7 @@
 #include "hotbed/core/state_io.hpp"
 #include "hotbed/dem/contact_model.hpp"
 #include "hotbed/dem/packing.hpp"
+#include "hotbed/dem/size_distribution.hpp"
 #include "hotbed/gas/distributor.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/checkpoint.hpp"
@@ -67,7 +68,9 @@ void prepare_out_dir(const fs::path& dir, bool force) {
 }  // namespace
 
 std::string describe_case(const Case& c) {
-    const double m = particle_mass(c);
+    const SizeSummary sizes = size_summary(c);
+    const bool mono = c.particles.size_distribution == "mono";
+    const double m = smallest_particle_mass(c);  // the smallest pair has the shortest contact
     const double dt = time_step(c);
     const double t_c = collision_time(c);
     const double t_pair = contact_duration(c.particles.restitution, 0.5 * m, c.particles.spring_constant);
@@ -75,8 +78,16 @@ std::string describe_case(const Case& c) {
     std::string s;
     s += fmt::format("case {} ({})\n", c.name, c.source);
     s += fmt::format("  bed                {} m x {} m, slab depth {} m\n", c.bed.width, c.bed.height, slab_depth(c));
-    s += fmt::format("  particles          {} of {} m, {} kg/m3, mass {:.5g} kg\n", c.particles.count,
-                     c.particles.diameter, c.particles.density, m);
+    if (mono)
+        s += fmt::format("  particles          {} of {} m, {} kg/m3, mass {:.5g} kg\n", c.particles.count,
+                         c.particles.diameter, c.particles.density, m);
+    else
+        s += fmt::format("  particles          {}, {} kg/m3, mass {:.5g} to {:.5g} kg\n", c.particles.count,
+                         c.particles.density, m, sphere_mass(sizes.largest, c.particles.density));
+    s += fmt::format("  sizes              {}{}: {} particles, d_min {:.5g} m, d_max {:.5g} m, number mean {:.5g} m, "
+                     "Sauter mean {:.5g} m; bed mass {:.5g} kg\n",
+                     c.particles.size_distribution, mono ? "" : " by " + c.particles.fraction_basis, sizes.count,
+                     sizes.smallest, sizes.largest, sizes.number_mean, sizes.sauter_mean, sizes.bed_mass);
     s += fmt::format("  time step          {:.5g} s ({}; Eq. (8) gives {:.5g} s)\n", dt,
                      c.time.step ? "time.step" : fmt::format("{} x Eq. (8)", c.time.step_fraction), eq8_time_step(c));
     s += fmt::format("  collision time     pi sqrt(m/(2k)) = {:.5g} s: {:.2f} steps per collision\n", t_c, t_c / dt);
@@ -91,8 +102,8 @@ std::string describe_case(const Case& c) {
         s += fmt::format("  u_mf (Wen-Yu)      {:.4g} m/s\n", case_wen_yu_umf(c));
         s += fmt::format("  distributor        {}\n", describe_distributor(c, grid));
         s += fmt::format("  bed weight         {:.4g} Pa per distributor area, {:.4g} Pa less buoyancy\n",
-                         c.particles.count * m * kGravity / (c.bed.width * slab_depth(c)),
-                         c.particles.count * m * (1 - c.gas.density / c.particles.density) * kGravity /
+                         sizes.bed_mass * kGravity / (c.bed.width * slab_depth(c)),
+                         sizes.bed_mass * (1 - c.gas.density / c.particles.density) * kGravity /
                              (c.bed.width * slab_depth(c)));
     }
     return s;

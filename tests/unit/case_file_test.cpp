@@ -65,6 +65,16 @@ void expect_same_case(const Case& a, const Case& b) {
     EXPECT_EQ(a.particles.wall_friction, b.particles.wall_friction);
     EXPECT_EQ(a.particles.specific_heat, b.particles.specific_heat);
     EXPECT_EQ(a.particles.initial_temperature, b.particles.initial_temperature);
+    EXPECT_EQ(a.particles.neighbour_skin, b.particles.neighbour_skin);
+    EXPECT_EQ(a.particles.size_distribution, b.particles.size_distribution);
+    EXPECT_EQ(a.particles.diameter_std, b.particles.diameter_std);
+    EXPECT_EQ(a.particles.diameter_gsd, b.particles.diameter_gsd);
+    EXPECT_EQ(a.particles.diameter_min, b.particles.diameter_min);
+    EXPECT_EQ(a.particles.diameter_max, b.particles.diameter_max);
+    EXPECT_EQ(a.particles.diameters, b.particles.diameters);
+    EXPECT_EQ(a.particles.fractions, b.particles.fractions);
+    EXPECT_EQ(a.particles.fraction_basis, b.particles.fraction_basis);
+    EXPECT_EQ(a.particles.diameter_file, b.particles.diameter_file);
     EXPECT_EQ(a.gas.enabled, b.gas.enabled);
     EXPECT_EQ(a.gas.density, b.gas.density);
     EXPECT_EQ(a.gas.viscosity, b.gas.viscosity);
@@ -329,6 +339,14 @@ TEST(ResolvedCase, RoundTripsEachDistributor) {
     expect_round_trip(parse("[distributor]\ntype = \"perforated\"\nholes = 7\nhole_width = 0.002\n"));
     expect_round_trip(
         parse("[grid]\nnx = 4\n[distributor]\ntype = \"profile\"\nprofile = [0.1, 0.2, 0.3, 0]\n"));
+}
+
+TEST(ResolvedCase, RoundTripsEachSizeDistribution) {
+    expect_round_trip(parse("[particles]\nsize_distribution = \"lognormal\"\ndiameter_gsd = 1.4\n"
+                            "diameter_min = 0.5e-3\ndiameter_max = 2e-3\nfraction_basis = \"mass\"\n"));
+    expect_round_trip(parse("[particles]\nsize_distribution = \"discrete\"\ndiameters = [0.8e-3, 1.2e-3]\n"
+                            "fractions = [0.25, 0.75]\n"));
+    expect_round_trip(parse("[particles]\nsize_distribution = \"normal\"\ndiameter_std = 1e-4\n"));
 }
 
 TEST(ResolvedCase, WritesEverySectionAndUnsetOptionalsAsComments) {

@@ -12,7 +12,7 @@ namespace hotbed {
 struct BedSpec {
     double width = 0.154;    // m (x), Table 1
     double height = 0.3825;  // m (y), Table 1, 14,000 particles
-    double depth = 0.0;      // m, slab depth; 0 = one particle diameter (assumption 3)
+    double depth = 0.0;      // m, slab depth; 0 = one (the largest) particle diameter (assumption 3)
 };
 
 struct ParticleSpec {
@@ -26,7 +26,19 @@ struct ParticleSpec {
     double wall_friction = 0.3;          // mu against walls
     double specific_heat = 1.67e3;       // c_p,p, J/kg/K
     double initial_temperature = 343.0;  // T_p,0, K
-    double neighbour_skin = 0.25;        // Verlet skin of the neighbour list, in particle diameters
+    double neighbour_skin = 0.25;        // Verlet skin of the neighbour list, in largest particle diameters
+    // Each particle its own size (dem/size_distribution.hpp): "mono" (all `diameter`), "normal" (`diameter`
+    // the mean, `diameter_std`), "lognormal" (`diameter` the median, `diameter_gsd`), "discrete"
+    // (`diameters`, `fractions`) or "file" (`diameter_file`, a CSV of diameters in m).
+    std::string size_distribution = "mono";
+    double diameter_std = 0.0;              // m, normal: standard deviation
+    double diameter_gsd = 1.0;              // lognormal: geometric standard deviation (>= 1)
+    std::optional<double> diameter_min{};   // m, truncates normal and lognormal
+    std::optional<double> diameter_max{};   // m, truncates normal and lognormal
+    std::vector<double> diameters{};        // m, discrete: the sizes
+    std::vector<double> fractions{};        // discrete: the share of each size (sum 1)
+    std::string fraction_basis = "number";  // "number" or "mass": what the fractions / the pdf count
+    std::string diameter_file{};            // file: CSV of diameters (m), relative to the case file
 };
 
 struct GasSpec {
@@ -75,8 +87,8 @@ struct ReactionSpec {
 
 struct InitialSpec {
     double settle_time = 0.0;     // s of gas-free DEM settling before t = 0
-    double lattice_spacing = 1.1;  // placement lattice pitch, in particle diameters (>= 1)
-    double jitter = 0.04;          // random offset of each lattice site, in particle diameters
+    double lattice_spacing = 1.1;  // placement lattice pitch, in largest particle diameters (>= 1)
+    double jitter = 0.04;          // random offset of each lattice site, in largest particle diameters
 };
 
 struct TimeSpec {

@@ -8,24 +8,32 @@
 #include "hotbed/core/error.hpp"
 #include "hotbed/dem/contact_model.hpp"
 #include "hotbed/dem/packing.hpp"
+#include "hotbed/dem/size_distribution.hpp"
 
 namespace hotbed {
 
 std::vector<std::string> check_case_physics(const Case& c) {
     std::vector<std::string> warnings;
-    const double d = c.particles.diameter;
-    if (d <= 0) throw Error(fmt::format("{}: particles.diameter must be > 0 m (got {})", c.source, d));
+    for (const std::string& key : unused_size_keys(c.particles))
+        warnings.push_back(fmt::format("{} is set but particles.size_distribution = \"{}\" does not use it (ignored)",
+                                       key, c.particles.size_distribution));
+    if (c.particles.diameter <= 0)
+        throw Error(fmt::format("{}: particles.diameter must be > 0 m (got {})", c.source, c.particles.diameter));
+    // Lengths against the largest particle, the time step and the contact against the smallest.
+    const double d = largest_diameter(c), d_min = smallest_diameter(c);
+    const std::string sizes = c.particles.size_distribution == "mono" ? "a particle" : "the largest particle";
     if (c.bed.width <= d || c.bed.height <= d)
-        throw Error(fmt::format("{}: the bed ({} x {} m) must be larger than a particle ({} m)", c.source,
-                                c.bed.width, c.bed.height, d));
+        throw Error(fmt::format("{}: the bed ({} x {} m) must be larger than {} ({} m)", c.source, c.bed.width,
+                                c.bed.height, sizes, d));
     fit_lattice(c);  // throws if the particles do not fit
 
     const double dt = time_step(c);
-    const double m = particle_mass(c);
+    const double m = smallest_particle_mass(c);
     if (!(m > 0) || !std::isfinite(m))  // d^3 rho under- or overflows: no time step, NaN steps per contact
         throw Error(fmt::format("{}: particles of {} m at {} kg/m^3 have no usable mass ({} kg); check "
                                 "particles.diameter and particles.density",
-                                c.source, d, c.particles.density, m));
+                                c.source, d_min, c.particles.density, m));
+    // The shortest contact: two of the smallest particles, m_eff = m_min / 2.
     const double t_pair = contact_duration(c.particles.restitution, 0.5 * m, c.particles.spring_constant);
     const double per_contact = t_pair / dt;
     if (!(per_contact >= 2.0))  // NaN (inf / inf) is refused too
@@ -42,8 +50,8 @@ std::vector<std::string> check_case_physics(const Case& c) {
         const double dx = c.bed.width / c.grid.nx, dy = c.bed.height / c.grid.ny;
         if (dx < d || dy < d)
             throw Error(fmt::format("{}: a grid cell ({:.4g} x {:.4g} m from grid.nx = {}, grid.ny = {}) is smaller "
-                                    "than a particle ({} m); the voidage needs cells of at least one diameter",
-                                    c.source, dx, dy, c.grid.nx, c.grid.ny, d));
+                                    "than {} ({} m); the voidage needs cells of at least one diameter",
+                                    c.source, dx, dy, c.grid.nx, c.grid.ny, sizes, d));
     }
     if (c.time.end < dt)
         throw Error(fmt::format("{}: time.end = {} s is shorter than one time step ({:.4g} s)", c.source, c.time.end, dt));

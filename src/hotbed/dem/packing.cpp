@@ -5,13 +5,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
+#include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/dem/size_distribution.hpp"
 
 namespace hotbed {
 
-LatticeFit fit_lattice(const Case& c) {
-    const double d = c.particles.diameter;
+namespace {
+
+// The lattice for particles of up to d_max: pitch initial.lattice_spacing d_max, the outer columns one radius
+// from the walls.
+LatticeFit fit_lattice_for(const Case& c, double d) {
     const double pitch = c.initial.lattice_spacing * d;
     LatticeFit f;
     // In doubles first: a tiny particle in a wide bed must not overflow the int (the count of particles is
@@ -28,25 +34,35 @@ LatticeFit fit_lattice(const Case& c) {
     f.fill_height = d + (f.rows - 1) * f.pitch_y;
     if (f.fill_height > c.bed.height)
         throw Error(fmt::format(
-            "{}: {} particles of {} m do not fit the bed: {} rows of {} at a pitch of {} m reach {:.4g} m, "
+            "{}: {} particles of {}{} m do not fit the bed: {} rows of {} at a pitch of {} m reach {:.4g} m, "
             "above the bed height {} m (make the bed taller, or lower initial.lattice_spacing)",
-            c.source, c.particles.count, d, f.rows, f.columns, pitch, f.fill_height, c.bed.height));
+            c.source, c.particles.count, c.particles.size_distribution == "mono" ? "" : "up to ", d, f.rows,
+            f.columns, pitch, f.fill_height, c.bed.height));
     return f;
 }
 
+double largest_of(const std::vector<double>& d) { return *std::max_element(d.begin(), d.end()); }
+
+}  // namespace
+
+LatticeFit fit_lattice(const Case& c) { return fit_lattice_for(c, largest_diameter(c)); }
+
 void place_particles(const Case& c, Random& rng, Particles& p) {
-    const LatticeFit f = fit_lattice(c);
-    const double d = c.particles.diameter, r = 0.5 * d;
-    // Jitter only where neighbours leave room: the gap between lattice sites is pitch - d.
+    const std::vector<double> diameters = particle_diameters(c);
+    const double d = diameters.empty() ? c.particles.diameter : largest_of(diameters), r = 0.5 * d;
+    const LatticeFit f = fit_lattice_for(c, d);
+    // Jitter only where neighbours leave room: the gap between lattice sites is pitch - d_max, so no two
+    // particles overlap whatever their sizes.
     const double jitter = std::min(c.initial.jitter * d, 0.49 * std::max(0.0, std::min(f.pitch_x, f.pitch_y) - d));
     p.resize(std::size_t(c.particles.count));
-    p.set_spheres(r, c.particles.density);
     for (int n = 0; n < c.particles.count; ++n) {
+        const double ri = 0.5 * diameters[std::size_t(n)];
+        p.set_sphere(std::size_t(n), ri, c.particles.density);
         const int row = n / f.columns, col = n % f.columns;
         const double x = r + col * f.pitch_x;
         const double y = r + row * f.pitch_y;
-        p.x[n] = std::clamp(x + rng.uniform(-jitter, jitter), r, c.bed.width - r);
-        p.y[n] = std::max(r, y + rng.uniform(-jitter, jitter));
+        p.x[n] = std::clamp(x + rng.uniform(-jitter, jitter), ri, c.bed.width - ri);
+        p.y[n] = std::max(ri, y + rng.uniform(-jitter, jitter));
         p.temperature[n] = c.particles.initial_temperature;
     }
 }

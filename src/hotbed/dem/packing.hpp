@@ -33,10 +33,12 @@ struct LatticeFit {
     double pitch_x = 0, pitch_y = 0;  // m
     double fill_height = 0;           // m, top of the highest row
 };
-// How the case's particles sit on the placement lattice; throws hotbed::Error if they do not fit the bed.
+// How the case's particles sit on the placement lattice (pitch initial.lattice_spacing x the largest
+// diameter); throws hotbed::Error if they do not fit the bed.
 LatticeFit fit_lattice(const Case& c);
 
-// Places c.particles.count particles (positions, zero velocity, initial temperature) on the lattice.
+// Places c.particles.count particles (sizes from particle_diameters(c), in its order; positions, zero
+// velocity, initial temperature) on the lattice. `rng` gives the jitter only, two numbers per particle.
 void place_particles(const Case& c, Random& rng, Particles& p);
 
 }  // namespace hotbed

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/dem/size_distribution.hpp"
 
 namespace hotbed {
 namespace {
@@ -166,6 +167,10 @@ constexpr Param with_default_doc(Param p, std::string_view default_doc) {
 
 constexpr std::array<std::string_view, 4> distributor_types{"none", "porous", "perforated", "profile"};
 constexpr std::array<std::string_view, 2> drag_laws{"gidaspow", "paper"};
+constexpr std::array<std::string_view, 5> size_distributions{"mono", "normal", "lognormal", "discrete", "file"};
+constexpr std::array<std::string_view, 2> fraction_bases{"number", "mass"};
+
+bool diameter_file_is_unset(const Case& c) { return c.particles.diameter_file.empty(); }
 
 // superficial_velocity (m/s) is in force only when superficial_velocity_umf is unset.
 constexpr bool velocity_is_unset(const Case& c) {
@@ -180,10 +185,37 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(bed, width), above(0), "m", "inner width of the bed (x), Table 1"),
     real(HOTBED_FIELD(bed, height), above(0), "m", "height of the column (y), Table 1"),
     real(HOTBED_FIELD(bed, depth), at_least(0), "m",
-        "slab depth (z); 0 = one particle diameter (assumption 3)"),
+        "slab depth (z); 0 = one particle diameter, the largest for mixed sizes (assumption 3)"),
 
     integer(HOTBED_FIELD(particles, count), at_least(1), "", "number of particles n_t, Table 1"),
-    real(HOTBED_FIELD(particles, diameter), above(0), "m", "particle diameter d_p (all equal spheres)"),
+    real(HOTBED_FIELD(particles, diameter), above(0), "m",
+        "particle diameter d_p: of every particle (mono), the mean (normal), the median (lognormal)"),
+    choice(HOTBED_FIELD(particles, size_distribution), size_distributions,
+        "each particle its own size: all `diameter` (mono), normal, lognormal, discrete, or from a file"),
+    with_rule(real(HOTBED_FIELD(particles, diameter_std), at_least(0), "m",
+        "normal: standard deviation of the diameter"),
+        "without diameter_min, diameter - 4 diameter_std must be > 0"),
+    real(HOTBED_FIELD(particles, diameter_gsd), at_least(1), "",
+        "lognormal: geometric standard deviation of the diameter"),
+    with_rule(optional_real(HOTBED_FIELD(particles, diameter_min), above(0), "m",
+        "normal, lognormal: no smaller diameters (truncation)",
+        "normal: mean - 4 std; lognormal: number median / gsd^6"),
+        "< diameter_max; the window must hold at least 1e-6 of the distribution"),
+    with_rule(optional_real(HOTBED_FIELD(particles, diameter_max), above(0), "m",
+        "normal, lognormal: no larger diameters (truncation)",
+        "normal: mean + 4 std; lognormal: mass median x gsd^6"),
+        "> diameter_min"),
+    with_rule(real_list(HOTBED_FIELD(particles, diameters), above(0), "m", "discrete: the diameters"),
+        "discrete: at least one, as many as fractions"),
+    with_rule(real_list(HOTBED_FIELD(particles, fractions), at_least(0), "",
+        "discrete: the share of each diameter (by fraction_basis)"),
+        "sum to 1 (within 1e-9)"),
+    choice(HOTBED_FIELD(particles, fraction_basis), fraction_bases,
+        "what the fractions or the distribution count: by number of particles or by mass"),
+    with_unset(text(HOTBED_FIELD(particles, diameter_file),
+        "file: CSV of diameters in m (commas, blanks or lines; `#` comments; no header), relative to the case "
+        "file; exactly `count` values by number are used in order, otherwise drawn with replacement"),
+        diameter_file_is_unset, "no file"),
     real(HOTBED_FIELD(particles, density), above(0), "kg/m^3", "particle density rho_p, Table 2"),
     real(HOTBED_FIELD(particles, restitution), zero_to_one_open_closed(), "",
         "coefficient of restitution e, particle-particle"),
@@ -257,11 +289,13 @@ constexpr auto param_table = std::to_array<Param>({
         "softening temperature, for hot-spot reports (PP 430 K; HDPE 400 K)"),
 
     real(HOTBED_FIELD(initial, settle_time), at_least(0), "s", "gas-free DEM settling before t = 0"),
-    real(HOTBED_FIELD(particles, neighbour_skin), above(0), "d_p",
-        "Verlet skin: the neighbour list keeps pairs closer than d_p (1 + skin) and is rebuilt when a particle "
-        "has moved half of it"),
-    real(HOTBED_FIELD(initial, lattice_spacing), at_least(1), "d_p", "placement lattice pitch"),
-    with_rule(real(HOTBED_FIELD(initial, jitter), at_least(0), "d_p", "random offset of each lattice site"),
+    real(HOTBED_FIELD(particles, neighbour_skin), above(0), "d_max",
+        "Verlet skin, in largest particle diameters: the neighbour list keeps pairs closer than their contact "
+        "distance plus the skin and is rebuilt when a particle has moved half of it"),
+    real(HOTBED_FIELD(initial, lattice_spacing), at_least(1), "d_max",
+        "placement lattice pitch, in largest particle diameters"),
+    with_rule(real(HOTBED_FIELD(initial, jitter), at_least(0), "d_max",
+        "random offset of each lattice site, in largest particle diameters"),
         "<= (lattice_spacing - 1) / 2, so that neighbours cannot overlap"),
 
     optional_real(HOTBED_FIELD(time, step), above(0), "s", "particle time step dt",
@@ -312,7 +346,24 @@ struct SectionDoc {
 constexpr auto section_table = std::to_array<SectionDoc>({
     {"case", "the run", "Optional. Without `name` the case is named after its file's stem."},
     {"bed", "geometry of the 2-D bed", ""},
-    {"particles", "the particles (defaults: polypropylene, PP, Tables 1-2)", ""},
+    {"particles", "the particles (defaults: polypropylene, PP, Tables 1-2)",
+     "Each particle its own size (`src/hotbed/dem/size_distribution.hpp`), drawn for `random.seed`: "
+     "`size_distribution = \"mono\"` (every particle `diameter`), `\"normal\"` (`diameter` the mean, "
+     "`diameter_std`), `\"lognormal\"` (`diameter` the median, `diameter_gsd`), `\"discrete\"` (`diameters` "
+     "with `fractions`: exact counts by the largest remainder, in random order) or `\"file\"` "
+     "(`diameter_file`). `fraction_basis` says whether the fractions or the distribution count particles "
+     "(`\"number\"`) or mass (`\"mass\"`: the number density is the mass density / d^3; for the lognormal "
+     "the number median is the mass median x exp(-3 ln^2 gsd), Hatch-Choate).\n\n"
+     "`diameter_min` and `diameter_max` cut the normal and the lognormal; the normal is always cut at mean "
+     "+- 4 std (without `diameter_min` the lower cut must be > 0), the lognormal at 6 gsd below the number "
+     "median and above the mass median. A window holding less than 1e-6 of the distribution is refused.\n\n"
+     "A diameter file holds diameters in m separated by commas, blanks or line ends, `#` comments, no header; "
+     "a missing or empty file or one with a value that is not a number > 0 is refused naming its line. With "
+     "exactly `count` values (by number) they are used in the file's order, otherwise drawn with replacement "
+     "(by mass each value is an equal mass, drawn with number weight 1/d^3).\n\n"
+     "Keys of another distribution than the chosen one are named in a warning (validate, run). Lengths in "
+     "diameters (`neighbour_skin`, `initial.lattice_spacing`, `initial.jitter`, `bed.depth = 0`) count in the "
+     "largest diameter; the time step of Eq. (8) and the collision check follow the smallest particle."},
     {"gas", "the gas phase (defaults: propylene at 343 K and 3.1 MPa, Table 2)",
      "The ambient case of Fig. 3 is not in the paper's tables; propylene at 0.1013 MPa and 343 K as an ideal "
      "gas gives `density = 1.495`."},
@@ -724,6 +775,11 @@ class CaseReader {
         check_profile();
         check_initial();
         check_reaction();
+        check_sizes();
+        if (!c_.particles.diameter_file.empty()) {  // absolute, so that the resolved case reads it from anywhere
+            c_.particles.diameter_file =
+                std::filesystem::absolute(diameter_file_path(c_)).lexically_normal().string();
+        }
         return c_;
     }
 
@@ -938,7 +994,7 @@ class CaseReader {
         if (i.jitter > limit + 1e-12) {  // a rounding error of the difference is no overlap
             fail(where_given({"initial.jitter", "initial.lattice_spacing"}),
                  "initial.jitter must be <= (initial.lattice_spacing - 1) / 2 = " + human(limit) +
-                     " (d_p) so that neighbouring particles cannot overlap, got " + human(i.jitter));
+                     " (d_max) so that neighbouring particles cannot overlap, got " + human(i.jitter));
         }
     }
 
@@ -949,6 +1005,77 @@ class CaseReader {
              "reaction.design_outlet_temperature must be > gas.inlet_temperature = " +
                  human(c_.gas.inlet_temperature) + " (K) for Eq. (6) to give a catalyst mass, got " +
                  human(r.design_outlet_temperature) + "; or set reaction.catalyst_mass (kg)");
+    }
+
+    // An impossible size distribution (the per-key ranges refuse negative spreads).
+    void check_sizes() const {
+        const ParticleSpec& p = c_.particles;
+        const std::string& kind = p.size_distribution;
+        if (p.diameter_min && p.diameter_max && !(*p.diameter_min < *p.diameter_max)) {
+            fail(where_given({"particles.diameter_min", "particles.diameter_max"}),
+                 "particles.diameter_min = " + human(*p.diameter_min) + " (m) must be < particles.diameter_max = " +
+                     human(*p.diameter_max) + " (m)");
+        }
+        if (kind == "normal" || kind == "lognormal") check_window();
+        if (kind == "discrete") check_discrete();
+        if (kind == "file") check_diameter_file();
+    }
+
+    void check_window() const {
+        const ParticleSpec& p = c_.particles;
+        const bool normal = p.size_distribution == "normal";
+        const std::string spread = normal ? "particles.diameter_std" : "particles.diameter_gsd";
+        const double low = p.diameter - kNormalTail * p.diameter_std;
+        if (normal && !p.diameter_min && !(low > 0.0)) {
+            fail(where_given({spread, "particles.diameter", "particles.size_distribution"}),
+                 "particles.size_distribution = \"normal\" with particles.diameter = " + human(p.diameter) +
+                     " (m) and particles.diameter_std = " + human(p.diameter_std) +
+                     " (m) reaches diameters <= 0 (mean - 4 std = " + human(low) +
+                     " m): give particles.diameter_min (m) or a smaller diameter_std");
+        }
+        const double share = window_probability(p);
+        if (!(share >= kSmallestWindow)) {
+            const SizeWindow w = size_window(p);
+            fail(where_given({"particles.diameter_min", "particles.diameter_max", spread, "particles.diameter",
+                              "particles.size_distribution"}),
+                 "particles.diameter_min and particles.diameter_max leave the window [" + human(w.low) + ", " +
+                     human(w.high) + "] m, which holds " + human(share) + " of the " + p.size_distribution +
+                     " distribution (at least " + human(kSmallestWindow) + " needed)");
+        }
+    }
+
+    void check_discrete() const {
+        const ParticleSpec& p = c_.particles;
+        const std::string at = where_given({"particles.fractions", "particles.diameters", "particles.size_distribution"});
+        if (p.diameters.empty()) {
+            fail(at, "particles.size_distribution = \"discrete\" needs particles.diameters (m) and "
+                     "particles.fractions, one fraction per diameter");
+        }
+        if (p.fractions.size() != p.diameters.size()) {
+            fail(at, "particles.fractions must have one value per diameter of particles.diameters (" +
+                         std::to_string(p.diameters.size()) + "), got " + std::to_string(p.fractions.size()));
+        }
+        double sum = 0.0;
+        for (const double f : p.fractions) sum += f;
+        if (!(std::fabs(sum - 1.0) <= 1e-9)) {
+            std::array<char, 32> text{};
+            std::snprintf(text.data(), text.size(), "%.12g", sum);
+            fail(at, "particles.fractions must sum to 1 (within 1e-9), got " + std::string(text.data()));
+        }
+    }
+
+    void check_diameter_file() const {
+        const ParticleSpec& p = c_.particles;
+        if (p.diameter_file.empty()) {
+            fail(where_given({"particles.size_distribution"}),
+                 "particles.size_distribution = \"file\" needs particles.diameter_file (a CSV of diameters in m)");
+        }
+        try {
+            read_diameter_file(diameter_file_path(c_));
+        } catch (const Error& e) {
+            fail(where_given({"particles.diameter_file"}),
+                 "particles.diameter_file = " + toml_string(p.diameter_file) + ": " + e.what());
+        }
     }
 
     std::string source_name_;
