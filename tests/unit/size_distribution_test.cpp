@@ -19,6 +19,7 @@
 #include "hotbed/core/error.hpp"
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/io/case_file.hpp"
+#include "support/test_files.hpp"
 
 namespace {
 
@@ -80,8 +81,12 @@ Weighted mass_weighted(const std::vector<double>& d) {
     return r;
 }
 
-double standard_normal_pdf(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * hotbed::kPi); }
-double standard_normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+double standard_normal_pdf(double z) {
+    return std::exp(-0.5 * z * z) / std::sqrt(2.0 * hotbed::kPi);
+}
+double standard_normal_cdf(double z) {
+    return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
 
 TEST(SizeDistribution, MonoIsTheDiameterForEveryParticle) {
     Case c = sized("mono", 1234);
@@ -241,8 +246,9 @@ TEST(SizeDistribution, SameSeedSameSizesOtherSeedOthers) {
 class DiameterFile : public ::testing::Test {
   protected:
     void SetUp() override {
-        dir_ = std::filesystem::temp_directory_path() /
-               ("hotbed_sizes_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        dir_ =
+            std::filesystem::temp_directory_path() /
+            ("hotbed_sizes_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         std::filesystem::create_directories(dir_);
     }
     void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -270,21 +276,24 @@ TEST_F(DiameterFile, ReadsCommasLinesAndComments) {
 
 TEST_F(DiameterFile, ExactlyCountValuesAreUsedInOrder) {
     write("d.csv", "1.0e-3\n1.1e-3\n0.9e-3\n");
-    const Case c = hotbed::load_case(write("case.toml", "[particles]\ncount = 3\nsize_distribution = \"file\"\n"
-                                                        "diameter_file = \"d.csv\"\n"));
+    const Case c = hotbed::load_case(write("case.toml",
+                                           "[particles]\ncount = 3\nsize_distribution = \"file\"\n"
+                                           "diameter_file = \"d.csv\"\n"));
     EXPECT_TRUE(std::filesystem::path(c.particles.diameter_file).is_absolute());
     EXPECT_EQ(hotbed::particle_diameters(c), (std::vector<double>{1.0e-3, 1.1e-3, 0.9e-3}));
 }
 
 TEST_F(DiameterFile, OtherCountsDrawWithReplacementByNumberOrByMass) {
     write("d.csv", "1.0e-3, 2.0e-3\n");
-    Case c = hotbed::load_case(write("case.toml", "[particles]\ncount = 8000\nsize_distribution = \"file\"\n"
-                                                  "diameter_file = \"d.csv\"\n"));
+    Case c = hotbed::load_case(write("case.toml",
+                                     "[particles]\ncount = 8000\nsize_distribution = \"file\"\n"
+                                     "diameter_file = \"d.csv\"\n"));
     std::vector<double> d = hotbed::particle_diameters(c);
     // By number each value is equally likely: binomial(8000, 1/2), sd 44.7.
     EXPECT_NEAR(double(std::count(d.begin(), d.end(), 1.0e-3)), 4000.0, kSigmas * 44.7);
     EXPECT_EQ(std::count(d.begin(), d.end(), 1.0e-3) + std::count(d.begin(), d.end(), 2.0e-3), 8000);
-    // By mass each value carries the same mass: number weights 1 : 1/8, p = 8/9, sd = sqrt(8000 p (1-p)) = 28.1.
+    // By mass each value carries the same mass: number weights 1 : 1/8, p = 8/9, sd = sqrt(8000 p (1-p))
+    // = 28.1.
     c.particles.fraction_basis = "mass";
     d = hotbed::particle_diameters(c);
     EXPECT_NEAR(double(std::count(d.begin(), d.end(), 1.0e-3)), 8000.0 * 8.0 / 9.0, kSigmas * 28.1);
@@ -312,8 +321,9 @@ TEST_F(DiameterFile, MissingEmptyOrNonNumbersAreRefusedNamingFileLineAndKey) {
         << negative;
 
     const std::string none = case_error(head);
-    EXPECT_NE(none.find("case.toml:2:1: particles.size_distribution = \"file\" needs particles.diameter_file"),
-              std::string::npos)
+    EXPECT_NE(
+        none.find("case.toml:2:1: particles.size_distribution = \"file\" needs particles.diameter_file"),
+        std::string::npos)
         << none;
 }
 
@@ -336,11 +346,13 @@ TEST(SizeKeys, ImpossibleDistributionsAreRefusedNamingFileLineAndKey) {
                           "diameter_max = 0.8e-3\n"),
               "cases/test.toml:4:1: particles.diameter_min = 0.0012 (m) must be < particles.diameter_max = "
               "0.0008 (m)");
-    EXPECT_EQ(parse_error("size_distribution = \"discrete\"\ndiameters = [0.8e-3, 1.2e-3]\nfractions = [0.5, 0.4]\n"),
+    EXPECT_EQ(parse_error(
+                  "size_distribution = \"discrete\"\ndiameters = [0.8e-3, 1.2e-3]\nfractions = [0.5, 0.4]\n"),
               "cases/test.toml:4:1: particles.fractions must sum to 1 (within 1e-9), got 0.9");
-    EXPECT_EQ(parse_error("size_distribution = \"discrete\"\ndiameters = [0.8e-3, 1.2e-3]\nfractions = [1.0]\n"),
-              "cases/test.toml:4:1: particles.fractions must have one value per diameter of particles.diameters "
-              "(2), got 1");
+    EXPECT_EQ(
+        parse_error("size_distribution = \"discrete\"\ndiameters = [0.8e-3, 1.2e-3]\nfractions = [1.0]\n"),
+        "cases/test.toml:4:1: particles.fractions must have one value per diameter of particles.diameters "
+        "(2), got 1");
     const std::string no_sizes = parse_error("size_distribution = \"discrete\"\n");
     EXPECT_NE(no_sizes.find("cases/test.toml:2:1: particles.size_distribution = \"discrete\" needs "
                             "particles.diameters"),
@@ -357,30 +369,37 @@ TEST(SizeKeys, ImpossibleDistributionsAreRefusedNamingFileLineAndKey) {
 
 TEST(SizeKeys, NormalReachingNonPositiveDiametersNeedsAMinimum) {
     const std::string wide = parse_error("size_distribution = \"normal\"\ndiameter_std = 3e-4\n");
-    EXPECT_NE(wide.find("cases/test.toml:3:1: particles.size_distribution = \"normal\" with particles.diameter = "
-                        "0.001 (m) and particles.diameter_std = 0.0003 (m) reaches diameters <= 0"),
-              std::string::npos)
+    EXPECT_NE(
+        wide.find("cases/test.toml:3:1: particles.size_distribution = \"normal\" with particles.diameter = "
+                  "0.001 (m) and particles.diameter_std = 0.0003 (m) reaches diameters <= 0"),
+        std::string::npos)
         << wide;
-    EXPECT_EQ(parse_error("size_distribution = \"normal\"\ndiameter_std = 3e-4\ndiameter_min = 0.2e-3\n"), "");
-    EXPECT_EQ(parse_error("size_distribution = \"normal\"\ndiameter_std = 2.4e-4\n"), "");  // 1 - 4 x 0.24 > 0
+    EXPECT_EQ(parse_error("size_distribution = \"normal\"\ndiameter_std = 3e-4\ndiameter_min = 0.2e-3\n"),
+              "");
+    EXPECT_EQ(parse_error("size_distribution = \"normal\"\ndiameter_std = 2.4e-4\n"),
+              "");  // 1 - 4 x 0.24 > 0
 }
 
 TEST(SizeKeys, AWindowOfNegligibleProbabilityIsRefused) {
     // [3.996, 4] std above the mean (the implicit cut at 4 std) holds 5.4e-7 of the normal.
-    const std::string far = parse_error("size_distribution = \"normal\"\ndiameter_std = 1e-4\n"
-                                        "diameter_min = 1.3996e-3\n");
-    EXPECT_NE(far.find("cases/test.toml:4:1: particles.diameter_min and particles.diameter_max leave the window"),
-              std::string::npos)
+    const std::string far = parse_error(
+        "size_distribution = \"normal\"\ndiameter_std = 1e-4\n"
+        "diameter_min = 1.3996e-3\n");
+    EXPECT_NE(
+        far.find("cases/test.toml:4:1: particles.diameter_min and particles.diameter_max leave the window"),
+        std::string::npos)
         << far;
     // [3.5, 4] std holds 2.0096e-4: accepted, drawn inside the window, with the mean of that slice.
-    Case c = hotbed::parse_case_string("[particles]\ncount = 4000\nsize_distribution = \"normal\"\n"
-                                       "diameter_std = 1e-4\ndiameter_min = 1.35e-3\n",
-                                       "cases/test.toml");
+    Case c = hotbed::parse_case_string(
+        "[particles]\ncount = 4000\nsize_distribution = \"normal\"\n"
+        "diameter_std = 1e-4\ndiameter_min = 1.35e-3\n",
+        "cases/test.toml");
     EXPECT_NEAR(hotbed::window_probability(c.particles), 2.00958e-4, 0.00001e-4);
     const std::vector<double> d = hotbed::particle_diameters(c);
     EXPECT_GE(*std::min_element(d.begin(), d.end()), 1.35e-3);
     EXPECT_LE(*std::max_element(d.begin(), d.end()), 1.4e-3);
-    const double slice_mean = 1.0e-3 + 1.0e-4 * (standard_normal_pdf(3.5) - standard_normal_pdf(4.0)) / 2.00958e-4;
+    const double slice_mean =
+        1.0e-3 + 1.0e-4 * (standard_normal_pdf(3.5) - standard_normal_pdf(4.0)) / 2.00958e-4;
     EXPECT_NEAR(mean_of(d), slice_mean, kSigmas * std_of(d) / std::sqrt(4000.0));
 }
 
@@ -451,7 +470,8 @@ TEST(SizeChecks, ParticlesLargerThanAGasCellAreRefused) {
         hotbed::check_case_physics(c);
         ADD_FAILURE() << "accepted";
     } catch (const hotbed::Error& e) {
-        EXPECT_NE(std::string(e.what()).find("is smaller than the largest particle (0.004 m)"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("is smaller than the largest particle (0.004 m)"),
+                  std::string::npos)
             << e.what();
     }
 }
@@ -518,6 +538,22 @@ TEST(SizePlacement, MonoBedSitsOnTheLatticeOfEqualSpheres) {
         EXPECT_EQ(p.radius[n], r);
     }
     EXPECT_EQ(rng.state(), jitter.state());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SizeValidate, PrintsTheSizesOfTheBidisperseCase) {
+    const hotbed::test::CommandResult r =
+        hotbed::test::run_hotbed("validate " + std::string(HOTBED_SOURCE_DIR) + "/cases/pp_bidisperse.toml");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find(
+                  "sizes              discrete by number: 12500 particles, d_min 0.0008 m, d_max 0.0012 m, "
+                  "number mean 0.001 m, Sauter mean 0.0010769 m; bed mass 0.0048894 kg"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("slab depth 0.0012 m"), std::string::npos) << r.output;
 }
 
 }  // namespace

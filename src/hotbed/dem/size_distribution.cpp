@@ -70,13 +70,15 @@ std::vector<double> draw_continuous(const ParticleSpec& p, int n, Random& rng) {
     }
     const double total = cumulative.back();
     if (!(total > 0.0) || !std::isfinite(total))
-        throw Error(fmt::format("particles.size_distribution = \"{}\": no particle sizes in the window [{}, {}] m",
-                                p.size_distribution, w.low, w.high));
+        throw Error(
+            fmt::format("particles.size_distribution = \"{}\": no particle sizes in the window [{}, {}] m",
+                        p.size_distribution, w.low, w.high));
     std::vector<double> d(static_cast<std::size_t>(n));
     for (double& di : d) {
         const double t = rng.uniform() * total;
         const auto above = std::upper_bound(cumulative.begin(), cumulative.end(), t);
-        const std::ptrdiff_t i = std::clamp<std::ptrdiff_t>(above - cumulative.begin() - 1, 0, kTableIntervals - 1);
+        const std::ptrdiff_t i =
+            std::clamp<std::ptrdiff_t>(above - cumulative.begin() - 1, 0, kTableIntervals - 1);
         const double width = cumulative[i + 1] - cumulative[i];
         const double x = k.x_low + (double(i) + (width > 0.0 ? (t - cumulative[i]) / width : 0.5)) * h;
         di = std::clamp(k.log_space ? std::exp(x) : x, w.low, w.high);
@@ -229,9 +231,11 @@ std::vector<double> read_diameter_file(const std::string& path) {
             double x = 0.0;
             const auto [rest, ec] = std::from_chars(token.data(), token.data() + token.size(), x);
             if (ec != std::errc{} || rest != token.data() + token.size())
-                fail_file(path, number, fmt::format("\"{}\" is not a number (the file holds diameters in m)", token));
+                fail_file(path, number,
+                          fmt::format("\"{}\" is not a number (the file holds diameters in m)", token));
             if (!std::isfinite(x) || !(x > 0.0))
-                fail_file(path, number, fmt::format("a diameter must be a finite number > 0 (m), got {}", token));
+                fail_file(path, number,
+                          fmt::format("a diameter must be a finite number > 0 (m), got {}", token));
             values.push_back(x);
             at = end;
         }
@@ -254,7 +258,8 @@ std::vector<double> particle_diameters(const Case& c) {
     Random rng(c.random.seed ^ kSizeStream);
     if (p.size_distribution == "discrete") return draw_discrete(p, n, rng);
     if (p.size_distribution == "file") return draw_from_file(c, rng);
-    if (p.size_distribution == "normal" || p.size_distribution == "lognormal") return draw_continuous(p, n, rng);
+    if (p.size_distribution == "normal" || p.size_distribution == "lognormal")
+        return draw_continuous(p, n, rng);
     throw Error(fmt::format("{}: unknown particles.size_distribution \"{}\"", c.source, p.size_distribution));
 }
 

@@ -7,9 +7,9 @@
 //   normal     mean `diameter`, standard deviation `diameter_std`;
 //   lognormal  median `diameter`, geometric standard deviation `diameter_gsd`;
 //   discrete   `diameters` with `fractions` (exact counts by the largest-remainder method, shuffled);
-//   file       the diameters of `diameter_file` (see read_diameter_file): exactly `count` values by number are
-//              used in the file's order; otherwise drawn with replacement, each value equally likely by number
-//              (by mass: each value carries an equal mass, so its number weight is 1/d^3).
+//   file       the diameters of `diameter_file` (see read_diameter_file): exactly `count` values by
+//              number are used in the file's order; otherwise drawn with replacement, each value equally
+//              likely by number (by mass: each value carries an equal mass, so its number weight 1/d^3).
 // Normal and lognormal are cut at `diameter_min` / `diameter_max` and always at kNormalTail standard
 // deviations around the mean (normal; the lower cut must stay > 0) or kLognormalTail geometric standard
 // deviations below the number median and above the mass median (lognormal). By mass, the number density is
