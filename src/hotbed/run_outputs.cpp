@@ -1,5 +1,7 @@
 #include "hotbed/run_outputs.hpp"
 
+#include "hotbed/core/derived.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -28,7 +30,7 @@ TimeWindow averaging(const Case& c) { return TimeWindow{c.output.average_start, 
 StaggeredGrid grid_or_default(const Simulation& sim) {
     if (sim.has_gas()) return sim.grid();
     const Case& c = sim.config();
-    return StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, c.particles.diameter);
+    return StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, slab_depth(c));
 }
 }  // namespace
 
@@ -93,17 +95,25 @@ void RunOutputs::snapshot(const Simulation& sim) {
     const int k = snapshot_index_++;
     const double t = sim.time();
     const std::string title = fmt::format("{}  t = {:.2f} s", c.name, t);
-    const double r = 0.5 * c.particles.diameter;
     if (c.output.vtk) {
         VtpParticles vp;
         vp.x = p.x;
         vp.y = p.y;
-        vp.z = 0.5 * c.particles.diameter;
-        vp.uniform_radius = r;
-        vp.scalars = {{"temperature", p.temperature}, {"omega", p.omega}, {"catalyst_mass", p.catalyst_mass},
-                      {"polymer_mass", p.polymer_mass}};
-        vp.vectors = {{"velocity", p.vx, p.vy}};
-        vp.integers = {{"id", std::span<const std::int32_t>(p.id)}, {"tracer", std::span<const std::uint8_t>(tracer_now_)}};
+        if (p.dimension == 3)
+            vp.z_values = p.z;
+        else
+            vp.z = 0.5 * slab_depth(c);
+        vp.radius = p.radius;
+        // every exported field of the particle table (particles.hpp), then the observers' tracer flags
+        for (const ParticleField& f : particle_fields()) {
+            if (!f.exported || (f.slab_only && p.dimension != 3)) continue;
+            if (const std::vector<double>* values = real_field(f, p))
+                vp.scalars.push_back({std::string(f.name), *values});
+            else if (f.name == "id")
+                vp.integers.push_back({"id", std::span<const std::int32_t>(p.id)});
+        }
+        vp.integers.push_back({"tracer", std::span<const std::uint8_t>(tracer_now_)});
+        vp.vectors = {{"velocity", p.vx, p.vy, p.dimension == 3 ? std::span<const double>(p.vz) : std::span<const double>()}};
         const std::string name = fmt::format("particles_{:05}.vtp", k);
         write_particles_vtp(dir_ / "snapshots" / name, vp);
         pvd_particles_.add(t, "snapshots/" + name);
@@ -132,7 +142,7 @@ void RunOutputs::snapshot(const Simulation& sim) {
         o.bed_height = c.bed.height;
         o.title = title + "  particle temperature (K)";
         o.value_label = "particle temperature (K)";
-        const std::vector<double> radius{r};
+        const std::span<const double> radius = p.radius;
         if (sim.has_energy()) {
             render_particles_png(dir_ / "pictures" / fmt::format("particles_T_{:05}.png", k), o, p.x, p.y, radius,
                                  p.temperature);

@@ -51,8 +51,9 @@ ContactModel contact_model_for(const Case& c) {
 namespace {
 Box box_for(const Case& c) { return Box{c.bed.width, c.bed.height}; }
 
-// Verlet skin: the list is rebuilt when a particle has moved half of it.
-double skin_for(const Case& c) { return c.particles.neighbour_skin * c.particles.diameter; }
+// Verlet skin (particles.neighbour_skin counts in largest diameters): the list is rebuilt when a particle
+// has moved half of it.
+double skin_for(const Case& c) { return c.particles.neighbour_skin * largest_diameter(c); }
 
 Particles placed(const Case& c) {
     Random rng(c.random.seed);
@@ -397,10 +398,9 @@ void Simulation::run_until(double t_end) {
 double bed_surface_height(const Particles& p, double width, double diameter) {
     const int columns = std::max(1, int(width / (5.0 * diameter)));
     std::vector<double> top(columns, 0.0);
-    const double r = 0.5 * diameter;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const int c = std::clamp(int(p.x[i] / width * columns), 0, columns - 1);
-        top[c] = std::max(top[c], p.y[i] + r);
+        top[c] = std::max(top[c], p.y[i] + p.radius[i]);
     }
     std::nth_element(top.begin(), top.begin() + columns / 2, top.end());
     return top[columns / 2];
@@ -415,7 +415,7 @@ double kinetic_energy(const Particles& p) {
 
 BedObservations Simulation::observe() const {
     BedObservations o;
-    o.bed_height = bed_surface_height(particles_, case_.bed.width, case_.particles.diameter);
+    o.bed_height = bed_surface_height(particles_, case_.bed.width, 2.0 * particles_.max_radius());
     o.kinetic_energy = kinetic_energy(particles_);
     o.max_overlap_ratio = dem_.stats().max_overlap_ratio;
     if (gas_on_) {
@@ -459,9 +459,9 @@ BedObservations Simulation::observe() const {
 
 std::string Simulation::health_problem(double max_overlap_ratio) const {
     const Particles& p = particles_;
-    const double r = 0.5 * case_.particles.diameter;
     const double w = case_.bed.width, h = case_.bed.height;
     for (std::size_t i = 0; i < p.size(); ++i) {
+        const double r = p.radius[i];
         const double vals[] = {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.temperature[i]};
         for (double v : vals)
             if (!std::isfinite(v))

@@ -165,8 +165,8 @@ private:
 // The case's contact model (dem/contact_model.hpp); throws hotbed::Error for a part without its coefficients.
 ContactModel contact_model_for(const Case& c);
 
-// The bed's free surface: the width is cut into columns five particle diameters wide; in each the top of
-// the highest particle is taken, and the bed height is the median of these, so that a few particles
+// The bed's free surface: the width is cut into columns five (largest) particle diameters wide; in each the
+// top of the highest particle is taken, and the bed height is the median of these, so that a few particles
 // thrown above the surface do not count.
 double bed_surface_height(const Particles& p, double width, double diameter);
 

@@ -29,6 +29,10 @@ struct Row {  // the table's rows without the variant's conversions spelt out
 
 using enum FieldTemperature;
 const Row kRows[] = {
+    // the first exported field is the VTK file's default scalar
+    {HOTBED_PARTICLE_FIELD(temperature), "K", warm, true, true},
+    {HOTBED_PARTICLE_FIELD(catalyst_mass), "kg", warm, true, true},
+    {HOTBED_PARTICLE_FIELD(polymer_mass), "kg", warm, true, true},
     {HOTBED_PARTICLE_FIELD(x), "m", hot, true, false},
     {HOTBED_PARTICLE_FIELD(y), "m", hot, true, false},
     {HOTBED_PARTICLE_FIELD(vx), "m/s", hot, true, false},
@@ -42,9 +46,6 @@ const Row kRows[] = {
     {HOTBED_PARTICLE_FIELD(inertia), "kg m^2", hot, true, false},
     {HOTBED_PARTICLE_FIELD(gas_fx), "N", hot, true, false},
     {HOTBED_PARTICLE_FIELD(gas_fy), "N", hot, true, false},
-    {HOTBED_PARTICLE_FIELD(temperature), "K", warm, true, true},
-    {HOTBED_PARTICLE_FIELD(catalyst_mass), "kg", warm, true, true},
-    {HOTBED_PARTICLE_FIELD(polymer_mass), "kg", warm, true, true},
     {HOTBED_WALL_SPRING(kWallLeft, "wall_spring_left"), "m", hot, true, false},
     {HOTBED_WALL_SPRING(kWallRight, "wall_spring_right"), "m", hot, true, false},
     {HOTBED_WALL_SPRING(kWallBottom, "wall_spring_bottom"), "m", hot, true, false},

@@ -81,7 +81,7 @@ class VtkDocument {
     }
     void vector(const NamedVectorField& f) {
         data_array<double>(f.name, 3, f.x.size(), [&](std::size_t i, int c) {
-            return c == 0 ? f.x[i] : c == 1 ? f.y[i] : 0.0;
+            return c == 0 ? f.x[i] : c == 1 ? f.y[i] : f.z.empty() ? 0.0 : f.z[i];
         });
     }
     void integer(const NamedIntField& f) {
@@ -129,9 +129,11 @@ std::string particles_vtp_string(const VtpParticles& p, VtkEncoding encoding) {
     check_size("particle", "y", p.y.size(), n);
     if (!p.radius.empty()) check_size("particle", "radius", p.radius.size(), n);
     for (const auto& f : p.scalars) check_size("particle", f.name, f.values.size(), n);
+    if (!p.z_values.empty()) check_size("particle", "z", p.z_values.size(), n);
     for (const auto& f : p.vectors) {
         check_size("particle", f.name, f.x.size(), n);
         check_size("particle", f.name, f.y.size(), n);
+        if (!f.z.empty()) check_size("particle", f.name, f.z.size(), n);
     }
     for (const auto& f : p.integers) check_size("particle", f.name, int_field_size(f), n);
 
@@ -151,7 +153,7 @@ std::string particles_vtp_string(const VtpParticles& p, VtkEncoding encoding) {
     for (const auto& f : p.integers) doc.integer(f);
     doc.xml("      </PointData>\n      <Points>\n");
     doc.data_array<double>("", 3, n, [&](std::size_t i, int c) {
-        return c == 0 ? p.x[i] : c == 1 ? p.y[i] : p.z;
+        return c == 0 ? p.x[i] : c == 1 ? p.y[i] : p.z_values.empty() ? p.z : p.z_values[i];
     });
     doc.xml("      </Points>\n      <Verts>\n");
     doc.data_array<std::int32_t>("connectivity", 1, n, [](std::size_t i, int) { return std::int32_t(i); });

@@ -28,10 +28,10 @@ struct NamedField {
     std::span<const double> values;
 };
 
-// A named 2-D vector field (written as 3 components, z = 0), e.g. velocity.
+// A named vector field (written as 3 components; z = 0 when its span is empty), e.g. velocity.
 struct NamedVectorField {
     std::string name;
-    std::span<const double> x, y;
+    std::span<const double> x, y, z = {};
 };
 
 // A named integer field (id as int32, tracer as uint8), written as Int32 / UInt8.
@@ -43,7 +43,8 @@ struct NamedIntField {
 // The particles of one snapshot. All spans must have size() == x.size().
 struct VtpParticles {
     std::span<const double> x, y;  // m
-    double z = 0.0;                // m, the same for all (0 or depth / 2)
+    double z = 0.0;                // m, the same for all (0 or depth / 2), when z_values is empty
+    std::span<const double> z_values;  // m, per particle (a 3-D slab)
     // Per-particle radius (m); when empty every particle gets `uniform_radius`. Written as "radius" and
     // "diameter" point fields.
     std::span<const double> radius;
