@@ -162,3 +162,58 @@ TEST(SlabDem, SlabIsTheSameOnOneAndTwoThreads) {
 
 }  // namespace
 }  // namespace hotbed::test
+
+#include "hotbed/simulation.hpp"
+
+namespace hotbed::test {
+namespace {
+
+// A bidisperse slab of the paper's PP material (0.8 and 1.2 mm, half each by number), five large diameters
+// deep, settled without gas from the placement lattice.
+Case bidisperse_slab(int count) {
+    Case c;
+    c.bed.dimension = 3;
+    c.bed.width = 0.02;
+    c.bed.height = 0.12;
+    c.bed.depth = 0.006;
+    c.particles.count = count;
+    c.particles.size_distribution = "discrete";
+    c.particles.diameters = {0.8e-3, 1.2e-3};
+    c.particles.fractions = {0.5, 0.5};
+    c.gas.enabled = false;
+    c.mixing.enabled = false;
+    c.initial.settle_time = 0.0;
+    return c;
+}
+
+TEST(SlabDem, PolydisperseSlabSettlesToARandomPacking) {
+    const Case c = bidisperse_slab(4000);
+    Simulation sim(c, 1);
+    sim.run_until(0.4);
+    const Particles& p = sim.particles();
+    double volume = 0.0, top = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        ASSERT_GE(p.x[i], 0.0);
+        ASSERT_LE(p.x[i], c.bed.width);
+        ASSERT_GE(p.z[i], 0.0);
+        ASSERT_LE(p.z[i], c.bed.depth);
+        ASSERT_GE(p.y[i], 0.0);
+        top = std::max(top, p.y[i]);
+    }
+    EXPECT_LT(sim.dem().stats().max_overlap_ratio, 0.01) << "overlap over the smaller diameter";
+    // bulk solid fraction: centres in a band away from the plate and the surface (as LIGGGHTS' phi_bulk)
+    const double surface = bed_surface_height(p, c.bed.width, 1.2e-3);
+    const double y0 = 6e-3, y1 = surface - 6e-3;
+    ASSERT_GT(y1 - y0, 0.01) << "a bed of 4,000 particles is ~2.5 cm deep";
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.y[i] > y0 && p.y[i] < y1) volume += p.mass[i] / c.particles.density;
+    const double solid_fraction = volume / (c.bed.width * c.bed.depth * (y1 - y0));
+    std::printf("[ report ] bidisperse slab: solid fraction %.4f, surface %.4f m, kinetic energy %.3g J\n",
+                solid_fraction, surface, kinetic_energy(p));
+    EXPECT_GT(solid_fraction, 0.55);
+    EXPECT_LT(solid_fraction, 0.62);
+    EXPECT_LT(kinetic_energy(p), 1e-9) << "at rest";
+}
+
+}  // namespace
+}  // namespace hotbed::test

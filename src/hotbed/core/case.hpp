@@ -13,6 +13,7 @@ struct BedSpec {
     double width = 0.154;    // m (x), Table 1
     double height = 0.3825;  // m (y), Table 1, 14,000 particles
     double depth = 0.0;      // m, slab depth; 0 = one (the largest) particle diameter (assumption 3)
+    int dimension = 2;       // 2: the paper's bed one particle thick (x-y motion); 3: a slab of bed.depth
 };
 
 struct ParticleSpec {
@@ -24,6 +25,8 @@ struct ParticleSpec {
     double spring_constant = 800.0;      // k, N/m (normal and tangential)
     double wall_restitution = 0.9;       // e against walls
     double wall_friction = 0.3;          // mu against walls
+    double front_back_restitution = 0.9; // e against the front and back walls of a 3-D slab
+    double front_back_friction = 0.0;    // mu against them (the paper's are frictionless, assumption 3)
     double specific_heat = 1.67e3;       // c_p,p, J/kg/K
     double initial_temperature = 343.0;  // T_p,0, K
     double neighbour_skin = 0.25;        // Verlet skin of the neighbour list, in largest particle diameters

@@ -39,6 +39,15 @@ void check_contact_parts(const Case& c, std::vector<std::string>& warnings) {
 std::vector<std::string> check_case_physics(const Case& c) {
     std::vector<std::string> warnings;
     check_contact_parts(c, warnings);
+    if (c.bed.dimension != 3) {
+        const ParticleSpec defaults;
+        for (auto [given, key] : {std::pair{c.particles.front_back_friction != defaults.front_back_friction,
+                                            "particles.front_back_friction"},
+                                  std::pair{c.particles.front_back_restitution != defaults.front_back_restitution,
+                                            "particles.front_back_restitution"}})
+            if (given) warnings.push_back(fmt::format("{} is set but bed.dimension = 2 has no front and back walls: "
+                                                      "it is not used", key));
+    }
     for (const std::string& key : unused_size_keys(c.particles))
         warnings.push_back(fmt::format("{} is set but particles.size_distribution = \"{}\" does not use it (ignored)",
                                        key, c.particles.size_distribution));
@@ -50,6 +59,9 @@ std::vector<std::string> check_case_physics(const Case& c) {
     if (c.bed.width <= d || c.bed.height <= d)
         throw Error(fmt::format("{}: the bed ({} x {} m) must be larger than {} ({} m)", c.source, c.bed.width,
                                 c.bed.height, sizes, d));
+    if (c.bed.depth > 0 && c.bed.depth < d)
+        throw Error(fmt::format("{}: bed.depth = {} m is thinner than {} ({} m): the {} must hold it", c.source,
+                                c.bed.depth, sizes, d, c.bed.dimension == 3 ? "slab" : "voidage depth"));
     fit_lattice(c);  // throws if the particles do not fit
 
     const double dt = time_step(c);

@@ -30,7 +30,14 @@ LatticeFit fit_lattice_for(const Case& c, double d) {
     f.pitch_x = (c.bed.width - d) / std::max(1, f.columns - 1);
     if (f.columns == 1) f.pitch_x = pitch;
     f.pitch_y = pitch;
-    f.rows = int((std::int64_t(c.particles.count) + f.columns - 1) / f.columns);
+    if (c.bed.dimension == 3) {  // layers through the slab's depth, the outer ones one radius from the walls
+        const double depth = slab_depth(c);
+        const double layers = std::floor((depth - d) / pitch) + 1.0;
+        f.layers = layers >= 1.0 ? int(std::min(layers, double(std::max(1, c.particles.count)))) : 1;
+        f.pitch_z = f.layers > 1 ? (depth - d) / (f.layers - 1) : pitch;
+    }
+    const std::int64_t per_row = std::int64_t(f.columns) * f.layers;
+    f.rows = int((std::int64_t(c.particles.count) + per_row - 1) / per_row);
     f.fill_height = d + (f.rows - 1) * f.pitch_y;
     if (f.fill_height > c.bed.height)
         throw Error(fmt::format(
@@ -53,16 +60,20 @@ void place_particles(const Case& c, Random& rng, Particles& p) {
     const LatticeFit f = fit_lattice_for(c, d);
     // Jitter only where neighbours leave room: the gap between lattice sites is pitch - d_max, so no two
     // particles overlap whatever their sizes.
-    const double jitter = std::min(c.initial.jitter * d, 0.49 * std::max(0.0, std::min(f.pitch_x, f.pitch_y) - d));
+    const double closest = std::min({f.pitch_x, f.pitch_y, f.layers > 1 ? f.pitch_z : f.pitch_y});
+    const double jitter = std::min(c.initial.jitter * d, 0.49 * std::max(0.0, closest - d));
+    p.dimension = c.bed.dimension;
     p.resize(std::size_t(c.particles.count));
     for (int n = 0; n < c.particles.count; ++n) {
         const double ri = 0.5 * diameters[std::size_t(n)];
         p.set_sphere(std::size_t(n), ri, c.particles.density);
-        const int row = n / f.columns, col = n % f.columns;
+        const int layer = n % f.layers, row = n / (f.columns * f.layers), col = (n / f.layers) % f.columns;
         const double x = r + col * f.pitch_x;
         const double y = r + row * f.pitch_y;
         p.x[n] = std::clamp(x + rng.uniform(-jitter, jitter), ri, c.bed.width - ri);
         p.y[n] = std::max(ri, y + rng.uniform(-jitter, jitter));
+        if (p.dimension == 3)
+            p.z[n] = std::clamp(r + layer * f.pitch_z + rng.uniform(-jitter, jitter), ri, slab_depth(c) - ri);
         p.temperature[n] = c.particles.initial_temperature;
     }
 }

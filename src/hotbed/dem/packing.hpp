@@ -30,7 +30,9 @@ private:
 
 struct LatticeFit {
     int columns = 0, rows = 0;
+    int layers = 1;                   // through a 3-D slab's depth (1 in 2-D)
     double pitch_x = 0, pitch_y = 0;  // m
+    double pitch_z = 0;               // m, between layers
     double fill_height = 0;           // m, top of the highest row
 };
 // How the case's particles sit on the placement lattice (pitch initial.lattice_spacing x the largest

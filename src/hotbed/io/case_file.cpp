@@ -186,7 +186,11 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(bed, width), above(0), "m", "inner width of the bed (x), Table 1"),
     real(HOTBED_FIELD(bed, height), above(0), "m", "height of the column (y), Table 1"),
     real(HOTBED_FIELD(bed, depth), at_least(0), "m",
-        "slab depth (z); 0 = one particle diameter, the largest for mixed sizes (assumption 3)"),
+        "slab depth (z): in 2-D the depth of the voidage (0 = one particle diameter, the largest for mixed "
+        "sizes; assumption 3); with dimension = 3 the slab's depth, at least the largest diameter"),
+    integer(HOTBED_FIELD(bed, dimension), Range{Bound{2, true}, Bound{3, true}}, "",
+        "2: the paper's bed one particle thick, motion in the x-y plane; 3: particles move in 3-D in a slab "
+        "bed.depth deep (front and back walls at z = 0 and z = depth; one gas cell through the depth)"),
 
     integer(HOTBED_FIELD(particles, count), at_least(1), "", "number of particles n_t, Table 1"),
     real(HOTBED_FIELD(particles, diameter), above(0), "m",
@@ -226,6 +230,11 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(particles, wall_restitution), zero_to_one_open_closed(), "",
         "coefficient of restitution e, particle-wall"),
     real(HOTBED_FIELD(particles, wall_friction), at_least(0), "", "friction coefficient mu, particle-wall"),
+    real(HOTBED_FIELD(particles, front_back_restitution), zero_to_one_open_closed(), "",
+        "coefficient of restitution e against the front and back walls (bed.dimension = 3)"),
+    real(HOTBED_FIELD(particles, front_back_friction), at_least(0), "",
+        "friction coefficient mu against the front and back walls (bed.dimension = 3; the paper's are "
+        "frictionless, assumption 3)"),
     real(HOTBED_FIELD(particles, specific_heat), above(0), "J/kg/K", "particle specific heat c_p,p, Table 2"),
     real(HOTBED_FIELD(particles, initial_temperature), above(0), "K",
         "initial particle temperature T_p,0, Table 2"),
