@@ -96,3 +96,43 @@ TEST(CommandLine, UnstableRunStopsWithWhereAndWhenAndKeepsOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CommandLine, ContactPartsAreCheckedAndUnusedCoefficientsNamed) {
+    // the chosen part needs its coefficients: refused before the run, naming the key, nothing written
+    const fs::path dir = fresh_dir("hertz_without_modulus");
+    CommandResult r = run_hotbed("run " + kDemo + " --out " + dir.string() + " --quiet --set contact.normal=hertz");
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("contact.youngs_modulus"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "timeseries.csv"));
+    // a coefficient of a part that is not chosen: a warning that names it, from validate and run
+    r = run_hotbed("validate " + kDemo + " --set contact.poisson_ratio=0.4");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("warning: contact.poisson_ratio is set"), std::string::npos) << r.output;
+    const fs::path run_dir = fresh_dir("unused_part");
+    r = run_hotbed("run " + kDemo + " --out " + run_dir.string() +
+                   " --quiet --set time.end=0.001 --set contact.youngs_modulus=1e8");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("contact.youngs_modulus is set"), std::string::npos) << r.output;
+    r = run_hotbed("validate " + kDemo + " --set particles.front_back_friction=0.3");
+    EXPECT_NE(r.output.find("particles.front_back_friction is set"), std::string::npos) << r.output;
+    // a Hertz bed with its modulus validates, and says what sets its time step
+    r = run_hotbed("validate " + kDemo + " --set contact.normal=hertz --set contact.youngs_modulus=1e6");
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("Hertz contact time of the smallest pair"), std::string::npos) << r.output;
+}
+
+TEST(CommandLine, DepthThinnerThanAParticleIsRefused) {
+    // the demo's particles are 1 mm: a 0.5 mm voidage depth (2-D) or slab (3-D) cannot hold them
+    for (const char* dimension : {"2", "3"}) {
+        const fs::path dir = fresh_dir(std::string("thin_depth_") + dimension);
+        const CommandResult r = run_hotbed("run " + kDemo + " --out " + dir.string() +
+                                           " --quiet --set bed.depth=0.0005 --set bed.dimension=" + dimension);
+        EXPECT_EQ(r.status, 1) << r.output;
+        EXPECT_NE(r.output.find("bed.depth"), std::string::npos) << r.output;
+        EXPECT_FALSE(fs::exists(dir / "timeseries.csv"));
+    }
+}
+
+}  // namespace
