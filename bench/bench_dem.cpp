@@ -16,10 +16,10 @@ struct SettledBed {
     hotbed::Particles particles;
 };
 
-const SettledBed& settled_bed() {
-    static const SettledBed bed = [] {
+SettledBed settle(const char* case_file) {
+    {
         SettledBed b;
-        b.c = hotbed::load_case(HOTBED_SOURCE_DIR "/cases/pp_settle.toml");
+        b.c = hotbed::load_case(case_file);
         hotbed::Simulation sim(b.c, 2);
         sim.run_until(b.c.time.end);
         b.particles = sim.particles();
@@ -27,16 +27,26 @@ const SettledBed& settled_bed() {
         std::fprintf(stderr, "settled bed: %zu particles, height %.4f m, kinetic energy %.3g J\n", b.particles.size(),
                      o.bed_height, o.kinetic_energy);
         return b;
-    }();
+    }
+}
+
+const SettledBed& settled_bed() {
+    static const SettledBed bed = settle(HOTBED_SOURCE_DIR "/cases/pp_settle.toml");
+    return bed;
+}
+// The paper's material as a 3-D slab five diameters deep (42,000 particles, cases/pp_slab_settle.toml: the
+// bed of ../shared/peers/liggghts/run3d.sh).
+const SettledBed& settled_slab() {
+    static const SettledBed bed = settle(HOTBED_SOURCE_DIR "/cases/pp_slab_settle.toml");
     return bed;
 }
 
-void BM_SettledBed(benchmark::State& state) {
-    const SettledBed& bed = settled_bed();
+// Steps a copy of the settled bed on state.range(0) threads.
+void step_settled(benchmark::State& state, const SettledBed& bed) {
     hotbed::Particles p = bed.particles;
     const int threads = int(state.range(0));
-    hotbed::DemSolver dem(hotbed::contact_model_for(bed.c), hotbed::Box{bed.c.bed.width, bed.c.bed.height},
-                          hotbed::time_step(bed.c), hotbed::kGravity,
+    const hotbed::Box box{bed.c.bed.width, bed.c.bed.height, bed.c.bed.dimension == 3 ? bed.c.bed.depth : 0.0};
+    hotbed::DemSolver dem(hotbed::contact_model_for(bed.c), box, hotbed::time_step(bed.c), hotbed::kGravity,
                           bed.c.particles.neighbour_skin * bed.c.particles.diameter, threads);
     dem.initialise(p);
     for (auto _ : state) dem.step(p);
@@ -44,7 +54,10 @@ void BM_SettledBed(benchmark::State& state) {
     state.counters["contacts"] = double(dem.contact_count());
     state.counters["rebuilds"] = double(dem.rebuild_count());
 }
+void BM_SettledBed(benchmark::State& state) { step_settled(state, settled_bed()); }
+void BM_SettledSlab(benchmark::State& state) { step_settled(state, settled_slab()); }
 BENCHMARK(BM_SettledBed)->Arg(1)->Arg(2)->ArgName("threads")->MinTime(3.0)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SettledSlab)->Arg(1)->Arg(2)->ArgName("threads")->MinTime(3.0)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

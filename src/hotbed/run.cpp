@@ -107,8 +107,8 @@ std::string describe_case(const Case& c) {
                            : "",
                      t_c / dt);
     s += fmt::format("  damped contact     {:.5g} s: {:.2f} steps per contact\n", t_pair, t_pair / dt);
-    s += fmt::format("  initial lattice    {} columns x {} rows, up to {:.4g} m\n", fit.columns, fit.rows,
-                     fit.fill_height);
+    s += fmt::format("  initial lattice    {} columns x {} rows{}, up to {:.4g} m\n", fit.columns, fit.rows,
+                     c.bed.dimension == 3 ? fmt::format(" x {} layers", fit.layers) : "", fit.fill_height);
     s += fmt::format("  steps to the end   {} ({} s)\n", std::llround(std::ceil(c.time.end / dt)), c.time.end);
     if (c.gas.enabled) {
         const StaggeredGrid grid = StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, slab_depth(c));
