@@ -578,9 +578,22 @@ struct PairConstants {
 // Eqs. A.6-A.7; contact_model.hpp); pairs not touching get zero force and lose their spring history.
 // Returns the largest overlap (m) for uniform sizes, else the largest overlap over the smaller diameter.
 // Branch-free, so the loop vectorizes (gathers of the partner's state); see core/simd.hpp for the versions.
+// The arrays come as separate restrict parameters (not through the struct), so that the compiler knows that
+// the stores do not alias the loads and vectorizes the loop without a run-time overlap check (through the
+// struct the loop ran scalar: 3x slower).
 template <class Normal, bool kUniform, bool kRolling>
-[[gnu::always_inline]] inline double pair_forces_body(std::size_t begin, std::size_t end, const PairConstants& c,
-                                                      const PairArrays& a) {
+[[gnu::always_inline]] inline double pair_forces_2d(
+    std::size_t begin, std::size_t end, const PairConstants& c, const std::int32_t* __restrict row_of,
+    const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
+    const double* __restrict vx, const double* __restrict vy, const double* __restrict w,
+    const double* __restrict radius, const double* __restrict mass, const double* __restrict inertia,
+    double* __restrict spring, double* __restrict pfx, double* __restrict pfy, double* __restrict pft,
+    double* __restrict proll) {
+    const struct {
+        const std::int32_t *row_of, *partner;
+        const double *x, *y, *vx, *vy, *w, *radius, *mass, *inertia;
+        double *spring, *fx, *fy, *ft, *roll;
+    } a{row_of, partner, x, y, vx, vy, w, radius, mass, inertia, spring, pfx, pfy, pft, proll};
     const double dt = c.dt;
     double max_overlap = 0.0;
 #pragma omp simd reduction(max : max_overlap)
@@ -622,8 +635,22 @@ template <class Normal, bool kUniform, bool kRolling>
 // tangent plane each step (its normal part dropped) before the Coulomb law; the torque on each particle is
 // its radius times n x F_t.
 template <class Normal, bool kUniform, bool kRolling>
-[[gnu::always_inline]] inline double pair_forces_body_3d(std::size_t begin, std::size_t end, const PairConstants& c,
-                                                         const PairArrays& a) {
+[[gnu::always_inline]] inline double pair_forces_3d(
+    std::size_t begin, std::size_t end, const PairConstants& c, const std::int32_t* __restrict row_of,
+    const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
+    const double* __restrict z, const double* __restrict vx, const double* __restrict vy,
+    const double* __restrict vz, const double* __restrict wx, const double* __restrict wy,
+    const double* __restrict w, const double* __restrict radius, const double* __restrict mass,
+    const double* __restrict inertia, double* __restrict spring, double* __restrict spring_y,
+    double* __restrict spring_z, double* __restrict pfx, double* __restrict pfy, double* __restrict pfz,
+    double* __restrict ptx, double* __restrict pty, double* __restrict pft, double* __restrict roll_x,
+    double* __restrict roll_y, double* __restrict roll) {
+    const struct {
+        const std::int32_t *row_of, *partner;
+        const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *w, *radius, *mass, *inertia;
+        double *spring, *spring_y, *spring_z, *fx, *fy, *fz, *tx, *ty, *ft, *roll_x, *roll_y, *roll;
+    } a{row_of, partner, x,  y,        z,        vx,  vy,  vz,  wx,  wy,  w,      radius, mass, inertia,
+        spring, spring_y, spring_z, pfx, pfy, pfz, ptx, pty, pft, roll_x, roll_y, roll};
     const double dt = c.dt;
     double max_overlap = 0.0;
 #pragma omp simd reduction(max : max_overlap)
@@ -670,6 +697,21 @@ template <class Normal, bool kUniform, bool kRolling>
         max_overlap = o > max_overlap ? o : max_overlap;
     }
     return max_overlap;
+}
+
+// The kernels' arrays unpacked into restrict parameters.
+template <class Normal, bool kUniform, bool kRolling>
+[[gnu::always_inline]] inline double pair_forces_body(std::size_t begin, std::size_t end, const PairConstants& c,
+                                                      const PairArrays& a) {
+    return pair_forces_2d<Normal, kUniform, kRolling>(begin, end, c, a.row_of, a.partner, a.x, a.y, a.vx, a.vy, a.w,
+                                                      a.radius, a.mass, a.inertia, a.spring, a.fx, a.fy, a.ft, a.roll);
+}
+template <class Normal, bool kUniform, bool kRolling>
+[[gnu::always_inline]] inline double pair_forces_body_3d(std::size_t begin, std::size_t end, const PairConstants& c,
+                                                         const PairArrays& a) {
+    return pair_forces_3d<Normal, kUniform, kRolling>(
+        begin, end, c, a.row_of, a.partner, a.x, a.y, a.z, a.vx, a.vy, a.vz, a.wx, a.wy, a.w, a.radius, a.mass,
+        a.inertia, a.spring, a.spring_y, a.spring_z, a.fx, a.fy, a.fz, a.tx, a.ty, a.ft, a.roll_x, a.roll_y, a.roll);
 }
 
 using PairKernel = double (*)(std::size_t, std::size_t, const PairConstants&, const PairArrays&);
