@@ -43,8 +43,6 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
       histogram_(0.025, 0.9, averaging(sim.config())),
       profiles_(grid_or_default(sim), 0, averaging(sim.config())),
       solid_velocity_(grid_or_default(sim), averaging(sim.config())) {
-    tracer_by_id_.assign(sim.particles().size(), 0);
-    tracer_now_.assign(sim.particles().size(), 0);
     if (case_.output.snapshot_interval > 0) {
         fs::create_directories(dir_ / "snapshots");
         fs::create_directories(dir_ / "pictures");
@@ -62,12 +60,8 @@ void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vecto
     // Degree of mixing (Eqs. 9-12): tracers tagged once, by persistent id, at mixing.start_time.
     double m = NAN, m_r = NAN;
     if (case_.mixing.enabled && t >= case_.mixing.start_time - 0.5 * sim.dt()) {
-        if (!tagged_) {
-            for (std::size_t k = 0; k < p.size(); ++k) tracer_by_id_[p.id[k]] = p.y[k] < case_.mixing.tracer_height;
-            tagged_ = true;
-        }
-        for (std::size_t k = 0; k < p.size(); ++k) tracer_now_[k] = tracer_by_id_[p.id[k]];
-        const MixingResult r = mixing_.evaluate(p.x, p.y, tracer_now_);
+        if (!tracers_.tagged()) tracers_.tag_below(p.id, p.y, case_.mixing.tracer_height);
+        const MixingResult r = mixing_.evaluate(p.x, p.y, tracers_.flags(p.id));
         m = r.m;
         m_r = r.sigma_over_sigma_r;
         last_m_ = m;
@@ -112,7 +106,7 @@ void RunOutputs::snapshot(const Simulation& sim) {
             else if (f.name == "id")
                 vp.integers.push_back({"id", std::span<const std::int32_t>(p.id)});
         }
-        vp.integers.push_back({"tracer", std::span<const std::uint8_t>(tracer_now_)});
+        vp.integers.push_back({"tracer", tracers_.flags(p.id)});  // in the current order
         vp.vectors = {{"velocity", p.vx, p.vy, p.dimension == 3 ? std::span<const double>(p.vz) : std::span<const double>()}};
         const std::string name = fmt::format("particles_{:05}.vtp", k);
         write_particles_vtp(dir_ / "snapshots" / name, vp);
@@ -195,9 +189,7 @@ void read_entries(StateReader& r, std::vector<std::pair<double, std::string>>& e
 
 void RunOutputs::save_state(StateWriter& w) const {
     w.tag("OUTS");
-    w.boolean(tagged_);
-    w.vec(tracer_by_id_);
-    w.vec(tracer_now_);
+    tracers_.save_state(w);
     hot_.save_state(w);
     w.f64(last_row_time_);
     w.boolean(first_row_);
@@ -212,9 +204,7 @@ void RunOutputs::save_state(StateWriter& w) const {
 
 void RunOutputs::load_state(StateReader& r) {
     r.expect_tag("OUTS");
-    tagged_ = r.boolean();
-    r.vec_exact(tracer_by_id_, tracer_by_id_.size(), "the tracer flags");
-    r.vec_exact(tracer_now_, tracer_now_.size(), "the tracer flags");
+    tracers_.load_state(r);
     hot_.load_state(r);
     last_row_time_ = r.f64();
     first_row_ = r.boolean();

@@ -32,7 +32,7 @@ public:
     void finish(const Simulation& sim, const std::filesystem::path& timeseries_csv);
 
     // Checkpoints: everything accumulated so far (tracers by id, hot-spot times, averages, the .pvd lists,
-    // the snapshot index). load_state needs a RunOutputs built for the same case and particles.
+    // the snapshot index). load_state needs a RunOutputs built for the same case.
     void save_state(StateWriter& w) const;
     void load_state(StateReader& r);
 
@@ -46,9 +46,7 @@ private:
     std::filesystem::path dir_;
     Case case_;
     MixingIndex mixing_;
-    bool tagged_ = false;
-    std::vector<std::uint8_t> tracer_by_id_;
-    std::vector<std::uint8_t> tracer_now_;  // in the current particle order
+    TracerTags tracers_;
     HotSpotTracker hot_;
     BubbleFinder bubbles_;
     double last_row_time_ = 0;

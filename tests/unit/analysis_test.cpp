@@ -15,10 +15,12 @@
 #include <vector>
 
 #include "hotbed/analysis/hot_spots.hpp"
+#include "hotbed/analysis/id_index.hpp"
 #include "hotbed/analysis/mixing_index.hpp"
 #include "hotbed/analysis/profiles.hpp"
 #include "hotbed/analysis/voidage_histogram.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 namespace {
@@ -398,7 +400,8 @@ TEST(HotSpotTracker, TimeAboveSofteningAccumulatesAcrossReordering) {
     EXPECT_EQ(tracker.state().longest_id, 3);
     EXPECT_NEAR(tracker.state().longest_time_above, 3 * dt, 1e-15);
     EXPECT_EQ(tracker.state().longest_episode_id, 3);
-    EXPECT_EQ(tracker.time_above_by_id().size(), std::size_t(n));
+    EXPECT_EQ(tracker.ids().size(), std::size_t(n));
+    EXPECT_EQ(tracker.time_above_by_slot().size(), std::size_t(n));
 }
 
 TEST(HotSpotTracker, RejectsBadInput) {
@@ -410,11 +413,337 @@ TEST(HotSpotTracker, RejectsBadInput) {
     EXPECT_THROW(tracker.update(0, -1.0, t, id, x, y, 400), Error);
     std::vector<std::int32_t> short_id = {0};
     EXPECT_THROW(tracker.update(0, 0, t, short_id, x, y, 400), Error);
-    // A larger id grows the tables.
+    id = {3, 3};
+    EXPECT_THROW(tracker.update(0, 0, t, id, x, y, 400), Error);
+    // Any ids: after the failed calls the tracker still works.
     id = {0, 7};
     t = {300, 500};
-    tracker.update(0, 0.5, t, id, x, y, 400);
+    tracker.update(0, 0, t, id, x, y, 400);
+    tracker.update(0.5, 0.5, t, id, x, y, 400);
     EXPECT_DOUBLE_EQ(tracker.time_above(7), 0.5);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Ids that are not 0..n-1 (particles inserted and removed): the id index and the observers keyed by id
+
+using Ids = std::vector<std::int32_t>;
+using Reals = std::vector<double>;
+
+// n distinct ids spread over the int32 range, ascending: relabelling particle i as label[i] keeps the order
+// of the ids, and with it every lowest-id tie-break.
+Ids sparse_labels(std::size_t n, std::mt19937_64& rng) {
+    Ids label = {7, 1000003};
+    std::uniform_int_distribution<std::int32_t> any(0, std::numeric_limits<std::int32_t>::max());
+    while (label.size() < n) {
+        while (label.size() < n) label.push_back(any(rng));
+        std::sort(label.begin(), label.end());
+        label.erase(std::unique(label.begin(), label.end()), label.end());
+    }
+    return label;
+}
+
+std::vector<std::uint8_t> bytes_of(std::span<const std::uint8_t> f) { return {f.begin(), f.end()}; }
+
+TEST(IdIndex, SameSetInAnotherOrderKeepsTheSlots) {
+    std::mt19937_64 rng(3);
+    constexpr std::size_t n = 500;
+    for (bool sparse : {false, true}) {
+        Ids ids(n);
+        std::iota(ids.begin(), ids.end(), 0);
+        if (sparse) ids = sparse_labels(n, rng);
+        const Ids ascending = ids;
+        std::shuffle(ids.begin(), ids.end(), rng);
+        IdIndex index;
+        EXPECT_TRUE(index.update(ids));
+        ASSERT_EQ(index.size(), n);
+        EXPECT_TRUE(std::equal(ascending.begin(), ascending.end(), index.ids().begin()));
+        for (int round = 0; round < 2; ++round) {
+            for (std::size_t k = 0; k < n; ++k) {
+                ASSERT_EQ(index.ids()[std::size_t(index.slot_of(k))], ids[k]);
+                ASSERT_EQ(index.find(ids[k]), index.slot_of(k));
+            }
+            std::shuffle(ids.begin(), ids.end(), rng);
+            EXPECT_FALSE(index.update(ids)) << "sparse " << sparse;  // only reordered
+            EXPECT_TRUE(std::equal(ascending.begin(), ascending.end(), index.ids().begin()));
+        }
+        std::int32_t missing = 8;
+        while (std::find(ids.begin(), ids.end(), missing) != ids.end()) ++missing;
+        EXPECT_EQ(index.find(missing), -1);
+        EXPECT_EQ(index.find(-1), -1);
+    }
+}
+
+TEST(IdIndex, CarryKeepsStayingIdsDropsGoneOnesAndStartsNewOnesFresh) {
+    IdIndex index;
+    const Ids first = {1000003, 7, 42};
+    index.update(first);
+    Reals value(3);
+    for (std::size_t k = 0; k < first.size(); ++k) value[std::size_t(index.slot_of(k))] = first[k] + 0.5;
+    ASSERT_TRUE(index.update(Ids{42, 2000000000, 7}));  // 1000003 gone, 2000000000 new
+    index.carry(value, -1.0);
+    ASSERT_EQ(value.size(), 3u);
+    EXPECT_EQ(value[std::size_t(index.find(7))], 7.5);
+    EXPECT_EQ(value[std::size_t(index.find(42))], 42.5);
+    EXPECT_EQ(value[std::size_t(index.find(2000000000))], -1.0);
+    EXPECT_EQ(index.find(1000003), -1);
+    Reals out_of_step(5);
+    EXPECT_THROW(index.carry(out_of_step, 0.0), Error);
+    EXPECT_TRUE(index.update(Ids{42, 7, 8}));  // as many ids, another set
+}
+
+TEST(IdIndex, RefusesNegativeAndRepeatedIdsAndKeepsItsSet) {
+    IdIndex index;
+    index.update(Ids{5, 9});
+    EXPECT_THROW(index.update(Ids{5, -2}), Error);
+    EXPECT_THROW(index.update(Ids{9, 9}), Error);  // as many ids as the set, one twice
+    EXPECT_THROW(index.update(Ids{9, 5, 9}), Error);
+    ASSERT_EQ(index.size(), 2u);
+    EXPECT_EQ(index.ids()[0], 5);
+    EXPECT_EQ(index.ids()[1], 9);
+    EXPECT_FALSE(index.update(Ids{9, 5}));
+}
+
+TEST(IdIndex, SaveLoadRoundTripWithSparseIds) {
+    std::mt19937_64 rng(5);
+    Ids ids = sparse_labels(100, rng);
+    std::shuffle(ids.begin(), ids.end(), rng);
+    IdIndex a;
+    a.update(ids);
+    StateWriter w;
+    a.save_state(w);
+    const std::string saved = w.take();
+    IdIndex b;
+    StateReader r(saved, "test");
+    b.load_state(r);
+    EXPECT_TRUE(r.at_end());
+    ASSERT_TRUE(std::equal(a.ids().begin(), a.ids().end(), b.ids().begin(), b.ids().end()));
+    EXPECT_FALSE(b.update(ids));  // the same slots: no renumbering after a restart
+    for (std::size_t k = 0; k < ids.size(); ++k) EXPECT_EQ(b.slot_of(k), a.slot_of(k));
+    StateWriter bad;
+    bad.vec(Ids{9, 5});
+    const std::string not_ascending = bad.take();
+    StateReader rb(not_ascending, "bad");
+    IdIndex c;
+    EXPECT_THROW(c.load_state(rb), Error);
+}
+
+TEST(HotSpotTracker, SparseShuffledIdsGiveTheSameResultsAsZeroToNMinusOne) {
+    constexpr std::size_t n = 300;
+    constexpr double soft = 400.0, dt = 0.05;
+    std::mt19937_64 rng(21);
+    std::normal_distribution<double> temperature(396.0, 8.0);
+    // Whole kelvins: ties for the hottest, and sums that do not depend on the order.
+    std::vector<Reals> t_of(12, Reals(n));
+    for (Reals& round : t_of)
+        for (double& v : round) v = std::round(temperature(rng));
+    Ids dense(n);
+    std::iota(dense.begin(), dense.end(), 0);
+    const Ids sparse = sparse_labels(n, rng);
+    auto run = [&](const Ids& label, HotSpotTracker& tracker, std::uint64_t seed) {
+        std::mt19937_64 order_rng(seed);
+        std::vector<std::size_t> order(n);
+        std::iota(order.begin(), order.end(), 0);
+        std::vector<HotSpotState> states;
+        for (std::size_t u = 0; u < t_of.size(); ++u) {
+            std::shuffle(order.begin(), order.end(), order_rng);
+            Reals t(n), x(n), y(n);
+            Ids id(n);
+            for (std::size_t k = 0; k < n; ++k) {
+                const std::size_t i = order[k];
+                t[k] = t_of[u][i];
+                x[k] = 0.001 * double(i);
+                y[k] = 0.002 * double(i);
+                id[k] = label[i];
+            }
+            states.push_back(tracker.update(double(u) * dt, u == 0 ? 0.0 : dt, t, id, x, y, soft));
+        }
+        return states;
+    };
+    HotSpotTracker a, b;
+    const std::vector<HotSpotState> sa = run(dense, a, 1), sb = run(sparse, b, 2);
+    auto relabel = [&](std::int32_t i) { return i < 0 ? i : sparse[std::size_t(i)]; };
+    for (std::size_t u = 0; u < sa.size(); ++u) {
+        EXPECT_EQ(relabel(sa[u].hottest_id), sb[u].hottest_id) << u;
+        EXPECT_EQ(sa[u].hottest_temperature, sb[u].hottest_temperature);
+        EXPECT_EQ(sa[u].hottest_x, sb[u].hottest_x);
+        EXPECT_EQ(sa[u].mean_temperature, sb[u].mean_temperature);
+        EXPECT_EQ(sa[u].above_count, sb[u].above_count);
+        EXPECT_EQ(sa[u].longest_time_above, sb[u].longest_time_above);
+        EXPECT_EQ(relabel(sa[u].longest_id), sb[u].longest_id) << u;
+        EXPECT_EQ(sa[u].longest_episode, sb[u].longest_episode);
+        EXPECT_EQ(relabel(sa[u].longest_episode_id), sb[u].longest_episode_id) << u;
+    }
+    EXPECT_GT(sa.back().longest_time_above, 3 * dt);
+    for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(a.time_above(std::int32_t(i)), b.time_above(sparse[i]));
+        EXPECT_EQ(a.episode_time(std::int32_t(i)), b.episode_time(sparse[i]));
+    }
+}
+
+TEST(HotSpotTracker, ARemovedParticleNoLongerCountsAndAnInsertedOneStartsAtZero) {
+    constexpr double soft = 400.0, dt = 0.1;
+    HotSpotTracker tracker;
+    const Reals x(3, 0.0), y(3, 0.0);
+    tracker.update(0.0, 0.0, Reals{410, 450, 300}, Ids{5, 900, 42}, x, y, soft);
+    tracker.update(dt, dt, Reals{300, 450, 300}, Ids{42, 900, 5}, x, y, soft);
+    tracker.update(2 * dt, dt, Reals{450, 410, 300}, Ids{900, 5, 42}, x, y, soft);
+    EXPECT_EQ(tracker.state().longest_id, 900);
+    EXPECT_NEAR(tracker.state().longest_time_above, 2 * dt, 1e-15);
+    // 900 is removed, 77777 inserted (hot).
+    const HotSpotState& s = tracker.update(3 * dt, dt, Reals{430, 300, 460}, Ids{5, 42, 77777}, x, y, soft);
+    EXPECT_EQ(tracker.time_above(900), 0.0);
+    EXPECT_EQ(tracker.time_above(77777), 0.0);  // it was not there over the last interval
+    EXPECT_EQ(tracker.episode_time(77777), 0.0);
+    EXPECT_NEAR(tracker.time_above(5), 2 * dt, 1e-15);
+    EXPECT_EQ(s.longest_id, 5);
+    EXPECT_NEAR(s.longest_time_above, 2 * dt, 1e-15);
+    EXPECT_EQ(s.hottest_id, 77777);
+    EXPECT_EQ(s.above_count, 2u);
+    EXPECT_EQ(tracker.ids().size(), 3u);
+    tracker.update(4 * dt, dt, Reals{460, 300, 300}, Ids{77777, 42, 5}, x, y, soft);
+    EXPECT_NEAR(tracker.time_above(77777), dt, 1e-15);
+    EXPECT_EQ(tracker.episode_time(5), 0.0);
+    // A particle back under an old id is a new one.
+    tracker.update(5 * dt, dt, Reals{460, 460, 300}, Ids{77777, 900, 5}, x, y, soft);
+    EXPECT_EQ(tracker.time_above(900), 0.0);
+    EXPECT_EQ(tracker.time_above(42), 0.0);
+    EXPECT_NEAR(tracker.time_above(77777), 2 * dt, 1e-15);
+    EXPECT_EQ(tracker.state().longest_id, 5);  // a tie with 77777 at 2 dt: the lowest id
+}
+
+TEST(HotSpotTracker, SaveLoadWithSparseIdsContinuesIdentically) {
+    constexpr std::size_t n = 200;
+    std::mt19937_64 rng(8);
+    const Ids label = sparse_labels(n, rng);
+    std::normal_distribution<double> temperature(398.0, 6.0);
+    const Reals x(n, 0.0), y(n, 0.0);
+    Reals t(n);
+    Ids id;
+    auto next_round = [&] {
+        id = label;
+        std::shuffle(id.begin(), id.end(), rng);
+        for (double& v : t) v = temperature(rng);
+    };
+    HotSpotTracker a;
+    for (int u = 0; u < 4; ++u) {
+        next_round();
+        a.update(0.1 * u, u ? 0.1 : 0.0, t, id, x, y, 400.0);
+    }
+    StateWriter w;
+    a.save_state(w);
+    const std::string saved = w.take();
+    HotSpotTracker b;
+    StateReader r(saved, "test");
+    b.load_state(r);
+    EXPECT_TRUE(r.at_end());
+    for (int u = 4; u < 8; ++u) {
+        next_round();
+        if (u == 6) id.back() = 123;  // one removed, one inserted
+        a.update(0.1 * u, 0.1, t, id, x, y, 400.0);
+        b.update(0.1 * u, 0.1, t, id, x, y, 400.0);
+    }
+    StateWriter wa, wb;
+    a.save_state(wa);
+    b.save_state(wb);
+    EXPECT_TRUE(wa.bytes() == wb.bytes());
+    EXPECT_GT(b.state().longest_time_above, 0.0);
+}
+
+TEST(TracerTags, SparseShuffledIdsGiveTheSameMixingAsZeroToNMinusOne) {
+    Reals x0, y0;
+    fill_sampling_cells(4, x0, y0);
+    const std::size_t n = x0.size();
+    std::mt19937_64 rng(13);
+    const Ids sparse = sparse_labels(n, rng);
+    Ids dense(n);
+    std::iota(dense.begin(), dense.end(), 0);
+    // Round u: particle i sits at lattice site where[u][i] (round 0: its own; then ever more mixed).
+    std::vector<std::vector<std::size_t>> where(4, std::vector<std::size_t>(n));
+    for (std::size_t u = 0; u < where.size(); ++u) {
+        std::iota(where[u].begin(), where[u].end(), 0);
+        if (u > 0) std::shuffle(where[u].begin(), where[u].begin() + std::ptrdiff_t(n * u / 4), rng);
+    }
+    struct Rounds {
+        std::vector<MixingResult> mixing;
+        std::vector<std::vector<std::uint8_t>> tracer_of;  // by particle
+    };
+    auto run = [&](const Ids& label, std::uint64_t seed) {
+        TracerTags tags;
+        MixingIndex mixing;
+        std::mt19937_64 order_rng(seed);
+        std::vector<std::size_t> order(n);
+        std::iota(order.begin(), order.end(), 0);
+        Rounds out;
+        for (std::size_t u = 0; u < where.size(); ++u) {
+            std::shuffle(order.begin(), order.end(), order_rng);
+            Reals x(n), y(n);
+            Ids id(n);
+            for (std::size_t k = 0; k < n; ++k) {
+                x[k] = x0[where[u][order[k]]];
+                y[k] = y0[where[u][order[k]]];
+                id[k] = label[order[k]];
+            }
+            if (u == 0) tags.tag_below(id, y, kTracerHeight);
+            const std::span<const std::uint8_t> f = tags.flags(id);
+            out.mixing.push_back(mixing.evaluate(x, y, f));
+            std::vector<std::uint8_t> by_particle(n);
+            for (std::size_t k = 0; k < n; ++k) by_particle[order[k]] = f[k];
+            out.tracer_of.push_back(by_particle);
+        }
+        return out;
+    };
+    const Rounds a = run(dense, 1), b = run(sparse, 2);
+    std::vector<std::uint8_t> below(n);
+    const std::size_t tracers = tag_tracers_below(y0, kTracerHeight, below);
+    ASSERT_GT(tracers, 0u);
+    for (std::size_t u = 0; u < where.size(); ++u) {
+        EXPECT_EQ(a.mixing[u].tracers, tracers);
+        EXPECT_EQ(b.mixing[u].tracers, tracers);
+        EXPECT_EQ(a.mixing[u].m, b.mixing[u].m) << u;
+        EXPECT_EQ(a.mixing[u].sigma_over_sigma_r, b.mixing[u].sigma_over_sigma_r) << u;
+        EXPECT_TRUE(a.tracer_of[u] == below && b.tracer_of[u] == below) << u;  // tagged once, by id
+    }
+    EXPECT_LT(a.mixing.back().m, a.mixing.front().m);
+}
+
+TEST(TracerTags, NewParticlesAreNoTracersAndRemovedOnesAreDropped) {
+    TracerTags tags;
+    EXPECT_EQ(bytes_of(tags.flags(Ids{3, 1})), (std::vector<std::uint8_t>{0, 0}));  // before the tagging
+    tags.tag_below(Ids{1000003, 7, 42}, Reals{0.01, 0.02, 0.2}, kTracerHeight);
+    EXPECT_TRUE(tags.tagged());
+    EXPECT_EQ(bytes_of(tags.flags(Ids{42, 7, 1000003})), (std::vector<std::uint8_t>{0, 1, 1}));
+    EXPECT_EQ(bytes_of(tags.flags(Ids{42, 99, 7})), (std::vector<std::uint8_t>{0, 0, 1}));  // 1000003 gone
+    EXPECT_EQ(tags.tracer_count(), 1u);
+    EXPECT_EQ(bytes_of(tags.flags(Ids{1000003, 7})), (std::vector<std::uint8_t>{0, 1}));  // back: a new one
+    EXPECT_THROW(tags.tag_below(Ids{1, 2}, Reals{0.0}, kTracerHeight), Error);
+}
+
+TEST(TracerTags, SaveLoadRoundTripWithSparseIds) {
+    std::mt19937_64 rng(17);
+    constexpr std::size_t n = 400;
+    Ids id = sparse_labels(n, rng);
+    std::shuffle(id.begin(), id.end(), rng);
+    std::uniform_real_distribution<double> height(0.0, 0.1);
+    Reals y(n);
+    for (double& v : y) v = height(rng);
+    TracerTags a;
+    a.tag_below(id, y, kTracerHeight);
+    StateWriter w;
+    a.save_state(w);
+    const std::string saved = w.take();
+    TracerTags b;
+    StateReader r(saved, "test");
+    b.load_state(r);
+    EXPECT_TRUE(r.at_end());
+    EXPECT_TRUE(b.tagged());
+    std::shuffle(id.begin(), id.end(), rng);
+    id.back() = 5;  // one removed, one inserted
+    EXPECT_EQ(bytes_of(a.flags(id)), bytes_of(b.flags(id)));
+    EXPECT_GT(b.tracer_count(), 0u);
+    StateWriter wa, wb;
+    a.save_state(wa);
+    b.save_state(wb);
+    EXPECT_TRUE(wa.bytes() == wb.bytes());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 
@@ -22,6 +23,40 @@ std::size_t tag_tracers_below(std::span<const double> y, double height_limit,
         n += below;
     }
     return n;
+}
+
+void TracerTags::tag_below(std::span<const std::int32_t> id, std::span<const double> y, double height_limit) {
+    if (id.size() != y.size())
+        throw Error(fmt::format("TracerTags::tag_below: {} ids but {} positions", id.size(), y.size()));
+    index_.update(id);
+    by_slot_.assign(index_.size(), 0);
+    for (std::size_t k = 0; k < y.size(); ++k) by_slot_[std::size_t(index_.slot_of(k))] = y[k] < height_limit;
+    tagged_ = true;
+}
+
+std::span<const std::uint8_t> TracerTags::flags(std::span<const std::int32_t> id) {
+    now_.assign(id.size(), 0);
+    if (!tagged_) return now_;
+    if (index_.update(id)) index_.carry(by_slot_, std::uint8_t(0));
+    for (std::size_t k = 0; k < id.size(); ++k) now_[k] = by_slot_[std::size_t(index_.slot_of(k))];
+    return now_;
+}
+
+std::size_t TracerTags::tracer_count() const { return std::size_t(std::count(now_.begin(), now_.end(), 1)); }
+
+void TracerTags::save_state(StateWriter& w) const {
+    w.tag("TRAC");
+    w.boolean(tagged_);
+    index_.save_state(w);
+    w.vec(by_slot_);
+}
+
+void TracerTags::load_state(StateReader& r) {
+    r.expect_tag("TRAC");
+    tagged_ = r.boolean();
+    index_.load_state(r);
+    r.vec_exact(by_slot_, index_.size(), "the tracer flags");
+    now_.clear();
 }
 
 MixingIndex::MixingIndex(const MixingIndexConfig& config) : config_(config) {

@@ -8,7 +8,12 @@
 #include <span>
 #include <vector>
 
+#include "hotbed/analysis/id_index.hpp"
+
 namespace hotbed {
+
+class StateReader;
+class StateWriter;
 
 // Tracer height of the paper: ten fluid cells from the distributor, m.
 inline constexpr double kTracerHeight = 0.03642;
@@ -17,6 +22,29 @@ inline constexpr double kTracerHeight = 0.03642;
 // particles initially below 0.03642 m, tagged at the start time). Returns the number of tracers.
 std::size_t tag_tracers_below(std::span<const double> y, double height_limit,
                               std::span<std::uint8_t> tracer_flags);
+
+// The tracer set, by persistent id: tagged once, then the flags for the particles of any later call,
+// whatever their order. A particle new since the tagging is no tracer; one that is gone is dropped.
+class TracerTags {
+public:
+    bool tagged() const { return tagged_; }
+    // Tags the particles with centre strictly below `height_limit` (as tag_tracers_below), replacing any
+    // earlier tagging. Throws hotbed::Error on spans of different lengths or a negative or repeated id.
+    void tag_below(std::span<const std::int32_t> id, std::span<const double> y, double height_limit);
+    // 1 for each tracer among the particles `id`, in that order (all 0 before the tagging). The span
+    // stays valid until the next call.
+    std::span<const std::uint8_t> flags(std::span<const std::int32_t> id);
+    std::size_t tracer_count() const;  // tracers among the particles of the last call
+
+    void save_state(StateWriter& w) const;  // checkpoints: the tagging
+    void load_state(StateReader& r);
+
+private:
+    bool tagged_ = false;
+    IdIndex index_;
+    std::vector<std::uint8_t> by_slot_;  // by slot of index_
+    std::vector<std::uint8_t> now_;      // in the order of the last call
+};
 
 struct MixingIndexConfig {
     double width = 0.154;    // m, column width
