@@ -553,7 +553,7 @@ TEST(SizeValidate, PrintsTheSizesOfTheBidisperseCase) {
                   "number mean 0.001 m, Sauter mean 0.0010769 m; bed mass 0.0048894 kg"),
               std::string::npos)
         << r.output;
-    EXPECT_NE(r.output.find("slab depth 0.0012 m"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("voidage depth 0.0012 m"), std::string::npos) << r.output;
 }
 
 }  // namespace

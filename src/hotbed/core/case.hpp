@@ -25,8 +25,6 @@ struct ParticleSpec {
     double spring_constant = 800.0;      // k, N/m (normal and tangential)
     double wall_restitution = 0.9;       // e against walls
     double wall_friction = 0.3;          // mu against walls
-    double front_back_restitution = 0.9; // e against the front and back walls of a 3-D slab
-    double front_back_friction = 0.0;    // mu against them (the paper's are frictionless, assumption 3)
     double specific_heat = 1.67e3;       // c_p,p, J/kg/K
     double initial_temperature = 343.0;  // T_p,0, K
     double neighbour_skin = 0.25;        // Verlet skin of the neighbour list, in largest particle diameters
@@ -42,6 +40,8 @@ struct ParticleSpec {
     std::vector<double> fractions{};        // discrete: the share of each size (sum 1)
     std::string fraction_basis = "number";  // "number" or "mass": what the fractions / the pdf count
     std::string diameter_file{};            // file: CSV of diameters (m), relative to the case file
+    double front_back_restitution = 0.9; // e against the front and back walls of a 3-D slab
+    double front_back_friction = 0.0;    // mu against them (the paper's are frictionless, assumption 3)
 };
 
 struct GasSpec {
