@@ -84,7 +84,8 @@ void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vecto
         histogram_.sample(t, sim.gas().voidage);
         profiles_.sample(t, p.y, p.temperature, sim.gas_temperature());
     }
-    solid_velocity_.sample(t, p.x, p.y, p.vx, p.vy);
+    solid_velocity_.sample(t, p.x, p.y, p.vx, p.vy,
+                           sim.has_gas() ? std::span<const double>(sim.gas().voidage) : std::span<const double>());
 }
 
 void RunOutputs::snapshot(const Simulation& sim) {

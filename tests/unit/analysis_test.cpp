@@ -320,8 +320,19 @@ TEST(SolidVelocityField, ParticleCountWeightedTimeAverage) {
     const int c = kGrid.cell(4, 7);
     std::vector<double> x1 = {xc}, y1 = {yc}, vx1 = {1.0}, vy1 = {-0.5};
     std::vector<double> x2(3, xc), y2(3, yc), vx2(3, 3.0), vy2(3, 0.5);
-    ASSERT_TRUE(field.sample(0.0, x1, y1, vx1, vy1));
-    ASSERT_TRUE(field.sample(0.1, x2, y2, vx2, vy2));
+    // The gas cells' voidage: a known field per sample, eps_1(c) = 0.4 + c / (2 n_c), eps_2 = 1 - eps_1 / 2;
+    // each sample weighs the same (time average), whatever the particles in the cell.
+    const std::size_t nc = kGrid.cell_count();
+    std::vector<double> eps1(nc), eps2(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+        eps1[k] = 0.4 + 0.5 * double(k) / double(nc);
+        eps2[k] = 1.0 - 0.5 * eps1[k];
+    }
+    ASSERT_TRUE(field.sample(0.0, x1, y1, vx1, vy1, eps1));
+    ASSERT_TRUE(field.sample(0.1, x2, y2, vx2, vy2, eps2));
+    EXPECT_DOUBLE_EQ(field.voidage(c), 0.5 * (eps1[c] + eps2[c]));
+    EXPECT_DOUBLE_EQ(field.voidage(0), 0.5 * (0.4 + 0.8));  // no particle ever, still a voidage
+    EXPECT_THROW(field.sample(0.15, x1, y1, vx1, vy1, std::vector<double>(5, 1.0)), Error);
     EXPECT_DOUBLE_EQ(field.solid_vx(c), 2.5);
     EXPECT_DOUBLE_EQ(field.solid_vy(c), (-0.5 + 1.5) / 4.0);
     EXPECT_EQ(field.cell_samples(c), 4);
@@ -335,19 +346,28 @@ TEST(SolidVelocityField, ParticleCountWeightedTimeAverage) {
     field.write_csv(path);
     const auto lines = read_lines(path);
     ASSERT_EQ(lines.size(), kGrid.cell_count() + 1);
-    EXPECT_EQ(lines[0], "x,y,solid_vx,solid_vy,samples");
+    EXPECT_EQ(lines[0], "x,y,solid_vx,solid_vy,samples,voidage");
     std::istringstream row(lines[1 + c]);
-    std::string fx, fy, fvx, fvy, fn;
+    std::string fx, fy, fvx, fvy, fn, feps;
     std::getline(row, fx, ',');
     std::getline(row, fy, ',');
     std::getline(row, fvx, ',');
     std::getline(row, fvy, ',');
     std::getline(row, fn, ',');
+    std::getline(row, feps, ',');
     EXPECT_DOUBLE_EQ(std::stod(fx), xc);
     EXPECT_DOUBLE_EQ(std::stod(fy), yc);
     EXPECT_DOUBLE_EQ(std::stod(fvx), 2.5);
     EXPECT_EQ(fn, "4");
-    EXPECT_NE(lines[2].find(",,,0"), std::string::npos) << lines[2];  // cell 1: empty fields
+    EXPECT_EQ(std::stod(feps), 0.5 * (eps1[c] + eps2[c]));  // shortest exact representation
+    EXPECT_NE(lines[2].find(",,,0,"), std::string::npos) << lines[2];  // cell 1: empty velocity fields
+    std::filesystem::remove(path);
+    // Without a gas phase (no voidage given): an empty voidage field.
+    SolidVelocityField dry(kGrid);
+    dry.sample(0.0, x1, y1, vx1, vy1);
+    EXPECT_TRUE(std::isnan(dry.voidage(c)));
+    dry.write_csv(path);
+    EXPECT_EQ(read_lines(path)[1 + c].back(), ',');
     std::filesystem::remove(path);
 }
 

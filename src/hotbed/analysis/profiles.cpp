@@ -123,14 +123,23 @@ SolidVelocityField::SolidVelocityField(const StaggeredGrid& grid, TimeWindow win
     sum_vx_.assign(grid.cell_count(), 0.0);
     sum_vy_.assign(grid.cell_count(), 0.0);
     count_.assign(grid.cell_count(), 0);
+    sum_voidage_.assign(grid.cell_count(), 0.0);
 }
 
 bool SolidVelocityField::sample(double t, std::span<const double> x, std::span<const double> y,
-                                std::span<const double> vx, std::span<const double> vy) {
+                                std::span<const double> vx, std::span<const double> vy,
+                                std::span<const double> voidage) {
     if (x.size() != y.size() || x.size() != vx.size() || x.size() != vy.size())
         throw Error(fmt::format("SolidVelocityField::sample: spans of {}, {}, {} and {} particles", x.size(),
                                 y.size(), vx.size(), vy.size()));
+    if (!voidage.empty() && voidage.size() != grid_.cell_count())
+        throw Error(fmt::format("SolidVelocityField::sample: {} voidage values for {} cells", voidage.size(),
+                                grid_.cell_count()));
     if (!window_.contains(t)) return false;
+    if (!voidage.empty()) {
+        for (std::size_t c = 0; c < voidage.size(); ++c) sum_voidage_[c] += voidage[c];
+        ++voidage_samples_;
+    }
     for (std::size_t k = 0; k < x.size(); ++k) {
         const int c = grid_.cell_of(x[k], y[k]);
         sum_vx_[c] += vx[k];
@@ -145,7 +154,12 @@ void SolidVelocityField::reset() {
     std::fill(sum_vx_.begin(), sum_vx_.end(), 0.0);
     std::fill(sum_vy_.begin(), sum_vy_.end(), 0.0);
     std::fill(count_.begin(), count_.end(), 0);
-    samples_ = 0;
+    std::fill(sum_voidage_.begin(), sum_voidage_.end(), 0.0);
+    samples_ = voidage_samples_ = 0;
+}
+
+double SolidVelocityField::voidage(int c) const {
+    return voidage_samples_ > 0 ? sum_voidage_[c] / double(voidage_samples_) : kNan;
 }
 
 double SolidVelocityField::solid_vx(int c) const {
@@ -156,7 +170,7 @@ double SolidVelocityField::solid_vy(int c) const {
 }
 
 void SolidVelocityField::write_csv(const std::filesystem::path& path) const {
-    std::string text = "x,y,solid_vx,solid_vy,samples\n";
+    std::string text = "x,y,solid_vx,solid_vy,samples,voidage\n";
     text.reserve(text.size() + grid_.cell_count() * 64);
     for (int j = 0; j < grid_.ny; ++j) {
         for (int i = 0; i < grid_.nx; ++i) {
@@ -168,7 +182,9 @@ void SolidVelocityField::write_csv(const std::filesystem::path& path) const {
             append_field(text, solid_vx(c));
             text += ',';
             append_field(text, solid_vy(c));
-            fmt::format_to(std::back_inserter(text), ",{}\n", count_[c]);
+            fmt::format_to(std::back_inserter(text), ",{},", count_[c]);
+            append_field(text, voidage(c));
+            text += '\n';
         }
     }
     write_file_atomic(path, text);
@@ -198,6 +214,8 @@ void SolidVelocityField::save_state(StateWriter& w) const {
     w.vec(sum_vy_);
     w.vec(count_);
     w.u64(samples_);
+    w.vec(sum_voidage_);
+    w.u64(voidage_samples_);
 }
 
 void SolidVelocityField::load_state(StateReader& r) {
@@ -206,6 +224,8 @@ void SolidVelocityField::load_state(StateReader& r) {
     r.vec_exact(sum_vy_, sum_vy_.size(), "the solid velocity field");
     r.vec_exact(count_, count_.size(), "the solid velocity field");
     samples_ = std::size_t(r.u64());
+    r.vec_exact(sum_voidage_, sum_voidage_.size(), "the solid velocity field's voidage");
+    voidage_samples_ = std::size_t(r.u64());
 }
 
 }  // namespace hotbed

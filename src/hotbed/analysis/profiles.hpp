@@ -1,7 +1,8 @@
 #pragma once
 // Time-averaged fields for the figures of Kaneko, Shiojima & Horio (1999):
 //   - VerticalProfiles: mean particle and gas temperature per horizontal band (Fig. 7);
-//   - SolidVelocityField: mean solid velocity per grid cell, for the velocity vectors of Fig. 9.
+//   - SolidVelocityField: mean solid velocity per grid cell, for the velocity vectors of Fig. 9, and the
+//     cell's time-averaged voidage (profiles across the bed at a height from one file).
 // Both pool over all samples of their time window: a band's particle temperature is the sum of T over every
 // (particle, sample) pair in the band divided by their number, so a band that is only sometimes occupied
 // (bed surface, freeboard) is weighted by how often it holds particles, not by an average of averages.
@@ -68,9 +69,11 @@ public:
     explicit SolidVelocityField(const StaggeredGrid& grid, TimeWindow window = {});
 
     // Adds one snapshot if t lies in the window; returns whether it did. Each particle counts once in the
-    // cell holding its centre (clamped into the grid): the mean is particle-count weighted.
+    // cell holding its centre (clamped into the grid): the mean is particle-count weighted. voidage: the gas
+    // cells' voidage (grid.cell_count() values, index grid.cell(i, j)), or empty without a gas phase; each
+    // sample weighs the same. Throws hotbed::Error on spans of different sizes.
     bool sample(double t, std::span<const double> x, std::span<const double> y, std::span<const double> vx,
-                std::span<const double> vy);
+                std::span<const double> vy, std::span<const double> voidage = {});
     void reset();
     void save_state(StateWriter& w) const;  // checkpoints: the accumulated state
     void load_state(StateReader& r);
@@ -82,10 +85,12 @@ public:
     double solid_vy(int c) const;
     // (particle, sample) pairs seen in cell c.
     std::int64_t cell_samples(int c) const { return count_[c]; }
+    // Time-averaged voidage of cell c over the samples that had one: NaN when none had.
+    double voidage(int c) const;
 
-    // Columns x,y,solid_vx,solid_vy,samples (cell centre, m; mean velocity, m/s; particle-samples), one row
-    // per cell in index order grid.cell(i, j); velocities of empty cells are EMPTY fields. Written
-    // atomically.
+    // Columns x,y,solid_vx,solid_vy,samples,voidage (cell centre, m; mean velocity, m/s; particle-samples;
+    // time-averaged voidage), one row per cell in index order grid.cell(i, j); velocities of empty cells and
+    // the voidage of a run without gas are EMPTY fields. Written atomically.
     void write_csv(const std::filesystem::path& path) const;
 
 private:
@@ -93,7 +98,8 @@ private:
     TimeWindow window_;
     std::vector<double> sum_vx_, sum_vy_;
     std::vector<std::int64_t> count_;
-    std::size_t samples_ = 0;
+    std::vector<double> sum_voidage_;
+    std::size_t samples_ = 0, voidage_samples_ = 0;
 };
 
 }  // namespace hotbed

@@ -20,7 +20,7 @@
 
 namespace hotbed {
 
-inline constexpr std::uint32_t kCheckpointVersion = 5;
+inline constexpr std::uint32_t kCheckpointVersion = 6;  // 6: the solid velocity field's voidage sums
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 
 // The run loop's own state (run.cpp) at the checkpoint.
