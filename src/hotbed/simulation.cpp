@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <type_traits>
 
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
@@ -76,7 +77,9 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     props.gas_density = c.gas.density;
     props.gas_viscosity = c.gas.viscosity;
     props.diameter = c.particles.diameter;
-    props.drag_law = c.gas.drag_law == "paper" ? DragLaw::paper : DragLaw::gidaspow;
+    props.drag_law = c.gas.drag_law == "paper"      ? DragLaw::paper
+                     : c.gas.drag_law == "beetstra" ? DragLaw::beetstra
+                                                    : DragLaw::gidaspow;
     props.threads = dem_.threads();
     coupling_ = std::make_unique<GasParticleCoupling>(grid_, props, particles_.size());
     inlet_ = inlet_superficial_velocities(c, grid_);
@@ -104,7 +107,16 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
             catalyst_source_ = "Eq. (6)";
         }
     }
-    std::fill(particles_.catalyst_mass.begin(), particles_.catalyst_mass.end(), catalyst_mass_);
+    // Per particle: w_c for equal particles; for mixed sizes the same total n_t w_c per unit particle volume.
+    if (all_equal_to(particles_.radius, particle_radius(c))) {
+        std::fill(particles_.catalyst_mass.begin(), particles_.catalyst_mass.end(), catalyst_mass_);
+    } else {
+        double total_volume = 0;
+        for (const double r : particles_.radius) total_volume += sphere_volume(r);
+        for (std::size_t k = 0; k < particles_.size(); ++k)
+            particles_.catalyst_mass[k] = catalyst_mass_by_volume(catalyst_mass_, double(particles_.size()),
+                                                                  sphere_volume(particles_.radius[k]), total_volume);
+    }
     const std::size_t cells = grid_.cell_count(), n = particles_.size();
     const double t_gas0 = c.gas.initial_temperature > 0 ? c.gas.initial_temperature : c.gas.inlet_temperature;
     gas_temperature_.assign(cells, t_gas0);
@@ -121,70 +133,86 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
 }
 
 // Eq. (7) for every particle over the next dt_energy, with the gas temperature of its cell held: the
-// Ranz-Marshall coefficient (Eqs. 3-4) from the particle's own slip, the Arrhenius heat (Eq. 5). The heat
-// each particle gives off is handed to its cell's gas as a constant source over the same interval, so the
-// two phases exchange exactly the same energy.
+// Ranz-Marshall coefficient (Eqs. 3-4) from the particle's own slip and diameter, the Arrhenius heat (Eq. 5),
+// m c_p,p and S_p = pi d^2 per particle. The heat each particle gives off is handed to its cell's gas as a
+// constant source over the same interval, so the two phases exchange exactly the same energy. Equal
+// particles of the case's diameter (the paper's beds) take the case's m (the DEM's) and d once; mixed sizes
+// each particle's p.mass and 2 r (one division more per particle).
 void Simulation::particle_energy_update(double dt_energy) {
     const Case& c = case_;
     const std::size_t n = particles_.size();
-    const double d = c.particles.diameter, surface = kPi * d * d;
-    const double mc = particle_mass(c) * c.particles.specific_heat;
-    const double pr = prandtl(c.gas.specific_heat, c.gas.viscosity, c.gas.thermal_conductivity);
-    const double pr3 = std::cbrt(pr);
-    const double lambda = c.gas.thermal_conductivity;
-    const double re_per_speed = c.gas.density * d / c.gas.viscosity;
+    const double cp = c.particles.specific_heat;
+    const double mc = particle_mass(c) * cp;  // equal particles
+    const RanzMarshallGas gas = ranz_marshall_gas(c.gas.density, c.gas.viscosity, c.gas.specific_heat,
+                                                  c.gas.thermal_conductivity);
+    const RanzMarshallParticle case_particle = ranz_marshall_particle(gas, c.particles.diameter);
     const bool react = c.reaction.enabled;
-    const double e_over_r = c.reaction.activation_energy / kGasConstant;
-    const double q_factor = c.reaction.rate_constant * c.gas.pressure * c.reaction.heat_of_polymerization;
+    const ArrheniusHeat arrhenius = arrhenius_heat(c.reaction.rate_constant, c.reaction.activation_energy,
+                                                   c.gas.pressure, c.reaction.heat_of_polymerization);
+    const bool equal = all_equal_to(particles_.radius, particle_radius(c));
+    if (!equal) heat_capacity_.resize(n);
     // Per particle on the run's threads, in fixed chunks whose partial sums are added in chunk order (the
     // totals do not depend on the number of threads).
     constexpr std::size_t chunk = 1024;
     const int chunks = int((n + chunk - 1) / chunk);
-    double* partial = energy_partials_.data();  // per chunk: generated, polymer, sum T before, sum T after
+    double* partial = energy_partials_.data();  // per chunk: generated, polymer, sum (m c) T before, after
     const double inv_hr = react ? dt_energy / c.reaction.heat_of_polymerization : 0.0;
-    const double h_factor = lambda / d * surface;
-    const double re_factor = 0.6 * pr3;
     const double inv_dx = 1.0 / grid_.dx, inv_dy = 1.0 / grid_.dy;
+    // sum T (equal particles: times m c below) or sum m c T (mixed) of chunk q into partial[4 q + slot]
+    auto stored = [&](auto equal_sizes, std::size_t k) {
+        if constexpr (decltype(equal_sizes)::value) return particles_.temperature[k];
+        else return heat_capacity_[k] * particles_.temperature[k];
+    };
+    auto exchange = [&](auto equal_sizes) {
+        constexpr bool kEqual = decltype(equal_sizes)::value;
 #pragma omp parallel for schedule(static) num_threads(dem_.threads())
-    for (int q = 0; q < chunks; ++q) {
-        const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
-        double generated = 0, polymer = 0, t_sum = 0;
-        for (std::size_t k = begin; k < end; ++k) {
-            // the cell of the centre, clamped into the grid (int() of a value >= 0 floors; no floor call)
-            const int i = std::min(int(std::max(particles_.x[k] * inv_dx, 0.0)), grid_.nx - 1);
-            const int j = std::min(int(std::max(particles_.y[k] * inv_dy, 0.0)), grid_.ny - 1);
-            const int cell = grid_.cell(i, j);
-            particle_cell_[k] = cell;
-            const CellVelocity u = cell_gas_velocity(gas_, grid_, i, j);
-            const double sx = u.x - particles_.vx[k], sy = u.y - particles_.vy[k];
-            const double re = re_per_speed * std::sqrt(sx * sx + sy * sy);    // Eq. (4)
-            conductance_[k] = (2.0 + re_factor * std::sqrt(re)) * h_factor;  // Eq. (3): h_p S_p
-            const double t = particles_.temperature[k];
-            t_sum += t;
-            const double qr = react ? q_factor * std::exp(-e_over_r / t) * particles_.catalyst_mass[k]
-                                    : 0.0;  // Eq. (5) x (-dH_r)
-            reaction_heat_[k] = qr;
-            generated += qr;
-            if (react) {
-                const double rate = qr * inv_hr;
-                particles_.polymer_mass[k] += rate;
-                polymer += rate;
+        for (int q = 0; q < chunks; ++q) {
+            const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
+            double generated = 0, polymer = 0, t_sum = 0;
+            for (std::size_t k = begin; k < end; ++k) {
+                // the cell of the centre, clamped into the grid (int() of a value >= 0 floors; no floor call)
+                const int i = std::min(int(std::max(particles_.x[k] * inv_dx, 0.0)), grid_.nx - 1);
+                const int j = std::min(int(std::max(particles_.y[k] * inv_dy, 0.0)), grid_.ny - 1);
+                const int cell = grid_.cell(i, j);
+                particle_cell_[k] = cell;
+                const CellVelocity u = cell_gas_velocity(gas_, grid_, i, j);
+                const double sx = u.x - particles_.vx[k], sy = u.y - particles_.vy[k];
+                if constexpr (!kEqual) heat_capacity_[k] = particles_.mass[k] * cp;
+                const RanzMarshallParticle own =
+                    kEqual ? case_particle : ranz_marshall_particle(gas, 2.0 * particles_.radius[k]);
+                conductance_[k] = ranz_marshall_conductance(gas, own, std::sqrt(sx * sx + sy * sy));  // Eqs. (3)-(4)
+                t_sum += stored(equal_sizes, k);
+                const double qr = react ? arrhenius(particles_.temperature[k], particles_.catalyst_mass[k])
+                                        : 0.0;  // Eq. (5) x (-dH_r)
+                reaction_heat_[k] = qr;
+                generated += qr;
+                if (react) {
+                    const double rate = qr * inv_hr;
+                    particles_.polymer_mass[k] += rate;
+                    polymer += rate;
+                }
             }
+            partial[4 * q] = generated;
+            partial[4 * q + 1] = polymer;
+            partial[4 * q + 2] = t_sum;
         }
-        partial[4 * q] = generated;
-        partial[4 * q + 1] = polymer;
-        partial[4 * q + 2] = t_sum;
-    }
-    const double heat = advance_particle_temperatures_in_cells(particles_.temperature, particle_cell_, conductance_,
-                                                               reaction_heat_, mc, dt_energy, gas_temperature_,
-                                                               heat_to_gas_, exchange_a_, cell_heat_b_);
+        auto advance = [&](const auto& heat_capacity) {
+            return advance_particle_temperatures_in_cells(particles_.temperature, particle_cell_, conductance_,
+                                                          reaction_heat_, heat_capacity, dt_energy, gas_temperature_,
+                                                          heat_to_gas_, exchange_a_, cell_heat_b_);
+        };
+        const double heat = kEqual ? advance(EqualHeatCapacity(mc, dt_energy))
+                                   : advance(ParticleHeatCapacities{heat_capacity_, dt_energy});
 #pragma omp parallel for schedule(static) num_threads(dem_.threads())
-    for (int q = 0; q < chunks; ++q) {
-        const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
-        double t_sum = 0;
-        for (std::size_t k = begin; k < end; ++k) t_sum += particles_.temperature[k];
-        partial[4 * q + 3] = t_sum;
-    }
+        for (int q = 0; q < chunks; ++q) {
+            const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
+            double t_sum = 0;
+            for (std::size_t k = begin; k < end; ++k) t_sum += stored(equal_sizes, k);
+            partial[4 * q + 3] = t_sum;
+        }
+        return heat;
+    };
+    const double heat = equal ? exchange(std::true_type{}) : exchange(std::false_type{});
     double generated = 0, polymer = 0, stored_before = 0, stored_after = 0;
     for (int q = 0; q < chunks; ++q) {
         generated += partial[4 * q];
@@ -197,7 +225,7 @@ void Simulation::particle_energy_update(double dt_energy) {
         exchange_a_[cidx] -= cell_heat_b_[cidx] * gas_temperature_[cidx];
     heat_rate_generated_ = generated;
     energy_totals_.generated += generated * dt_energy;
-    energy_totals_.particle_stored += mc * (stored_after - stored_before);
+    energy_totals_.particle_stored += equal ? mc * (stored_after - stored_before) : stored_after - stored_before;
     energy_totals_.in_transit += heat;
     energy_totals_.polymer += polymer;
 }
@@ -458,6 +486,20 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
         if (p.x[i] < -r || p.x[i] > w + r || p.y[i] < -r || p.y[i] > h + r)
             return fmt::format("particle {} left the bed: at ({:.6g}, {:.6g}) m at t = {:.6g} s (step {})", p.id[i],
                                p.x[i], p.y[i], time_, steps_);
+    }
+    if (gas_on_ && gas_steps_ > 0) {
+        // The voidage 1 - V_s / V_cell of the last deposit, before its clamp at the case's minimum: more solid
+        // than a cell holds (soft spheres pressed together, particles clamped into an edge cell) or not a
+        // number leaves (0, 1]; the clamp would hide it from the gas.
+        const int c = first_cell_without_voidage(coupling_->solid_volume(), grid_);
+        if (c >= 0) {
+            const int i = c % grid_.nx, j = c / grid_.nx;
+            return fmt::format("the voidage of cell ({}, {}) at ({:.6g}, {:.6g}) m left (0, 1]: {:.6g} (solid volume "
+                               "{:.6g} m^3 in a cell of {:.6g} m^3) at t = {:.6g} s (step {})",
+                               i, j, (i + 0.5) * grid_.dx, (j + 0.5) * grid_.dy,
+                               1.0 - coupling_->solid_volume()[std::size_t(c)] / grid_.cell_volume(),
+                               coupling_->solid_volume()[std::size_t(c)], grid_.cell_volume(), time_, steps_);
+        }
     }
     if (gas_on_ && gas_steps_ > 0 && !gas_report_.converged)
         return fmt::format("the gas solve did not converge at t = {:.6g} s (step {}): continuity residual {:.3g} "

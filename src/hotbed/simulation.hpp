@@ -119,8 +119,8 @@ public:
 
     BedObservations observe() const;
 
-    // Checks the state for a blow-up (non-finite values, a particle outside the bed, overlap beyond
-    // `max_overlap_ratio`). Returns an empty string when healthy, else what, where and when.
+    // Checks the state for a blow-up (non-finite values, a particle outside the bed, a cell voidage outside
+    // (0, 1] before the clamp, a gas solve that did not converge, overlap beyond `max_overlap_ratio`). Returns an empty string when healthy, else what, where and when.
     std::string health_problem(double max_overlap_ratio) const;
 
 private:
@@ -154,6 +154,7 @@ private:
     EnergyTotals energy_totals_;
     std::vector<double> gas_temperature_, exchange_a_, exchange_b_zero_, cell_heat_b_;  // per cell
     std::vector<double> conductance_, reaction_heat_, heat_to_gas_;                      // per particle
+    std::vector<double> heat_capacity_;  // per particle m c_p,p, J/K (mixed sizes only; refreshed every update)
     std::vector<std::int32_t> particle_cell_;
     std::vector<double> energy_partials_;  // particle_energy_update's sums per chunk of particles
     double heat_rate_generated_ = 0;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -80,6 +81,30 @@ TEST(CommandLine, BadInputIsRefusedBeforeTheRun) {
     EXPECT_NE(step.output.find("cannot resolve a contact"), std::string::npos) << step.output;
     EXPECT_FALSE(fs::exists(dir / "summary.json"));
     EXPECT_EQ(run_hotbed("run /nonexistent/case.toml --out " + dir.string()).status, 1);
+}
+
+TEST(CommandLine, ImpossibleCouplingIsRefusedBeforeTheRunNamingTheKey) {
+    // A slab thinner than its particles (the demo's are 1 mm) and gas as dense as the particles: both ran
+    // before (the first to a negative pressure drop, the second into SimpleSolver); now exit 1, nothing written.
+    for (const auto& [set, key] : {std::pair{"bed.depth=0.0005", "bed.depth"}, std::pair{"gas.density=700", "gas.density"},
+                                   std::pair{"gas.density=667", "gas.density"}}) {
+        const fs::path dir = fresh_dir("coupling_refused");
+        const CommandResult r = run_hotbed("run " + kDemo + " --out " + dir.string() + " --quiet --set " + set);
+        EXPECT_EQ(r.status, 1) << r.output;
+        EXPECT_NE(r.output.find("--set " + std::string(set)), std::string::npos) << r.output;  // file and override
+        EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
+        EXPECT_FALSE(fs::exists(dir)) << set;
+        EXPECT_EQ(run_hotbed("validate " + kDemo + " --set " + set).status, 1) << set;
+    }
+    // Given in the file: its line is named.
+    const fs::path dir = fresh_dir("coupling_refused_file");
+    fs::create_directories(dir);
+    const fs::path file = dir / "thin.toml";
+    std::ofstream(file) << "[particles]\ndiameter = 1.0e-3\n\n[bed]\ndepth = 0.0008\n";
+    const CommandResult r = run_hotbed("validate " + file.string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("thin.toml:5:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("bed.depth"), std::string::npos) << r.output;
 }
 
 TEST(CommandLine, UnstableRunStopsWithWhereAndWhenAndKeepsOutput) {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "hotbed/chem/kinetics.hpp"
 #include "hotbed/core/constants.hpp"
@@ -152,6 +154,141 @@ TEST(Kinetics, DesignCatalystMassEq6) {
             polymerization_rate(arrhenius_rate_factor(kKp0, kActivation, 363.0, 2.1e6), wc_pe), 3.77e6) /
         (mass_pe * 2.30e3);
     expect_rel(heating, 9.99, 2e-3);
+}
+
+// The run's factored forms against the numbered functions, over sweeps of the inputs (item 5 of issue 12):
+// each correlation is written once; where the run takes a cell's or the case's part out of its loop, the
+// result equals the numbered function within 1e-14 relative.
+constexpr double kFusedTolerance = 1e-14;
+
+TEST(WenYuDrag, CellFactorsEqualTheNumberedFunctionForEverySize) {
+    // Reference particle of the cell factors: the case's 1 mm; particles of 0.3-2 mm scaled to their own d.
+    const double v_ref = kPi * kD * kD * kD / 6.0;
+    int compared = 0;
+    for (const DragLaw law : {DragLaw::gidaspow, DragLaw::paper})
+        for (double eps : {0.8, 0.83, 0.9, 0.97, 0.999, 1.0})
+            for (double d : {0.3e-3, 0.6e-3, 1.0e-3, 1.4e-3, 2.0e-3})
+                for (double slip : {0.0, 1e-4, 0.01, 0.1, 0.37, 1.0, 3.0, 10.0}) {
+                    const double re = kRhoGasPp * eps * d * slip / kMu;
+                    if (std::abs(re - kWenYuReynoldsLimit) < 1e-9 * kWenYuReynoldsLimit) continue;
+                    const WenYuCellFactors f = wen_yu_cell_factors(eps, kRhoGasPp, kMu, kD, 1.0 / v_ref, law);
+                    const double v = 4.0 / 3.0 * kPi * (0.5 * d) * (0.5 * d) * (0.5 * d);
+                    const double fused =
+                        wen_yu_coefficient_per_volume(f, slip, wen_yu_size_scale(d, v, kD, v_ref)) * v;
+                    expect_rel(fused, wen_yu_particle_coefficient(eps, slip, kRhoGasPp, kMu, d, law),
+                               kFusedTolerance);
+                    ++compared;
+                }
+    EXPECT_EQ(compared, 2 * 6 * 5 * 8);
+    // The reference particle itself: the scale is exactly 1.
+    const WenYuSizeScale one = wen_yu_size_scale(kD, v_ref, kD, v_ref);
+    EXPECT_EQ(one.reynolds, 1.0);
+    EXPECT_EQ(one.viscous, 1.0);
+    EXPECT_EQ(one.inertial, 1.0);
+}
+
+TEST(RanzMarshall, RunFormEqualsTheNumberedFunction) {
+    int compared = 0;
+    for (const auto& [rho, cp, lambda] : {std::tuple{kRhoGasPp, kCpGasPp, kLambdaPp},
+                                          std::tuple{kRhoGasPe, kCpGasPe, kLambdaPe},
+                                          std::tuple{kRhoGasAmbient, kCpGasPp, kLambdaPp}}) {
+        const RanzMarshallGas gas = ranz_marshall_gas(rho, kMu, cp, lambda);
+        for (double d : {0.2e-3, 0.5e-3, 1.0e-3, 1.7e-3, 3.0e-3})
+            for (double slip : {0.0, 1e-6, 0.01, 0.156, 0.5, 2.0, 20.0}) {
+                const double surface = kPi * d * d;
+                expect_rel(ranz_marshall_conductance(gas, ranz_marshall_particle(gas, d), slip),
+                           ranz_marshall_coefficient(rho, d, slip, kMu, cp, lambda) * surface, kFusedTolerance);
+                ++compared;
+            }
+    }
+    EXPECT_EQ(compared, 3 * 5 * 7);
+    // Still gas: Nu = 2, h S = 2 lambda pi d.
+    const RanzMarshallGas gas = ranz_marshall_gas(kRhoGasPp, kMu, kCpGasPp, kLambdaPp);
+    expect_rel(ranz_marshall_conductance(gas, ranz_marshall_particle(gas, 0.6e-3), 0.0),
+               2.0 * kLambdaPp * kPi * 0.6e-3, 1e-15);
+}
+
+TEST(Kinetics, RunFormOfArrheniusEqualsTheNumberedFunctions) {
+    int compared = 0;
+    for (const auto& [pressure, heat] : {std::pair{3.1e6, 2.51e6}, std::pair{2.1e6, 3.77e6}, std::pair{1.0e5, 1.0e6}})
+        for (double t = 250.0; t <= 450.0; t += 12.5)
+            for (double w : {1e-12, 2.52e-10, 4.06e-9, 1e-6}) {
+                const ArrheniusHeat q = arrhenius_heat(kKp0, kActivation, pressure, heat);
+                const double numbered = polymerization_heat_rate(
+                    polymerization_rate(arrhenius_rate_factor(kKp0, kActivation, t, pressure), w), heat);
+                expect_rel(q(t, w), numbered, kFusedTolerance);
+                ++compared;
+            }
+    EXPECT_EQ(compared, 3 * 17 * 4);
+}
+
+TEST(Kinetics, CatalystOfMixedSizesIsTheSameTotalPerUnitVolume) {
+    // Eq. (6)'s w_c for 10 equal particles, shared by volume among 4 large (1 mm) and 6 small (0.5 mm) ones.
+    const double wc = 2.52e-10, n = 10.0;
+    const double v_large = kPi * 1e-9 / 6.0, v_small = v_large / 8.0, total = 4 * v_large + 6 * v_small;
+    const double w_large = catalyst_mass_by_volume(wc, n, v_large, total);
+    const double w_small = catalyst_mass_by_volume(wc, n, v_small, total);
+    expect_rel(4 * w_large + 6 * w_small, n * wc, 1e-15);
+    expect_rel(w_large / w_small, 8.0, 1e-15);
+    expect_rel(w_large / v_large, n * wc / total, 1e-15);  // per unit particle volume
+    expect_rel(catalyst_mass_by_volume(wc, n, v_large, n * v_large), wc, 1e-15);  // equal sizes: w_c
+}
+
+TEST(BeetstraDrag, MonodisperseFitAgainstHandValues) {
+    // F(phi, Re) of Beetstra et al. (2007) evaluated by hand (the published form, term by term).
+    expect_rel(beetstra_normalised_drag(0.0, 0.0), 1.0, 1e-15);  // Stokes
+    expect_rel(beetstra_normalised_drag(0.4, 0.0), 11.812637098409295, 1e-14);
+    expect_rel(beetstra_normalised_drag(0.3, 1e-3), 7.0150252628925704, 1e-13);
+    expect_rel(beetstra_normalised_drag(0.4, 50.0), 21.786522184424264, 1e-13);
+    expect_rel(beetstra_normalised_drag(0.1, 300.0), 18.21831724209965, 1e-13);
+    expect_rel(beetstra_normalised_drag(0.0, 100.0), 5.272248975422834, 1e-13);
+    expect_rel(beetstra_normalised_drag(0.55, 1000.0), 346.0749735332684, 1e-13);
+    // Dense, low Re: F -> 10 phi / eps^2 + ..., so n gamma = 18 mu phi eps F / d^2 -> 180 phi^2 mu / (eps d^2)
+    // plus the (1 + 1.5 sqrt(phi)) eps^2 term (Carman-Kozeny against Ergun's 150).
+    const double eps = 0.45, phi = 1.0 - eps;
+    const double n_per_volume = phi / (kPi * kD * kD * kD / 6.0);
+    const double gamma = beetstra_particle_coefficient(eps, 0.0, kRhoGasPp, kMu, kD, kD);
+    expect_rel(n_per_volume * gamma,
+               (1.0 + 0.064 * eps) * 18.0 * kMu * phi * eps / (kD * kD) *
+                   (10.0 * phi / (eps * eps) + eps * eps * (1.0 + 1.5 * std::sqrt(phi))),
+               1e-13);
+}
+
+TEST(BeetstraDrag, PolydisperseFactorAndItsMonodisperseLimit) {
+    // eps y + phi y^2 + 0.064 eps y^3 (as published: 1 + 0.064 eps at y = 1).
+    for (double eps : {0.4, 0.6, 0.9, 1.0}) {
+        expect_rel(beetstra_polydisperse_factor(eps, 1.0), 1.0 + 0.064 * eps, 1e-15);
+        for (double y : {0.5, 0.8, 1.25, 2.0})
+            expect_rel(beetstra_polydisperse_factor(eps, y),
+                       eps * y + (1 - eps) * y * y + 0.064 * eps * y * y * y, 1e-15);
+    }
+    // Monodisperse limit of the per-particle law: d = <d> gives 3 pi mu d eps F (1 + 0.064 eps), at the
+    // mixture's Re = rho eps |u - v| d / mu.
+    const double eps = 0.7, slip = 0.2;
+    const double re = kRhoGasPp * eps * slip * kD / kMu;
+    expect_rel(beetstra_particle_coefficient(eps, slip, kRhoGasPp, kMu, kD, kD),
+               3.0 * kPi * kMu * kD * eps * beetstra_normalised_drag(1.0 - eps, re) * (1.0 + 0.064 * eps), 1e-14);
+}
+
+TEST(BeetstraDrag, PerParticleCorrectionSumsOverABidisperseCell) {
+    // A cell of voidage 0.6 holding 30 particles of 0.6 mm and 10 of 1.2 mm: <d> is the Sauter mean
+    // sum V / sum (V / d) = sum d^3 / sum d^2; each particle's gamma uses its own y = d / <d> and the
+    // mixture's Re; their sum is 3 pi mu eps F(phi, <Re>) sum_i d_i f(y_i).
+    const double eps = 0.6, slip = 0.25, d1 = 0.6e-3, d2 = 1.2e-3;
+    const double n1 = 30, n2 = 10;
+    const double mean = (n1 * d1 * d1 * d1 + n2 * d2 * d2 * d2) / (n1 * d1 * d1 + n2 * d2 * d2);
+    const double re = kRhoGasPp * eps * slip * mean / kMu;
+    const double big_f = beetstra_normalised_drag(1.0 - eps, re);
+    auto f = [&](double y) { return eps * y + (1 - eps) * y * y + 0.064 * eps * y * y * y; };
+    const double expected = 3.0 * kPi * kMu * eps * big_f * (n1 * d1 * f(d1 / mean) + n2 * d2 * f(d2 / mean));
+    const BeetstraCellFactors cell = beetstra_cell_factors(eps, kRhoGasPp, kMu, mean);
+    double sum = 0.0;
+    for (int k = 0; k < n1; ++k) sum += beetstra_particle_coefficient(cell, slip, kMu, d1);
+    for (int k = 0; k < n2; ++k) sum += beetstra_particle_coefficient(cell, slip, kMu, d2);
+    expect_rel(sum, expected, 1e-13);
+    // The large ones carry more than their share by diameter: f(y) grows faster than y.
+    EXPECT_GT(beetstra_particle_coefficient(cell, slip, kMu, d2) / d2,
+              beetstra_particle_coefficient(cell, slip, kMu, d1) / d1);
 }
 
 }  // namespace

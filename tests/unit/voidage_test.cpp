@@ -257,7 +257,7 @@ TEST(DepositSolids, ConservesVolumeAndKeepsSharesNonNegative) {
     }
     std::vector<double> volume(kGrid.cell_count()), svx(kGrid.cell_count()), svy(kGrid.cell_count());
     std::vector<CellShare> shares(n);
-    deposit_solids(x, y, vx, vy, kRadius, kGrid, volume, svx, svy, shares);
+    deposit_solids(x, y, vx, vy, std::vector<double>(n, kRadius), kGrid, volume, svx, svy, shares);
     double total = 0.0;
     for (double v : volume) total += v;
     EXPECT_NEAR(total, n * kParticleVolume, 1e-12 * n * kParticleVolume);
@@ -309,13 +309,13 @@ TEST(DepositSolids, ChunkedMatchesSerialAndIsTheSameOnOneAndTwoThreads) {
     const std::size_t nc = kGrid.cell_count();
     std::vector<double> volume(nc), svx(nc), svy(nc);
     std::vector<CellShare> shares(n);
-    deposit_solids(x, y, vx, vy, kRadius, kGrid, volume, svx, svy, shares);
+    deposit_solids(x, y, vx, vy, std::vector<double>(n, kRadius), kGrid, volume, svx, svy, shares);
     ChunkedCellSums sums(n, kGrid);
     std::vector<double> volume1(nc), svx1(nc), svy1(nc), volume2(nc), svx2(nc), svy2(nc);
     std::vector<CellShare> shares1(n), shares2(n);
     for (int pass = 0; pass < 2; ++pass) {  // twice: the chunk arrays must be left zero
-        deposit_solids(x, y, vx, vy, kRadius, kGrid, volume1, svx1, svy1, shares1, sums, 1);
-        deposit_solids(x, y, vx, vy, kRadius, kGrid, volume2, svx2, svy2, shares2, sums, 2);
+        deposit_solids(x, y, vx, vy, std::vector<double>(n, kRadius), kGrid, volume1, svx1, svy1, shares1, sums, 1);
+        deposit_solids(x, y, vx, vy, std::vector<double>(n, kRadius), kGrid, volume2, svx2, svy2, shares2, sums, 2);
         EXPECT_TRUE(volume1 == volume2 && svx1 == svx2 && svy1 == svy2);
         for (std::size_t c = 0; c < nc; ++c) {
             EXPECT_NEAR(volume1[c], volume[c], 1e-14 * kParticleVolume);
@@ -342,7 +342,7 @@ TEST(DepositSolids, UniformVelocityIsTheCellMean) {
         y[p] = uy(rng);
     }
     std::vector<double> volume(kGrid.cell_count()), svx(kGrid.cell_count()), svy(kGrid.cell_count());
-    deposit_solids(x, y, vx, vy, kRadius, kGrid, volume, svx, svy);
+    deposit_solids(x, y, vx, vy, std::vector<double>(n, kRadius), kGrid, volume, svx, svy);
     int occupied = 0;
     for (std::size_t c = 0; c < volume.size(); ++c) {
         if (volume[c] > 0.0) {
@@ -395,6 +395,78 @@ TEST(VoidageFromSolids, EmptyPackedAndClamped) {
     EXPECT_DOUBLE_EQ(eps[0], 0.6);
     EXPECT_DOUBLE_EQ(eps[1], 0.2);
     EXPECT_EQ(eps[2], 1.0);
+}
+
+TEST(DepositSolids, MixedRadiiEachParticleItsOwnVolume) {
+    // Two sizes (1 mm and 0.6 mm), shuffled: the deposit splits each sphere by its own radius, conserves the
+    // volume, the chunked form equals the serial one, and the cell sums of V / d give the Sauter mean.
+    std::mt19937_64 rng(11);
+    const std::size_t n = 6000;
+    const double r_small = 0.3e-3;
+    std::uniform_real_distribution<double> ux(kRadius, kGrid.width() - kRadius);
+    std::uniform_real_distribution<double> uy(kRadius, 0.12);
+    std::vector<double> y(n);
+    for (double& v : y) v = uy(rng);
+    std::sort(y.begin(), y.end());
+    std::vector<double> x(n), vx(n), vy(n), r(n);
+    double expected = 0.0;
+    for (std::size_t p = 0; p < n; ++p) {
+        x[p] = ux(rng);
+        vx[p] = 0.1;
+        vy[p] = -0.2;
+        r[p] = p % 3 == 0 ? r_small : kRadius;
+        expected += sphere_volume(r[p]);
+    }
+    const std::size_t nc = kGrid.cell_count();
+    std::vector<double> volume(nc), svx(nc), svy(nc), volume2(nc), svx2(nc), svy2(nc);
+    std::vector<CellShare> shares(n), shares2(n);
+    deposit_solids(x, y, vx, vy, r, kGrid, volume, svx, svy, shares);
+    double total = 0.0;
+    for (double v : volume) total += v;
+    EXPECT_NEAR(total, expected, 1e-12 * expected);
+    for (std::size_t p = 0; p < n; ++p) {
+        const CellShare direct = sphere_cell_shares(x[p], y[p], r[p], kGrid);
+        EXPECT_NEAR(share_sum(shares[p]), sphere_volume(r[p]), 1e-14 * sphere_volume(r[p]));
+        for (int k = 0; k < 4; ++k) EXPECT_EQ(direct.volume[k], shares[p].volume[k]);
+    }
+    ChunkedCellSums sums(n, kGrid);
+    deposit_solids(x, y, vx, vy, r, kGrid, volume2, svx2, svy2, shares2, sums, 2);
+    for (std::size_t c = 0; c < nc; ++c) {
+        EXPECT_NEAR(volume2[c], volume[c], 1e-14 * kParticleVolume);
+        if (volume[c] > 0) {
+            EXPECT_NEAR(svx2[c], 0.1, 1e-14);
+        }
+    }
+    // Sum V / d per cell against a direct sum over the shares.
+    std::vector<double> over_d(nc), scratch_a(nc), scratch_b(nc), direct(nc, 0.0);
+    deposit_volume_over_diameter(shares2, r, kGrid, over_d, scratch_a, scratch_b, sums, 2);
+    for (std::size_t p = 0; p < n; ++p)
+        for (int k = 0; k < 4; ++k) direct[shares2[p].cell[k]] += shares2[p].volume[k] / (2.0 * r[p]);
+    double d32_min = 1.0, d32_max = 0.0;
+    for (std::size_t c = 0; c < nc; ++c) {
+        EXPECT_NEAR(over_d[c], direct[c], 1e-13 * (direct[c] + 1e-300));
+        if (volume2[c] > 0.5 * kParticleVolume) {
+            const double d32 = volume2[c] / over_d[c];
+            d32_min = std::min(d32_min, d32);
+            d32_max = std::max(d32_max, d32);
+        }
+    }
+    EXPECT_GE(d32_min, 2.0 * r_small * (1 - 1e-12));  // between the two diameters
+    EXPECT_LE(d32_max, 2.0 * kRadius * (1 + 1e-12));
+    EXPECT_LT(d32_min, d32_max);
+}
+
+TEST(VoidageFromSolids, FirstCellWithoutVoidageIsWhereSolidFillsTheCell) {
+    std::vector<double> solid(kGrid.cell_count(), 0.0);
+    const double cell = kGrid.cell_volume();
+    solid[5] = 0.99 * cell;  // eps 0.01: clamped for the gas, but a voidage
+    EXPECT_EQ(first_cell_without_voidage(solid, kGrid), -1);
+    solid[7] = cell;  // eps 0
+    solid[9] = 1.3 * cell;
+    EXPECT_EQ(first_cell_without_voidage(solid, kGrid), 7);
+    solid[7] = 0.5 * cell;
+    solid[3] = std::nan("");
+    EXPECT_EQ(first_cell_without_voidage(solid, kGrid), 3);
 }
 
 }  // namespace

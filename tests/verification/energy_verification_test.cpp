@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -213,6 +214,54 @@ TEST(ParticleEnergy, InCellsUpdateMatchesAndFillsTheExchangeTerms) {
     }
     cell[3] = 3;  // outside the grid
     EXPECT_THROW(advance_particle_temperatures_in_cells(t, cell, cond, qr, mc, kDt, cell_tg, heat, a, b),
+                 Error);
+}
+
+// Mixed sizes: particles of 0.5, 1 and 1.6 mm in still-held gas at 343 K, each with its own m c_p (per-particle
+// heat capacities) and its own h_p S_p (Ranz-Marshall with its own d at the same slip): each relaxes on its own
+// exponential, tau = m c_p / (h_p S_p) = rho_p c_p d^2 / (6 Nu(d) lambda_g), and the heat given to the gas is
+// what the particles lost.
+TEST(ParticleEnergy, EachSizeRelaxesOnItsOwnExponential) {
+    const std::vector<double> diameters = {0.5e-3, 1.0e-3, 1.6e-3};
+    const double slip = 3.0 * wen_yu_umf();
+    const RanzMarshallGas gas = ranz_marshall_gas(kRhoG, kMuG, kCpG, kLambdaG);
+    const std::size_t n = diameters.size();
+    std::vector<double> t(n, kT0 + 10.0), hs(n), mc(n), qr(n, 0.0), heat(n), a(1), b(1), tau(n);
+    const std::vector<double> cell_tg = {kT0};
+    const std::vector<std::int32_t> cell(n, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+        const double d = diameters[k];
+        hs[k] = ranz_marshall_conductance(gas, ranz_marshall_particle(gas, d), slip);
+        mc[k] = kRhoP * kPi * d * d * d / 6.0 * kCpP;
+        // the numbered correlation, Eqs. (3)-(4), with S_p = pi d^2
+        tau[k] = mc[k] / (ranz_marshall_coefficient(kRhoG, d, slip, kMuG, kCpG, kLambdaG) * kPi * d * d);
+    }
+    EXPECT_LT(tau[0], tau[1]);
+    EXPECT_LT(tau[1], tau[2]);
+    EXPECT_NEAR(tau[1], 0.42, 0.005);  // REFERENCE.md, the case's 1 mm particle
+    const double dt = 1e-3;
+    double given = 0.0;
+    const int steps = 400;
+    for (int s = 0; s < steps; ++s)
+        given += advance_particle_temperatures_in_cells(t, cell, hs, qr, ParticleHeatCapacities{mc, dt}, dt, cell_tg,
+                                                        heat, a, b);
+    double lost = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double expected = kT0 + 10.0 * std::exp(-steps * dt / tau[k]);
+        EXPECT_NEAR(t[k], expected, 1e-9 * 10.0) << "d = " << diameters[k];
+        lost += mc[k] * (kT0 + 10.0 - t[k]);
+    }
+    EXPECT_NEAR(given, lost, 1e-12 * lost);
+    // One heat capacity for all equals the per-particle form with equal values, bit for bit.
+    std::vector<double> t1(n, 350.0), t2(n, 350.0), heat2(n), a2(1), b2(1);
+    const std::vector<double> mc_equal(n, mc[1]);
+    advance_particle_temperatures_in_cells(t1, cell, hs, qr, mc[1], kDt, cell_tg, heat, a, b);
+    advance_particle_temperatures_in_cells(t2, cell, hs, qr, ParticleHeatCapacities{mc_equal, kDt}, kDt, cell_tg,
+                                           heat2, a2, b2);
+    EXPECT_TRUE(t1 == t2 && heat == heat2 && a == a2 && b == b2);
+    // One per particle: a missing or non-positive one is refused.
+    EXPECT_THROW(advance_particle_temperatures_in_cells(t2, cell, hs, qr, ParticleHeatCapacities{{mc.data(), 2}, kDt},
+                                                        kDt, cell_tg, heat2, a2, b2),
                  Error);
 }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "hotbed/core/derived.hpp"
 #include "hotbed/coupling/drag.hpp"
@@ -48,6 +49,98 @@ TEST(GasCoupling, SingleParticleReachesWenYuTerminalVelocity) {
                 p.vy[0], u.y, slip, v_t);
     EXPECT_NEAR(slip, v_t, 0.02 * v_t);
     EXPECT_NEAR(-p.vy[0], v_t, 0.05 * v_t);  // the gas it drags along is a small correction
+}
+
+// A fixed packed bed on a square lattice of pitch 1 mm in 4 x 4-site cells (the lower 10 rows of cells),
+// each site's sphere of radius radius_of(site), gas at U through a porous plate: the measured pressure
+// gradient inside the bed (less the gas head) after the gas has settled.
+struct PackedBed {
+    static constexpr double kPitch = 1e-3, kRho = 74.84, kMu = 1e-5, kU = 0.1;
+    static constexpr int kNx = 10, kNy = 20, kRows = 10;
+    StaggeredGrid g = StaggeredGrid::over_bed(kNx, kNy, kNx * 4 * kPitch, kNy * 4 * kPitch, kPitch);
+    Particles p;
+    template <class RadiusOf>
+    PackedBed(RadiusOf radius_of) {
+        p.resize(std::size_t(kNx * 4) * kRows * 4);
+        std::size_t n = 0;
+        for (int a = 0; a < kRows * 4; ++a)
+            for (int b = 0; b < kNx * 4; ++b, ++n) {
+                p.x[n] = (b + 0.5) * kPitch;
+                p.y[n] = (a + 0.5) * kPitch;
+                p.set_sphere(n, radius_of(a, b), 667.0);
+            }
+    }
+    // Runs the gas to steady state with `law`; returns the pressure gradient and leaves the coupling's state.
+    double gradient(GasParticleCoupling& coupling, GasFields& f) const {
+        SimpleSolver solver(g, kRho);
+        std::vector<double> inlet(kNx, kU);
+        coupling.deposit(p, f);
+        solver.initialise_hydrostatic(f, inlet);
+        for (int s = 0; s < 3000; ++s) {
+            coupling.deposit(p, f);
+            coupling.exchange_coefficients(p, f);
+            solver.step(f, coupling.beta(), coupling.drag_solid_vx(), coupling.drag_solid_vy(), inlet, 1e-4);
+        }
+        auto row_mean = [&](int j) {
+            double sum = 0;
+            for (int i = 0; i < kNx; ++i) sum += f.pressure[g.cell(i, j)];
+            return sum / kNx;
+        };
+        return (row_mean(1) - row_mean(8)) / (7 * g.dy) - kRho * kGravity;
+    }
+};
+
+double ergun_gradient(double eps, double d, double rho, double mu, double u) {
+    return 150 * (1 - eps) * (1 - eps) * mu * u / (eps * eps * eps * d * d) +
+           1.75 * (1 - eps) * rho * u * u / (eps * eps * eps * d);
+}
+
+TEST(GasCoupling, BidisperseFixedPackedBedGivesErgunWithTheSauterMeanDiameter) {
+    // A checkerboard of 1 mm and 0.6 mm spheres: every cell holds 8 of each, so eps = 1 - 8 (V_1 + V_2) /
+    // V_cell and the Sauter mean is d_32 = (d_1^3 + d_2^3) / (d_1^2 + d_2^2) = 0.8941 mm in every cell. The
+    // cell's Ergun law with d_32 gives Ergun's pressure drop for that diameter (and not for 1 mm).
+    const double d1 = 1e-3, d2 = 0.6e-3;
+    const PackedBed bed([&](int a, int b) { return (a + b) % 2 == 0 ? 0.5 * d1 : 0.5 * d2; });
+    CouplingProperties props{PackedBed::kRho, PackedBed::kMu, d1, DragLaw::gidaspow, 0.2};
+    GasParticleCoupling coupling(bed.g, props, bed.p.size());
+    GasFields f = GasFields::for_grid(bed.g, 1.0);
+    const double measured = bed.gradient(coupling, f);
+    const double v1 = kPi * d1 * d1 * d1 / 6.0, v2 = kPi * d2 * d2 * d2 / 6.0;
+    const double eps = 1.0 - 8.0 * (v1 + v2) / bed.g.cell_volume();
+    const double d32 = (d1 * d1 * d1 + d2 * d2 * d2) / (d1 * d1 + d2 * d2);
+    EXPECT_FALSE(coupling.equal_sizes());
+    EXPECT_NEAR(f.voidage[bed.g.cell(3, 4)], eps, 1e-12);
+    EXPECT_NEAR(coupling.cell_diameter(bed.g.cell(3, 4)), d32, 1e-12 * d32);
+    EXPECT_EQ(coupling.cell_diameter(bed.g.cell(3, 15)), d1);  // empty: the case's diameter
+    const double expected = ergun_gradient(eps, d32, PackedBed::kRho, PackedBed::kMu, PackedBed::kU);
+    std::printf("[ report ] bidisperse packed bed eps %.4f, d_32 %.4g m: gradient %.1f Pa/m, Ergun(d_32) %.1f Pa/m, "
+                "Ergun(1 mm) %.1f Pa/m\n",
+                eps, d32, measured, expected, ergun_gradient(eps, d1, PackedBed::kRho, PackedBed::kMu, PackedBed::kU));
+    EXPECT_NEAR(measured, expected, 0.02 * expected);
+    // The particles feel it: drag and pressure gradient less each particle's own buoyancy, about Ergun's force.
+    const CouplingTotals t = coupling.particle_forces(const_cast<Particles&>(bed.p), f);
+    double buoyancy = 0;
+    for (double r : bed.p.radius) buoyancy += 4.0 / 3.0 * kPi * r * r * r * PackedBed::kRho * kGravity;
+    const double ergun_force = expected * PackedBed::kRows * bed.g.dy * bed.g.width() * bed.g.depth;
+    EXPECT_LT(t.drag_y + t.pressure_y - buoyancy, ergun_force);
+    EXPECT_GT(t.drag_y + t.pressure_y - buoyancy, (1.0 - 0.5 / PackedBed::kRows) * ergun_force);
+}
+
+TEST(GasCoupling, FixedPackedBedGivesBeetstraPressureDrop) {
+    // The monodisperse lattice with gas.drag_law = "beetstra": per particle gamma = 3 pi mu d eps F (1 + 0.064
+    // eps) at Re = rho U d / mu, so -dp/dz = n gamma (U / eps) / eps, n = (1 - eps) / V_p.
+    const double d = 1e-3, rho = PackedBed::kRho, mu = PackedBed::kMu, u = PackedBed::kU;
+    const PackedBed bed([&](int, int) { return 0.5 * d; });
+    CouplingProperties props{rho, mu, d, DragLaw::beetstra, 0.2};
+    GasParticleCoupling coupling(bed.g, props, bed.p.size());
+    GasFields f = GasFields::for_grid(bed.g, 1.0);
+    const double measured = bed.gradient(coupling, f);
+    const double eps = 1.0 - kPi / 6.0;
+    const double gamma = beetstra_particle_coefficient(eps, u / eps, rho, mu, d, d);
+    const double expected = (1.0 - eps) / (kPi * d * d * d / 6.0) * gamma * (u / eps) / eps;
+    std::printf("[ report ] packed bed, Beetstra: gradient %.1f Pa/m, closed form %.1f Pa/m (Ergun %.1f)\n", measured,
+                expected, ergun_gradient(eps, d, rho, mu, u));
+    EXPECT_NEAR(measured, expected, 0.02 * expected);
 }
 
 TEST(GasCoupling, FixedPackedBedGivesErgunPressureDrop) {
@@ -156,11 +249,17 @@ TEST(GasCoupling, DragOnParticlesIsMinusDragOnGas) {
     sim.run_until(0.05);
     const GasFields& f = sim.gas();
     const StaggeredGrid& g = sim.grid();
-    CouplingProperties props{c.gas.density, c.gas.viscosity, c.particles.diameter, DragLaw::gidaspow, 0.2};
+    // The case's sizes and law, then every third particle 0.6 mm, with Gidaspow and with Beetstra.
+    for (const auto& [law, mixed] : {std::pair{DragLaw::gidaspow, false}, std::pair{DragLaw::gidaspow, true},
+                                     std::pair{DragLaw::beetstra, true}}) {
+    CouplingProperties props{c.gas.density, c.gas.viscosity, c.particles.diameter, law, 0.2};
     GasParticleCoupling coupling(g, props, sim.particles().size());
     GasFields copy = f;
     Particles p = sim.particles();
+    if (mixed)
+        for (std::size_t k = 0; k < p.size(); k += 3) p.set_sphere(k, 0.3e-3, c.particles.density);
     coupling.deposit(p, copy);
+    EXPECT_EQ(coupling.equal_sizes(), !mixed);
     coupling.exchange_coefficients(p, copy);
     const CouplingTotals t = coupling.particle_forces(p, copy);
     double gas_x = 0, gas_y = 0;
@@ -174,6 +273,7 @@ TEST(GasCoupling, DragOnParticlesIsMinusDragOnGas) {
     EXPECT_NEAR(t.drag_x, gas_x, 1e-9 * std::fabs(gas_y) + 1e-15);
     EXPECT_NEAR(t.drag_y, gas_y, 1e-9 * std::fabs(gas_y));
     EXPECT_GT(t.drag_y, 0.0);
+    }
 }
 
 }  // namespace
@@ -233,6 +333,33 @@ TEST(GasCoupling, CoupledRunIsBitIdenticalForOneAndTwoThreads) {
     const std::vector<double> one = run(1), two = run(2);
     ASSERT_EQ(one.size(), two.size());
     EXPECT_TRUE(one == two) << "1 and 2 threads differ";
+}
+
+TEST(GasCoupling, HealthCheckStopsAVoidageOutsideZeroOne) {
+    // Particles pressed into one cell hold more solid than the cell's volume: the deposit's clamp keeps the
+    // gas going at min_voidage, the health check stops the run and names the cell and the time.
+    Case c = pp_gas_case();
+    c.particles.count = 200;
+    c.bed.width = 0.02;
+    c.bed.height = 0.05;
+    c.grid.nx = 5;
+    c.grid.ny = 12;
+    c.initial.settle_time = 0.0;
+    c.gas.step_interval = 1;
+    Simulation sim(c, 1);
+    sim.step();
+    EXPECT_EQ(sim.health_problem(1e9), "");
+    Particles& p = sim.particles();
+    const double x = 2.5 * sim.grid().dx, y = 3.5 * sim.grid().dy;  // the centre of cell (2, 3)
+    for (std::size_t k = 0; k < 40; ++k) {  // 40 V_p = 40 (pi/6) d^3 in a cell of 4 x 4.17 x 1 d^3
+        p.x[k] = x + 2e-5 * double(k % 8);  // distinct centres (a contact needs a direction)
+        p.y[k] = y + 2e-5 * double(k / 8);
+        p.vx[k] = p.vy[k] = 0.0;
+    }
+    sim.step();  // a gas step: the deposit sees the pile (the drift uses the forces from before it)
+    const std::string problem = sim.health_problem(1e9);
+    EXPECT_NE(problem.find("voidage of cell (2, 3)"), std::string::npos) << problem;
+    EXPECT_NE(problem.find("t = "), std::string::npos) << problem;
 }
 
 }  // namespace

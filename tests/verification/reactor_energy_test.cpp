@@ -104,5 +104,37 @@ TEST(ReactorEnergy, ClosedBedWithoutExchangeHeatsAtTheReactionRate) {
     EXPECT_NEAR(heating, rate0 * 1.006, 0.003 * rate0);
 }
 
+TEST(ReactorEnergy, BalanceClosesWithTwoSizes) {
+    // A reacting PP slice where every third particle is 0.7 mm instead of 1 mm (radius, mass and inertia
+    // per particle): its m c_p, S_p = pi d^2 and Ranz-Marshall Re are its own, and the global balance
+    // (generated = carried out + stored in particles, sum m_k c_p (T_k - T_k,0), and gas) closes to
+    // round-off as for equal particles.
+    auto run = [](bool mixed) {
+        Case c;
+        c.particles.count = 600;
+        c.bed.width = 0.03;
+        c.bed.height = 0.08;
+        c.grid.nx = 8;
+        c.grid.ny = 21;
+        c.reaction.enabled = true;
+        c.reaction.catalyst_mass = 7.0e-9;
+        c.gas.initial_temperature = 330.0;  // exchange from the start
+        c.initial.settle_time = 0.02;
+        c.time.step = 1.298e-5;
+        Simulation sim(c, 1);
+        if (mixed)
+            for (std::size_t k = 0; k < sim.particles().size(); k += 3)
+                sim.particles().set_sphere(k, 0.35e-3, c.particles.density);
+        sim.run_until(0.1);
+        return sim.observe();
+    };
+    const BedObservations equal = run(false), mixed = run(true);
+    std::printf("[ report ] energy imbalance after 0.1 s: equal sizes %.2e, two sizes %.2e\n", equal.energy_imbalance,
+                mixed.energy_imbalance);
+    EXPECT_LT(std::fabs(equal.energy_imbalance), 1e-10);
+    EXPECT_LT(std::fabs(mixed.energy_imbalance), 1e-10);
+    EXPECT_NE(mixed.mean_particle_temperature, equal.mean_particle_temperature);
+}
+
 }  // namespace
 }  // namespace hotbed::test

@@ -25,6 +25,24 @@ inline double polymerization_heat_rate(double rate, double heat_of_polymerizatio
     return rate * heat_of_polymerization;
 }
 
+// Eq. (5) times -dH_r as the run evaluates it, the case's constants folded once: the heat release of a
+// particle holding w_c kg of catalyst at T, W,
+//   Q_r = (k_p0 p_r (-dH_r)) exp(-(E / R) / T) w_c
+// (one exp and one division per particle). Equals
+// polymerization_heat_rate(polymerization_rate(arrhenius_rate_factor(k_p0, E, T, p), w_c), -dH_r) to
+// round-off (tested to 1e-14).
+struct ArrheniusHeat {
+    double heat_factor = 0;        // k_p0 p_r (-dH_r), W per kg catalyst at infinite temperature
+    double activation_temperature = 0;  // E / R, K
+    double operator()(double temperature, double catalyst_mass) const {
+        return heat_factor * std::exp(-activation_temperature / temperature) * catalyst_mass;
+    }
+};
+inline ArrheniusHeat arrhenius_heat(double k_p0, double activation_energy, double pressure,
+                                    double heat_of_polymerization) {
+    return {k_p0 * pressure * heat_of_polymerization, activation_energy / kGasConstant};
+}
+
 // Eq. (6): catalyst mass per particle (kg) such that the reaction heat of n_t particles at T_p,0 heats the
 // gas flow V_g (m^3/s) from T_g,i to T_g,o:
 //   w_c = V_g rho_g c_p,g (T_g,o - T_g,i) / (n_t k_p0 exp(-E / (R T_p,0)) p_r (-dH_r)).
@@ -38,6 +56,13 @@ inline double design_catalyst_mass(double particle_count, double gas_flow_rate, 
         arrhenius_rate_factor(k_p0, activation_energy, initial_particle_temperature, pressure) *
         heat_of_polymerization;  // W per kg catalyst
     return gas_heating / (particle_count * heat_per_catalyst);
+}
+
+// Eq. (6) for mixed sizes: the same total catalyst n_t w_c (w_c of design_catalyst_mass or given per
+// particle) shared per unit particle volume, w_c,i = n_t w_c V_i / sum V (kg). Equal particles get w_c.
+inline double catalyst_mass_by_volume(double catalyst_mass, double particle_count, double volume,
+                                      double total_volume) {
+    return catalyst_mass * particle_count * volume / total_volume;
 }
 
 }  // namespace hotbed

@@ -4,6 +4,7 @@
 // polypropylene (PP) case of Tables 1-2 (Kaneko, Shiojima & Horio 1999) unless said otherwise.
 #include <cstdint>
 #include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,8 @@ struct GasSpec {
     double pressure = 3.1e6;               // p (= p_r of Eq. 5), Pa
     double inlet_temperature = 343.0;      // T_g,i, K
     double initial_temperature = 0.0;      // K; 0 = the inlet temperature
-    std::string drag_law = "gidaspow";     // "gidaspow" (Ergun-consistent) or "paper" (Eqs. A.9-A.10 as printed)
+    std::string drag_law = "gidaspow";     // "gidaspow" (Ergun-consistent), "paper" (A.9-A.10 as printed)
+                                           // or "beetstra" (Beetstra et al. 2007, per particle, polydisperse)
     int step_interval = 1;                 // solve the gas every n-th particle step
 };
 
@@ -114,6 +116,9 @@ struct RandomSpec {
 struct Case {
     std::string name = "case";      // for titles; defaults to the file's stem
     std::string source = "<defaults>";  // the file it came from
+    // "section.key" -> where the case file or an override set it ("file:line:column", "file: --set text"),
+    // for the messages of the physics checks (core/case_checks.cpp); keys left at their default are absent.
+    std::map<std::string, std::string> given;
     BedSpec bed;
     ParticleSpec particles;
     GasSpec gas;

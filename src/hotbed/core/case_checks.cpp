@@ -11,6 +11,42 @@
 
 namespace hotbed {
 
+namespace {
+
+// ---------------------------------------------------------------------------------------------------------
+// The gas-particle coupling's checks (issue 12): what would run but give nonsense.
+
+// Where the first given one of `keys` was set ("file:line:column", or "file: --set text"), else the case file.
+std::string where_set(const Case& c, std::initializer_list<std::string_view> keys) {
+    for (const std::string_view key : keys) {
+        const auto it = c.given.find(std::string(key));
+        if (it != c.given.end()) return it->second;
+    }
+    return c.source;
+}
+
+// The largest particle diameter of the case, m: with one size, particles.diameter.
+double largest_diameter_of(const Case& c) { return c.particles.diameter; }
+
+void check_coupling_physics(const Case& c) {
+    const double d_max = largest_diameter_of(c);
+    // The slab is one layer of particles (assumption 3): a depth below the largest diameter gives cells with
+    // more solid than volume (a negative voidage, clamped), and a pressure drop of the wrong sign.
+    if (c.bed.depth > 0 && c.bed.depth < d_max)
+        throw Error(fmt::format("{}: bed.depth = {} m is thinner than the largest particle ({} m, particles.diameter): "
+                                "the slab must be at least one particle deep (0 = one diameter)",
+                                where_set(c, {"bed.depth"}), c.bed.depth, d_max));
+    // A bed needs particles denser than the gas: else the gas carries them with no pressure drop to speak of
+    // (and the hydrostatic start of the gas phase has no bed weight to carry).
+    if (c.gas.enabled && !(c.gas.density < c.particles.density))
+        throw Error(fmt::format("{}: gas.density = {} kg/m^3 is not below particles.density = {} kg/m^3: particles "
+                                "lighter than the gas do not form a bed",
+                                where_set(c, {"gas.density", "particles.density"}), c.gas.density,
+                                c.particles.density));
+}
+
+}  // namespace
+
 std::vector<std::string> check_case_physics(const Case& c) {
     std::vector<std::string> warnings;
     const double d = c.particles.diameter;
@@ -18,6 +54,7 @@ std::vector<std::string> check_case_physics(const Case& c) {
     if (c.bed.width <= d || c.bed.height <= d)
         throw Error(fmt::format("{}: the bed ({} x {} m) must be larger than a particle ({} m)", c.source,
                                 c.bed.width, c.bed.height, d));
+    check_coupling_physics(c);
     fit_lattice(c);  // throws if the particles do not fit
 
     const double dt = time_step(c);

@@ -12,8 +12,10 @@ GasParticleCoupling::GasParticleCoupling(const StaggeredGrid& grid, const Coupli
     : grid_(grid), props_(props), particle_volume_(kPi * props.diameter * props.diameter * props.diameter / 6.0) {
     const std::size_t cells = grid.cell_count();
     for (auto* a : {&solid_volume_, &solid_vx_, &solid_vy_, &beta_, &drag_vx_, &drag_vy_, &gamma_sum_, &gamma_vx_,
-                    &gamma_vy_, &gas_ux_, &gas_uy_, &ergun_share_, &wen_yu_re_, &wen_yu_a_, &wen_yu_b_})
+                    &gamma_vy_, &gas_ux_, &gas_uy_, &ergun_share_, &sauter_})
         a->assign(cells, 0.0);
+    wen_yu_.assign(cells, WenYuCellFactors{});
+    if (props.drag_law == DragLaw::beetstra) beetstra_.assign(cells, BeetstraCellFactors{});
     ergun_.assign(cells, 0);
     cell_force_.assign(cells, CellForce{});
     shares_.resize(particles);
@@ -23,52 +25,24 @@ GasParticleCoupling::GasParticleCoupling(const StaggeredGrid& grid, const Coupli
 }
 
 void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
-    deposit_solids(p.x, p.y, p.vx, p.vy, 0.5 * props_.diameter, grid_, solid_volume_, solid_vx_, solid_vy_, shares_,
-                   sums_, props_.threads);
+    equal_sizes_ = all_equal_to(p.radius, 0.5 * props_.diameter);
+    deposit_solids(p.x, p.y, p.vx, p.vy, p.radius, grid_, solid_volume_, solid_vx_, solid_vy_, shares_, sums_,
+                   props_.threads);
+    if (!equal_sizes_) {
+        // d_32 = sum V / sum (V / d) per cell (gamma_vx_, gamma_vy_ are free until exchange_coefficients)
+        deposit_volume_over_diameter(shares_, p.radius, grid_, sauter_, gamma_vx_, gamma_vy_, sums_, props_.threads);
+        for (std::size_t c = 0; c < sauter_.size(); ++c)
+            sauter_[c] = sauter_[c] > 0.0 ? solid_volume_[c] / sauter_[c] : props_.diameter;
+    }
     voidage_from_solids(solid_volume_, grid_, fields.voidage, props_.min_voidage);
 }
 
-void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFields& fields) {
-    const double rho = props_.gas_density, mu = props_.gas_viscosity, d = props_.diameter;
-    const double cell_volume = grid_.cell_volume();
-    const double inv_vp = 1.0 / particle_volume_;
-    const double law = props_.drag_law == DragLaw::paper ? 1.0 : 0.0;  // one more 1/eps (drag.hpp)
-    // Per cell: the gas velocity at the centre (Eqs. A.13-A.14), the law, and what the per-share work needs:
-    //   Ergun (A.9, A.15): beta from the cell's slip; a share of volume V_k gets V_k * ergun_share_ (kg/s);
-    //   Wen-Yu (A.10-A.12): gamma per particle = wen_yu_a_ (1 + 0.15 Re^0.687) for Re = wen_yu_re_ |w| < 1000,
-    //   else wen_yu_b_ |w|; the share's coefficient is V_k / V_p times that (wen_yu_particle_coefficient's
-    //   formula with the cell's factors taken out of the per-particle loop).
-    for (int j = 0; j < grid_.ny; ++j)
-        for (int i = 0; i < grid_.nx; ++i) {
-            const int c = grid_.cell(i, j);
-            const CellVelocity u = cell_gas_velocity(fields, grid_, i, j);  // Eqs. (A.13)-(A.14)
-            gas_ux_[c] = u.x;
-            gas_uy_[c] = u.y;
-            const double eps = fields.voidage[c];
-            const bool ergun = uses_ergun(eps);
-            ergun_[c] = ergun ? 1 : 0;
-            if (ergun) {
-                const double sx = u.x - solid_vx_[c], sy = u.y - solid_vy_[c];
-                beta_[c] = ergun_beta(eps, std::sqrt(sx * sx + sy * sy), rho, mu, d,
-                                      props_.drag_law);  // (A.9), (A.15)
-                drag_vx_[c] = solid_vx_[c];
-                drag_vy_[c] = solid_vy_[c];
-                ergun_share_[c] = solid_volume_[c] > 0 ? beta_[c] * cell_volume / solid_volume_[c] : 0.0;
-                wen_yu_re_[c] = wen_yu_a_[c] = wen_yu_b_[c] = 0.0;
-            } else {
-                const double voidage_factor =
-                    (eps == 1.0 ? 1.0 : std::pow(eps, -1.65)) * (law > 0 ? 1.0 / eps : 1.0);
-                ergun_share_[c] = 0.0;
-                wen_yu_re_[c] = rho * eps * d / mu;
-                wen_yu_a_[c] = 3.0 * kPi * mu * d / eps * voidage_factor * inv_vp;
-                wen_yu_b_[c] = 0.125 * kPi * d * d * rho * 0.44 * voidage_factor * inv_vp;
-            }
-        }
+// Per particle and share, in blocks: the branch-free part first (the coefficient 0), then the per-particle
+// law's shares from a list (their sqrt and pow are the cost), each added to its chunk's cell arrays. Chunks
+// of sums_ in parallel, added per cell in chunk order: the result does not depend on the number of threads.
+template <class PerShare>
+void GasParticleCoupling::share_coefficients(const Particles& p, PerShare per_share) {
     const std::size_t n = p.size();
-    // Per particle and share, in blocks: the branch-free part first (the Wen-Yu coefficient 0), then the
-    // Wen-Yu shares from a list (their sqrt and pow are the cost), each added to its chunk's cell arrays.
-    // Chunks of sums_ in parallel, added per cell in chunk order: the result does not depend on the number
-    // of threads.
     const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
     for (int chunk = 0; chunk < nk; ++chunk) {
@@ -88,19 +62,14 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
                     count += int(s.volume[k] > 0.0 && !ergun_[s.cell[k]]);
                 }
             }
-            for (int q = 0; q < count;
-                 ++q) {  // in particle and share order: the same sums as over all shares
+            for (int q = 0; q < count; ++q) {  // in particle and share order: the same sums as over all shares
                 const std::size_t l = start + std::size_t(list[q] >> 2);
                 const int k = list[q] & 3;
                 const int c = shares_[l].cell[k];
                 const double vx = p.vx[l], vy = p.vy[l];
                 const double sx = gas_ux_[c] - vx, sy = gas_uy_[c] - vy;
                 const double slip = std::sqrt(sx * sx + sy * sy);
-                const double re = wen_yu_re_[c] * slip;
-                const double gamma = re < kWenYuReynoldsLimit
-                                         ? wen_yu_a_[c] * (1.0 + 0.15 * std::pow(re, 0.687))
-                                         : wen_yu_b_[c] * slip;  // (A.10)-(A.12) / V_p
-                const double wg = shares_[l].volume[k] * gamma;  // weighted by the part inside the cell
+                const double wg = shares_[l].volume[k] * per_share(l, c, slip);  // the part inside the cell
                 coefficient_[l][k] = wg;
                 double* b = sums + 3 * (std::size_t(c) - first);
                 b[0] += wg;
@@ -109,6 +78,66 @@ void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFie
             }
         }
     }
+}
+
+void GasParticleCoupling::exchange_coefficients(const Particles& p, const GasFields& fields) {
+    const double rho = props_.gas_density, mu = props_.gas_viscosity, d = props_.diameter;
+    const double cell_volume = grid_.cell_volume();
+    const double inv_vp = 1.0 / particle_volume_;
+    const bool beetstra = props_.drag_law == DragLaw::beetstra;
+    // Per cell: the gas velocity at the centre (Eqs. A.13-A.14), the law, and what the per-share work needs:
+    //   Ergun (A.9, A.15): beta from the cell's slip and diameter (d_32 for mixed sizes); a share of volume
+    //   V_k gets V_k * ergun_share_ (kg/s);
+    //   Wen-Yu (A.10-A.12): the cell factors of the case's particle (drag.hpp, wen_yu_cell_factors), scaled
+    //   per particle to its own diameter; the share's coefficient is V_k gamma_l / V_l;
+    //   Beetstra: every cell per particle, the cell's part from eps and d_32.
+    for (int j = 0; j < grid_.ny; ++j)
+        for (int i = 0; i < grid_.nx; ++i) {
+            const int c = grid_.cell(i, j);
+            const CellVelocity u = cell_gas_velocity(fields, grid_, i, j);  // Eqs. (A.13)-(A.14)
+            gas_ux_[c] = u.x;
+            gas_uy_[c] = u.y;
+            const double eps = fields.voidage[c];
+            const bool ergun = !beetstra && uses_ergun(eps);
+            ergun_[c] = ergun ? 1 : 0;
+            if (ergun) {
+                const double sx = u.x - solid_vx_[c], sy = u.y - solid_vy_[c];
+                beta_[c] = ergun_beta(eps, std::sqrt(sx * sx + sy * sy), rho, mu, cell_diameter(c),
+                                      props_.drag_law);  // (A.9), (A.15)
+                drag_vx_[c] = solid_vx_[c];
+                drag_vy_[c] = solid_vy_[c];
+                ergun_share_[c] = solid_volume_[c] > 0 ? beta_[c] * cell_volume / solid_volume_[c] : 0.0;
+                wen_yu_[c] = WenYuCellFactors{};
+            } else {
+                ergun_share_[c] = 0.0;
+                if (beetstra)
+                    beetstra_[c] = beetstra_cell_factors(eps, rho, mu, cell_diameter(c));
+                else
+                    wen_yu_[c] = wen_yu_cell_factors(eps, rho, mu, d, inv_vp, props_.drag_law);
+            }
+        }
+    // gamma_l / V_l of a share of particle l in the per-particle cell c at slip |u - v_l|, one form per case
+    // of the sizes and the law (chosen once, outside the loop):
+    const WenYuCellFactors* wy = wen_yu_.data();
+    const BeetstraCellFactors* bf = beetstra_.data();
+    const double* radius = p.radius.data();
+    const double vp = particle_volume_;
+    auto wen_yu_equal = [wy](std::size_t, int c, double slip) { return wen_yu_coefficient_per_volume(wy[c], slip); };
+    auto wen_yu_mixed = [wy, radius, d, vp](std::size_t l, int c, double slip) {
+        const double r = radius[l];
+        return wen_yu_coefficient_per_volume(wy[c], slip, wen_yu_size_scale(2.0 * r, sphere_volume(r), d, vp));
+    };
+    auto beetstra_any = [bf, radius, mu, d, vp, equal = equal_sizes_](std::size_t l, int c, double slip) {
+        const double r = radius[l];
+        return equal ? beetstra_particle_coefficient(bf[c], slip, mu, d) / vp
+                     : beetstra_particle_coefficient(bf[c], slip, mu, 2.0 * r) / sphere_volume(r);
+    };
+    if (beetstra)
+        share_coefficients(p, beetstra_any);
+    else if (equal_sizes_)
+        share_coefficients(p, wen_yu_equal);
+    else
+        share_coefficients(p, wen_yu_mixed);
     sums_.reduce(gamma_sum_.data(), gamma_vx_.data(), gamma_vy_.data(), props_.threads);
     const double inv_v = 1.0 / cell_volume;
     for (std::size_t c = 0; c < beta_.size(); ++c) {
@@ -138,7 +167,10 @@ CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasField
             f.press_y = fy / eps;
         }
     const std::size_t n = p.size();
-    const double buoyancy = particle_volume_ * rho * kGravity;
+    const double buoyancy = particle_volume_ * rho * kGravity;  // V_p rho_g g of the case's particle
+    const double rho_g = rho * kGravity;
+    const double* radius = p.radius.data();
+    const bool equal = equal_sizes_;
     const CellForce* cf = cell_force_.data();
     // Per particle in fixed chunks, the totals (diagnostics) summed per chunk and the chunks in chunk order:
     // independent of the thread count.
@@ -161,7 +193,7 @@ CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasField
                 press_x += v * f.press_x;
                 press_y += v * f.press_y;
             }
-            press_y += buoyancy;
+            press_y += equal ? buoyancy : sphere_volume(radius[l]) * rho_g;  // V_l rho_g g
             p.gas_fx[l] = drag_x + press_x;
             p.gas_fy[l] = drag_y + press_y;
             t.drag_x += drag_x;

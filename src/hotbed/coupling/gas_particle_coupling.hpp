@@ -1,17 +1,22 @@
 #pragma once
 // Two-way coupling of the particles and the gas (Appendix A-B):
 //   1. deposit: each particle's volume split among the cells it overlaps (Appendix B) -> voidage, and the
-//      volume-weighted mean particle velocity per cell;
+//      volume-weighted mean particle velocity per cell; with mixed sizes also the cell's Sauter mean
+//      diameter d_32 = sum V / sum (V / d) over the shares (the diameter of the cell's Ergun law);
 //   2. exchange coefficients from the gas velocity at the cell centres (Eqs. A.13-A.15):
 //        eps < 0.8  Ergun (Eq. A.9): beta_c from the cell's slip |u - v_bar|; the cell's drag
 //                   beta_c V (u - v_bar) is shared among its particles by their volume in the cell;
-//        eps >= 0.8 Wen-Yu (Eqs. A.10-A.12): per particle, gamma_l (u - v_l) with its own velocity,
-//                   weighted by the part of the particle inside the cell; the gas sees
-//                   beta_c = sum w gamma / V and v_s = sum w gamma v_l / sum w gamma;
+//        eps >= 0.8 Wen-Yu (Eqs. A.10-A.12): per particle, gamma_l (u - v_l) with its own velocity and
+//                   diameter d_l, weighted by the part of the particle inside the cell (V_k / V_l); the gas
+//                   sees beta_c = sum w gamma / V and v_s = sum w gamma v_l / sum w gamma;
+//        gas.drag_law = "beetstra": every cell as the Wen-Yu cells, with gamma_l of Beetstra et al. (2007)
+//                   from the cell's voidage and d_32 and the particle's own d_l (drag.hpp);
 //      the gas solver takes beta_c and v_s per cell (drag implicit);
 //   3. after the gas step, the force on every particle: its share of the drag at the new gas velocity
 //      (exactly the opposite of what the gas received), plus the pressure-gradient force of Eq. (A.16),
-//      -V_p grad p = V_p (f / eps - rho_g g), which includes buoyancy.
+//      -V_p grad p = V_p (f / eps - rho_g g), which includes buoyancy, V_p each particle's own.
+// Particle volumes: equal particles of the case's diameter (the paper's beds) use V_p = pi d^3 / 6 and d
+// computed once (bit-identical to the monodisperse code); otherwise each particle's 4/3 pi r^3 and 2 r.
 // The drag's voidage factor follows `gas.drag_law` (see coupling/drag.hpp).
 #include <array>
 #include <span>
@@ -28,7 +33,7 @@ namespace hotbed {
 struct CouplingProperties {
     double gas_density = 0;    // rho_g, kg/m^3
     double gas_viscosity = 0;  // mu_g, Pa s
-    double diameter = 0;       // d_p, m
+    double diameter = 0;       // d_p, m: the case's particle diameter (equal particles of it take the fast path)
     DragLaw drag_law = DragLaw::gidaspow;
     double min_voidage = 0.2;  // clamp of the deposited voidage (coupling/voidage.hpp)
     int threads = 1;           // OpenMP threads of the per-particle loops
@@ -57,9 +62,19 @@ public:
     std::span<const double> solid_vx() const { return solid_vx_; }
     std::span<const double> solid_vy() const { return solid_vy_; }
     std::span<const CellShare> shares() const { return shares_; }
+    // The diameter of each cell's Ergun law and Beetstra's <d>: the case's d_p when all particles have it,
+    // else the Sauter mean d_32 of the cell's shares (d_p in empty cells), m. Valid after deposit.
+    double cell_diameter(int c) const { return equal_sizes_ ? props_.diameter : sauter_[c]; }
+    // Whether the last deposit found every particle of the case's diameter.
+    bool equal_sizes() const { return equal_sizes_; }
     const StaggeredGrid& grid() const { return grid_; }
 
   private:
+    // The per-particle shares' coefficients (coefficient_) and their per-cell sums into sums_, with
+    // per_share(l, c, slip) = gamma_l / V_l of particle l in cell c (defined in the .cpp).
+    template <class PerShare>
+    void share_coefficients(const Particles& p, PerShare per_share);
+
     StaggeredGrid grid_;
     CouplingProperties props_;
     double particle_volume_;
@@ -69,7 +84,10 @@ public:
     std::vector<double> gas_ux_, gas_uy_;                     // cell-centre gas velocity (A.13-A.14)
     std::vector<unsigned char> ergun_;                        // per cell: Ergun (1) or Wen-Yu (0)
     std::vector<double> ergun_share_;                      // per cell: beta V / V_s (Ergun; kg/m^3/s), else 0
-    std::vector<double> wen_yu_re_, wen_yu_a_, wen_yu_b_;  // per cell: Wen-Yu factors (0 in Ergun cells)
+    std::vector<WenYuCellFactors> wen_yu_;                 // per cell: Wen-Yu factors (0 in Ergun cells)
+    std::vector<BeetstraCellFactors> beetstra_;            // per cell (drag_law beetstra only)
+    std::vector<double> sauter_;                           // per cell: d_32 (mixed sizes only), m
+    bool equal_sizes_ = true;                              // every particle of the case's diameter
     struct CellForce {                    // per cell, what particle_forces reads (one cache line's worth)
         double ux = 0, uy = 0;            // gas velocity at the centre, m/s
         double drag_x = 0, drag_y = 0;    // Ergun drag per unit share volume, N/m^3 (0 in Wen-Yu cells)

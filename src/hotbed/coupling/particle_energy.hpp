@@ -81,6 +81,27 @@ inline ExchangeTerms exchange_terms(double temperature, double conductance, doub
     return {(1.0 - phi) * reaction_heat + phi * conductance * temperature, phi * conductance};
 }
 
+// The heat capacity m c_p,p (J/K) of the particles of a batch update: one for equal particles, or one per
+// particle (mixed sizes). dt_mc(k) = dt / (m c)_k: computed once for equal particles, per particle otherwise.
+struct EqualHeatCapacity {
+    double value, dt_over;
+    EqualHeatCapacity(double heat_capacity, double dt) : value(heat_capacity), dt_over(dt / heat_capacity) {}
+    double operator[](std::size_t) const { return value; }
+    double dt_mc(std::size_t) const { return dt_over; }
+    bool valid(std::size_t) const { return value > 0.0; }  // positive
+};
+struct ParticleHeatCapacities {
+    std::span<const double> value;  // per particle, J/K
+    double dt;                      // the step of the update, s
+    double operator[](std::size_t k) const { return value[k]; }
+    double dt_mc(std::size_t k) const { return dt / value[k]; }
+    bool valid(std::size_t n) const {  // one per particle, all positive
+        bool ok = value.size() == n;
+        for (const double v : value) ok = ok && v > 0.0;
+        return ok;
+    }
+};
+
 // One particle's step on the series branch of exchange_factor (dt << m c / (h S)): updates T, returns the
 // heat given to the gas (J), taken from the temperature change actually stored (energy conserved).
 inline double series_heat_step(double& t, double t_gas, double hs, double qr, double heat_capacity, double dt_mc,
@@ -92,42 +113,43 @@ inline double series_heat_step(double& t, double t_gas, double hs, double qr, do
 }
 
 // Eq. (7) for every particle: temperature (K) advanced in place; gas_temperature (K, per particle: the gas
-// temperature the particle sees), conductance h_p S_p (W/K) and reaction_heat Q_r (W) per particle, one heat
-// capacity m c_p,p (J/K, equal particles); heat_to_gas (J over the step) written per particle. Returns the
-// total heat given to the gas (J). No allocation.
-inline double advance_particle_temperatures(std::span<double> temperature,
-                                            std::span<const double> gas_temperature,
-                                            std::span<const double> conductance,
-                                            std::span<const double> reaction_heat, double heat_capacity,
-                                            double dt, std::span<double> heat_to_gas) {
+// temperature the particle sees), conductance h_p S_p (W/K) and reaction_heat Q_r (W) per particle, the heat
+// capacity m c_p,p (J/K) one for all (equal particles) or one per particle; heat_to_gas (J over the step)
+// written per particle. Returns the total heat given to the gas (J). No allocation.
+template <class HeatCapacity>
+    requires requires(const HeatCapacity& h) { h.dt_mc(0); }
+double advance_particle_temperatures(std::span<double> temperature, std::span<const double> gas_temperature,
+                                     std::span<const double> conductance, std::span<const double> reaction_heat,
+                                     const HeatCapacity& heat_capacity, double dt, std::span<double> heat_to_gas) {
     const std::size_t n = temperature.size();
     if (gas_temperature.size() != n || conductance.size() != n || reaction_heat.size() != n ||
         heat_to_gas.size() != n)
         throw Error("advance_particle_temperatures: " + std::to_string(n) +
                     " particles but the gas temperature, conductance, reaction heat or heat-to-gas arrays "
                     "differ in size");
-    if (!(heat_capacity > 0.0) || !(dt > 0.0))
-        throw Error("advance_particle_temperatures: the heat capacity and the step must be positive");
+    if (!heat_capacity.valid(n) || !(dt > 0.0))
+        throw Error("advance_particle_temperatures: the heat capacity (one, or one per particle) and the step "
+                    "must be positive");
     double* t = temperature.data();
     const double* tg = gas_temperature.data();
     const double* hs = conductance.data();
     const double* qr = reaction_heat.data();
     double* out = heat_to_gas.data();
-    const double dt_mc = dt / heat_capacity;
-    double hs_max = 0.0;
-#pragma omp simd reduction(max : hs_max)
-    for (std::size_t k = 0; k < n; ++k) hs_max = std::max(hs_max, hs[k]);
+    double x_max = 0.0;  // the largest h S dt / (m c)
+#pragma omp simd reduction(max : x_max)
+    for (std::size_t k = 0; k < n; ++k) x_max = std::max(x_max, hs[k] * heat_capacity.dt_mc(k));
     double total = 0.0;
-    if (hs_max * dt_mc < 1e-2) {
+    if (x_max < 1e-2) {
         // Every particle on the series branch of exchange_factor (dt << m c/(h S), the paper's case):
         // branch-free, vectorised. The same operations as particle_heat_step.
 #pragma omp simd reduction(+ : total)
         for (std::size_t k = 0; k < n; ++k) {
-            total += out[k] = series_heat_step(t[k], tg[k], hs[k], qr[k], heat_capacity, dt_mc, dt);
+            total += out[k] =
+                series_heat_step(t[k], tg[k], hs[k], qr[k], heat_capacity[k], heat_capacity.dt_mc(k), dt);
         }
     } else {
         for (std::size_t k = 0; k < n; ++k) {
-            const ParticleHeatStep step = particle_heat_step(t[k], tg[k], hs[k], qr[k], heat_capacity, dt);
+            const ParticleHeatStep step = particle_heat_step(t[k], tg[k], hs[k], qr[k], heat_capacity[k], dt);
             t[k] = step.temperature;
             out[k] = step.heat_to_gas;
             total += step.heat_to_gas;
@@ -135,11 +157,20 @@ inline double advance_particle_temperatures(std::span<double> temperature,
     }
     return total;
 }
+inline double advance_particle_temperatures(std::span<double> temperature, std::span<const double> gas_temperature,
+                                            std::span<const double> conductance,
+                                            std::span<const double> reaction_heat, double heat_capacity, double dt,
+                                            std::span<double> heat_to_gas) {
+    return advance_particle_temperatures(temperature, gas_temperature, conductance, reaction_heat,
+                                         EqualHeatCapacity(heat_capacity, dt), dt, heat_to_gas);
+}
 
 // Eq. (7) for particles that each belong to one gas cell (e.g. the cell of the centre, Eq. 2's "particles in
 // the fluid cell"), together with the gas's exchange terms, in one pass (the cheap way to couple):
 //   cell[k]: the cell of particle k (grid.cell index, 0 <= cell < cell_gas_temperature.size());
 //   cell_gas_temperature: T_g^n per cell (K), held over the step;
+//   heat_capacity: m c_p,p (J/K), one (a double or EqualHeatCapacity: equal particles) or one per particle
+//   (ParticleHeatCapacities: mixed sizes);
 //   heat_to_gas (per particle, J) written;
 //   exchange_a (W), exchange_b (W/K) per cell OVERWRITTEN with
 //     B_c = sum_k h_k S_k,   A_c = sum_k heat_to_gas_k / dt + B_c T_g,c^n,
@@ -147,49 +178,53 @@ inline double advance_particle_temperatures(std::span<double> temperature,
 //   particles gave (to rounding: ~1e-13 of the exchange), and its stability check sees the stiffness B.
 //   (semi_implicit would apply that heat less B (T_g^{n+1} - T_g^n): stable, not exactly conservative.)
 // Returns the total heat given to the gas (J). No allocation.
-inline double advance_particle_temperatures_in_cells(
-    std::span<double> temperature, std::span<const std::int32_t> cell, std::span<const double> conductance,
-    std::span<const double> reaction_heat, double heat_capacity, double dt,
-    std::span<const double> cell_gas_temperature, std::span<double> heat_to_gas, std::span<double> exchange_a,
-    std::span<double> exchange_b) {
+template <class HeatCapacity>
+    requires requires(const HeatCapacity& h) { h.dt_mc(0); }
+double advance_particle_temperatures_in_cells(std::span<double> temperature, std::span<const std::int32_t> cell,
+                                              std::span<const double> conductance,
+                                              std::span<const double> reaction_heat,
+                                              const HeatCapacity& heat_capacity, double dt,
+                                              std::span<const double> cell_gas_temperature,
+                                              std::span<double> heat_to_gas, std::span<double> exchange_a,
+                                              std::span<double> exchange_b) {
     const std::size_t n = temperature.size(), nc = cell_gas_temperature.size();
     if (cell.size() != n || conductance.size() != n || reaction_heat.size() != n || heat_to_gas.size() != n ||
         exchange_a.size() != nc || exchange_b.size() != nc)
         throw Error(
             "advance_particle_temperatures_in_cells: per particle: temperature, cell, conductance, "
             "reaction heat, heat to gas; per cell: gas temperature, exchange a and b: sizes differ");
-    if (!(heat_capacity > 0.0) || !(dt > 0.0))
-        throw Error(
-            "advance_particle_temperatures_in_cells: the heat capacity and the step must be positive");
+    if (!heat_capacity.valid(n) || !(dt > 0.0))
+        throw Error("advance_particle_temperatures_in_cells: the heat capacity (one, or one per particle) and the "
+                    "step must be positive");
     double* t = temperature.data();
     const std::int32_t* ck = cell.data();
     const double* hs = conductance.data();
     const double* qr = reaction_heat.data();
     const double* tgc = cell_gas_temperature.data();
     double* out = heat_to_gas.data();
-    const double dt_mc = dt / heat_capacity;
-    double hs_max = 0.0;
+    double x_max = 0.0;  // the largest h S dt / (m c)
     std::int32_t c_min = 0, c_max = 0;
-#pragma omp simd reduction(max : hs_max, c_max) reduction(min : c_min)
+#pragma omp simd reduction(max : x_max, c_max) reduction(min : c_min)
     for (std::size_t k = 0; k < n; ++k) {
-        hs_max = std::max(hs_max, hs[k]);
+        x_max = std::max(x_max, hs[k] * heat_capacity.dt_mc(k));
         c_min = std::min(c_min, ck[k]);
         c_max = std::max(c_max, ck[k]);
     }
     if (c_min < 0 || (n > 0 && std::size_t(c_max) >= nc))
         throw Error("advance_particle_temperatures_in_cells: a particle's cell index is outside 0.." +
                     std::to_string(nc - 1) + " (" + std::to_string(c_min < 0 ? c_min : c_max) + ")");
-    const bool series = hs_max * dt_mc < 1e-2;
+    const bool series = x_max < 1e-2;
     double total = 0.0;
     if (series) {
 #pragma omp simd reduction(+ : total)
         for (std::size_t k = 0; k < n; ++k) {
-            total += out[k] = series_heat_step(t[k], tgc[ck[k]], hs[k], qr[k], heat_capacity, dt_mc, dt);
+            total += out[k] = series_heat_step(t[k], tgc[ck[k]], hs[k], qr[k], heat_capacity[k],
+                                               heat_capacity.dt_mc(k), dt);
         }
     } else {
         for (std::size_t k = 0; k < n; ++k) {
             const ParticleHeatStep step =
-                particle_heat_step(t[k], tgc[ck[k]], hs[k], qr[k], heat_capacity, dt);
+                particle_heat_step(t[k], tgc[ck[k]], hs[k], qr[k], heat_capacity[k], dt);
             t[k] = step.temperature;
             out[k] = step.heat_to_gas;
             total += step.heat_to_gas;
@@ -223,4 +258,13 @@ inline double advance_particle_temperatures_in_cells(
     return total;
 }
 
+inline double advance_particle_temperatures_in_cells(
+    std::span<double> temperature, std::span<const std::int32_t> cell, std::span<const double> conductance,
+    std::span<const double> reaction_heat, double heat_capacity, double dt,
+    std::span<const double> cell_gas_temperature, std::span<double> heat_to_gas, std::span<double> exchange_a,
+    std::span<double> exchange_b) {
+    return advance_particle_temperatures_in_cells(temperature, cell, conductance, reaction_heat,
+                                                  EqualHeatCapacity(heat_capacity, dt), dt, cell_gas_temperature,
+                                                  heat_to_gas, exchange_a, exchange_b);
+}
 }  // namespace hotbed

@@ -139,8 +139,7 @@ CellShare sphere_cell_shares(double x, double y, double r, const StaggeredGrid& 
     const AxisSplit ay = split_axis(y, g.dy, 1.0 / g.dy, 1.0 / r, g.ny);
     const double lu = fraction_below(ax.s), lw = fraction_below(ay.s);
     const double c = needs_corner(ax.s, ay.s) ? low_low_fraction(ax.s, ay.s, lu, lw) : lu * lw;
-    return make_share(ax.lo + g.nx * ay.lo, ax.hi - ax.lo, g.nx * (ay.hi - ay.lo), lu, lw, c,
-                      4.0 / 3.0 * kPi * r * r * r);
+    return make_share(ax.lo + g.nx * ay.lo, ax.hi - ax.lo, g.nx * (ay.hi - ay.lo), lu, lw, c, sphere_volume(r));
 }
 
 namespace {
@@ -150,20 +149,24 @@ namespace {
 //   1. the axis splits, the cap fractions, and the list of the particles that need the corner function;
 //   2. the corner function for those (~7 % of the particles on the paper's grid);
 //   3. the four pieces, handed to sink(p, share) (which does the scattered read-modify-writes).
-template <class Sink>
-void split_particles(const double* x, const double* y, std::size_t begin, std::size_t end, double r,
+// Equal: every radius is radius[0] (1/r and the volume once); else each particle's own (a division each).
+template <bool Equal, class Sink>
+void split_particles(const double* x, const double* y, const double* radius, std::size_t begin, std::size_t end,
                      const StaggeredGrid& g, Sink&& sink) {
-    const double particle_volume = 4.0 / 3.0 * kPi * r * r * r;
-    const double inv_dx = 1.0 / g.dx, inv_dy = 1.0 / g.dy, inv_r = 1.0 / r;
+    const double r0 = radius[0];
+    const double volume0 = sphere_volume(r0), inv_r0 = 1.0 / r0;
+    const double inv_dx = 1.0 / g.dx, inv_dy = 1.0 / g.dy;
     constexpr int block = 128;
     int cell0[block], step_x[block], step_y[block], corner_list[block];
-    double face_x[block], face_y[block], below_x[block], below_y[block], low_low[block];
+    double face_x[block], face_y[block], below_x[block], below_y[block], low_low[block], volume[block];
     const int nx = g.nx;
     for (std::size_t start = begin; start < end; start += block) {
         const int m = int(std::min<std::size_t>(block, end - start));
         const double* const xb = x + start;
         const double* const yb = y + start;
+        const double* const rb = radius + start;
         for (int k = 0; k < m; ++k) {
+            const double inv_r = Equal ? inv_r0 : 1.0 / rb[k];
             const AxisSplit ax = split_axis(xb[k], g.dx, inv_dx, inv_r, g.nx);
             const AxisSplit ay = split_axis(yb[k], g.dy, inv_dy, inv_r, g.ny);
             cell0[k] = ax.lo + nx * ay.lo;
@@ -174,6 +177,7 @@ void split_particles(const double* x, const double* y, std::size_t begin, std::s
             below_x[k] = fraction_below(ax.s);
             below_y[k] = fraction_below(ay.s);
             low_low[k] = below_x[k] * below_y[k];  // exact unless both faces cut the sphere
+            if constexpr (!Equal) volume[k] = sphere_volume(rb[k]);
         }
         int corners = 0;
         for (int k = 0; k < m; ++k) {
@@ -186,8 +190,24 @@ void split_particles(const double* x, const double* y, std::size_t begin, std::s
         }
         for (int k = 0; k < m; ++k)
             sink(start + std::size_t(k), make_share(cell0[k], step_x[k], step_y[k], below_x[k], below_y[k],
-                                                    low_low[k], particle_volume));
+                                                    low_low[k], Equal ? volume0 : volume[k]));
     }
+}
+
+// split_particles with the radii's case chosen once.
+template <class Sink>
+void split_particles(const double* x, const double* y, std::span<const double> radius, std::size_t begin,
+                     std::size_t end, const StaggeredGrid& g, Sink&& sink) {
+    if (radius.empty()) return;
+    if (all_equal_to(radius, radius[0]))
+        split_particles<true>(x, y, radius.data(), begin, end, g, sink);
+    else
+        split_particles<false>(x, y, radius.data(), begin, end, g, sink);
+}
+
+[[maybe_unused]] bool cells_hold_the_largest(std::span<const double> r, const StaggeredGrid& g) {
+    const double r_max = r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
+    return g.dx >= 2.0 * r_max && g.dy >= 2.0 * r_max;
 }
 
 // Volume and volume-weighted velocity of one share into cell arrays laid out [3 c + 0..2] or as 3 arrays.
@@ -220,15 +240,15 @@ void mean_velocities(std::span<const double> solid_volume, std::span<double> sol
 }  // namespace
 
 void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
-                    std::span<const double> vy, double r, const StaggeredGrid& g,
+                    std::span<const double> vy, std::span<const double> r, const StaggeredGrid& g,
                     std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
                     std::span<CellShare> shares) {
     const std::size_t n = x.size();
-    assert(y.size() == n && vx.size() == n && vy.size() == n);
+    assert(y.size() == n && vx.size() == n && vy.size() == n && r.size() == n);
     assert(shares.empty() || shares.size() == n);
     assert(solid_volume.size() == g.cell_count() && solid_vx.size() == g.cell_count() &&
            solid_vy.size() == g.cell_count());
-    assert(g.dx >= 2.0 * r && g.dy >= 2.0 * r);
+    assert(cells_hold_the_largest(r, g));
     std::fill(solid_volume.begin(), solid_volume.end(), 0.0);
     std::fill(solid_vx.begin(), solid_vx.end(), 0.0);
     std::fill(solid_vy.begin(), solid_vy.end(), 0.0);
@@ -236,7 +256,7 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
     double* const volume = solid_volume.data();
     double* const momentum_x = solid_vx.data();  // sum of V v per cell until the division below
     double* const momentum_y = solid_vy.data();
-    split_particles(x.data(), y.data(), 0, n, r, g, [&](std::size_t p, const CellShare& s) {
+    split_particles(x.data(), y.data(), r, 0, n, g, [&](std::size_t p, const CellShare& s) {
         if (keep) shares[p] = s;
         add_share(s, vx[p], vy[p], volume, momentum_x, momentum_y, 1);
     });
@@ -307,13 +327,14 @@ void ChunkedCellSums::reduce(double* out0, double* out1, double* out2, int threa
 }
 
 void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
-                    std::span<const double> vy, double r, const StaggeredGrid& g,
+                    std::span<const double> vy, std::span<const double> r, const StaggeredGrid& g,
                     std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
                     std::span<CellShare> shares, ChunkedCellSums& sums, int threads) {
     const std::size_t n = x.size();
-    assert(y.size() == n && vx.size() == n && vy.size() == n && shares.size() == n);
+    assert(y.size() == n && vx.size() == n && vy.size() == n && shares.size() == n && r.size() == n);
     assert(sums.chunks() * ChunkedCellSums::kChunk >= n);
-    assert(g.dx >= 2.0 * r && g.dy >= 2.0 * r);
+    assert(cells_hold_the_largest(r, g));
+    const bool equal = n > 0 && all_equal_to(r, r[0]);
     const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
     sums.prepare(y, g, threads);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -322,13 +343,50 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
         const std::size_t end = std::min(n, begin + ChunkedCellSums::kChunk);
         double* b = sums.chunk(std::size_t(k));
         const std::size_t first = sums.first_cell(std::size_t(k));
-        split_particles(x.data(), y.data(), begin, end, r, g, [&](std::size_t p, const CellShare& s) {
+        auto sink = [&](std::size_t p, const CellShare& s) {
             shares[p] = s;
             add_share(s, vx[p], vy[p], b, b + 1, b + 2, 3, first);
-        });
+        };
+        if (equal)
+            split_particles<true>(x.data(), y.data(), r.data(), begin, end, g, sink);
+        else
+            split_particles<false>(x.data(), y.data(), r.data(), begin, end, g, sink);
     }
     sums.reduce(solid_volume.data(), solid_vx.data(), solid_vy.data(), threads);
     mean_velocities(solid_volume, solid_vx, solid_vy);
+}
+
+void deposit_volume_over_diameter(std::span<const CellShare> shares, std::span<const double> r,
+                                  const StaggeredGrid& g, std::span<double> volume_over_diameter,
+                                  std::span<double> scratch_a, std::span<double> scratch_b, ChunkedCellSums& sums,
+                                  int threads) {
+    const std::size_t n = shares.size();
+    assert(r.size() == n && sums.chunks() * ChunkedCellSums::kChunk >= n);
+    assert(volume_over_diameter.size() == g.cell_count() && scratch_a.size() == g.cell_count() &&
+           scratch_b.size() == g.cell_count());
+    (void)g;
+    const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int k = 0; k < nk; ++k) {
+        const std::size_t begin = std::size_t(k) * ChunkedCellSums::kChunk;
+        const std::size_t end = std::min(n, begin + ChunkedCellSums::kChunk);
+        double* b = sums.chunk(std::size_t(k));
+        const std::size_t first = sums.first_cell(std::size_t(k));
+        for (std::size_t p = begin; p < end; ++p) {
+            const double inv_d = 0.5 / r[p];
+            for (int q = 0; q < 4; ++q) b[3 * (std::size_t(shares[p].cell[q]) - first)] += shares[p].volume[q] * inv_d;
+        }
+    }
+    sums.reduce(volume_over_diameter.data(), scratch_a.data(), scratch_b.data(), threads);
+}
+
+int first_cell_without_voidage(std::span<const double> solid_volume, const StaggeredGrid& g) {
+    const double inv_cell_volume = 1.0 / g.cell_volume();
+    for (std::size_t c = 0; c < solid_volume.size(); ++c) {
+        const double eps = 1.0 - solid_volume[c] * inv_cell_volume;
+        if (!(eps > 0.0 && eps <= 1.0)) return int(c);
+    }
+    return -1;
 }
 
 void voidage_from_solids(std::span<const double> solid_volume, const StaggeredGrid& g,

@@ -2,9 +2,9 @@
 // Voidage of the gas cells from the particles (Kaneko, Shiojima & Horio 1999, Appendix B, Fig. 12): each
 // particle's volume is split among the cells it overlaps by the exact part of the sphere inside each cell.
 //
-// Geometry: a sphere of radius r centred at (x, y) in the mid-plane of the slab, which is one diameter deep,
+// Geometry: a sphere of radius r (each particle its own) centred at (x, y) in the mid-plane of the slab, which is one diameter deep,
 // so the sphere spans the whole depth and a cell's share is the sphere's volume over the cell's x-y
-// rectangle. Cells are at least one diameter wide and tall (dx, dy >= 2 r), so a sphere overlaps at most
+// rectangle. Cells are at least one diameter of the largest particle wide and tall (dx, dy >= 2 r_max), so a sphere overlaps at most
 // 2 x 2 cells. The split is computed from two normalized functions, in units of the particle volume V_p:
 //   L(s)     the fraction left of (below) a face at signed distance s r from the centre (a cubic);
 //   C(u, w)  the fraction in the quadrant {x < x_c + u r, y < y_c + w r} (closed form, see voidage.cpp);
@@ -18,9 +18,24 @@
 #include <span>
 #include <vector>
 
+#include "hotbed/core/constants.hpp"
 #include "hotbed/gas/staggered_grid.hpp"
 
 namespace hotbed {
+
+// V = 4/3 pi r^3, m^3 (the deposit's particle volume).
+inline double sphere_volume(double r) {
+    return 4.0 / 3.0 * kPi * r * r * r;
+}
+
+// Whether every value equals `value` (true for none): the coupling's test for equal particles of the case's
+// radius, which take the paths with the particle's 1/r, volume and diameter computed once.
+inline bool all_equal_to(std::span<const double> v, double value) {
+    int differ = 0;
+#pragma omp simd reduction(| : differ)
+    for (std::size_t k = 0; k < v.size(); ++k) differ |= int(v[k] != value);
+    return differ == 0;
+}
 
 // One particle's volume split over (at most) 4 cells. volume[] in m^3; slots 0..3 = (low x, low y),
 // (high x, low y), (low x, high y), (high x, high y) of the 2 x 2 block around the cell face(s) nearest to
@@ -44,24 +59,31 @@ double sphere_quadrant_fraction(double u, double w);
 // The split of the sphere (centre (x, y) m, radius r m) over the grid's cells. Requires g.dx, g.dy >= 2 r.
 CellShare sphere_cell_shares(double x, double y, double r, const StaggeredGrid& g);
 
+// The solid volume of every cell over the cell's volume, (0, 1] for a voidage in [0, 1): the first cell
+// (lowest index) where 1 - V_s / V_cell is not in (0, 1] (more solid than the cell holds, or not a number),
+// or -1. What the voidage clamp of voidage_from_solids hides; the run's health check reads it.
+int first_cell_without_voidage(std::span<const double> solid_volume, const StaggeredGrid& g);
+
 // Per cell (spans of g.cell_count()): the solid volume (m^3) and the solids' volume-weighted mean velocity
-// (m/s; 0 in empty cells) of the particles at x, y (m) with velocity vx, vy (m/s), all of radius r (m).
+// (m/s; 0 in empty cells) of the particles at x, y (m) with velocity vx, vy (m/s) and radius r (m, one per
+// particle; when all are equal, 1/r and the volume are computed once, so no division per particle).
 // Overwrites the output spans. If shares is not empty (size = particle count), it receives each particle's
 // split, so the same weights can bring cell quantities back to the particles (see gather_from_cells).
 // Cost (measured on this project's shared 2-core AMD EPYC VM, g++ 12 -O2/-O3, 14,000 particles spread over
 // the lower 0.15 m of the paper's 41 x 105 grid): ~185 us when the machine is quiet (~250 us under load),
 // ~13 ns per particle, of which the 12 scattered read-modify-writes alone are ~65 us and the corner function
 // (needed by the ~7 % of particles that reach a vertical and a horizontal face) ~45 us; ~+10 us when shares
-// are kept. No allocation; no division per particle except in the corner function.
+// are kept. No allocation; no division per particle except in the corner function (and 1/r for mixed sizes).
 void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
-                    std::span<const double> vy, double r, const StaggeredGrid& g,
+                    std::span<const double> vy, std::span<const double> r, const StaggeredGrid& g,
                     std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
                     std::span<CellShare> shares = {});
 
 // Per-cell sums of three quantities over the particles' shares that do not depend on the number of threads:
 // the particles in fixed chunks of kChunk, each chunk summed in particle order into its own cell arrays over
 // the grid rows it reaches (particles are sorted by DEM cell row, so a chunk reaches a few rows), then per
-// cell the chunks added in chunk order. The chunk arrays are zero between calls.
+// cell the chunks added in chunk order. The chunk arrays are zero between calls. The windows of a prepare()
+// serve any number of sums over the same positions (each reduce() zeroes them for the next).
 class ChunkedCellSums {
 public:
     static constexpr std::size_t kChunk = 1024;  // particles per chunk
@@ -93,9 +115,19 @@ private:
 // OpenMP threads; bit-identical for any number of threads (not to the serial version: another order of the
 // sums per cell). No allocation.
 void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
-                    std::span<const double> vy, double r, const StaggeredGrid& g,
+                    std::span<const double> vy, std::span<const double> r, const StaggeredGrid& g,
                     std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
                     std::span<CellShare> shares, ChunkedCellSums& sums, int threads);
+
+// After deposit_solids(..., shares, sums, threads) at the same positions: per cell, sum_k V_k / d_l (m^2)
+// over the particles' shares (V_k m^3 of particle l of diameter d_l = 2 r_l inside the cell), the
+// denominator of the cell's Sauter mean diameter d_32 = sum V / sum (V / d) (drag.hpp, mixed sizes). The same
+// chunks as the deposit: bit-identical for any number of threads. scratch_a, scratch_b: cell_count() each,
+// overwritten. One division per particle.
+void deposit_volume_over_diameter(std::span<const CellShare> shares, std::span<const double> r,
+                                  const StaggeredGrid& g, std::span<double> volume_over_diameter,
+                                  std::span<double> scratch_a, std::span<double> scratch_b, ChunkedCellSums& sums,
+                                  int threads);
 
 // Voidage eps = 1 - V_s / V_cell per cell, clamped below at min_voidage. Why the clamp: soft spheres overlap
 // while in contact, and particles pushed partly outside the grid are clamped into the edge cells, so a cell

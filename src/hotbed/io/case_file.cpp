@@ -165,7 +165,7 @@ constexpr Param with_default_doc(Param p, std::string_view default_doc) {
 // clang-format on
 
 constexpr std::array<std::string_view, 4> distributor_types{"none", "porous", "perforated", "profile"};
-constexpr std::array<std::string_view, 2> drag_laws{"gidaspow", "paper"};
+constexpr std::array<std::string_view, 3> drag_laws{"gidaspow", "paper", "beetstra"};
 
 // superficial_velocity (m/s) is in force only when superficial_velocity_umf is unset.
 constexpr bool velocity_is_unset(const Case& c) {
@@ -208,7 +208,8 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(gas, initial_temperature), at_least(0), "K",
         "initial gas temperature in the bed; 0 = the inlet temperature"),
     choice(HOTBED_FIELD(gas, drag_law), drag_laws,
-        "\"gidaspow\" (Ergun-consistent) or \"paper\" (Eqs. A.9-A.10 as printed)"),
+        "\"gidaspow\" (Ergun-consistent), \"paper\" (Eqs. A.9-A.10 as printed) or \"beetstra\" (Beetstra et al. "
+        "2007, per particle, polydisperse)"),
     integer(HOTBED_FIELD(gas, step_interval), at_least(1), "particle steps",
         "solve the gas every n-th particle step"),
 
@@ -724,6 +725,7 @@ class CaseReader {
         check_profile();
         check_initial();
         check_reaction();
+        c_.given = given_;
         return c_;
     }
 
