@@ -149,7 +149,7 @@ void Simulation::particle_energy_update(double dt_energy) {
     const bool react = c.reaction.enabled;
     const ArrheniusHeat arrhenius = arrhenius_heat(c.reaction.rate_constant, c.reaction.activation_energy,
                                                    c.gas.pressure, c.reaction.heat_of_polymerization);
-    const bool equal = all_equal_to(particles_.radius, particle_radius(c));
+    const bool equal = coupling_->equal_sizes();  // of the deposit of this gas step (same particles, same order)
     if (!equal) heat_capacity_.resize(n);
     // Per particle on the run's threads, in fixed chunks whose partial sums are added in chunk order (the
     // totals do not depend on the number of threads).

@@ -25,9 +25,9 @@ GasParticleCoupling::GasParticleCoupling(const StaggeredGrid& grid, const Coupli
 }
 
 void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
-    equal_sizes_ = all_equal_to(p.radius, 0.5 * props_.diameter);
-    deposit_solids(p.x, p.y, p.vx, p.vy, p.radius, grid_, solid_volume_, solid_vx_, solid_vy_, shares_, sums_,
-                   props_.threads);
+    const bool equal = deposit_solids(p.x, p.y, p.vx, p.vy, p.radius, grid_, solid_volume_, solid_vx_, solid_vy_,
+                                      shares_, sums_, props_.threads);
+    equal_sizes_ = equal && (p.size() == 0 || p.radius[0] == 0.5 * props_.diameter);
     if (!equal_sizes_) {
         // d_32 = sum V / sum (V / d) per cell (gamma_vx_, gamma_vy_ are free until exchange_coefficients)
         deposit_volume_over_diameter(shares_, p.radius, grid_, sauter_, gamma_vx_, gamma_vy_, sums_, props_.threads);

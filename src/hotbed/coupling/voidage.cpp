@@ -326,7 +326,7 @@ void ChunkedCellSums::reduce(double* out0, double* out1, double* out2, int threa
     }
 }
 
-void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+bool deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
                     std::span<const double> vy, std::span<const double> r, const StaggeredGrid& g,
                     std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
                     std::span<CellShare> shares, ChunkedCellSums& sums, int threads) {
@@ -334,13 +334,18 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
     assert(y.size() == n && vx.size() == n && vy.size() == n && shares.size() == n && r.size() == n);
     assert(sums.chunks() * ChunkedCellSums::kChunk >= n);
     assert(cells_hold_the_largest(r, g));
-    const bool equal = n > 0 && all_equal_to(r, r[0]);
     const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
     sums.prepare(y, g, threads);
-#pragma omp parallel for schedule(static) num_threads(threads)
+    // Each chunk takes the equal-radii path when all its radii are r[0]: the two paths give the same bits
+    // for equal radii (the same operations on the same values), so the choice per chunk changes nothing but
+    // the cost, and the test is spread over the threads.
+    bool all_equal = true;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(&& : all_equal)
     for (int k = 0; k < nk; ++k) {
         const std::size_t begin = std::size_t(k) * ChunkedCellSums::kChunk;
         const std::size_t end = std::min(n, begin + ChunkedCellSums::kChunk);
+        const bool equal = all_equal_to(r.subspan(begin, end - begin), r[0]);
+        all_equal = all_equal && equal;
         double* b = sums.chunk(std::size_t(k));
         const std::size_t first = sums.first_cell(std::size_t(k));
         auto sink = [&](std::size_t p, const CellShare& s) {
@@ -354,6 +359,7 @@ void deposit_solids(std::span<const double> x, std::span<const double> y, std::s
     }
     sums.reduce(solid_volume.data(), solid_vx.data(), solid_vy.data(), threads);
     mean_velocities(solid_volume, solid_vx, solid_vy);
+    return all_equal;
 }
 
 void deposit_volume_over_diameter(std::span<const CellShare> shares, std::span<const double> r,

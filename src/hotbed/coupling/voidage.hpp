@@ -14,6 +14,7 @@
 // part into the nearest cell, so the total volume is always conserved.
 //
 // The per-step functions take plain spans owned by the caller and allocate nothing.
+#include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -31,10 +32,13 @@ inline double sphere_volume(double r) {
 // Whether every value equals `value` (true for none): the coupling's test for equal particles of the case's
 // radius, which take the paths with the particle's 1/r, volume and diameter computed once.
 inline bool all_equal_to(std::span<const double> v, double value) {
-    int differ = 0;
-#pragma omp simd reduction(| : differ)
-    for (std::size_t k = 0; k < v.size(); ++k) differ |= int(v[k] != value);
-    return differ == 0;
+    double lo = value, hi = value;  // min and max: a reduction that vectorizes
+#pragma omp simd reduction(min : lo) reduction(max : hi)
+    for (std::size_t k = 0; k < v.size(); ++k) {
+        lo = std::min(lo, v[k]);
+        hi = std::max(hi, v[k]);
+    }
+    return lo == value && hi == value;
 }
 
 // One particle's volume split over (at most) 4 cells. volume[] in m^3; slots 0..3 = (low x, low y),
@@ -113,8 +117,8 @@ private:
 
 // deposit_solids for the coupling's per-step use: shares kept, the particles in sums' chunks on `threads`
 // OpenMP threads; bit-identical for any number of threads (not to the serial version: another order of the
-// sums per cell). No allocation.
-void deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+// sums per cell). No allocation. Returns whether all radii were equal (the fast path was taken).
+bool deposit_solids(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
                     std::span<const double> vy, std::span<const double> r, const StaggeredGrid& g,
                     std::span<double> solid_volume, std::span<double> solid_vx, std::span<double> solid_vy,
                     std::span<CellShare> shares, ChunkedCellSums& sums, int threads);
