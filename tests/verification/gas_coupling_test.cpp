@@ -362,5 +362,38 @@ TEST(GasCoupling, HealthCheckStopsAVoidageOutsideZeroOne) {
     EXPECT_NE(problem.find("t = "), std::string::npos) << problem;
 }
 
+TEST(GasCoupling, MixedSizesAreBitIdenticalForOneAndTwoThreads) {
+    // The per-particle paths (d_32 sums, Wen-Yu and Beetstra per particle, the gas forces) on the settled
+    // 3 cm slice with every third particle 0.6 mm: the chunked sums keep 1 and 2 threads bit-identical.
+    Case c = pp_gas_case();
+    c.bed.width = 0.03;
+    c.bed.height = 0.15;
+    c.particles.count = 1200;
+    c.grid.nx = 8;
+    c.grid.ny = 41;
+    c.initial.settle_time = 0.03;
+    Simulation sim(c, 1);
+    sim.run_until(0.01);
+    Particles p = sim.particles();
+    for (std::size_t k = 0; k < p.size(); k += 3) p.set_sphere(k, 0.3e-3, c.particles.density);
+    for (const DragLaw law : {DragLaw::gidaspow, DragLaw::beetstra}) {
+        auto forces = [&](int threads) {
+            CouplingProperties props{c.gas.density, c.gas.viscosity, c.particles.diameter, law, 0.2, threads};
+            GasParticleCoupling coupling(sim.grid(), props, p.size());
+            GasFields f = sim.gas();
+            Particles q = p;
+            coupling.deposit(q, f);
+            coupling.exchange_coefficients(q, f);
+            coupling.particle_forces(q, f);
+            std::vector<double> out(q.gas_fx);
+            out.insert(out.end(), q.gas_fy.begin(), q.gas_fy.end());
+            out.insert(out.end(), coupling.beta().begin(), coupling.beta().end());
+            out.insert(out.end(), f.voidage.begin(), f.voidage.end());
+            return out;
+        };
+        EXPECT_TRUE(forces(1) == forces(2)) << "1 and 2 threads differ";
+    }
+}
+
 }  // namespace
 }  // namespace hotbed::test

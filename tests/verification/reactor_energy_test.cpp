@@ -108,7 +108,8 @@ TEST(ReactorEnergy, BalanceClosesWithTwoSizes) {
     // A reacting PP slice where every third particle is 0.7 mm instead of 1 mm (radius, mass and inertia
     // per particle): its m c_p, S_p = pi d^2 and Ranz-Marshall Re are its own, and the global balance
     // (generated = carried out + stored in particles, sum m_k c_p (T_k - T_k,0), and gas) closes to
-    // round-off as for equal particles.
+    // round-off as for equal particles. (The sizes change after the set-up, so the first gas step sees the
+    // voidage jump; placing mixed sizes is the packing's part of issue 12.)
     auto run = [](bool mixed) {
         Case c;
         c.particles.count = 600;
