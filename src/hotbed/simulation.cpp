@@ -158,7 +158,7 @@ void Simulation::particle_energy_update(double dt_energy) {
     double* partial = energy_partials_.data();  // per chunk: generated, polymer, sum (m c) T before, after
     const double inv_hr = react ? dt_energy / c.reaction.heat_of_polymerization : 0.0;
     const double inv_dx = 1.0 / grid_.dx, inv_dy = 1.0 / grid_.dy;
-    // sum T (equal particles: times m c below) or sum m c T (mixed) of chunk q into partial[4 q + slot]
+    // particle k's part of the stored heat: T (equal particles: times m c below) or m_k c T (mixed)
     auto stored = [&](auto equal_sizes, std::size_t k) {
         if constexpr (decltype(equal_sizes)::value) return particles_.temperature[k];
         else return heat_capacity_[k] * particles_.temperature[k];
