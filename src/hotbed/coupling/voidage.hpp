@@ -14,8 +14,9 @@
 // part into the nearest cell, so the total volume is always conserved.
 //
 // The per-step functions take plain spans owned by the caller and allocate nothing.
-#include <algorithm>
+#include <bit>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -29,16 +30,15 @@ inline double sphere_volume(double r) {
     return 4.0 / 3.0 * kPi * r * r * r;
 }
 
-// Whether every value equals `value` (true for none): the coupling's test for equal particles of the case's
-// radius, which take the paths with the particle's 1/r, volume and diameter computed once.
+// Whether every value is bit for bit `value` (true for none): the coupling's test for equal particles of the
+// case's radius, which take the paths with the particle's 1/r, volume and diameter computed once. The bits
+// are compared as integers: an OR reduction that vectorizes (a min/max one of doubles does not, and its
+// dependency chain cost ~20 us for 14,000 particles).
 inline bool all_equal_to(std::span<const double> v, double value) {
-    double lo = value, hi = value;  // min and max: a reduction that vectorizes
-#pragma omp simd reduction(min : lo) reduction(max : hi)
-    for (std::size_t k = 0; k < v.size(); ++k) {
-        lo = std::min(lo, v[k]);
-        hi = std::max(hi, v[k]);
-    }
-    return lo == value && hi == value;
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(value);
+    std::uint64_t differ = 0;
+    for (const double x : v) differ |= std::bit_cast<std::uint64_t>(x) ^ bits;
+    return differ == 0;
 }
 
 // One particle's volume split over (at most) 4 cells. volume[] in m^3; slots 0..3 = (low x, low y),
