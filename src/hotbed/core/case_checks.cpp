@@ -34,6 +34,38 @@ void check_contact_parts(const Case& c, std::vector<std::string>& warnings) {
         unused(k.impact_velocity != defaults.impact_velocity, "contact.impact_velocity", why);
     }
 }
+
+// ---------------------------------------------------------------------------------------------------------
+// The gas-particle coupling's checks (issue 12): what would run but give nonsense.
+
+// Where the first given one of `keys` was set ("file:line:column", or "file: --set text"), else the case file.
+std::string where_set(const Case& c, std::initializer_list<std::string_view> keys) {
+    for (const std::string_view key : keys) {
+        const auto it = c.given.find(std::string(key));
+        if (it != c.given.end()) return it->second;
+    }
+    return c.source;
+}
+
+void check_coupling_physics(const Case& c) {
+    const double d_max = largest_diameter(c);
+    // A 2-D bed is one layer of particles (assumption 3): a voidage depth below the largest diameter gives
+    // cells with more solid than volume (a negative voidage, clamped), and a pressure drop of the wrong sign;
+    // a 3-D slab thinner than a particle cannot hold it.
+    if (c.bed.depth > 0 && c.bed.depth < d_max)
+        throw Error(fmt::format("{}: bed.depth = {} m is thinner than the largest particle ({} m): the {} must be "
+                                "at least one particle deep (0 = one diameter)",
+                                where_set(c, {"bed.depth"}), c.bed.depth, d_max,
+                                c.bed.dimension == 3 ? "slab" : "voidage depth"));
+    // A bed needs particles denser than the gas: else the gas carries them with no pressure drop to speak of
+    // (and the hydrostatic start of the gas phase has no bed weight to carry).
+    if (c.gas.enabled && !(c.gas.density < c.particles.density))
+        throw Error(fmt::format("{}: gas.density = {} kg/m^3 is not below particles.density = {} kg/m^3: particles "
+                                "lighter than the gas do not form a bed",
+                                where_set(c, {"gas.density", "particles.density"}), c.gas.density,
+                                c.particles.density));
+}
+
 }  // namespace
 
 std::vector<std::string> check_case_physics(const Case& c) {
@@ -59,9 +91,7 @@ std::vector<std::string> check_case_physics(const Case& c) {
     if (c.bed.width <= d || c.bed.height <= d)
         throw Error(fmt::format("{}: the bed ({} x {} m) must be larger than {} ({} m)", c.source, c.bed.width,
                                 c.bed.height, sizes, d));
-    if (c.bed.depth > 0 && c.bed.depth < d)
-        throw Error(fmt::format("{}: bed.depth = {} m is thinner than {} ({} m): the {} must hold it", c.source,
-                                c.bed.depth, sizes, d, c.bed.dimension == 3 ? "slab" : "voidage depth"));
+    check_coupling_physics(c);
     fit_lattice(c);  // throws if the particles do not fit
 
     const double dt = time_step(c);
