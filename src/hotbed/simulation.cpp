@@ -182,6 +182,7 @@ void Simulation::particle_energy_update(double dt_energy) {
     double* partial = energy_partials_.data();  // per chunk: generated, polymer, sum (m c) T before, after
     const double inv_hr = react ? dt_energy / c.reaction.heat_of_polymerization : 0.0;
     const double inv_dx = 1.0 / grid_.dx, inv_dy = 1.0 / grid_.dy;
+    const bool slab = particles_.dimension == 3;
     // particle k's part of the stored heat: T (equal particles: times m c below) or m_k c T (mixed)
     auto stored = [&](auto equal_sizes, std::size_t k) {
         if constexpr (decltype(equal_sizes)::value) return particles_.temperature[k];
@@ -201,10 +202,11 @@ void Simulation::particle_energy_update(double dt_energy) {
                 particle_cell_[k] = cell;
                 const CellVelocity u = cell_gas_velocity(gas_, grid_, i, j);
                 const double sx = u.x - particles_.vx[k], sy = u.y - particles_.vy[k];
+                const double sz = slab ? particles_.vz[k] : 0.0;  // no gas velocity through a slab's depth
                 if constexpr (!kEqual) heat_capacity_[k] = particles_.mass[k] * cp;
                 const RanzMarshallParticle own =
                     kEqual ? case_particle : ranz_marshall_particle(gas, 2.0 * particles_.radius[k]);
-                conductance_[k] = ranz_marshall_conductance(gas, own, std::sqrt(sx * sx + sy * sy));  // Eqs. (3)-(4)
+                conductance_[k] = ranz_marshall_conductance(gas, own, std::sqrt(sx * sx + sy * sy + sz * sz));  // (3)-(4)
                 t_sum += stored(equal_sizes, k);
                 const double qr = react ? arrhenius(particles_.temperature[k], particles_.catalyst_mass[k])
                                         : 0.0;  // Eq. (5) x (-dH_r)
@@ -445,6 +447,10 @@ double kinetic_energy(const Particles& p) {
     double energy = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
         energy += p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + p.inertia[i] * p.omega[i] * p.omega[i];
+    if (p.dimension == 3)
+        for (std::size_t i = 0; i < p.size(); ++i)
+            energy += p.mass[i] * p.vz[i] * p.vz[i] +
+                      p.inertia[i] * (p.omega_x[i] * p.omega_x[i] + p.omega_y[i] * p.omega_y[i]);
     return 0.5 * energy;
 }
 
@@ -497,7 +503,9 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
     const double w = case_.bed.width, h = case_.bed.height;
     for (std::size_t i = 0; i < p.size(); ++i) {
         const double r = p.radius[i];
-        const double vals[] = {p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i], p.temperature[i]};
+        const bool slab = p.dimension == 3;
+        const double vals[] = {p.x[i],  p.y[i], p.vx[i], p.vy[i], p.omega[i], p.temperature[i],
+                               slab ? p.z[i] : 0.0, slab ? p.vz[i] : 0.0};
         for (double v : vals)
             if (!std::isfinite(v))
                 return fmt::format("particle {} has a non-finite state (x={}, y={}, vx={}, vy={}) at t = {:.6g} s "

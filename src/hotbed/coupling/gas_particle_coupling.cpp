@@ -43,6 +43,7 @@ void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
 template <class PerShare>
 void GasParticleCoupling::share_coefficients(const Particles& p, PerShare per_share) {
     const std::size_t n = p.size();
+    const double* slab_vz = p.dimension == 3 ? p.vz.data() : nullptr;
     const int nk = int((n + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
     for (int chunk = 0; chunk < nk; ++chunk) {
@@ -68,7 +69,8 @@ void GasParticleCoupling::share_coefficients(const Particles& p, PerShare per_sh
                 const int c = shares_[l].cell[k];
                 const double vx = p.vx[l], vy = p.vy[l];
                 const double sx = gas_ux_[c] - vx, sy = gas_uy_[c] - vy;
-                const double slip = std::sqrt(sx * sx + sy * sy);
+                const double sz = slab_vz ? slab_vz[l] : 0.0;  // a slab's gas has no velocity through the depth
+                const double slip = std::sqrt(sx * sx + sy * sy + sz * sz);
                 const double wg = shares_[l].volume[k] * per_share(l, c, slip);  // the part inside the cell
                 coefficient_[l][k] = wg;
                 double* b = sums + 3 * (std::size_t(c) - first);
@@ -165,6 +167,7 @@ CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasField
             f.drag_y = ergun_share_[c] * (u.y - solid_vy_[c]);
             f.press_x = fx / eps;
             f.press_y = fy / eps;
+            f.ergun = ergun_share_[c];
         }
     const std::size_t n = p.size();
     const double buoyancy = particle_volume_ * rho * kGravity;  // V_p rho_g g of the case's particle
@@ -172,10 +175,12 @@ CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasField
     const double* radius = p.radius.data();
     const bool equal = equal_sizes_;
     const CellForce* cf = cell_force_.data();
+    double* slab_fz = p.dimension == 3 ? p.gas_fz.data() : nullptr;
     // Per particle in fixed chunks, the totals (diagnostics) summed per chunk and the chunks in chunk order:
     // independent of the thread count.
     constexpr std::size_t chunk = ChunkedCellSums::kChunk;
     const int nk = int((n + chunk - 1) / chunk);
+    const double* slab_vz = p.dimension == 3 ? p.vz.data() : nullptr;
 #pragma omp parallel for schedule(static) num_threads(props_.threads)
     for (int q = 0; q < nk; ++q) {
         const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
@@ -196,6 +201,11 @@ CouplingTotals GasParticleCoupling::particle_forces(Particles& p, const GasField
             press_y += equal ? buoyancy : sphere_volume_of_radius(radius[l]) * rho_g;  // V_l rho_g g
             p.gas_fx[l] = drag_x + press_x;
             p.gas_fy[l] = drag_y + press_y;
+            if (slab_fz) {  // a slab: the gas (one cell through the depth) resists the motion through the depth
+                double resistance = 0.0;
+                for (int k = 0; k < 4; ++k) resistance += s.volume[k] * cf[s.cell[k]].ergun + coefficient_[l][k];
+                slab_fz[l] = -resistance * slab_vz[l];
+            }
             t.drag_x += drag_x;
             t.drag_y += drag_y;
             t.pressure_x += press_x;

@@ -92,6 +92,8 @@ public:
         double ux = 0, uy = 0;            // gas velocity at the centre, m/s
         double drag_x = 0, drag_y = 0;    // Ergun drag per unit share volume, N/m^3 (0 in Wen-Yu cells)
         double press_x = 0, press_y = 0;  // f / eps of Eq. (A.16), N/m^3
+        double ergun = 0;                 // Ergun drag coefficient per unit share volume, kg/m^3/s (0 in Wen-Yu
+                                          // cells): a slab's drag through the depth
     };
     std::vector<CellForce> cell_force_;
     static constexpr int kBlock = 128;                // particles per block of the exchange loop
