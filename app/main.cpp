@@ -1,4 +1,4 @@
-// The `hotbed` command line: run, umf, validate.
+// The `hotbed` command line: run, umf, validate, sweep, compare.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -9,7 +9,9 @@
 #include "hotbed/core/case_checks.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/io/case_file.hpp"
+#include "hotbed/compare.hpp"
 #include "hotbed/run.hpp"
+#include "hotbed/sweep.hpp"
 
 namespace {
 
@@ -63,12 +65,44 @@ int run_main(int argc, char** argv) {
     umf->add_flag("--force", options.force, "Overwrite an existing umf.csv");
     umf->add_option("--threads", options.threads, "Threads");
 
+    hotbed::SweepOptions sweep_options;
+    CLI::App* sweep = app.add_subcommand(
+        "sweep", "Run a case across values of keys and over seeds (run directories DIR/<values>, DIR/sweep.json), "
+                 "then compare the runs (DIR/compare.html, DIR/compare.csv); started again, it continues");
+    sweep->add_option("case", case_path, "Case file (TOML)")->required();
+    sweep->add_option("--out,-o", out_dir, "Output directory of the study")->required();
+    sweep->add_option("--vary", sweep_options.vary, "A key and its values: section.key=v1,v2,... (repeatable; every "
+                                                    "combination is run)");
+    sweep->add_option("--seeds", sweep_options.seeds, "Run each combination with random.seed = 1..N");
+    sweep->add_option("--jobs,-j", sweep_options.jobs, "Runs at once (they share the cores)")->capture_default_str();
+    sweep->add_option("--threads", sweep_options.threads, "Threads per run (default: max(1, cores / jobs))");
+    sweep->add_option("--set", overrides, "Override a case key in every run: section.key=value (repeatable)");
+    sweep->add_flag("--quiet,-q", sweep_options.quiet, "No progress line");
+
+    std::vector<std::string> compare_dirs;
+    CLI::App* compare = app.add_subcommand(
+        "compare", "Compare run directories side by side: DIR/compare.html and DIR/compare.csv");
+    compare->add_option("runs", compare_dirs, "Run directories (of hotbed run or hotbed sweep)")->required();
+    compare->add_option("--out,-o", out_dir, "Where compare.html and compare.csv go")->required();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     }
 
+    if (*compare) {
+        std::vector<std::filesystem::path> dirs(compare_dirs.begin(), compare_dirs.end());
+        hotbed::write_comparison(dirs, out_dir, std::cout);
+        return 0;
+    }
+    if (*sweep) {
+        sweep_options.case_path = case_path;
+        sweep_options.out_dir = out_dir;
+        sweep_options.overrides = overrides;
+        const hotbed::SweepResult r = hotbed::run_sweep(sweep_options, std::cout);
+        return r.failed > 0 ? kExitRunFailed : 0;
+    }
     const hotbed::Case c = hotbed::load_case(case_path, overrides);
     if (*validate) {
         const auto warnings = hotbed::check_case_physics(c);

@@ -46,14 +46,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string clock_text(double seconds) {
-    if (!std::isfinite(seconds) || seconds < 0) return "?";
-    const long s = std::lround(seconds);
-    if (s >= 3600) return fmt::format("{}h{:02}m", s / 3600, (s % 3600) / 60);
-    if (s >= 60) return fmt::format("{}m{:02}s", s / 60, s % 60);
-    return fmt::format("{}s", s);
-}
-
 void prepare_out_dir(const fs::path& dir, bool force) {
     std::error_code ec;
     fs::create_directories(dir, ec);
@@ -65,6 +57,14 @@ void prepare_out_dir(const fs::path& dir, bool force) {
 }
 
 }  // namespace
+
+std::string clock_text(double seconds) {
+    if (!std::isfinite(seconds) || seconds < 0) return "?";
+    const long s = std::lround(seconds);
+    if (s >= 3600) return fmt::format("{}h{:02}m", s / 3600, (s % 3600) / 60);
+    if (s >= 60) return fmt::format("{}m{:02}s", s / 60, s % 60);
+    return fmt::format("{}s", s);
+}
 
 std::string describe_case(const Case& c) {
     const double m = particle_mass(c);

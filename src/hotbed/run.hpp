@@ -54,6 +54,9 @@ struct UmfResult {
 };
 UmfResult run_umf(const Case& c, const RunOptions& options, const UmfOptions& umf, std::ostream& log);
 
+// A wall-clock duration for progress lines: "42s", "3m05s", "1h07m"; "?" when not finite or negative.
+std::string clock_text(double seconds);
+
 // Human-readable derived numbers of a case (for `hotbed validate`).
 std::string describe_case(const Case& c);
 
