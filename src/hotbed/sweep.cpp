@@ -364,7 +364,12 @@ SweepResult run_sweep(const SweepOptions& o, std::ostream& log) {
         run_overrides.push_back(std::move(extra));
     }
 
-    // What is there already (a sweep started again): finished runs are kept, unfinished ones continue.
+    std::error_code ec;
+    fs::create_directories(o.out_dir, ec);
+    if (ec) throw Error(fmt::format("cannot create the output directory {}: {}", o.out_dir.string(), ec.message()));
+    const int lock_fd = lock_sweep_dir(o.out_dir);
+    // What is there already (a sweep started again; read under the lock, once the runs of a killed sweep
+    // have stopped): finished runs are kept, unfinished ones continue.
     SweepResult result;
     result.runs = int(slots.size());
     for (std::size_t i = 0; i < slots.size(); ++i) {
@@ -397,10 +402,6 @@ SweepResult run_sweep(const SweepOptions& o, std::ostream& log) {
         }
     }
 
-    std::error_code ec;
-    fs::create_directories(o.out_dir, ec);
-    if (ec) throw Error(fmt::format("cannot create the output directory {}: {}", o.out_dir.string(), ec.message()));
-    const int lock_fd = lock_sweep_dir(o.out_dir);
     const int cores = available_cores();
     const int threads = o.threads > 0 ? o.threads : std::max(1, cores / o.jobs);
     auto write_manifest = [&](std::string_view status) {
