@@ -351,7 +351,7 @@ std::string comparison_html(const Comparison& c, const fs::path& out_dir) {
     out(fmt::format("<title>{} - hotbed</title>\n<style>{}\nsvg.chart {{ background: #fafafc; border: 1px solid "
                     "#dde; border-radius: 4px; }}\n.legend span {{ margin-right: 1.2em; white-space: nowrap; }}\n"
                     ".swatch {{ display: inline-block; width: 1.6em; height: 0.25em; vertical-align: middle; "
-                    "margin-right: 0.3em; }}\n</style>\n</head>\n<body>\n",
+                    "margin-right: 0.3em; }}\n.side figure {{ max-width: 270px; }}\n</style>\n</head>\n<body>\n",
                     markup_escape(title), report_style()));
     std::error_code ec;
     out(fmt::format("<h1>{}</h1>\n<p class=\"sub\">hotbed comparison &middot; written to <code>{}</code> &middot; "
@@ -483,7 +483,7 @@ std::string comparison_html(const Comparison& c, const fs::path& out_dir) {
     out("<h2>Final pictures</h2>\n");
     if (kinds.empty()) out("<p class=\"note\">No snapshot pictures in these runs.</p>\n");
     for (const auto& [rank, kind] : kinds) {
-        out(fmt::format("<h3>{}</h3>\n<div class=\"gallery snap\">\n", markup_escape(snapshot_kind_label(kind))));
+        out(fmt::format("<h3>{}</h3>\n<div class=\"gallery side\">\n", markup_escape(snapshot_kind_label(kind))));
         for (std::size_t r = 0; r < c.runs.size(); ++r) {
             const auto it = last[r].find(kind);
             if (it == last[r].end()) {
@@ -509,7 +509,8 @@ Comparison write_comparison(const std::vector<fs::path>& run_dirs, const fs::pat
     if (ec) throw Error(fmt::format("cannot create the output directory {}: {}", out_dir.string(), ec.message()));
     write_file_atomic(out_dir / "compare.csv", comparison_csv(c));
     write_file_atomic(out_dir / "compare.html", comparison_html(c, out_dir));
-    log << fmt::format("compared {} runs ({} differing keys{}): {} and {}\n", c.runs.size(), c.differing_keys.size(),
+    log << fmt::format("compared {} runs (they differ in {} key(s){}): {} and {}\n", c.runs.size(),
+                       c.differing_keys.size(),
                        c.groups.empty() ? "" : fmt::format(", {} groups of seeds", c.groups.size()),
                        (out_dir / "compare.html").string(), (out_dir / "compare.csv").string());
     return c;

@@ -244,12 +244,26 @@ VaryAxis parse_vary(std::string_view text) {
         throw CaseError(fmt::format("--vary {}: expected --vary section.key=v1,v2,... (e.g. --vary "
                                     "distributor.type=porous,perforated)",
                                     text));
+    // Values are split at the commas outside brackets and quotes, so an array is one value
+    // (--vary distributor.hole_positions=[0.03,0.12],[0.05,0.10]).
     const std::string_view list = text.substr(eq + 1);
-    std::size_t pos = 0;
-    while (pos <= list.size()) {
-        const std::size_t comma = std::min(list.find(',', pos), list.size());
-        axis.values.push_back(trim(list.substr(pos, comma - pos)));
-        pos = comma + 1;
+    std::size_t begin = 0;
+    int depth = 0;
+    char quote = 0;
+    for (std::size_t i = 0; i <= list.size(); ++i) {
+        const char ch = i < list.size() ? list[i] : ',';
+        if (quote) {
+            if (ch == quote) quote = 0;
+        } else if (ch == '"' || ch == '\'') {
+            quote = ch;
+        } else if (ch == '[') {
+            ++depth;
+        } else if (ch == ']') {
+            --depth;
+        } else if (ch == ',' && (depth <= 0 || i == list.size())) {
+            axis.values.push_back(trim(list.substr(begin, i - begin)));
+            begin = i + 1;
+        }
     }
     const bool empty_value =
         std::any_of(axis.values.begin(), axis.values.end(), [](const std::string& v) { return v.empty(); });

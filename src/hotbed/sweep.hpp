@@ -21,7 +21,7 @@ struct VaryAxis {
     std::string key;
     std::vector<std::string> values;
 };
-// "key=v1,v2,...": throws hotbed::CaseError naming the key when there are no values (or an empty one) or
+// "key=v1,v2,...", split at the commas outside [] and quotes (an array is one value): throws hotbed::CaseError naming the key when there are no values (or an empty one) or
 // the text has no '='. Whether the key and values suit the case is checked by plan_sweep.
 VaryAxis parse_vary(std::string_view text);
 

@@ -33,6 +33,10 @@ TEST(SweepPlan, VaryListsTheValuesInOrder) {
     EXPECT_EQ(a.key, "distributor.type");
     EXPECT_EQ(a.values, (std::vector<std::string>{"porous", "perforated"}));
     EXPECT_EQ(parse_vary("particles.count=300").values.size(), 1u);
+    // An array (or a quoted string) is one value.
+    EXPECT_EQ(parse_vary("distributor.hole_positions=[0.03, 0.12],[0.05,0.10]").values,
+              (std::vector<std::string>{"[0.03, 0.12]", "[0.05,0.10]"}));
+    EXPECT_EQ(parse_vary("case.name=\"a,b\",c").values, (std::vector<std::string>{"\"a,b\"", "c"}));
 }
 
 TEST(SweepPlan, VaryWithoutValuesIsRefusedNamingTheKey) {
