@@ -54,27 +54,12 @@ std::vector<std::string> case_args() {
 
 // Starts `hotbed run CASE --out DIR [extra]` as a child (stdout and stderr to `log`); returns its pid.
 pid_t start_run(const fs::path& dir, const std::vector<std::string>& extra, const fs::path& log) {
-    std::vector<std::string> args = {HOTBED_BINARY, "run"};
+    std::vector<std::string> args = {"run"};
     for (const auto& a : case_args()) args.push_back(a);
     args.push_back("--out");
     args.push_back(dir.string());
     for (const auto& a : extra) args.push_back(a);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-        if (fd >= 0) {
-            ::dup2(fd, 1);
-            ::dup2(fd, 2);
-            ::close(fd);
-        }
-        ::setenv("OMP_NUM_THREADS", "1", 1);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    return pid;
+    return hotbed::test::start_hotbed(args, log);
 }
 
 // Waits for the child; -1 - signal when it died of a signal.

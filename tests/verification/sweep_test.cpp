@@ -6,7 +6,6 @@
 // - Killed (SIGKILL) once its first run has finished and the second has a checkpoint, and started again, it
 //   does not redo the first run (its summary.json is the same bytes), continues the second from its
 //   checkpoint (restarts = 1) and ends with all four.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -158,28 +157,35 @@ TEST(Sweep, TwoValuesTwoSeedsMakeFourRunsAndAComparison) {
     EXPECT_EQ(count(dom, "<svg"), count(html, "<svg"));
 }
 
-// Starts `hotbed sweep ARGS` as a child (output to `log`); returns its pid.
-pid_t start_sweep(const std::vector<std::string>& args, const fs::path& log) {
-    std::vector<std::string> all = {HOTBED_BINARY, "sweep"};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-        if (fd >= 0) ::dup2(fd, 1), ::dup2(fd, 2), ::close(fd);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    return pid;
+TEST(Sweep, AnUnstableRunIsMarkedTheOthersFinishAndTheSweepEndsWithStatus3) {
+    // A very soft spring at a large step lets particles sink into each other (as in the CLI's blow-up test).
+    TempDir tmp("sweep_unstable");
+    const fs::path out = tmp.path() / "study";
+    const CommandResult r = test::run_command(
+        std::string(HOTBED_BINARY) + " sweep " + HOTBED_SOURCE_DIR + "/cases/demo.toml --out " + out.string() +
+        " --jobs 1 --threads 1 --quiet --vary particles.spring_constant=0.05,2 --set time.step=2e-4 --set time.end=0.3 "
+        "--set initial.settle_time=0 --set gas.enabled=false");
+    EXPECT_EQ(r.status, 3) << r.output;
+    const fs::path soft = out / "particles.spring-constant-0.05", stiff = out / "particles.spring-constant-2";
+    EXPECT_EQ(summary_of(soft)["status"], "failed");
+    EXPECT_EQ(summary_of(stiff)["status"], "completed");  // the failure did not stop it
+    const auto rows = read_compare_csv(out / "compare.csv");
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0].at("status"), "failed");
+    EXPECT_EQ(rows[1].at("status"), "completed");
+    const std::string html = read_file(out / "compare.html");
+    EXPECT_NE(html.find("status-failed\">failed</span> &mdash; overlap"), std::string::npos);
+    EXPECT_NE(read_file(out / "sweep.json").find("\"status\": \"failed\""), std::string::npos);
 }
+
 
 TEST(Sweep, KilledAfterItsFirstRunItContinuesWithoutRedoingIt) {
     TempDir tmp("sweep_kill");
     const fs::path out = tmp.path() / "study", log = tmp.path() / "sweep.log";
     const std::vector<std::string> args = sweep_args(out, 1);
-    const pid_t pid = start_sweep(args, log);
+    std::vector<std::string> sweep = {"sweep"};
+    sweep.insert(sweep.end(), args.begin(), args.end());
+    const pid_t pid = test::start_hotbed(sweep, log);
     ASSERT_GT(pid, 0);
     // Kill it (this pid only, which this test started) once the first run has finished and the second has
     // written a checkpoint.
