@@ -72,7 +72,8 @@ int run_main(int argc, char** argv) {
     sweep->add_option("case", case_path, "Case file (TOML)")->required();
     sweep->add_option("--out,-o", out_dir, "Output directory of the study")->required();
     sweep->add_option("--vary", sweep_options.vary, "A key and its values: section.key=v1,v2,... (repeatable; every "
-                                                    "combination is run)");
+                                                    "combination is run)")
+        ->allow_extra_args(false);
     sweep->add_option("--seeds", sweep_options.seeds, "Run each combination with random.seed = 1..N");
     sweep->add_option("--jobs,-j", sweep_options.jobs, "Runs at once (they share the cores)")->capture_default_str();
     sweep->add_option("--threads", sweep_options.threads, "Threads per run (default: max(1, cores / jobs))");
