@@ -98,6 +98,31 @@ TEST(Restart, RestartedRunIsBitIdenticalToAStraightRun) {
     EXPECT_NE(read_file(straight / "summary.json").find("\"restarts\": 0"), std::string::npos);
 }
 
+TEST(Restart, PolydisperseSlabRestartsBitIdentically) {
+    // The same in a 3-D slab of two sizes with Hertz contacts and rolling resistance, on 2 threads: every
+    // slab field, the vector spring history and the size arrays go through the checkpoint.
+    std::string slab = kCase;
+    slab.replace(slab.find("--threads 1"), 11, "--threads 2");
+    slab += " --set bed.dimension=3 --set bed.depth=0.004 --set particles.count=500"
+                             " --set particles.size_distribution=discrete --set particles.diameters=[0.0008,0.0012]"
+                             " --set particles.fractions=[0.5,0.5] --set contact.normal=hertz"
+                             " --set contact.youngs_modulus=5e6 --set contact.rolling_friction=0.02"
+                             " --set particles.front_back_friction=0.1";
+    const fs::path straight = fresh_dir("slab_straight"), split = fresh_dir("slab_split");
+    CommandResult r = run_hotbed("run " + slab + " --set time.end=0.04 --out " + straight.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_hotbed("run " + slab + " --set time.end=0.02 --out " + split.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_hotbed("run " + slab + " --set time.end=0.04 --out " + split.string() + " --restart");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(read_file(straight / "timeseries.csv"), read_file(split / "timeseries.csv"));
+    EXPECT_EQ(read_file(straight / "snapshots/particles_00002.vtp"), read_file(split / "snapshots/particles_00002.vtp"));
+    const hotbed::Checkpoint a = hotbed::read_checkpoint(straight / "checkpoints" / checkpoint_name(4000));
+    const hotbed::Checkpoint b = hotbed::read_checkpoint(split / "checkpoints" / checkpoint_name(4000));
+    EXPECT_TRUE(a.simulation == b.simulation);
+    EXPECT_TRUE(a.outputs == b.outputs);
+}
+
 TEST(Restart, RefusesBadCheckpointsAndChangedPhysics) {
     const fs::path dir = fresh_dir("refusals");
     CommandResult r = run_hotbed("run " + kCase + " --set time.end=0.02 --out " + dir.string());
