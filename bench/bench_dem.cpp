@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "hotbed/core/derived.hpp"
 #include "hotbed/io/case_file.hpp"
@@ -16,10 +18,10 @@ struct SettledBed {
     hotbed::Particles particles;
 };
 
-SettledBed settle(const char* case_file) {
+SettledBed settle(const char* case_file, const std::vector<std::string>& overrides = {}) {
     {
         SettledBed b;
-        b.c = hotbed::load_case(case_file);
+        b.c = hotbed::load_case(case_file, overrides);
         hotbed::Simulation sim(b.c, 2);
         sim.run_until(b.c.time.end);
         b.particles = sim.particles();
@@ -47,16 +49,29 @@ void step_settled(benchmark::State& state, const SettledBed& bed) {
     const int threads = int(state.range(0));
     const hotbed::Box box{bed.c.bed.width, bed.c.bed.height, bed.c.bed.dimension == 3 ? bed.c.bed.depth : 0.0};
     hotbed::DemSolver dem(hotbed::contact_model_for(bed.c), box, hotbed::time_step(bed.c), hotbed::kGravity,
-                          bed.c.particles.neighbour_skin * bed.c.particles.diameter, threads);
+                          bed.c.particles.neighbour_skin * 2.0 * p.max_radius(), threads);
     dem.initialise(p);
     for (auto _ : state) dem.step(p);
     state.SetItemsProcessed(state.iterations() * std::int64_t(p.size()));
     state.counters["contacts"] = double(dem.contact_count());
     state.counters["rebuilds"] = double(dem.rebuild_count());
 }
+// The same bed of lognormal sizes, median 1 mm, gsd 1.3, truncated to d_max / d_min = 3 (0.577-1.732 mm),
+// settled for the same 0.5 s.
+const SettledBed& settled_lognormal_bed() {
+    static const SettledBed bed =
+        settle(HOTBED_SOURCE_DIR "/cases/pp_settle.toml",
+               {"particles.size_distribution=lognormal", "particles.diameter_gsd=1.3",
+                "particles.diameter_min=0.57735e-3", "particles.diameter_max=1.73205e-3",
+                "time.step=5.69e-6"});  // the smallest pair resolved as the paper resolves its one pair
+    return bed;
+}
+
 void BM_SettledBed(benchmark::State& state) { step_settled(state, settled_bed()); }
+void BM_SettledLognormalBed(benchmark::State& state) { step_settled(state, settled_lognormal_bed()); }
 void BM_SettledSlab(benchmark::State& state) { step_settled(state, settled_slab()); }
 BENCHMARK(BM_SettledBed)->Arg(1)->Arg(2)->ArgName("threads")->MinTime(3.0)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SettledLognormalBed)->Arg(1)->Arg(2)->ArgName("threads")->MinTime(3.0)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SettledSlab)->Arg(1)->Arg(2)->ArgName("threads")->MinTime(3.0)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -55,6 +55,21 @@ inline Particles particles_at(std::initializer_list<std::array<double, 4>> state
     return p;
 }
 
+// A sticking wall impact (no sliding): the contact point's tangential velocity u follows the damped oscillator
+// m_t u'' + c u' + k u = 0, m_t = m / (1 + m r^2 / I) = 2 m / 7, over the normal contact time t_c from u = vt.
+struct StickingImpact {
+    double m_t, u_end;  // kg, m/s
+};
+inline StickingImpact sticking_impact(const PpLaw& law, double vt) {
+    const double m = law.mass, k = law.stiffness, c = law.damping_wall, r = law.radius;
+    const double m_t = m / (1.0 + m * r * r / law.inertia);
+    const double t_c = contact_duration(kRestitution, m, k);
+    const double w0 = std::sqrt(k / m_t), zeta = c / (2.0 * std::sqrt(k * m_t));
+    const double wd = w0 * std::sqrt(1.0 - zeta * zeta);
+    return {m_t, vt * std::exp(-zeta * w0 * t_c) *
+                     (std::cos(wd * t_c) - zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t_c))};
+}
+
 // Index of the particle with persistent id `id` (the solver may reorder particles).
 inline std::size_t index_of(const Particles& p, int id) {
     for (std::size_t i = 0; i < p.size(); ++i)

@@ -105,13 +105,8 @@ TEST(ContactLaw, ObliqueImpactSticking) {
     // t_c; the tangential impulse is m_t (u(t_c) - u0).
     const double vn = 0.5, vt = 0.05, r = 0.5 * kDiameter;
     const PpLaw law = pp_law(1.0e6);
-    const double m = law.mass, k = law.stiffness, c = law.damping_wall;
-    const double m_t = m / (1.0 + m * r * r / law.inertia);
-    const double t_c = contact_duration(kRestitution, m, k);
-    const double w0 = std::sqrt(k / m_t), zeta = c / (2.0 * std::sqrt(k * m_t));
-    const double wd = w0 * std::sqrt(1.0 - zeta * zeta);
-    const double u_end =
-        vt * std::exp(-zeta * w0 * t_c) * (std::cos(wd * t_c) - zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t_c));
+    const double m = law.mass;
+    const auto [m_t, u_end] = sticking_impact(law, vt);
     const double impulse = m_t * (u_end - vt);
     const Impact out = oblique_impact(1.0e6, vn, vt, 400);
     const double vx_expected = vt + impulse / m, omega_expected = r * impulse / law.inertia;

@@ -83,13 +83,8 @@ TEST(SlabDem, ObliqueImpactStickingOnATiltedAxis) {
     // oscillator m_t u'' + c u' + k u = 0, m_t = 2 m / 7, over the normal contact time (the 2-D test's form).
     const double vn = 0.5, vt = 0.05, r = 0.5 * kDiameter;
     const PpLaw law = slab_law(1.0e6);
-    const double m = law.mass, k = law.stiffness, c = law.damping_wall;
-    const double m_t = m / (1.0 + m * r * r / law.inertia);
-    const double t_c = contact_duration(kRestitution, m, k);
-    const double w0 = std::sqrt(k / m_t), zeta = c / (2.0 * std::sqrt(k * m_t));
-    const double wd = w0 * std::sqrt(1.0 - zeta * zeta);
-    const double u_end =
-        vt * std::exp(-zeta * w0 * t_c) * (std::cos(wd * t_c) - zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t_c));
+    const double m = law.mass;
+    const auto [m_t, u_end] = sticking_impact(law, vt);
     const double c30 = std::cos(kPi / 6), s30 = std::sin(kPi / 6);
     const Vec3 n{0, -1, 0}, t{c30, 0, s30};
     const Impact3 out = wall_impact(law, n, t, vn, vt, 400);
