@@ -823,25 +823,27 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         for (std::size_t i = std::size_t(first[part]); i < std::size_t(first[part + 1]); ++i) {
             const double ri = kUniform ? uniform_radius_ : radius[i];
             if constexpr (kDim == 3) {
-                Vec3 f{0.0, 0.0, 0.0}, t{0.0, 0.0, 0.0};  // t: the torque, N m
+                double f_x = 0.0, f_y = 0.0, f_z = 0.0, t_x = 0.0, t_y = 0.0, t_z = 0.0;  // force, torque / r_i
+                double r_x = 0.0, r_y = 0.0, r_z = 0.0;  // rolling torque
                 for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
-                    f = {f.x + pfx[m], f.y + pfy[m], f.z + pfz[m]};
-                    t = {t.x + ri * ptx[m], t.y + ri * pty[m], t.z + ri * pft[m]};
-                    if constexpr (kRolling) t = {t.x + prollx[m], t.y + prolly[m], t.z + proll[m]};
+                    f_x += pfx[m], f_y += pfy[m], f_z += pfz[m];
+                    t_x += ptx[m], t_y += pty[m], t_z += pft[m];
+                    if constexpr (kRolling) r_x += prollx[m], r_y += prolly[m], r_z += proll[m];
                 }
                 for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
                     const std::int32_t m = col_pair[q];
-                    f = {f.x - pfx[m], f.y - pfy[m], f.z - pfz[m]};
-                    t = {t.x + ri * ptx[m], t.y + ri * pty[m], t.z + ri * pft[m]};
-                    if constexpr (kRolling) t = {t.x - prollx[m], t.y - prolly[m], t.z - proll[m]};
+                    f_x -= pfx[m], f_y -= pfy[m], f_z -= pfz[m];
+                    t_x += ptx[m], t_y += pty[m], t_z += pft[m];
+                    if constexpr (kRolling) r_x -= prollx[m], r_y -= prolly[m], r_z -= proll[m];
                 }
+                Vec3 f{f_x, f_y, f_z}, t{ri * t_x + r_x, ri * t_y + r_y, ri * t_z + r_z};  // t: the torque, N m
                 const double mi = kUniform ? uniform_mass_ : mass[i], ii = kUniform ? uniform_inertia_ : inertia[i];
                 f.y -= mi * g;
                 if (near_wall[i]) {
                     const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
                     // wall `which` with outward normal n; its spring lies in the wall plane, s1 e1 + s2 e2
                     auto wall = [&](int which, double overlap, Vec3 n, double* s1, Vec3 e1, double* s2, Vec3 e2,
-                                    const ContactCoefficients& k) {
+                                    const ContactCoefficients& k) __attribute__((always_inline)) {
                         if (!(near_wall[i] & (1 << which))) return;
                         if (overlap <= 0.0) {
                             s1[i] = s2[i] = 0.0;
