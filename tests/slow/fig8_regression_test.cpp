@@ -6,15 +6,17 @@
 // its standard error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "hotbed/io/case_file.hpp"
-#include "hotbed/simulation.hpp"
+#include "support/test_files.hpp"
 
 namespace {
 
@@ -22,21 +24,35 @@ struct SeedMeans {
     double pressure_drop = 0, bed_height = 0, mean_particle_temperature = 0;
 };
 
+// The run of one seed through the `hotbed` binary, as the recorded statistics were made, and the means of
+// its timeseries.csv rows with 0.2 <= t <= 1 s.
 SeedMeans run_seed(int seed) {
-    hotbed::Case c = hotbed::load_case(HOTBED_SOURCE_DIR "/cases/fig8_pp_perforated.toml",
-                                       {"time.end=1.0", "random.seed=" + std::to_string(seed)});
-    hotbed::Simulation sim(c, 2);
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("hotbed_fig8_seed_" + std::to_string(seed));
+    const hotbed::test::CommandResult r = hotbed::test::run_hotbed(
+        std::string("run ") + HOTBED_SOURCE_DIR + "/cases/fig8_pp_perforated.toml --quiet --force --threads 2 --out " +
+        dir.string() + " --set time.end=1.0 --set output.vtk=false --set output.pictures=false --set random.seed=" +
+        std::to_string(seed));
+    EXPECT_EQ(r.status, 0) << r.output;
+    std::stringstream csv(hotbed::test::read_file(dir / "timeseries.csv"));
+    std::string line, cell;
+    std::getline(csv, line);
+    std::vector<std::string> header;
+    for (std::stringstream h(line); std::getline(h, cell, ',');) header.push_back(cell);
+    auto column = [&](const char* name) { return std::size_t(std::find(header.begin(), header.end(), name) - header.begin()); };
+    const std::size_t t_col = column("t"), dp = column("pressure_drop"), h = column("bed_height"),
+                      temp = column("mean_particle_temperature");
     SeedMeans m;
     int rows = 0;
-    for (int k = 1; k <= 100; ++k) {  // the rows of output.interval = 0.01 s
-        sim.run_until(0.01 * k);
-        if (k < 20) continue;
-        const hotbed::BedObservations o = sim.observe();
-        m.pressure_drop += o.pressure_drop;
-        m.bed_height += o.bed_height;
-        m.mean_particle_temperature += o.mean_particle_temperature;
+    while (std::getline(csv, line)) {
+        std::vector<double> v;
+        for (std::stringstream ss(line); std::getline(ss, cell, ',');) v.push_back(cell.empty() ? 0.0 : std::stod(cell));
+        if (v.size() < header.size() || v[t_col] < 0.2 - 1e-9 || v[t_col] > 1.0 + 1e-9) continue;
+        m.pressure_drop += v[dp];
+        m.bed_height += v[h];
+        m.mean_particle_temperature += v[temp];
         ++rows;
     }
+    EXPECT_GT(rows, 70);
     m.pressure_drop /= rows;
     m.bed_height /= rows;
     m.mean_particle_temperature /= rows;
