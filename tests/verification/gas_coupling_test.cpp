@@ -236,6 +236,49 @@ TEST(GasCoupling, FluidizedBedCarriesItsBuoyantWeightAndConservesGas) {
     EXPECT_NEAR(solids, c.particles.count * particle_volume(c), 1e-9 * c.particles.count * particle_volume(c));
 }
 
+// The mean pressure drop over 0.1-0.4 s of a fluidized bed and its buoyant weight per distributor area
+// (sum of m_i (1 - rho_g / rho_p) g over width x depth), Pa.
+std::pair<double, double> fluidized_pressure_drop(const Case& c, int threads) {
+    Simulation sim(c, threads);
+    double mass = 0;
+    for (double m : sim.particles().mass) mass += m;
+    const double weight = mass * (1 - c.gas.density / c.particles.density) * kGravity / (c.bed.width * slab_depth(c));
+    double sum = 0;
+    int samples = 0;
+    while (sim.time() < 0.4) {
+        sim.step();
+        if (sim.time() > 0.1 && sim.steps() % 10 == 0) sum += sim.observe().pressure_drop, ++samples;
+    }
+    return {sum / samples, weight};
+}
+
+TEST(GasCoupling, BidisperseAndSlabBedsCarryTheirBuoyantWeight) {
+    // Half the particles of 0.8 mm and half of 1.2 mm by number (the voidage depth is the largest
+    // diameter), and a 3-D slab three diameters deep: each carries its weight less buoyancy at 3 u_mf.
+    Case bidisperse = pp_gas_case();
+    bidisperse.time.step.reset();  // Eq. (8) for the smallest particle
+    bidisperse.particles.count = 2450;  // a 3 cm slice, about 5 cm deep
+    bidisperse.bed.width = 0.03;
+    bidisperse.grid.nx = 8;
+    bidisperse.particles.size_distribution = "discrete";
+    bidisperse.particles.diameters = {0.8e-3, 1.2e-3};
+    bidisperse.particles.fractions = {0.5, 0.5};
+    bidisperse.initial.settle_time = 0.15;
+    Case slab = pp_gas_case();
+    slab.bed.dimension = 3;
+    slab.bed.depth = 3e-3;
+    slab.particles.count = 4000;
+    slab.bed.width = 0.015;
+    slab.grid.nx = 4;
+    slab.initial.settle_time = 0.15;
+    for (const auto& [name, c] : {std::pair{"bidisperse", bidisperse}, std::pair{"slab", slab}}) {
+        const auto [drop, weight] = fluidized_pressure_drop(c, 2);
+        std::printf("[ report ] %s bed: mean pressure drop %.1f Pa over 0.1-0.4 s, buoyant weight %.1f Pa\n", name,
+                    drop, weight);
+        EXPECT_NEAR(drop, weight, 0.03 * weight) << name;
+    }
+}
+
 TEST(GasCoupling, DragOnParticlesIsMinusDragOnGas) {
     // Momentum exchange: sum over particles of their drag = sum over cells of beta V (u - v_s).
     Case c = pp_gas_case();
