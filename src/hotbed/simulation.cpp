@@ -39,18 +39,16 @@ ContactModel contact_model_for(const Case& c) {
         model.pair.damping = hertz_damping_for_restitution(p.restitution);
         model.wall.damping = hertz_damping_for_restitution(p.wall_restitution);
     }
-    // the front and back walls of a slab: the walls' part with their own restitution and friction
-    model.front_back.damping = model.normal == NormalModel::linear ? damping_eta(p.front_back_restitution)
-                                                                   : hertz_damping_for_restitution(p.front_back_restitution);
     model.wall.stiffness = model.pair.stiffness;
     model.wall.tangential_stiffness = model.pair.tangential_stiffness;
     model.pair.friction = p.friction;
     model.wall.friction = p.wall_friction;
     model.pair.rolling_friction = k.rolling_friction;
     model.wall.rolling_friction = k.wall_rolling_friction;
-    const double front_back_damping = model.front_back.damping;
+    // the front and back walls of a slab: the walls' part with their own restitution and friction
     model.front_back = model.wall;
-    model.front_back.damping = front_back_damping;
+    model.front_back.damping = model.normal == NormalModel::linear ? damping_eta(p.front_back_restitution)
+                                                                   : hertz_damping_for_restitution(p.front_back_restitution);
     model.front_back.friction = p.front_back_friction;
     model.rolling = k.rolling_friction > 0 || k.wall_rolling_friction > 0;
     return model;
