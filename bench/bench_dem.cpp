@@ -4,10 +4,15 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "hotbed/core/derived.hpp"
+#include "hotbed/core/state_io.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/simulation.hpp"
 
@@ -18,16 +23,48 @@ struct SettledBed {
     hotbed::Particles particles;
 };
 
+// HOTBED_BENCH_CACHE=DIR keeps each settled bed in DIR (a file per case and overrides), so that repeated
+// benchmark runs skip the settling (the 3-D slab's takes minutes); the file is the particles' checkpoint.
+std::string cache_file(const char* case_file, const std::vector<std::string>& overrides) {
+    const char* dir = std::getenv("HOTBED_BENCH_CACHE");
+    if (!dir || !*dir) return {};
+    std::string key = case_file;
+    for (const auto& o : overrides) key += "|" + o;
+    return std::string(dir) + "/settled-" + std::to_string(std::hash<std::string>{}(key)) + ".bin";
+}
+
 SettledBed settle(const char* case_file, const std::vector<std::string>& overrides = {}) {
     {
         SettledBed b;
         b.c = hotbed::load_case(case_file, overrides);
+        const std::string cached = cache_file(case_file, overrides);
+        if (!cached.empty()) {
+            std::ifstream in(cached, std::ios::binary);
+            if (in) {
+                std::stringstream bytes;
+                bytes << in.rdbuf();
+                const std::string data = bytes.str();  // the reader views it
+                hotbed::StateReader r(data, cached);
+                b.particles.dimension = b.c.bed.dimension;
+                b.particles.resize(std::size_t(b.c.particles.count));
+                b.particles.load_state(r, std::size_t(b.c.particles.count));
+                std::fprintf(stderr, "settled bed: %zu particles, from %s\n", b.particles.size(), cached.c_str());
+                return b;
+            }
+        }
         hotbed::Simulation sim(b.c, 2);
         sim.run_until(b.c.time.end);
         b.particles = sim.particles();
         const auto o = sim.observe();
         std::fprintf(stderr, "settled bed: %zu particles, height %.4f m, kinetic energy %.3g J\n", b.particles.size(),
                      o.bed_height, o.kinetic_energy);
+        if (!cached.empty()) {
+            hotbed::StateWriter w;
+            b.particles.save_state(w);
+            const std::string tmp = cached + ".tmp";
+            std::ofstream(tmp, std::ios::binary) << w.bytes();
+            std::rename(tmp.c_str(), cached.c_str());
+        }
         return b;
     }
 }
@@ -43,13 +80,19 @@ const SettledBed& settled_slab() {
     return bed;
 }
 
+// The list skin in largest diameters: the case's, or HOTBED_BENCH_SKIN (the forces do not depend on it).
+double skin_diameters(const hotbed::Case& c) {
+    const char* s = std::getenv("HOTBED_BENCH_SKIN");
+    return s && *s ? std::atof(s) : c.particles.neighbour_skin;
+}
+
 // Steps a copy of the settled bed on state.range(0) threads.
 void step_settled(benchmark::State& state, const SettledBed& bed) {
     hotbed::Particles p = bed.particles;
     const int threads = int(state.range(0));
     const hotbed::Box box{bed.c.bed.width, bed.c.bed.height, bed.c.bed.dimension == 3 ? bed.c.bed.depth : 0.0};
     hotbed::DemSolver dem(hotbed::contact_model_for(bed.c), box, hotbed::time_step(bed.c), hotbed::kGravity,
-                          bed.c.particles.neighbour_skin * 2.0 * p.max_radius(), threads);
+                          skin_diameters(bed.c) * 2.0 * p.max_radius(), threads);
     dem.initialise(p);
     for (auto _ : state) dem.step(p);
     state.SetItemsProcessed(state.iterations() * std::int64_t(p.size()));

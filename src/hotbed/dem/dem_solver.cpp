@@ -699,6 +699,49 @@ template <class Normal, bool kUniform, bool kRolling>
     return max_overlap;
 }
 
+// A 3-D particle's contact with a plane wall, a body of infinite radius and mass (contact_force<Normal>, as
+// every contact): the wall's outward normal n is the axis kAxis with the sign kSign. Its spring lies in the
+// wall's plane, stored as two components along the other two axes b < c (s1 along kFirstSign e_b, s2 along
+// e_c). The contact point moves with v + r_i omega x n; with n along an axis, the products by n's zero
+// components are left out (exact zeros: the result is the generic law's). Adds the wall's force and torque to
+// f and t.
+template <class Normal, bool kRolling, int kAxis, int kSign, int kFirstSign>
+[[gnu::always_inline]] inline void slab_wall_contact(const ContactCoefficients& k, double overlap, const Vec3& v,
+                                                     const Vec3& w, double r, double m, double inertia, double dt,
+                                                     double& s1, double& s2, Vec3& f, Vec3& t) {
+    constexpr int b = kAxis == 0 ? 1 : 0, c = kAxis == 2 ? 1 : 2;
+    auto at = [](const Vec3& u, int axis) { return axis == 0 ? u.x : axis == 1 ? u.y : u.z; };
+    auto set = [](Vec3& u, int axis, double value) { (axis == 0 ? u.x : axis == 1 ? u.y : u.z) = value; };
+    // (omega x n) along b and c: n = kSign e_a
+    const double s = kSign;
+    double wn_b, wn_c;
+    if constexpr (kAxis == 0) wn_b = w.z * s, wn_c = -(w.y * s);       // (0, w_z, -w_y) s
+    else if constexpr (kAxis == 1) wn_b = -(w.z * s), wn_c = w.x * s;  // (-w_z, 0, w_x) s
+    else wn_b = w.y * s, wn_c = -(w.x * s);                            // (w_y, -w_x, 0) s
+    const double v_n = at(v, kAxis) * s;
+    Vec3 v_t{0.0, 0.0, 0.0}, xi{0.0, 0.0, 0.0};
+    set(v_t, b, at(v, b) + r * wn_b);
+    set(v_t, c, at(v, c) + r * wn_c);
+    set(xi, b, kFirstSign * s1);
+    set(xi, c, s2);
+    const ContactForce3 cf = contact_force<Normal>(k, overlap, v_n, v_t, xi, m, r, dt);
+    s1 = kFirstSign * at(xi, b);
+    s2 = at(xi, c);
+    // force -F_n n + F_t; torque r n x F_t
+    set(f, kAxis, at(f, kAxis) - cf.f_n * s);
+    set(f, b, at(f, b) + at(cf.f_t, b));
+    set(f, c, at(f, c) + at(cf.f_t, c));
+    if constexpr (kAxis == 0) t.y += r * -(s * cf.f_t.z), t.z += r * (s * cf.f_t.y);
+    else if constexpr (kAxis == 1) t.x += r * (s * cf.f_t.z), t.z += r * -(s * cf.f_t.x);
+    else t.x += r * -(s * cf.f_t.y), t.y += r * (s * cf.f_t.x);
+    if constexpr (kRolling) {
+        Vec3 n{0.0, 0.0, 0.0};
+        set(n, kAxis, s);
+        const Vec3 roll = rolling_torque(w, n, cf.f_n, r, k.rolling_friction, inertia, dt);
+        t = {t.x + roll.x, t.y + roll.y, t.z + roll.z};
+    }
+}
+
 // The kernels' arrays unpacked into restrict parameters.
 template <class Normal, bool kUniform, bool kRolling>
 [[gnu::always_inline]] inline double pair_forces_body(std::size_t begin, std::size_t end, const PairConstants& c,
@@ -841,45 +884,32 @@ void DemSolver::forces_of(Particles& p, bool kick) {
                 f.y -= mi * g;
                 if (near_wall[i]) {
                     const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
-                    // wall `which` with outward normal n; its spring lies in the wall plane, s1 e1 + s2 e2
-                    auto wall = [&](int which, double overlap, Vec3 n, double* s1, Vec3 e1, double* s2, Vec3 e2,
-                                    const ContactCoefficients& k) __attribute__((always_inline)) {
+                    // walls 0-3: the spring along the 2-D tangent t = (-n_y, n_x, 0) and along z; the front
+                    // and back walls: along x and y
+                    auto wall = [&]<int kAxis, int kSign, int kFirstSign>(int which, double overlap, double* s1, double* s2,
+                                                                         const ContactCoefficients& k)
+                                    __attribute__((always_inline)) {
                         if (!(near_wall[i] & (1 << which))) return;
                         if (overlap <= 0.0) {
                             s1[i] = s2[i] = 0.0;
                             return;
                         }
                         max_overlap = std::max(max_overlap, kUniform ? overlap : overlap / (2.0 * ri));
-                        const Vec3 vr{v.x + ri * (wi.y * n.z - wi.z * n.y), v.y + ri * (wi.z * n.x - wi.x * n.z),
-                                      v.z + ri * (wi.x * n.y - wi.y * n.x)};
-                        const double v_n = vr.x * n.x + vr.y * n.y + vr.z * n.z;
-                        const Vec3 v_t{vr.x - v_n * n.x, vr.y - v_n * n.y, vr.z - v_n * n.z};
-                        Vec3 xi{s1[i] * e1.x + s2[i] * e2.x, s1[i] * e1.y + s2[i] * e2.y, s1[i] * e1.z + s2[i] * e2.z};
-                        const ContactForce3 c = contact_force<Normal>(k, overlap, v_n, v_t, xi, mi, ri, dt);
-                        s1[i] = xi.x * e1.x + xi.y * e1.y + xi.z * e1.z;
-                        s2[i] = xi.x * e2.x + xi.y * e2.y + xi.z * e2.z;
-                        f = {f.x - c.f_n * n.x + c.f_t.x, f.y - c.f_n * n.y + c.f_t.y, f.z - c.f_n * n.z + c.f_t.z};
-                        t = {t.x + ri * (n.y * c.f_t.z - n.z * c.f_t.y), t.y + ri * (n.z * c.f_t.x - n.x * c.f_t.z),
-                             t.z + ri * (n.x * c.f_t.y - n.y * c.f_t.x)};
-                        if constexpr (kRolling) {
-                            const Vec3 r = rolling_torque(wi, n, c.f_n, ri, k.rolling_friction, ii, dt);
-                            t = {t.x + r.x, t.y + r.y, t.z + r.z};
-                        }
+                        slab_wall_contact<Normal, kRolling, kAxis, kSign, kFirstSign>(k, overlap, v, wi, ri, mi, ii, dt,
+                                                                                    s1[i], s2[i], f, t);
                     };
-                    const Vec3 ex{1, 0, 0}, ey{0, 1, 0}, ez{0, 0, 1};
-                    // walls 0-3: the spring along the 2-D tangent t = (-n_y, n_x, 0) and along z
-                    wall(kWallLeft, ri - x[i], {-1, 0, 0}, p.wall_spring[kWallLeft].data(), {0, -1, 0},
-                         p.wall_spring_z[kWallLeft].data(), ez, wall_k);
-                    wall(kWallRight, x[i] + ri - width, {1, 0, 0}, p.wall_spring[kWallRight].data(), ey,
-                         p.wall_spring_z[kWallRight].data(), ez, wall_k);
-                    wall(kWallBottom, ri - y[i], {0, -1, 0}, p.wall_spring[kWallBottom].data(), ex,
-                         p.wall_spring_z[kWallBottom].data(), ez, wall_k);
-                    wall(kWallTop, y[i] + ri - height, {0, 1, 0}, p.wall_spring[kWallTop].data(), {-1, 0, 0},
-                         p.wall_spring_z[kWallTop].data(), ez, wall_k);
-                    wall(kWallFront, ri - z[i], {0, 0, -1}, p.front_spring_x.data(), ex, p.front_spring_y.data(), ey,
-                         slab_k);
-                    wall(kWallBack, z[i] + ri - depth, {0, 0, 1}, p.back_spring_x.data(), ex, p.back_spring_y.data(), ey,
-                         slab_k);
+                    wall.template operator()<0, -1, -1>(kWallLeft, ri - x[i], p.wall_spring[kWallLeft].data(),
+                                                        p.wall_spring_z[kWallLeft].data(), wall_k);
+                    wall.template operator()<0, 1, 1>(kWallRight, x[i] + ri - width, p.wall_spring[kWallRight].data(),
+                                                      p.wall_spring_z[kWallRight].data(), wall_k);
+                    wall.template operator()<1, -1, 1>(kWallBottom, ri - y[i], p.wall_spring[kWallBottom].data(),
+                                                       p.wall_spring_z[kWallBottom].data(), wall_k);
+                    wall.template operator()<1, 1, -1>(kWallTop, y[i] + ri - height, p.wall_spring[kWallTop].data(),
+                                                       p.wall_spring_z[kWallTop].data(), wall_k);
+                    wall.template operator()<2, -1, 1>(kWallFront, ri - z[i], p.front_spring_x.data(),
+                                                       p.front_spring_y.data(), slab_k);
+                    wall.template operator()<2, 1, 1>(kWallBack, z[i] + ri - depth, p.back_spring_x.data(),
+                                                      p.back_spring_y.data(), slab_k);
                 }
                 if (gas) f = {f.x + gfx[i], f.y + gfy[i], f.z + gfz[i]};
                 fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
