@@ -142,9 +142,10 @@ inline Vec3 tangential_force(Vec3& xi, const Vec3& v_t, double f_n, double k, do
     const bool sliding = magnitude > limit;
     const double scale = sliding ? limit / magnitude : 1.0;
     const Vec3 f_t{f.x * scale, f.y * scale, f.z * scale};
-    xi.x = sliding ? -(f_t.x + c * v_t.x) / k : trial.x;
-    xi.y = sliding ? -(f_t.y + c * v_t.y) / k : trial.y;
-    xi.z = sliding ? -(f_t.z + c * v_t.z) / k : trial.z;
+    const double inv_k = 1.0 / k;  // one division (none for a constant k, hoisted out of the pair loop)
+    xi.x = sliding ? -(f_t.x + c * v_t.x) * inv_k : trial.x;
+    xi.y = sliding ? -(f_t.y + c * v_t.y) * inv_k : trial.y;
+    xi.z = sliding ? -(f_t.z + c * v_t.z) * inv_k : trial.z;
     return f_t;
 }
 
