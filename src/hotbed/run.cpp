@@ -200,6 +200,8 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                            "max_particle_x", "max_particle_y", "max_particle_id", "mean_gas_temperature", "outlet_gas_temperature",
                            "heat_generated", "heat_removed", "energy_imbalance"};
     for (const auto& col : RunOutputs::columns()) columns.push_back(col);
+    if (sim.has_growth())
+        for (const char* col : kPopulationColumns) columns.push_back(col);
     TimeSeriesFile series(options.out_dir / "timeseries.csv", columns);
     if (options.restart) {
         StateReader r(restart.outputs, restart_path);
@@ -229,6 +231,9 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                o.max_particle_y, double(o.max_particle_id), o.mean_gas_temperature, o.outlet_gas_temperature, o.heat_generated,
                o.heat_removed, o.energy_imbalance};
         outputs.sample_row(sim, o.bed_height, row);
+        if (sim.has_growth())
+            row.insert(row.end(), {o.particle_count, o.bed_mass, o.mean_diameter, o.sauter_diameter,
+                                   o.polymer_produced, o.polymer_withdrawn});
         series.append(row);
     };
     const auto steps_per_snapshot = c.output.snapshot_interval > 0

@@ -13,6 +13,7 @@
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/core/state_io.hpp"
+#include "hotbed/chem/growth.hpp"
 #include "hotbed/chem/kinetics.hpp"
 #include "hotbed/coupling/heat_transfer.hpp"
 #include "hotbed/coupling/particle_energy.hpp"
@@ -152,6 +153,78 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     energy_partials_.assign(4 * ((n + 1023) / 1024), 0.0);
     energy_ = std::make_unique<GasEnergySolver>(grid_, c.gas.density, c.gas.specific_heat);
     energy_->remember_voidage(gas_.voidage);
+    growth_on_ = c.growth.enabled && c.reaction.enabled;
+    if (growth_on_) start_growth();
+}
+
+// Growing particles at t = 0 (chem/growth.hpp): each placed particle is its catalyst w_c and the polymer
+// that fills its diameter, m_pol = rho_pol (V_p - w_c / rho_cat); its mass becomes w_c + m_pol (its size
+// is kept). The DEM takes the new masses.
+void Simulation::start_growth() {
+    const Case& c = case_;
+    growth_ = GrowthLaw{c.growth.catalyst_density, c.growth.polymer_density, c.growth.deactivation_rate,
+                        c.growth.time_scale};
+    thiele_ = c.growth.effectiveness == "thiele";
+    Particles& p = particles_;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const double volume = sphere_volume_of_radius(p.radius[k]);
+        const double catalyst_volume = p.catalyst_mass[k] / growth_.catalyst_density;
+        if (!(catalyst_volume <= volume)) {
+            const auto at = c.given.find("growth.catalyst_density");
+            throw Error(fmt::format(
+                "{}: particle {} holds {:.4g} kg of catalyst (w_c, {}), {:.4g} m^3 at growth.catalyst_density = {} "
+                "kg/m^3: more than its volume {:.4g} m^3 (d = {:.4g} m); lower reaction.catalyst_mass or raise the "
+                "catalyst density",
+                at != c.given.end() ? at->second : c.source, p.id[k], p.catalyst_mass[k], catalyst_source_,
+                catalyst_volume, growth_.catalyst_density, volume, 2.0 * p.radius[k]));
+        }
+        p.polymer_mass[k] = growth_.polymer_density * (volume - catalyst_volume);
+        p.mass[k] = p.catalyst_mass[k] + p.polymer_mass[k];
+        p.inertia[k] = 0.4 * p.mass[k] * p.radius[k] * p.radius[k];
+        p.age[k] = c.growth.initial_age;
+    }
+    heat_capacity_.resize(p.size());
+    dem_.sizes_changed(p, 0.0);
+}
+
+// The growth stage: each particle's size, mass and inertia from its catalyst and polymer (chem/growth.hpp),
+// after the energy update added polymer. The DEM is told (kernel, cells, and the list rebuilt before the
+// growth can close a pair's skin). Refused with the numbers: a particle that grows by more than a tenth
+// of the skin in one energy update (the growth clock is too fast for the DEM), or that outgrows the
+// voidage depth or a gas cell. The time step's resolution of the smallest collision only improves as
+// particles grow (the smallest mass rises), so it is checked once, before the run (core/case_checks.cpp).
+void Simulation::grow_particles() {
+    Particles& p = particles_;
+    const std::size_t n = p.size();
+    double grown = 0, r_max = 0;
+    std::size_t fastest = 0, largest = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double r = radius_of_volume(grown_volume(growth_, p.catalyst_mass[k], p.polymer_mass[k]));
+        if (r - p.radius[k] > grown) grown = r - p.radius[k], fastest = k;
+        if (r > r_max) r_max = r, largest = k;
+        p.radius[k] = r;
+        p.mass[k] = p.catalyst_mass[k] + p.polymer_mass[k];
+        p.inertia[k] = 0.4 * p.mass[k] * r * r;
+    }
+    sizes_pending_ = false;
+    const Case& c = case_;
+    const double skin = skin_for(c);
+    if (grown > 0.1 * skin)
+        throw Error(fmt::format("particle {} grew by {:.4g} m in one energy update ({} steps) at t = {:.6g} s, more "
+                                "than a tenth of the neighbour skin ({:.4g} m): growth.time_scale = {} is too fast "
+                                "for the DEM; lower it or time.energy_interval",
+                                p.id[fastest], grown, c.time.energy_interval, time_, skin, c.growth.time_scale));
+    const double d_max = 2.0 * r_max, depth = slab_depth(c);
+    if (d_max > depth)
+        throw Error(fmt::format("particle {} grew to {:.4g} m at t = {:.6g} s, beyond the bed's depth {:.4g} m (bed.depth; "
+                                "0 = the largest diameter at the start): set bed.depth to the largest size the run "
+                                "reaches",
+                                p.id[largest], d_max, time_, depth));
+    if (d_max > std::min(grid_.dx, grid_.dy))
+        throw Error(fmt::format("particle {} grew to {:.4g} m at t = {:.6g} s, larger than a gas cell ({:.4g} x {:.4g} m): "
+                                "the voidage needs cells of at least one diameter; lower grid.nx or grid.ny",
+                                p.id[largest], d_max, time_, grid_.dx, grid_.dy));
+    dem_.sizes_changed(p, grown);
 }
 
 // Eq. (7) for every particle over the next dt_energy, with the gas temperature of its cell held: the
@@ -171,8 +244,16 @@ void Simulation::particle_energy_update(double dt_energy) {
     const bool react = c.reaction.enabled;
     const ArrheniusHeat arrhenius = arrhenius_heat(c.reaction.rate_constant, c.reaction.activation_energy,
                                                    c.gas.pressure, c.reaction.heat_of_polymerization);
-    const bool equal = coupling_->equal_sizes();  // of the deposit of this gas step (same particles, same order)
+    // of the deposit of this gas step (same particles, same order); growing particles are never the case's
+    const bool equal = !growth_on_ && coupling_->equal_sizes();
     if (!equal) heat_capacity_.resize(n);
+    // growth: the growth clock's interval, the law, the monomer's specific heat and concentration
+    const GrowthLaw law = growth_;
+    const double dtau = c.growth.time_scale * dt_energy, inv_dh = react ? 1.0 / c.reaction.heat_of_polymerization : 0.0;
+    const double dh_over_dtau = react ? c.reaction.heat_of_polymerization / dtau : 0.0;
+    const double monomer_cp_over_dt = c.gas.specific_heat / dt_energy;
+    const bool thiele = thiele_;
+    const double diffusivity = c.growth.monomer_diffusivity, monomer_concentration = c.gas.density;
     // Per particle on the run's threads, in fixed chunks whose partial sums are added in chunk order (the
     // totals do not depend on the number of threads).
     constexpr std::size_t chunk = 1024;
@@ -186,8 +267,9 @@ void Simulation::particle_energy_update(double dt_energy) {
         if constexpr (decltype(equal_sizes)::value) return particles_.temperature[k];
         else return heat_capacity_[k] * particles_.temperature[k];
     };
-    auto exchange = [&](auto equal_sizes) {
+    auto exchange = [&](auto equal_sizes, auto growing) {
         constexpr bool kEqual = decltype(equal_sizes)::value;
+        constexpr bool kGrowth = decltype(growing)::value;
 #pragma omp parallel for schedule(static) num_threads(dem_.threads())
         for (int q = 0; q < chunks; ++q) {
             const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
@@ -206,14 +288,38 @@ void Simulation::particle_energy_update(double dt_energy) {
                     kEqual ? case_particle : ranz_marshall_particle(gas, 2.0 * particles_.radius[k]);
                 conductance_[k] = ranz_marshall_conductance(gas, own, std::sqrt(sx * sx + sy * sy + sz * sz));  // (3)-(4)
                 t_sum += stored(equal_sizes, k);
-                const double qr = react ? arrhenius(particles_.temperature[k], particles_.catalyst_mass[k])
-                                        : 0.0;  // Eq. (5) x (-dH_r)
-                reaction_heat_[k] = qr;
-                generated += qr;
-                if (react) {
-                    const double rate = qr * inv_hr;
-                    particles_.polymer_mass[k] += rate;
-                    polymer += rate;
+                if constexpr (kGrowth) {
+                    // Eq. (5) per particle: its catalyst, its activity exp(-k_d age), the effectiveness factor;
+                    // the polymer of the growth clock's interval integrated exactly (chem/growth.hpp)
+                    const double w_c = particles_.catalyst_mass[k], age = particles_.age[k];
+                    const double k_rate = arrhenius(particles_.temperature[k], 1.0) * inv_dh;  // kg/s per kg cat
+                    double eta = 1.0;
+                    if (thiele) {
+                        const double r = particles_.radius[k];
+                        const double intrinsic = k_rate * w_c * catalyst_activity(law.deactivation_rate, age);
+                        eta = sphere_effectiveness(thiele_modulus(r, intrinsic, sphere_volume_of_radius(r),
+                                                                  monomer_concentration, diffusivity));
+                    }
+                    const double dm = polymer_increment(eta * k_rate, w_c, law.deactivation_rate, age, dtau);
+                    const double qr = dm * dh_over_dtau;  // W, the heat release of the real clock
+                    reaction_heat_[k] = qr;
+                    generated += qr;
+                    particles_.polymer_mass[k] += dm;
+                    particles_.age[k] = age + dtau;
+                    polymer += dm;
+                    // the monomer arrives at the gas temperature: m c dT/dt gains dm/dt c_p,g (T_g - T_p), an
+                    // added conductance to the cell's gas (the gas gives that heat)
+                    conductance_[k] += dm * monomer_cp_over_dt;
+                } else {
+                    const double qr = react ? arrhenius(particles_.temperature[k], particles_.catalyst_mass[k])
+                                            : 0.0;  // Eq. (5) x (-dH_r)
+                    reaction_heat_[k] = qr;
+                    generated += qr;
+                    if (react) {
+                        const double rate = qr * inv_hr;
+                        particles_.polymer_mass[k] += rate;
+                        polymer += rate;
+                    }
                 }
             }
             partial[4 * q] = generated;
@@ -236,7 +342,10 @@ void Simulation::particle_energy_update(double dt_energy) {
         }
         return heat;
     };
-    const double heat = equal ? exchange(std::true_type{}) : exchange(std::false_type{});
+    const double heat = growth_on_ ? exchange(std::false_type{}, std::true_type{})
+                        : equal    ? exchange(std::true_type{}, std::false_type{})
+                                   : exchange(std::false_type{}, std::false_type{});
+    if (growth_on_) sizes_pending_ = true;
     double generated = 0, polymer = 0, stored_before = 0, stored_after = 0;
     for (int q = 0; q < chunks; ++q) {
         generated += partial[4 * q];
@@ -331,6 +440,10 @@ void Simulation::save_state(StateWriter& w) const {
     w.f64(catalyst_mass_);
     w.f64(heat_rate_generated_);
     w.i32(transit_steps_left_);
+    w.boolean(growth_on_);
+    if (!growth_on_) return;
+    w.tag("GROW");
+    w.boolean(sizes_pending_);
 }
 
 void Simulation::load_state(StateReader& r) {
@@ -368,6 +481,10 @@ void Simulation::load_state(StateReader& r) {
     catalyst_mass_ = r.f64();
     heat_rate_generated_ = r.f64();
     transit_steps_left_ = r.i32();
+    if (r.boolean() != growth_on_) r.fail("growth is on in one and off in the other");
+    if (!growth_on_) return;
+    r.expect_tag("GROW");
+    sizes_pending_ = r.boolean();
 }
 
 void Simulation::add_profile(const StageProfile& earlier) {
@@ -420,6 +537,10 @@ void Simulation::step() {
     auto t2 = clock::now();
     dem_.finish_step(particles_);  // contacts, walls, gravity, the gas force; second half kick
     auto t3 = clock::now();
+    if (sizes_pending_) {
+        grow_particles();  // sizes from the polymer; the next begin_step sees them
+        profile_.seconds[kStageGrowth] += std::chrono::duration<double>(clock::now() - t3).count();
+    }
     profile_.seconds[kStageDrift] += std::chrono::duration<double>(t1 - t0).count();
     profile_.seconds[kStageContacts] += std::chrono::duration<double>(t3 - t2).count();
     ++steps_;
@@ -492,6 +613,23 @@ BedObservations Simulation::observe() const {
                                 e.continuity_defect - e.in_transit;
         const double scale = std::max({e.generated, std::fabs(e.particle_stored), std::fabs(e.gas_stored), 1e-300});
         o.energy_imbalance = residual / scale;
+    }
+    if (growth_on_) {
+        const Particles& p = particles_;
+        double mass = 0, d_sum = 0, d2 = 0, d3 = 0;
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            const double d = 2.0 * p.radius[k];
+            mass += p.mass[k];
+            d_sum += d;
+            d2 += d * d;
+            d3 += d * d * d;
+        }
+        o.particle_count = double(p.size());
+        o.bed_mass = mass;
+        o.mean_diameter = p.size() ? d_sum / double(p.size()) : 0.0;
+        o.sauter_diameter = d2 > 0 ? d3 / d2 : 0.0;
+        o.polymer_produced = energy_totals_.polymer;
+        o.polymer_withdrawn = 0.0;
     }
     return o;
 }

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hotbed/chem/growth.hpp"
 #include "hotbed/core/case.hpp"
 #include "hotbed/dem/dem_solver.hpp"
 #include "hotbed/dem/packing.hpp"
@@ -30,10 +31,11 @@ enum Stage : int {
     kStageGasForces,   // gas force on each particle
     kStageEnergy,      // particle and gas energy balances
     kStageContacts,    // contact forces, walls, gravity, the gas force, second half kick
+    kStageGrowth,      // sizes from the polymer made (growth on)
     kStageCount
 };
 inline constexpr std::array<const char*, kStageCount> kStageNames = {"drift+list", "deposit", "gas",
-                                                                     "gas_forces", "energy", "contacts"};
+                                                                     "gas_forces", "energy", "contacts", "growth"};
 
 struct StageProfile {
     std::array<double, kStageCount> seconds{};
@@ -55,7 +57,18 @@ struct BedObservations {
     double heat_generated = 0;          // W, polymerization heat of all particles (Eq. 5 x -dH_r)
     double heat_removed = 0;            // W, rho c_p,g Q_out (T_out - T_in): heat the gas carries away
     double energy_imbalance = 0;        // relative: (generated - carried out - stored) / generated since t = 0
+    // the population (growth on; docs/growth.md)
+    double particle_count = 0;     // particles in the bed
+    double bed_mass = 0;           // kg, sum of m_p (catalyst + polymer)
+    double mean_diameter = 0;      // m, number mean
+    double sauter_diameter = 0;    // m, sum d^3 / sum d^2
+    double polymer_produced = 0;   // kg since t = 0, on the growth clock
+    double polymer_withdrawn = 0;  // kg since t = 0 (product withdrawal; none yet)
 };
+
+// The time-series columns of the population, written when growth is on (after the other columns).
+inline constexpr std::array<const char*, 6> kPopulationColumns = {
+    "particle_count", "bed_mass", "mean_diameter", "sauter_diameter", "polymer_produced", "polymer_withdrawn"};
 
 // Energy bookkeeping since t = 0, J (Eqs. 1, 7): generated = net carried out + stored in particles and gas.
 struct EnergyTotals {
@@ -115,6 +128,8 @@ public:
     const EnergyTotals& energy_totals() const { return energy_totals_; }
     const GasEnergyReport& last_energy_report() const { return energy_report_; }
     double catalyst_mass() const { return catalyst_mass_; }
+    bool has_growth() const { return growth_on_; }
+    const GrowthLaw& growth_law() const { return growth_; }
     const std::string& catalyst_mass_source() const { return catalyst_source_; }
 
     BedObservations observe() const;
@@ -159,8 +174,16 @@ private:
     std::vector<double> energy_partials_;  // particle_energy_update's sums per chunk of particles
     double heat_rate_generated_ = 0;
     int transit_steps_left_ = 0;
+    // growth (chem/growth.hpp): the law, and whether the last energy update added polymer that the sizes
+    // do not show yet
+    bool growth_on_ = false;
+    bool thiele_ = false;
+    GrowthLaw growth_;
+    bool sizes_pending_ = false;
     void gas_step();
     void particle_energy_update(double dt_energy);
+    void start_growth();
+    void grow_particles();
 };
 
 // The case's contact model (dem/contact_model.hpp); throws hotbed::Error for a part without its coefficients.

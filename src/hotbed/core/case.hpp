@@ -90,6 +90,20 @@ struct ReactionSpec {
     double softening_temperature = 430.0;      // K (PP; 400 K for HDPE)
 };
 
+// Growing polymer particles (chem/growth.hpp, docs/growth.md): each particle its own catalyst, age and
+// polymer; Eq. (5) per particle with a decaying activity; the size follows the polymer made.
+struct GrowthSpec {
+    bool enabled = false;
+    double catalyst_density = 1500.0;  // rho_cat, kg/m^3
+    double polymer_density = 950.0;    // rho_pol, kg/m^3
+    double deactivation_rate = 0.0;    // k_d, 1/s: activity exp(-k_d age)
+    double initial_age = 0.0;          // s, the age of every particle at t = 0
+    double time_scale = 1.0;           // growth clock per real second (polymer, age, deactivation; not heat)
+    // effectiveness factor of monomer diffusion: "none" or "thiele" (spherical Thiele modulus)
+    std::string effectiveness = "none";
+    double monomer_diffusivity = 1.0e-10;  // D_e in the particle, m^2/s ("thiele")
+};
+
 struct InitialSpec {
     double settle_time = 0.0;     // s of gas-free DEM settling before t = 0
     double lattice_spacing = 1.1;  // placement lattice pitch, in largest particle diameters (>= 1)
@@ -152,6 +166,7 @@ struct Case {
     GridSpec grid;
     DistributorSpec distributor;
     ReactionSpec reaction;
+    GrowthSpec growth;
     InitialSpec initial;
     TimeSpec time;
     OutputSpec output;

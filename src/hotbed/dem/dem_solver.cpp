@@ -44,13 +44,8 @@ void DemSolver::initialise(Particles& p) {
     const std::size_t n = p.size();
     choose_kernel(p);
     // Cells no smaller than the longest list distance, 2 r_max + skin.
-    cutoff_ = 2.0 * p.max_radius() + skin_;
-    ncx_ = std::max(1, int(std::floor(box_.width / cutoff_)));
-    ncy_ = std::max(1, int(std::floor(box_.height / cutoff_)));
-    cell_w_ = box_.width / ncx_;
-    cell_h_ = box_.height / ncy_;
-    cell_start_.assign(std::size_t(ncx_) * ncy_ + 1, 0);
-    cell_cursor_.assign(std::size_t(ncx_) * ncy_, 0);
+    set_cells(2.0 * p.max_radius() + skin_);
+    grown_since_build_ = 0;
     cell_of_.resize(n);
     order_.resize(n);
     row_start_.assign(n + 1, 0);
@@ -88,6 +83,26 @@ void DemSolver::initialise(Particles& p) {
     compute_forces(p);
 }
 
+void DemSolver::set_cells(double cutoff) {
+    cutoff_ = cutoff;
+    ncx_ = std::max(1, int(std::floor(box_.width / cutoff_)));
+    ncy_ = std::max(1, int(std::floor(box_.height / cutoff_)));
+    cell_w_ = box_.width / ncx_;
+    cell_h_ = box_.height / ncy_;
+    cell_start_.assign(std::size_t(ncx_) * ncy_ + 1, 0);
+    cell_cursor_.assign(std::size_t(ncx_) * ncy_, 0);
+}
+
+void DemSolver::sizes_changed(Particles& p, double grown) {
+    choose_kernel(p);
+    grown_since_build_ += std::max(grown, 0.0);
+    const double r_max = p.max_radius();
+    if (dimension_ == 3 && !(box_.depth >= 2.0 * r_max))
+        throw Error(fmt::format("a particle grew to {} m, thicker than the slab ({} m deep)", 2.0 * r_max, box_.depth));
+    // the list in use stays valid (it was built with cells wide enough); the next rebuild bins into these
+    if (2.0 * r_max + skin_ > cutoff_) set_cells(2.2 * r_max + skin_);
+}
+
 int DemSolver::wall_flags(double x, double y, double z, double r) const {
     const double reach = r + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
     const int slab = dimension_ == 3 ? (z < reach ? 1 << kWallFront : 0) | (z > box_.depth - reach ? 1 << kWallBack : 0)
@@ -122,6 +137,7 @@ void DemSolver::bin(const Particles& p) {
 
 void DemSolver::rebuild(Particles& p) {
     const std::size_t n = p.size();
+    grown_since_build_ = 0;
     // The list as it was, in the old order, to carry the spring history over.
     const bool carry = !partner_.empty();
     old_row_start_.swap(row_start_);
@@ -449,6 +465,8 @@ void DemSolver::save_state(StateWriter& w) const {
     w.i64(rebuild_count_);
     w.f64(stats_.max_overlap_ratio);
     w.i32(stats_.rebuilds);
+    w.f64(cutoff_);  // the cells (widened by growth) and the growth since the list was built
+    w.f64(grown_since_build_);
 }
 
 void DemSolver::load_state(StateReader& r, const Particles& p) {
@@ -473,6 +491,11 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     rebuild_count_ = r.i64();
     stats_.max_overlap_ratio = r.f64();
     stats_.rebuilds = r.i32();
+    const double cutoff = r.f64();
+    grown_since_build_ = r.f64();
+    if (!(cutoff > 0.0) || !(grown_since_build_ >= 0.0)) r.fail("the neighbour cells are not positive");
+    if (cutoff != cutoff_) set_cells(cutoff);
+    choose_kernel(p);  // the saved sizes (grown particles differ from the placed ones)
     build_transpose();
     mark_wall_candidates(p);
 }
@@ -550,7 +573,9 @@ void DemSolver::begin_step_of(Particles& p) {
             worst = moved2 > worst ? moved2 : worst;
         }
     }
-    if (worst > 0.25 * skin_ * skin_) rebuild(p);
+    // Growth narrows every gap by up to 2 grown_since_build_ (0 without growth: the plain skin / 2 test).
+    const double reach = 0.5 * skin_ - grown_since_build_;
+    if (grown_since_build_ == 0.0 ? worst > 0.25 * skin_ * skin_ : (reach <= 0.0 || worst > reach * reach)) rebuild(p);
 }
 
 namespace {

@@ -60,6 +60,15 @@ public:
     // sizes. Call once before stepping and after any external change of positions or sizes.
     void initialise(Particles& p);
 
+    // Particle sizes changed in place between steps (growth, chem/growth.hpp): `grown` (m) is the largest
+    // radius increase since the last call. The kernel is chosen again for the new sizes and masses; the
+    // next begin_step rebuilds the list when the displacement plus the growth since the list was built
+    // could close a pair's skin (moved + grown > skin / 2: two particles each approach by both); the cells
+    // are widened (with 10 % room) when 2 r_max + skin outgrows them. Throws hotbed::Error when a particle
+    // of a 3-D slab outgrows its depth.
+    void sizes_changed(Particles& p, double grown);
+    double growth_since_build() const { return grown_since_build_; }
+
     // First half of velocity Verlet: half kick with the stored forces, drift; rebuild the list if needed
     // (which may reorder the particles). After this, positions are at the new time.
     void begin_step(Particles& p);
@@ -109,10 +118,12 @@ private:
     void mark_wall_candidates(const Particles& p);
     void rebuild(Particles& p);
     void bin(const Particles& p);
+    void set_cells(double cutoff);
 
     ContactModel model_;
     Box box_;
     double dt_, gravity_, skin_, cutoff_ = 0;
+    double grown_since_build_ = 0;  // m, the largest radius growth since the list was built (sizes_changed)
     // the kernel of the run's composition (choose_kernel), and the sizes when all particles are equal
     void (DemSolver::*forces_)(Particles&, bool) = nullptr;
     bool uniform_ = true;

@@ -33,6 +33,7 @@ const Row kRows[] = {
     {HOTBED_PARTICLE_FIELD(temperature), "K", warm, true, true},
     {HOTBED_PARTICLE_FIELD(catalyst_mass), "kg", warm, true, true},
     {HOTBED_PARTICLE_FIELD(polymer_mass), "kg", warm, true, true},
+    {HOTBED_PARTICLE_FIELD(age), "s", warm, true, true},
     {HOTBED_PARTICLE_FIELD(x), "m", hot, true, false},
     {HOTBED_PARTICLE_FIELD(y), "m", hot, true, false},
     {HOTBED_PARTICLE_FIELD(vx), "m/s", hot, true, false},

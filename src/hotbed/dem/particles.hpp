@@ -40,7 +40,8 @@ struct Particles {
     std::vector<double> gas_fx, gas_fy;  // force of the gas (drag, pressure gradient, buoyancy), N
     std::vector<double> temperature;     // K
     std::vector<double> catalyst_mass;   // w_c, kg
-    std::vector<double> polymer_mass;    // polymer produced since t = 0, kg
+    std::vector<double> polymer_mass;    // kg: polymer produced since t = 0; with growth on, all it holds
+    std::vector<double> age;             // s: time since the catalyst was fed, on the growth clock (growth)
     std::vector<std::int32_t> id;        // persistent identity, unique
     std::vector<std::uint8_t> tracer;    // 1 = tracer particle of the mixing index
     // Tangential spring displacement against each wall (Eq. A.6 history), m: for the side walls, plate and

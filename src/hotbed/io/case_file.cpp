@@ -170,6 +170,7 @@ constexpr std::array<std::string_view, 3> drag_laws{"gidaspow", "paper", "beetst
 constexpr std::array<std::string_view, 2> normal_parts{"linear", "hertz"};
 constexpr std::array<std::string_view, 5> size_distributions{"mono", "normal", "lognormal", "discrete", "file"};
 constexpr std::array<std::string_view, 2> fraction_bases{"number", "mass"};
+constexpr std::array<std::string_view, 2> effectiveness_models{"none", "thiele"};
 
 bool diameter_file_is_unset(const Case& c) { return c.particles.diameter_file.empty(); }
 
@@ -299,6 +300,24 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(reaction, softening_temperature), above(0), "K",
         "softening temperature, for hot-spot reports (PP 430 K; HDPE 400 K)"),
 
+    with_rule(boolean(HOTBED_FIELD(growth, enabled),
+        "growing polymer particles: per-particle catalyst, age and polymer; Eq. (5) with a decaying activity; "
+        "the size follows the polymer made (docs/growth.md)"),
+        "needs reaction.enabled"),
+    real(HOTBED_FIELD(growth, catalyst_density), above(0), "kg/m^3", "catalyst density rho_cat"),
+    real(HOTBED_FIELD(growth, polymer_density), above(0), "kg/m^3", "polymer density rho_pol"),
+    real(HOTBED_FIELD(growth, deactivation_rate), at_least(0), "1/s",
+        "first-order deactivation rate k_d: activity exp(-k_d age) (1/h = 2.778e-4)"),
+    real(HOTBED_FIELD(growth, initial_age), at_least(0), "s", "age of every particle at t = 0"),
+    real(HOTBED_FIELD(growth, time_scale), above(0), "",
+        "growth clock per real second: polymer added, age and deactivation run this much faster (not the heat "
+        "release); a device for size effects within simulated seconds"),
+    choice(HOTBED_FIELD(growth, effectiveness), effectiveness_models,
+        "effectiveness factor of monomer diffusion into the particle: none (eta = 1) or thiele (spherical "
+        "Thiele modulus from monomer_diffusivity)"),
+    real(HOTBED_FIELD(growth, monomer_diffusivity), above(0), "m^2/s",
+        "effective monomer diffusivity D_e in the particle (effectiveness = \"thiele\")"),
+
     real(HOTBED_FIELD(initial, settle_time), at_least(0), "s", "gas-free DEM settling before t = 0"),
     real(HOTBED_FIELD(particles, neighbour_skin), above(0), "d_max",
         "Verlet skin, in largest particle diameters: the neighbour list keeps pairs closer than their contact "
@@ -409,6 +428,15 @@ constexpr auto section_table = std::to_array<SectionDoc>({
     {"reaction", "polymerization heat release (Eqs. 5-6, Table 2)",
      "Table 2's catalyst masses do not agree with Eq. (6) for PP (factor 2.8, see REFERENCE.md): leave "
      "`catalyst_mass` unset for Eq. (6), or pin it to the table value."},
+    {"growth", "growing polymer particles (issue 13, docs/growth.md)",
+     "Off by default. Each particle is a catalyst grain of w_c (the reaction's catalyst mass per particle) "
+     "with its polymer: volume w_c / catalyst_density + m_pol / polymer_density, mass w_c + m_pol. At t = 0 "
+     "the polymer fills the placed diameter, so the particles keep their sizes (particles.density then sets "
+     "only the settling before t = 0 and u_mf; give it about the polymer's density). Eq. (5) runs per "
+     "particle with the activity exp(-deactivation_rate age); the polymer arrives as monomer at the gas "
+     "temperature (the particle's balance carries dm/dt c_p,g (T_g - T_p)). `time_scale` runs polymer, age "
+     "and deactivation faster than the heat release; the time series' polymer_produced counts the growth "
+     "clock's polymer."},
     {"initial", "the initial packed bed", ""},
     {"time", "time stepping",
      "Table 1's steps (1.298e-5 s PP, 1.346e-5 s PE) are 0.494 of Eq. (8); set `step` to pin one."},
@@ -807,6 +835,7 @@ class CaseReader {
         check_profile();
         check_initial();
         check_reaction();
+        check_growth();
         check_sizes();
         if (!c_.particles.diameter_file.empty()) {  // absolute, so that the resolved case reads it from anywhere
             c_.particles.diameter_file =
@@ -1038,6 +1067,14 @@ class CaseReader {
              "reaction.design_outlet_temperature must be > gas.inlet_temperature = " +
                  human(c_.gas.inlet_temperature) + " (K) for Eq. (6) to give a catalyst mass, got " +
                  human(r.design_outlet_temperature) + "; or set reaction.catalyst_mass (kg)");
+    }
+
+    // Growth runs in the energy step: it needs the reaction (and with it the gas phase).
+    void check_growth() const {
+        if (!c_.growth.enabled || (c_.reaction.enabled && c_.gas.enabled)) return;
+        fail(where_given({"growth.enabled", "reaction.enabled", "gas.enabled"}),
+             "growth.enabled = true needs reaction.enabled = true and gas.enabled = true (the polymer is made by "
+             "Eq. (5) in the energy step)");
     }
 
     // An impossible size distribution (the per-key ranges refuse negative spreads).
