@@ -102,6 +102,14 @@ void expect_same_case(const Case& a, const Case& b) {
     EXPECT_EQ(a.reaction.catalyst_mass, b.reaction.catalyst_mass);
     EXPECT_EQ(a.reaction.design_outlet_temperature, b.reaction.design_outlet_temperature);
     EXPECT_EQ(a.reaction.softening_temperature, b.reaction.softening_temperature);
+    EXPECT_EQ(a.growth.enabled, b.growth.enabled);
+    EXPECT_EQ(a.growth.catalyst_density, b.growth.catalyst_density);
+    EXPECT_EQ(a.growth.polymer_density, b.growth.polymer_density);
+    EXPECT_EQ(a.growth.deactivation_rate, b.growth.deactivation_rate);
+    EXPECT_EQ(a.growth.initial_age, b.growth.initial_age);
+    EXPECT_EQ(a.growth.time_scale, b.growth.time_scale);
+    EXPECT_EQ(a.growth.effectiveness, b.growth.effectiveness);
+    EXPECT_EQ(a.growth.monomer_diffusivity, b.growth.monomer_diffusivity);
     EXPECT_EQ(a.initial.settle_time, b.initial.settle_time);
     EXPECT_EQ(a.initial.lattice_spacing, b.initial.lattice_spacing);
     EXPECT_EQ(a.initial.jitter, b.initial.jitter);
@@ -169,6 +177,16 @@ catalyst_mass = 4.2e-9
 design_outlet_temperature = 363.0
 softening_temperature = 400.0
 
+[growth]
+enabled = false  # needs the gas phase, which this case turns off
+catalyst_density = 2300.0
+polymer_density = 940.0
+deactivation_rate = 2.778e-4
+initial_age = 60.0
+time_scale = 100.0
+effectiveness = "thiele"
+monomer_diffusivity = 2e-10
+
 [initial]
 settle_time = 0.2
 lattice_spacing = 1.2
@@ -204,6 +222,7 @@ Case full_case_expected() {
     c.distributor.hole_width = 0.004;
     c.distributor.profile = {0.1, 0.2};
     c.reaction = {true, 9.0e-6, 11000.0, 3.77e6, 4.2e-9, 363.0, 400.0};
+    c.growth = {false, 2300.0, 940.0, 2.778e-4, 60.0, 100.0, "thiele", 2e-10};
     c.initial = {0.2, 1.2, 0.05};
     c.time = {1.346e-5, 0.5, 6.2};
     c.output = {0.02, 0.1, 5.0};
