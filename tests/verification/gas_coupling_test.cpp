@@ -252,9 +252,16 @@ std::pair<double, double> fluidized_pressure_drop(const Case& c, int threads) {
     return {sum / samples, weight};
 }
 
-TEST(GasCoupling, BidisperseAndSlabBedsCarryTheirBuoyantWeight) {
-    // Half the particles of 0.8 mm and half of 1.2 mm by number (the voidage depth is the largest
-    // diameter), and a 3-D slab three diameters deep: each carries its weight less buoyancy at 3 u_mf.
+// Each fluidized at 3 u_mf carries its weight less buoyancy (one test each: each takes minutes).
+void expect_buoyant_weight_carried(const char* name, const Case& c) {
+    const auto [drop, weight] = fluidized_pressure_drop(c, 2);
+    std::printf("[ report ] %s bed: mean pressure drop %.1f Pa over 0.1-0.4 s, buoyant weight %.1f Pa\n", name, drop,
+                weight);
+    EXPECT_NEAR(drop, weight, 0.03 * weight) << name;
+}
+
+TEST(GasCoupling, BidisperseBedCarriesItsBuoyantWeight) {
+    // Half the particles of 0.8 mm and half of 1.2 mm by number (the voidage depth is the largest diameter).
     Case bidisperse = pp_gas_case();
     bidisperse.time.step.reset();  // Eq. (8) for the smallest particle
     bidisperse.particles.count = 2450;  // a 3 cm slice, about 5 cm deep
@@ -264,6 +271,11 @@ TEST(GasCoupling, BidisperseAndSlabBedsCarryTheirBuoyantWeight) {
     bidisperse.particles.diameters = {0.8e-3, 1.2e-3};
     bidisperse.particles.fractions = {0.5, 0.5};
     bidisperse.initial.settle_time = 0.15;
+    expect_buoyant_weight_carried("bidisperse", bidisperse);
+}
+
+TEST(GasCoupling, SlabBedCarriesItsBuoyantWeight) {
+    // A 3-D slab three diameters deep.
     Case slab = pp_gas_case();
     slab.bed.dimension = 3;
     slab.bed.depth = 3e-3;
@@ -271,12 +283,7 @@ TEST(GasCoupling, BidisperseAndSlabBedsCarryTheirBuoyantWeight) {
     slab.bed.width = 0.015;
     slab.grid.nx = 4;
     slab.initial.settle_time = 0.15;
-    for (const auto& [name, c] : {std::pair{"bidisperse", bidisperse}, std::pair{"slab", slab}}) {
-        const auto [drop, weight] = fluidized_pressure_drop(c, 2);
-        std::printf("[ report ] %s bed: mean pressure drop %.1f Pa over 0.1-0.4 s, buoyant weight %.1f Pa\n", name,
-                    drop, weight);
-        EXPECT_NEAR(drop, weight, 0.03 * weight) << name;
-    }
+    expect_buoyant_weight_carried("slab", slab);
 }
 
 TEST(GasCoupling, DragOnParticlesIsMinusDragOnGas) {
