@@ -28,6 +28,9 @@ const std::vector<std::string>& known_figures() {
         "peak_particle_temperature_time",
         "final_mean_particle_temperature",
         "final_max_particle_temperature",
+        "final_p999_particle_temperature",
+        "hottest_cell_mean_temperature",
+        "final_hottest_interior_particle_temperature",
         "particles_above_softening",
         "longest_time_above_softening",
         "final_pressure_drop",
@@ -44,10 +47,11 @@ const std::vector<std::string>& known_figures() {
     return keys;
 }
 
-// Robust hot-spot measures (percentiles of the particle temperature, e.g. p999_particle_temperature): any
+// Robust hot-spot measures (percentiles of the particle temperature, e.g. p999_particle_temperature, the
+// hottest sampling cell, the hottest particle off the walls: analysis/hot_spot_measures.hpp): any
 // figure or column named like one is shown where the runs have it.
 bool is_robust_measure(const std::string& name) {
-    static const std::regex robust(R"((^|_)p9[0-9]*(_|$)|percentile|quantile)");
+    static const std::regex robust(R"((^|_)p9[0-9]*(_|$)|percentile|quantile|hottest_(cell|interior)_.*temperature)");
     return std::regex_search(name, robust);
 }
 

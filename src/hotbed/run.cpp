@@ -368,6 +368,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     const double particle_steps = double(sim.steps()) * double(c.particles.count);
     const double session_particle_steps = double(sim.steps() - first_step) * double(c.particles.count);
     const BedObservations final_obs = sim.observe();
+    const HottestCell hottest_cell = outputs.hottest_cell();
     JsonObject summary;
     summary.add("case", c.name)
         .add("status", result.ok ? "completed" : "failed")
@@ -415,7 +416,14 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("final_mixing_sigma_over_sigma0", outputs.last_mixing())
         .add("hottest_particle_id", outputs.hot_spots().hottest_id)
         .add("particles_above_softening", (long long)outputs.hot_spots().above_count)
-        .add("longest_time_above_softening", outputs.hot_spots().longest_time_above);
+        .add("longest_time_above_softening", outputs.hot_spots().longest_time_above)
+        .add("final_p999_particle_temperature", outputs.last_p999_temperature())
+        .add("hottest_cell_mean_temperature", hottest_cell.temperature)
+        .add("hottest_cell_x", hottest_cell.x)
+        .add("hottest_cell_y", hottest_cell.y)
+        .add("final_hottest_interior_particle_temperature", outputs.last_hottest_interior().temperature)
+        .add("final_hottest_interior_particle_x", outputs.last_hottest_interior().x)
+        .add("final_hottest_interior_particle_y", outputs.last_hottest_interior().y);
     for (int st = 0; st < kStageCount; ++st)
         summary.add(fmt::format("stage_seconds_{}", kStageNames[st]), sim.profile().seconds[st]);
     write_file_atomic(options.out_dir / "summary.json", summary.str());

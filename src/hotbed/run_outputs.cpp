@@ -40,9 +40,11 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
       mixing_(mixing_config(sim.config())),
       hot_(sim.particles().size()),
       bubbles_(grid_or_default(sim)),
+      cell_temperature_(mixing_config(sim.config()), averaging(sim.config())),
       histogram_(0.025, 0.9, averaging(sim.config())),
       profiles_(grid_or_default(sim), 0, averaging(sim.config())),
       solid_velocity_(grid_or_default(sim), averaging(sim.config())) {
+    quantile_scratch_.reserve(sim.particles().size());
     if (case_.output.snapshot_interval > 0) {
         fs::create_directories(dir_ / "snapshots");
         fs::create_directories(dir_ / "pictures");
@@ -51,7 +53,10 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
 
 std::vector<std::string> RunOutputs::columns() {
     return {"mixing_sigma_over_sigma0", "mixing_sigma_over_sigmar", "particles_above_softening",
-            "fraction_above_softening", "longest_time_above_softening", "bubble_count", "mean_bubble_diameter"};
+            "fraction_above_softening", "longest_time_above_softening", "bubble_count", "mean_bubble_diameter",
+            // robust hot-spot measures (analysis/hot_spot_measures.hpp)
+            "p999_particle_temperature", "hottest_cell_mean_temperature", "hottest_cell_x", "hottest_cell_y",
+            "hottest_interior_particle_temperature", "hottest_interior_particle_x", "hottest_interior_particle_y"};
 }
 
 void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vector<double>& row) {
@@ -75,6 +80,14 @@ void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vecto
     BubbleStatistics b;
     if (sim.has_gas()) b = bubbles_.find(sim.gas().voidage, bed_height);
     row.insert(row.end(), {double(b.count), b.mean_diameter});
+    // Robust hot-spot measures: the 99.9th percentile, the hottest sampling cell (time-averaged from
+    // output.average_start), the hottest particle touching no wall.
+    last_p999_ = quantile(p.temperature, 0.999, quantile_scratch_);
+    cell_temperature_.sample(t, p.x, p.y, p.temperature);
+    const HottestCell cell = cell_temperature_.hottest();
+    last_interior_ = hottest_interior_particle(p.temperature, p.id, p.x, p.y, p.radius, case_.bed.width, case_.bed.height);
+    row.insert(row.end(), {last_p999_, cell.temperature, cell.x, cell.y, last_interior_.temperature, last_interior_.x,
+                           last_interior_.y});
     // Time averages
     if (sim.has_gas()) {
         histogram_.sample(t, sim.gas().voidage);
@@ -197,6 +210,12 @@ void RunOutputs::save_state(StateWriter& w) const {
     histogram_.save_state(w);
     profiles_.save_state(w);
     solid_velocity_.save_state(w);
+    cell_temperature_.save_state(w);
+    w.f64(last_p999_);
+    w.f64(last_interior_.temperature);
+    w.f64(last_interior_.x);
+    w.f64(last_interior_.y);
+    w.i32(last_interior_.id);
     write_entries(w, pvd_particle_entries_);
     write_entries(w, pvd_grid_entries_);
     w.i32(snapshot_index_);
@@ -212,6 +231,12 @@ void RunOutputs::load_state(StateReader& r) {
     histogram_.load_state(r);
     profiles_.load_state(r);
     solid_velocity_.load_state(r);
+    cell_temperature_.load_state(r);
+    last_p999_ = r.f64();
+    last_interior_.temperature = r.f64();
+    last_interior_.x = r.f64();
+    last_interior_.y = r.f64();
+    last_interior_.id = r.i32();
     read_entries(r, pvd_particle_entries_, pvd_particles_);
     read_entries(r, pvd_grid_entries_, pvd_grid_);
     snapshot_index_ = r.i32();

@@ -4,11 +4,13 @@
 // temperature profiles and the solid velocity field), snapshots at each output.snapshot_interval (VTK for
 // ParaView, PNG pictures), and the files written at the end.
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "hotbed/analysis/bubbles.hpp"
+#include "hotbed/analysis/hot_spot_measures.hpp"
 #include "hotbed/analysis/hot_spots.hpp"
 #include "hotbed/analysis/mixing_index.hpp"
 #include "hotbed/analysis/profiles.hpp"
@@ -37,6 +39,10 @@ public:
     void load_state(StateReader& r);
 
     const HotSpotState& hot_spots() const { return hot_.state(); }
+    // The robust hot-spot measures of the last row (analysis/hot_spot_measures.hpp).
+    double last_p999_temperature() const { return last_p999_; }
+    HottestCell hottest_cell() const { return cell_temperature_.hottest(); }
+    const HottestParticle& last_hottest_interior() const { return last_interior_; }
     double last_mixing() const { return last_m_; }
     double last_row_time() const { return last_row_time_; }
     int snapshots() const { return snapshot_index_; }
@@ -49,6 +55,10 @@ private:
     TracerTags tracers_;
     HotSpotTracker hot_;
     BubbleFinder bubbles_;
+    CellTemperatureAverage cell_temperature_;
+    std::vector<double> quantile_scratch_;  // reserved for the bed: nth_element without allocation
+    double last_p999_ = std::numeric_limits<double>::quiet_NaN();
+    HottestParticle last_interior_;
     double last_row_time_ = 0;
     bool first_row_ = true;
     VoidageHistogram histogram_;
