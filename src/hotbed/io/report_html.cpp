@@ -68,6 +68,37 @@ PeakTemperature read_peak_temperature(const fs::path& csv) {
     return p;
 }
 
+// --- timeseries.csv: the last row, by column name -------------------------------------------------------
+
+std::map<std::string, double> read_last_row(const fs::path& csv) {
+    std::map<std::string, double> last;
+    std::ifstream in(csv);
+    std::string line, previous;
+    if (!std::getline(in, line)) return last;
+    const std::vector<std::string> header = split_csv(line);
+    while (std::getline(in, line))
+        if (!trim(line).empty()) previous = line;
+    if (previous.empty()) return last;
+    const std::vector<std::string> cells = split_csv(previous);
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i)
+        last[header[i]] = parse_number(cells[i]).value_or(NAN);
+    return last;
+}
+
+// Where a point of the bed [0, width] x [0, height] lies, in words: near a wall means within two particle
+// diameters of it.
+std::string place_in_words(double x, double y, double width, double d) {
+    const double near = 2.0 * d;
+    const bool bottom = y < near, left = x < near, right = x > width - near;
+    const std::string at = fmt::format("(x = {:.1f} mm, y = {:.1f} mm)", 1e3 * x, 1e3 * y);
+    if (bottom && left) return "in the bottom left corner " + at;
+    if (bottom && right) return "in the bottom right corner " + at;
+    if (bottom) return "on the distributor " + at;
+    if (left) return "at the left wall " + at;
+    if (right) return "at the right wall " + at;
+    return "inside the bed " + at;
+}
+
 // --- particles.pvd / grid.pvd: snapshot index -> time ----------------------------------------------------
 
 // The trailing number of a file name's stem ("snapshots/particles_00012.vtp" -> 12).
@@ -216,6 +247,36 @@ std::string report_html(const fs::path& run_dir, const std::string& case_name) {
     out("<section>\n<h2>Hot spots</h2>\n");
     const PeakTemperature peak = read_peak_temperature(run_dir / "timeseries.csv");
     {
+        // The headline: how hot the hottest particle is at the end, above the bed's mean, and where.
+        const std::map<std::string, double> last = read_last_row(run_dir / "timeseries.csv");
+        auto at = [&](const char* column) {
+            const auto it = last.find(column);
+            return it == last.end() ? double(NAN) : it->second;
+        };
+        auto toml_number = [&](const std::string& key) {
+            const std::string* v = toml_value(key);
+            return v ? parse_number(*v).value_or(NAN) : double(NAN);
+        };
+        const double t_end = at("t"), t_max = at("max_particle_temperature"), t_mean = at("mean_particle_temperature");
+        const double width = toml_number("bed.width"), d = toml_number("particles.diameter");
+        if (std::isfinite(t_max) && std::isfinite(t_mean) && std::isfinite(width) && std::isfinite(d)) {
+            out(fmt::format("<p class=\"headline\">At the end (t = {:.3g} s) the hottest particle is at <b>{:.2f} K, "
+                            "{:.2f} K above the bed's mean</b> ({:.2f} K), {}.",
+                            t_end, t_max, t_max - t_mean, t_mean,
+                            html_escape(place_in_words(at("max_particle_x"), at("max_particle_y"), width, d))));
+            const double cell = at("hottest_cell_mean_temperature");
+            if (std::isfinite(cell))
+                out(fmt::format(" The hottest sampling cell (Eqs. 9-12's cells, its mean particle temperature "
+                                "averaged from output.average_start) is at {:.2f} K, {:.2f} K above the mean, {}.",
+                                cell, cell - t_mean,
+                                html_escape(place_in_words(at("hottest_cell_x"), at("hottest_cell_y"), width, d))));
+            const double p999 = at("p999_particle_temperature");
+            if (std::isfinite(p999))
+                out(fmt::format(" One particle in a thousand is above {:.2f} K.", p999));
+            out("</p>\n");
+        }
+    }
+    {
         std::string rows;
         auto row = [&](std::string_view label, const std::string& value, std::string_view unit) {
             rows +=
@@ -233,6 +294,11 @@ std::string report_html(const fs::path& run_dir, const std::string& case_name) {
         summary_row("final hottest particle temperature", "final_max_particle_temperature", "K");
         summary_row("particles above softening (end)", "particles_above_softening", "");
         summary_row("longest time above softening", "longest_time_above_softening", "s");
+        summary_row("99.9th percentile particle temperature (end)", "final_p999_particle_temperature", "K");
+        summary_row("hottest sampling cell, time-averaged mean", "hottest_cell_mean_temperature", "K");
+        summary_row("&hellip; at x", "hottest_cell_x", "m");
+        summary_row("&hellip; at y", "hottest_cell_y", "m");
+        summary_row("hottest particle off the walls (end)", "final_hottest_interior_particle_temperature", "K");
         if (peak.found) {
             auto num = [](double v) {
                 return std::isfinite(v) ? format_number(fmt::format("{}", v)) : "&ndash;";
