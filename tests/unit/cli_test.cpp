@@ -40,9 +40,13 @@ TEST(CommandLine, ValidatePrintsTimeStepAndCollisionResolution) {
     const CommandResult r = run_hotbed("validate " + kDemo);
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("steps per collision"), std::string::npos);
-    EXPECT_NE(r.output.find("warning"), std::string::npos);  // Table 1's step: ~3.6 steps per collision
-    const CommandResult fine = run_hotbed("validate " + kDemo + " --set time.step=2e-6");
-    EXPECT_EQ(fine.output.find("warning"), std::string::npos) << fine.output;
+    // The default case greets a new user with no warning: its step resolves a collision (12 steps).
+    EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+    // Table 1's step at the paper's k = 800 N/m: ~3.6 steps per collision, warned.
+    const CommandResult coarse =
+        run_hotbed("validate " + kDemo + " --set particles.spring_constant=800 --set time.step=1.346e-5");
+    EXPECT_NE(coarse.output.find("warning"), std::string::npos) << coarse.output;
+    EXPECT_NE(coarse.output.find("3.6"), std::string::npos) << coarse.output;
 }
 
 TEST(CommandLine, RunWritesTheRunDirectory) {
@@ -84,10 +88,11 @@ TEST(CommandLine, BadInputIsRefusedBeforeTheRun) {
 }
 
 TEST(CommandLine, ImpossibleCouplingIsRefusedBeforeTheRunNamingTheKey) {
-    // A slab thinner than its particles (the demo's are 1 mm) and gas as dense as the particles: both ran
-    // before (the first to a negative pressure drop, the second into SimpleSolver); now exit 1, nothing written.
-    for (const auto& [set, key] : {std::pair{"bed.depth=0.0005", "bed.depth"}, std::pair{"gas.density=700", "gas.density"},
-                                   std::pair{"gas.density=667", "gas.density"}}) {
+    // A slab thinner than its particles (the demo's are 1 mm) and gas as dense as the particles (the demo's
+    // are PE, 717 kg/m3): both ran before (the first to a negative pressure drop, the second into
+    // SimpleSolver); now exit 1, nothing written.
+    for (const auto& [set, key] : {std::pair{"bed.depth=0.0005", "bed.depth"}, std::pair{"gas.density=750", "gas.density"},
+                                   std::pair{"gas.density=717", "gas.density"}}) {
         const fs::path dir = fresh_dir("coupling_refused");
         const CommandResult r = run_hotbed("run " + kDemo + " --out " + dir.string() + " --quiet --set " + set);
         EXPECT_EQ(r.status, 1) << r.output;
