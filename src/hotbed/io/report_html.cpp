@@ -85,11 +85,10 @@ std::map<std::string, double> read_last_row(const fs::path& csv) {
     return last;
 }
 
-// Where a point of the bed [0, width] x [0, height] lies, in words: near a wall means within two particle
-// diameters of it.
-std::string place_in_words(double x, double y, double width, double d) {
-    const double near = 2.0 * d;
-    const bool bottom = y < near, left = x < near, right = x > width - near;
+// Where a point of the bed [0, width] x [0, height] lies, in words: near a wall means closer to it than
+// near_x (side walls) or near_y (the distributor).
+std::string place_in_words(double x, double y, double width, double near_x, double near_y) {
+    const bool bottom = y < near_y, left = x < near_x, right = x > width - near_x;
     const std::string at = fmt::format("(x = {:.1f} mm, y = {:.1f} mm)", 1e3 * x, 1e3 * y);
     if (bottom && left) return "in the bottom left corner " + at;
     if (bottom && right) return "in the bottom right corner " + at;
@@ -263,13 +262,18 @@ std::string report_html(const fs::path& run_dir, const std::string& case_name) {
             out(fmt::format("<p class=\"headline\">At the end (t = {:.3g} s) the hottest particle is at <b>{:.2f} K, "
                             "{:.2f} K above the bed's mean</b> ({:.2f} K), {}.",
                             t_end, t_max, t_max - t_mean, t_mean,
-                            html_escape(place_in_words(at("max_particle_x"), at("max_particle_y"), width, d))));
+                            html_escape(place_in_words(at("max_particle_x"), at("max_particle_y"), width, 2 * d, 2 * d))));
             const double cell = at("hottest_cell_mean_temperature");
+            // a cell is near a wall when it is the one beside it
+            const double columns = toml_number("mixing.columns"), rows = toml_number("mixing.rows");
+            const double height = toml_number("bed.height");
+            const double cell_dx = columns > 0 ? width / columns : 2 * d, cell_dy = rows > 0 ? height / rows : 2 * d;
             if (std::isfinite(cell))
                 out(fmt::format(" The hottest sampling cell (Eqs. 9-12's cells, its mean particle temperature "
                                 "averaged from output.average_start) is at {:.2f} K, {:.2f} K above the mean, {}.",
                                 cell, cell - t_mean,
-                                html_escape(place_in_words(at("hottest_cell_x"), at("hottest_cell_y"), width, d))));
+                                html_escape(place_in_words(at("hottest_cell_x"), at("hottest_cell_y"), width, cell_dx,
+                                                           cell_dy))));
             const double p999 = at("p999_particle_temperature");
             if (std::isfinite(p999))
                 out(fmt::format(" One particle in a thousand is above {:.2f} K.", p999));
