@@ -1,0 +1,321 @@
+#!/usr/bin/env python3
+"""Builds the tables of docs/validation.md from the runs of scripts/reproduce-paper, from the runs' own files.
+
+Usage: tools/collect_paper.py STUDY_DIR [--out FILE]
+
+STUDY_DIR holds one `hotbed sweep` directory per case of the paper (STUDY_DIR/<case>/seed-<k>/, as
+scripts/reproduce-paper makes them). Every figure comes from a run's summary.json, timeseries.csv,
+voidage_histogram.csv or profiles.csv; each is given as the mean over the completed seeds, +- the sample
+standard deviation, and [min, max] with the number of seeds. Times the paper names (Fig. 8's 2, 4 and
+6.2 s, Fig. 10's 1.0-6.0 s) are scaled by the run's length scale (its time.end over the paper's length),
+so a shortened test study gives the same tables at the scaled times. Writes STUDY_DIR/tables.md (or FILE).
+Standard library only.
+"""
+import csv
+import json
+import math
+import statistics
+import sys
+import tomllib
+from pathlib import Path
+
+# The paper's run length of each case (s): Fig. 8 6.2 s (its caption), Fig. 9 and Fig. 10's M at 6.0 s,
+# the others 6 s (their figures name no time).
+PAPER_LENGTH = {
+    "fig1_k8": 6.0, "fig1_k80000": 6.0, "fig3_pp_pressure": 6.0, "fig3_pp_ambient": 6.0,
+    "fig5_pp_perforated": 6.0, "fig5_pp_perforated_28k": 6.0, "fig6_pe_porous": 6.0,
+    "fig8_pp_porous": 6.2, "fig8_pp_perforated": 6.2,
+    "fig9a_pe_uniform": 6.0, "fig9b_pe_centre": 6.0, "fig9c_pe_centre": 6.0,
+}
+
+
+class Run:
+    def __init__(self, path):
+        self.path = path
+        self.summary = json.loads((path / "summary.json").read_text())
+        self.case = tomllib.loads((path / "case.resolved.toml").read_text())
+        with open(path / "timeseries.csv", newline="") as f:
+            rows = list(csv.reader(f))
+        self.columns = {name: [num(r[i]) if i < len(r) else math.nan for r in rows[1:]]
+                        for i, name in enumerate(rows[0])}
+        self.end = self.case["time"]["end"]
+        self.average_start = self.case["output"]["average_start"]
+
+    def completed(self):
+        return self.summary.get("status") == "completed"
+
+    def s(self, key):
+        v = self.summary.get(key)
+        return math.nan if v is None or isinstance(v, str) else float(v)
+
+    def at(self, column, t):
+        """The column's value in the row nearest to t."""
+        ts = self.columns["t"]
+        k = min(range(len(ts)), key=lambda i: abs(ts[i] - t))
+        return self.columns.get(column, [math.nan] * len(ts))[k]
+
+    def mean_over(self, column, t0, t1=math.inf):
+        vs = [v for t, v in zip(self.columns["t"], self.columns.get(column, [])) if t0 <= t <= t1 and finite(v)]
+        return statistics.fmean(vs) if vs else math.nan
+
+    def histogram(self):
+        p = self.path / "voidage_histogram.csv"
+        if not p.exists():
+            return []
+        with open(p, newline="") as f:
+            return [(float(r["voidage_low"]), float(r["voidage_high"]), float(r["frequency"]))
+                    for r in csv.DictReader(f)]
+
+    def profiles(self):
+        p = self.path / "profiles.csv"
+        if not p.exists():
+            return []
+        with open(p, newline="") as f:
+            return [(float(r["y"]), num(r["particle_temperature"]), num(r["gas_temperature"]))
+                    for r in csv.DictReader(f)]
+
+
+def num(text):
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def finite(v):
+    return isinstance(v, float) and math.isfinite(v)
+
+
+def spread(values, digits=2):
+    """mean +- std [min, max] (n) over the finite values."""
+    vs = [v for v in values if finite(v)]
+    if not vs:
+        return "-"
+    f = "{:.%df}" % digits
+    if len(vs) == 1:
+        return f.format(vs[0]) + " (1 seed)"
+    return "{} +- {} [{}, {}] ({})".format(f.format(statistics.fmean(vs)), f.format(statistics.stdev(vs)),
+                                          f.format(min(vs)), f.format(max(vs)), len(vs))
+
+
+def runs_of(study, case):
+    d = study / case
+    if not d.is_dir():
+        return []
+    runs = []
+    for r in sorted(d.glob("seed-*")):
+        if (r / "summary.json").exists() and (r / "timeseries.csv").exists():
+            run = Run(r)
+            if run.completed():
+                runs.append(run)
+    return runs
+
+
+def scale_of(runs, case):
+    return runs[0].end / PAPER_LENGTH[case] if runs else math.nan
+
+
+def dense_peak(hist, width):
+    """The lower edge of the most frequent bin of `width` (bins of the file merged), cells with eps <= 0.9."""
+    if not hist:
+        return math.nan
+    merged = {}
+    for lo, _, f in hist:
+        key = round(math.floor(lo / width + 1e-9) * width, 6)
+        merged[key] = merged.get(key, 0.0) + f
+    return max(merged.items(), key=lambda kv: kv[1])[0]
+
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(out) + "\n"
+
+
+def where(run):
+    x, y = run.at("max_particle_x", run.end), run.at("max_particle_y", run.end)
+    return "({:.1f}, {:.1f}) mm".format(1e3 * x, 1e3 * y) if finite(x) else "-"
+
+
+def main(argv):
+    if len(argv) < 2 or argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 2
+    study = Path(argv[1])
+    out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else study / "tables.md"
+    runs = {case: runs_of(study, case) for case in PAPER_LENGTH}
+    md = ["# hotbed beside the paper: tables from `{}`\n".format(study),
+          "Made by `tools/collect_paper.py` from the runs' own files; each figure is the mean over the "
+          "completed seeds +- the sample standard deviation [min, max] (seeds).\n"]
+
+    # Runs
+    rows = []
+    for case, rs in runs.items():
+        if rs:
+            rows.append([case, "{:g}".format(rs[0].end), "{:g}".format(scale_of(rs, case)), str(len(rs)),
+                         spread([r.s("wall_seconds_per_simulated_second") for r in rs], 1)])
+        else:
+            rows.append([case, "-", "-", "0", "-"])
+    md += ["## Runs\n", table(["case", "time.end (s)", "length scale", "seeds", "wall s per sim s"], rows)]
+
+    def have(*cases):
+        return all(runs[c] for c in cases)
+
+    # Fig. 1: the spring constant
+    cases = ["fig1_k8", "fig5_pp_perforated", "fig1_k80000"]
+    if any(runs[c] for c in cases):
+        rows = []
+        for c, k in zip(cases, ["8", "800", "80,000"]):
+            rs = runs[c]
+            rows.append([k, spread([r.mean_over("bed_height", r.average_start) * 1e3 for r in rs], 1),
+                         spread([r.mean_over("pressure_drop", r.average_start) for r in rs], 1),
+                         spread([r.mean_over("bubble_count", r.average_start) for r in rs], 1),
+                         spread([r.mean_over("mean_bubble_diameter", r.average_start) * 1e3 for r in rs], 1),
+                         spread([r.s("final_mean_particle_temperature") for r in rs])])
+        md += ["## Fig. 1: spring constant (PP, perforated plate, Fig. 5 (a)'s conditions)\n",
+               "Means from output.average_start. The paper: the macroscopic behaviour does not change.\n",
+               table(["k (N/m)", "bed height (mm)", "pressure drop (Pa)", "bubbles", "bubble diameter (mm)",
+                      "mean particle T at the end (K)"], rows)]
+
+    # Figs. 3-4: pressure
+    cases = ["fig3_pp_pressure", "fig3_pp_ambient"]
+    if any(runs[c] for c in cases):
+        rows = []
+        for label, key in [("bubbles in the bed (mean count)", "bubble_count"),
+                           ("mean bubble diameter (mm)", "mean_bubble_diameter"),
+                           ("pressure drop (Pa)", "pressure_drop"), ("bed height (mm)", "bed_height")]:
+            scale = 1e3 if key in ("mean_bubble_diameter", "bed_height") else 1.0
+            rows.append([label] + [spread([r.mean_over(key, r.average_start) * scale for r in runs[c]], 1)
+                                   for c in cases])
+        for width in (0.025, 0.05):
+            rows.append(["dense-phase voidage peak, lower edge of the {:g} bin".format(width)] +
+                        [spread([dense_peak(r.histogram(), width) for r in runs[c]], 3) for c in cases])
+        md += ["## Figs. 3-4: pressure (PP, porous plate, 3 u_mf, no reaction)\n",
+               "Means from output.average_start; the voidage histogram over the cells with eps <= 0.9 "
+               "(the paper: peak 0.55-0.6 at 3.1 MPa, 0.45-0.5 ambient).\n",
+               table(["", "3.1 MPa", "ambient"], rows)]
+        # the histogram in 0.05 bins, mean over the seeds
+        bins = {}
+        for c in cases:
+            for r in runs[c]:
+                for lo, _, f in r.histogram():
+                    key = round(math.floor(lo / 0.05 + 1e-9) * 0.05, 6)
+                    bins.setdefault(key, {}).setdefault(c, {}).setdefault(str(r.path), 0.0)
+                    bins[key][c][str(r.path)] += f
+        keys = [k for k in sorted(bins) if k >= 0.35]
+        if keys:
+            rows = [[c] + ["{:.3f}".format(statistics.fmean(bins[k][c].values())) if c in bins[k] else "-"
+                           for k in keys] for c in cases]
+            md += ["Voidage frequency, bins of 0.05 (lower edge), mean over the seeds:\n",
+                   table(["eps"] + ["{:.2f}".format(k) for k in keys], rows)]
+
+    # Figs. 5-6: temperature snapshots
+    cases = ["fig5_pp_perforated", "fig5_pp_perforated_28k", "fig6_pe_porous"]
+    if any(runs[c] for c in cases):
+        rows = []
+        for c in cases:
+            rs = runs[c]
+            rows.append([c, spread([r.s("final_mean_particle_temperature") for r in rs]),
+                         spread([r.s("final_outlet_gas_temperature") for r in rs]),
+                         spread([r.s("final_max_particle_temperature") for r in rs]),
+                         spread([r.s("final_p999_particle_temperature") for r in rs]),
+                         spread([r.s("hottest_cell_mean_temperature") for r in rs])])
+        md += ["## Figs. 5-6: temperatures at the end\n",
+               table(["case", "mean particle (K)", "outlet gas (K)", "hottest particle (K)",
+                      "99.9th percentile (K)", "hottest sampling cell (K)"], rows)]
+
+    # Fig. 7: vertical profiles
+    cases = [("fig8_pp_porous", "(a) PP, porous plate"), ("fig6_pe_porous", "(b) PE, porous plate")]
+    for c, label in cases:
+        rs = runs[c]
+        if not rs or not rs[0].profiles():
+            continue
+        heights = [0.002, 0.013, 0.024, 0.035, 0.046, 0.067, 0.1, 0.144]
+        def near(r, h, i):
+            p = r.profiles()
+            return min(p, key=lambda row: abs(row[0] - h))[i]
+        rows = [["particles (K)"] + [spread([near(r, h, 1) for r in rs]) for h in heights],
+                ["gas (K)"] + [spread([near(r, h, 2) for r in rs]) for h in heights]]
+        md += ["## Fig. 7 {}: vertical profiles from output.average_start\n".format(label),
+               table(["height (mm)"] + ["{:.0f}".format(1e3 * h) for h in heights], rows)]
+
+    # Fig. 8: the distributor
+    cases = ["fig8_pp_porous", "fig8_pp_perforated"]
+    if any(runs[c] for c in cases):
+        rows = []
+        f8 = [r for c in cases for r in runs[c]]
+        scale = f8[0].end / 6.2
+        inlet = lambda r: r.case["gas"]["inlet_temperature"]
+        for t in (2.0, 4.0, 6.2):
+            rows.append(["mean particle rise above the inlet at {:g} s (K)".format(t * scale)] +
+                        [spread([r.at("mean_particle_temperature", t * scale) - inlet(r) for r in runs[c]], 3)
+                         for c in cases])
+        for label, key in [("mean particle temperature (K)", "final_mean_particle_temperature"),
+                           ("outlet gas temperature (K)", "final_outlet_gas_temperature"),
+                           ("hottest particle (K)", "final_max_particle_temperature"),
+                           ("99.9th percentile particle (K)", "final_p999_particle_temperature"),
+                           ("hottest sampling cell, time-averaged (K)", "hottest_cell_mean_temperature"),
+                           ("hottest particle off the walls (K)", "final_hottest_interior_particle_temperature"),
+                           ("degree of mixing M", "final_mixing_sigma_over_sigma0")]:
+            rows.append([label] + [spread([r.s(key) for r in runs[c]], 3) for c in cases])
+        rows.append(["hottest sampling cell, where (x, y mm)"] +
+                    ["; ".join("({:.0f}, {:.0f})".format(1e3 * r.s("hottest_cell_x"), 1e3 * r.s("hottest_cell_y"))
+                               for r in runs[c]) for c in cases])
+        rows.append(["hottest particle at the end, where"] + ["; ".join(where(r) for r in runs[c]) for c in cases])
+        rows.append(["energy imbalance (worst)"] +
+                    ["{:.1e}".format(max(abs(r.s("energy_imbalance")) for r in runs[c])) if runs[c] else "-"
+                     for c in cases])
+        md += ["## Fig. 8: porous against perforated plate (PP, 3 u_mf), at t = {:g} s\n".format(f8[0].end),
+               table(["", "porous plate", "perforated plate (5 holes)"], rows)]
+
+    # Figs. 9-10: the non-uniform feed
+    cases = ["fig9a_pe_uniform", "fig9b_pe_centre", "fig9c_pe_centre"]
+    if any(runs[c] for c in cases):
+        rs9 = [r for c in cases for r in runs[c]]
+        end = rs9[0].end
+        scale = end / 6.0
+        window = (end * 2.0 / 3.0, end)
+        measures = [
+            ("hottest particle, mean over the last third (K)", lambda r: r.mean_over("max_particle_temperature", *window)),
+            ("99.9th percentile, mean over the last third (K)", lambda r: r.mean_over("p999_particle_temperature", *window)),
+            ("hottest particle off the walls, mean over the last third (K)",
+             lambda r: r.mean_over("hottest_interior_particle_temperature", *window)),
+            ("hottest sampling cell, time-averaged, at the end (K)", lambda r: r.s("hottest_cell_mean_temperature")),
+            ("peak of the hottest particle (K)", lambda r: r.s("peak_particle_temperature")),
+            ("mean particle temperature at the end (K)", lambda r: r.s("final_mean_particle_temperature")),
+            ("outlet gas at the end (K)", lambda r: r.s("final_outlet_gas_temperature")),
+            ("particles above the softening point at the end", lambda r: r.s("particles_above_softening")),
+        ]
+        rows = [[label] + [spread([f(r) for r in runs[c]]) for c in cases] for label, f in measures]
+        for t in (1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0):
+            rows.append(["M = sigma/sigma_0 at {:g} s".format(t * scale)] +
+                        [spread([r.at("mixing_sigma_over_sigma0", t * scale) for r in runs[c]], 3) for c in cases])
+        rows.append(["sigma/sigma_r at the end"] +
+                    [spread([r.at("mixing_sigma_over_sigmar", end) for r in runs[c]], 3) for c in cases])
+        md += ["## Figs. 9-10: non-uniform feed (PE, mean 3 u_mf), t = {:g} s\n".format(end),
+               "The last third: {:g}-{:g} s. The paper: (a) < (b) < (c), (c) above PE's softening point.\n"
+               .format(*window), table(["", "(a) uniform", "(b) 9.33 / 2.5 u_mf", "(c) 15.67 / 2.0 u_mf"], rows)]
+        if have(*cases):
+            seeds = sorted({r.path.name for r in rs9})
+            rank_rows = []
+            for label, f in measures[:5]:
+                holds = 0
+                n = 0
+                for s in seeds:
+                    vals = [next((f(r) for r in runs[c] if r.path.name == s), math.nan) for c in cases]
+                    if all(finite(v) for v in vals):
+                        n += 1
+                        holds += vals[0] < vals[1] < vals[2]
+                means = [statistics.fmean([f(r) for r in runs[c]]) for c in cases]
+                order = " < ".join(k for _, k in sorted(zip(means, ["(a)", "(b)", "(c)"])))
+                rank_rows.append([label, order, "{} of {}".format(holds, n)])
+            md += ["Ranking by each measure (of the seed means), and in how many seeds (a) < (b) < (c) holds:\n",
+                   table(["measure", "order of the means", "seeds with (a) < (b) < (c)"], rank_rows)]
+
+    out.write_text("\n".join(md))
+    print("tables: {}".format(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
