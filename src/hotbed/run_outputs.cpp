@@ -1,5 +1,7 @@
 #include "hotbed/run_outputs.hpp"
 
+#include "hotbed/analysis/agglomerates.hpp"
+
 #include "hotbed/core/derived.hpp"
 
 #include <fmt/format.h>
@@ -51,7 +53,8 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
 
 std::vector<std::string> RunOutputs::columns() {
     return {"mixing_sigma_over_sigma0", "mixing_sigma_over_sigmar", "particles_above_softening",
-            "fraction_above_softening", "longest_time_above_softening", "bubble_count", "mean_bubble_diameter"};
+            "fraction_above_softening", "longest_time_above_softening", "bubble_count", "mean_bubble_diameter",
+            "bonds", "agglomerates", "largest_agglomerate_particles", "largest_agglomerate_mass"};
 }
 
 void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vector<double>& row) {
@@ -75,6 +78,10 @@ void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vecto
     BubbleStatistics b;
     if (sim.has_gas()) b = bubbles_.find(sim.gas().voidage, bed_height);
     row.insert(row.end(), {double(b.count), b.mean_diameter});
+    // Sintering: the bonded clusters (zeros without sintering)
+    const AgglomerateStatistics ag = find_agglomerates(sim.dem().pair_row_starts(), sim.dem().pair_partners(),
+                                                       sim.dem().necks(), p.mass, agglomerate_parent_);
+    row.insert(row.end(), {double(ag.bonds), double(ag.agglomerates), double(ag.largest_particles), ag.largest_mass});
     // Time averages
     if (sim.has_gas()) {
         histogram_.sample(t, sim.gas().voidage);

@@ -58,6 +58,7 @@ private:
     std::vector<std::pair<double, std::string>> pvd_particle_entries_, pvd_grid_entries_;  // the same lists
     int snapshot_index_ = 0;
     double last_m_ = 0;
+    std::vector<std::int32_t> agglomerate_parent_;  // scratch of find_agglomerates
     std::vector<std::string> pictures_;
     std::vector<double> cell_vx_, cell_vy_;
 };

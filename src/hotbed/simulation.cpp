@@ -54,6 +54,29 @@ ContactModel contact_model_for(const Case& c) {
     return model;
 }
 
+SinteringModel sintering_model_for(const Case& c) {
+    const SinteringSpec& s = c.sintering;
+    SinteringModel m;
+    m.reference_viscosity = s.reference_viscosity;
+    m.reference_temperature = s.reference_temperature;
+    m.activation_energy = s.activation_energy;
+    m.softening_temperature = c.reaction.softening_temperature;
+    m.surface_tension = s.surface_tension;
+    m.bridge_strength = s.bridge_strength;
+    m.bridge_length = s.bridge_length * largest_diameter(c);
+    m.neck_cap = s.neck_cap;
+    // Necks grow in contacts that last longer than the run's longest binary collision, of the two largest
+    // particles (the soft spring's: a real collision is far shorter, and grows no neck to speak of).
+    const double m_eff = 0.5 * sphere_mass(largest_diameter(c), c.particles.density);
+    if (c.contact.normal == "hertz")
+        m.enduring_time = hertz_contact_duration(m_eff, 0.25 * largest_diameter(c),
+                                                 hertz_effective_modulus(c.contact.youngs_modulus, c.contact.poisson_ratio),
+                                                 c.contact.impact_velocity);
+    else
+        m.enduring_time = contact_duration(c.particles.restitution, m_eff, c.particles.spring_constant);
+    return m;
+}
+
 namespace {
 Box box_for(const Case& c) { return Box{c.bed.width, c.bed.height, c.bed.dimension == 3 ? slab_depth(c) : 0.0}; }
 
@@ -76,6 +99,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
       dt_(time_step(c)),
       particles_(placed(c)),
       dem_(contact_model_for(c), box_for(c), dt_, kGravity, skin_for(c), threads) {
+    if (c.sintering.enabled) dem_.enable_sintering(sintering_model_for(c));
     dem_.initialise(particles_);
     // Settle the placed particles under gravity (no gas); t = 0 is the end of settling.
     const auto n_settle = settle ? std::int64_t(std::ceil(c.initial.settle_time / dt_ - 1e-9)) : 0;

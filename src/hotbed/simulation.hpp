@@ -165,6 +165,7 @@ private:
 
 // The case's contact model (dem/contact_model.hpp); throws hotbed::Error for a part without its coefficients.
 ContactModel contact_model_for(const Case& c);
+SinteringModel sintering_model_for(const Case& c);  // the [sintering] keys as the DEM takes them
 
 // The bed's free surface: the width is cut into columns five (largest) particle diameters wide; in each the
 // top of the highest particle is taken, and the bed height is the median of these, so that a few particles

@@ -111,6 +111,14 @@ void expect_same_case(const Case& a, const Case& b) {
     EXPECT_EQ(a.output.interval, b.output.interval);
     EXPECT_EQ(a.output.snapshot_interval, b.output.snapshot_interval);
     EXPECT_EQ(a.output.progress_interval, b.output.progress_interval);
+    EXPECT_EQ(a.sintering.enabled, b.sintering.enabled);
+    EXPECT_EQ(a.sintering.reference_viscosity, b.sintering.reference_viscosity);
+    EXPECT_EQ(a.sintering.reference_temperature, b.sintering.reference_temperature);
+    EXPECT_EQ(a.sintering.activation_energy, b.sintering.activation_energy);
+    EXPECT_EQ(a.sintering.surface_tension, b.sintering.surface_tension);
+    EXPECT_EQ(a.sintering.bridge_strength, b.sintering.bridge_strength);
+    EXPECT_EQ(a.sintering.bridge_length, b.sintering.bridge_length);
+    EXPECT_EQ(a.sintering.neck_cap, b.sintering.neck_cap);
     EXPECT_EQ(a.random.seed, b.random.seed);
 }
 
@@ -184,6 +192,16 @@ interval = 0.02
 snapshot_interval = 0.1
 progress_interval = 5.0
 
+[sintering]
+enabled = true
+reference_viscosity = 2.0e4
+reference_temperature = 420.0
+activation_energy = 3.0e4
+surface_tension = 0.025
+bridge_strength = 2.0e6
+bridge_length = 0.1
+neck_cap = 0.25
+
 [random]
 seed = 12345
 )";
@@ -207,6 +225,7 @@ Case full_case_expected() {
     c.initial = {0.2, 1.2, 0.05};
     c.time = {1.346e-5, 0.5, 6.2};
     c.output = {0.02, 0.1, 5.0};
+    c.sintering = {true, 2.0e4, 420.0, 3.0e4, 0.025, 2.0e6, 0.1, 0.25};
     c.random.seed = 12345;
     return c;
 }

@@ -136,6 +136,20 @@ struct ContactSpec {
     double wall_rolling_friction = 0.0; // mu_r particle-wall
 };
 
+// Sintering of softened particles (dem/sintering.hpp, issue 15): necks grow by Frenkel's viscous sintering
+// in enduring contacts above reaction.softening_temperature and bond the pair until pulled or sheared
+// beyond the bridge's strength. Defaults: a polyethylene melt (order of magnitude).
+struct SinteringSpec {
+    bool enabled = false;
+    double reference_viscosity = 1.0e5;    // eta_ref, Pa s, melt viscosity at reference_temperature
+    double reference_temperature = 450.0;  // T_ref, K (>= reaction.softening_temperature)
+    double activation_energy = 4.0e4;      // E, J/mol: eta = eta_ref exp(E/R (1/T - 1/T_ref))
+    double surface_tension = 0.03;         // gamma, N/m
+    double bridge_strength = 1.0e6;        // sigma_b, Pa: a bond holds up to sigma_b pi x^2
+    double bridge_length = 0.05;           // the largest gap a bond holds over, in largest particle diameters
+    double neck_cap = 0.3;                 // x/a where the neck stops growing (Frenkel's range)
+};
+
 struct RandomSpec {
     std::uint64_t seed = 1;
 };
@@ -157,6 +171,7 @@ struct Case {
     OutputSpec output;
     MixingSpec mixing;
     ContactSpec contact;
+    SinteringSpec sintering;
     RandomSpec random;
 };
 

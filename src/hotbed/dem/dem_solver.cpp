@@ -40,9 +40,19 @@ void DemSolver::choose_kernel(const Particles& p) {
     forces_ = kernels[dimension_ == 3][model_.normal == NormalModel::hertz][uniform_][model_.rolling];
 }
 
+void DemSolver::enable_sintering(const SinteringModel& s) {
+    sintering_ = true;
+    sinter_ = s;
+}
+
 void DemSolver::initialise(Particles& p) {
     const std::size_t n = p.size();
     choose_kernel(p);
+    if (sintering_ && dimension_ == 3) throw Error("sintering bonds are 2-D only (bed.dimension = 2)");
+    if (sintering_ && !(sinter_.bridge_length < skin_))
+        throw Error(fmt::format("the bridge length ({} m) must be shorter than the neighbour skin ({} m): the list "
+                                "must keep every bonded pair",
+                                sinter_.bridge_length, skin_));
     // Cells no smaller than the longest list distance, 2 r_max + skin.
     cutoff_ = 2.0 * p.max_radius() + skin_;
     ncx_ = std::max(1, int(std::floor(box_.width / cutoff_)));
@@ -129,6 +139,9 @@ void DemSolver::rebuild(Particles& p) {
     old_spring_.swap(spring_);
     old_spring_y_.swap(spring_y_);
     old_spring_z_.swap(spring_z_);
+    old_neck_.swap(neck_);
+    old_touch_time_.swap(touch_time_);
+    const bool sinter = sintering_;
 
     // Sort by cell (counting sort, stable): order_[k] = old index of the particle that goes to k.
     bin(p);
@@ -230,6 +243,10 @@ void DemSolver::rebuild(Particles& p) {
     const std::int32_t* __restrict old_partner = old_partner_.data();
     const double* __restrict old_spring = old_spring_.data();
     double* __restrict spring = spring_.data();
+    const double* __restrict old_neck = old_neck_.data();
+    const double* __restrict old_touch = old_touch_time_.data();
+    double* __restrict neck = neck_.data();
+    double* __restrict touch = touch_time_.data();
     std::int32_t* __restrict pair_row = pair_row_.data();
     double* __restrict x0 = x_built_.data();
     double* __restrict y0 = y_built_.data();
@@ -273,7 +290,7 @@ void DemSolver::rebuild(Particles& p) {
                         }
                 }
                 for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
-                    double xi = 0.0, xi_y = 0.0, xi_z = 0.0;
+                    double xi = 0.0, xi_y = 0.0, xi_z = 0.0, s = 0.0, in_touch = 0.0;
                     if (carry) {
                         std::int32_t a = order[i], b = order[partner[m]];
                         if (a > b) std::swap(a, b);
@@ -281,11 +298,13 @@ void DemSolver::rebuild(Particles& p) {
                             if (old_partner[q] == b) {
                                 xi = old_spring[q];
                                 if (slab) xi_y = old_spring_y[q], xi_z = old_spring_z[q];
+                                if (sinter) s = old_neck[q], in_touch = old_touch[q];
                                 break;
                             }
                     }
                     spring[m] = xi;
                     if (slab) spring_y[m] = xi_y, spring_z[m] = xi_z;
+                    if (sinter) neck[m] = s, touch[m] = in_touch;
                     pair_row[m] = i;
                     span = std::max(span, partner[m] - i);
                 }
@@ -324,6 +343,8 @@ void DemSolver::resize_pair_arrays() {
     }
     pair_row_.resize(pairs);
     col_pair_.resize(pairs);
+    if (sintering_)
+        for (auto* a : {&neck_, &touch_time_, &spring_before_}) a->resize(pairs);
 }
 
 void DemSolver::build_transpose() {
@@ -449,6 +470,10 @@ void DemSolver::save_state(StateWriter& w) const {
     w.i64(rebuild_count_);
     w.f64(stats_.max_overlap_ratio);
     w.i32(stats_.rebuilds);
+    if (!sintering_) return;  // the format without sintering is the one before it
+    w.tag("SINT");
+    w.vec(neck_);
+    w.vec(touch_time_);
 }
 
 void DemSolver::load_state(StateReader& r, const Particles& p) {
@@ -473,8 +498,90 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     rebuild_count_ = r.i64();
     stats_.max_overlap_ratio = r.f64();
     stats_.rebuilds = r.i32();
-    build_transpose();
+    build_transpose();  // sizes the pair arrays
+    if (sintering_) {
+        r.expect_tag("SINT");
+        r.vec_exact(neck_, partner_.size(), "the sintering necks");
+        r.vec_exact(touch_time_, partner_.size(), "the sintering contact times");
+    }
     mark_wall_candidates(p);
+}
+
+std::size_t DemSolver::bond_count() const {
+    std::size_t count = 0;
+    for (const double s : neck_) count += s > 0.0;
+    return count;
+}
+
+void DemSolver::keep_springs(std::size_t begin, std::size_t end) {
+    std::copy(spring_.begin() + std::ptrdiff_t(begin), spring_.begin() + std::ptrdiff_t(end),
+              spring_before_.begin() + std::ptrdiff_t(begin));
+}
+
+// After the kernel, over the pairs [begin, end) (a thread's own rows): the time in touch, the neck's growth
+// (Frenkel, in contacts that have lasted longer than the run's longest collision, above the softening
+// point), and for bonded pairs the bond's force in place of the kernel's (dem/sintering.hpp): the normal
+// spring acts in tension too, apart within the bridge length; the tangential spring is elastic, up to
+// Coulomb's limit plus the bridge's strength. A bond breaks (s = 0) beyond F_max in tension, beyond that
+// limit in shear, or beyond the bridge length; the kernel's contact force then stands.
+void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end) {
+    const SinteringModel& s = sinter_;
+    const ContactCoefficients& k = model_.pair;
+    const bool hertz = model_.normal == NormalModel::hertz;
+    const double dt = dt_;
+    const double* x = p.x.data();
+    const double* y = p.y.data();
+    const double* vx = p.vx.data();
+    const double* vy = p.vy.data();
+    const double* w = p.omega.data();
+    const double* radius = p.radius.data();
+    const double* mass = p.mass.data();
+    const double* temperature = p.temperature.data();
+    for (std::size_t m = begin; m < end; ++m) {
+        const std::int32_t i = pair_row_[m], j = partner_[m];
+        const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
+        const double ri = radius[i], rj = radius[j], contact = ri + rj;
+        const bool touching = d2 < contact * contact;
+        const double in_touch = touching ? touch_time_[m] + dt : 0.0;
+        touch_time_[m] = in_touch;
+        double neck = neck_[m];
+        if (touching && in_touch > s.enduring_time)
+            neck = grown_neck(s, neck, sintering_radius(ri, rj), 0.5 * (temperature[i] + temperature[j]), dt);
+        if (neck == 0.0) continue;
+        const double d = std::sqrt(d2), gap = d - contact;
+        if (gap > s.bridge_length) {  // torn apart beyond the bridge (the kernel's force is zero)
+            neck_[m] = 0.0;
+            continue;
+        }
+        const double nx = dx / d, ny = dy / d;
+        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+        const double v_n = dvx * nx + dvy * ny;
+        const double v_t = -dvx * ny + dvy * nx + w[i] * ri + w[j] * rj;
+        const double m_eff = effective(mass[i], mass[j]), r_eff = effective(ri, rj);
+        const double x_neck = std::sqrt(neck);
+        double f_n;  // > 0 compression
+        if (touching) {
+            f_n = -(pair_fx_[m] * nx + pair_fy_[m] * ny);
+        } else {
+            const double k_b = hertz ? 1.5 * k.stiffness * x_neck : k.stiffness;
+            f_n = -k_b * gap + k.damping * std::sqrt(m_eff * k_b) * v_n;
+        }
+        const double k_t = hertz ? k.tangential_stiffness * std::max(std::sqrt(r_eff * std::max(-gap, 0.0)), x_neck)
+                                 : k.stiffness;
+        const double c_t = k.damping * std::sqrt(m_eff * (hertz ? k_t : k.stiffness));
+        const double xi = spring_before_[m] + v_t * dt;
+        const double f_t = -k_t * xi - c_t * v_t;
+        const double limit = bridge_force_limit(s, neck);
+        if (-f_n > limit || std::fabs(f_t) > limit + k.friction * std::max(f_n, 0.0)) {
+            neck_[m] = 0.0;  // broken: the kernel's contact force and spring stand
+            continue;
+        }
+        neck_[m] = neck;
+        spring_[m] = xi;
+        pair_fx_[m] = -f_n * nx - f_t * ny;
+        pair_fy_[m] = -f_n * ny + f_t * nx;
+        pair_ft_[m] = f_t;
+    }
 }
 
 std::size_t DemSolver::contact_count() const {
@@ -804,6 +911,7 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     const PairConstants constants{model_.pair, dt, uniform_radius_, uniform_mass_, uniform_inertia_};
     const ContactCoefficients wall_k = model_.wall;
     const bool gas = add_gas_force_;
+    const bool sinter = sintering_;
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     double* __restrict vx = p.vx.data();
@@ -854,9 +962,13 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         const int team = omp_get_num_threads(), me = omp_get_thread_num();
         const double start = omp_get_wtime();
         // Pass 1: the pairs of the thread's rows.
-        for (int part = me; part < parts; part += team)
-            max_overlap = std::max(max_overlap, kernel(std::size_t(row[first[part]]), std::size_t(row[first[part + 1]]),
-                                                       constants, arrays));
+        // With sintering, the bonds' pass follows the kernel over the same pairs (bond_pass).
+        for (int part = me; part < parts; part += team) {
+            const std::size_t begin = std::size_t(row[first[part]]), end = std::size_t(row[first[part + 1]]);
+            if (sinter) keep_springs(begin, end);
+            max_overlap = std::max(max_overlap, kernel(begin, end, constants, arrays));
+            if (sinter) bond_pass(p, begin, end);
+        }
         const double pass1_end = omp_get_wtime();
 #pragma omp barrier
         const double pass2_start = omp_get_wtime();

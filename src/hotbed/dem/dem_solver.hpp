@@ -34,6 +34,7 @@
 
 #include "hotbed/dem/contact_model.hpp"
 #include "hotbed/dem/particles.hpp"
+#include "hotbed/dem/sintering.hpp"
 
 namespace hotbed {
 
@@ -75,6 +76,13 @@ public:
     }
     // Include p.gas_fx, p.gas_fy in the total force (the coupled simulation; off by default).
     void add_gas_force(bool on) { add_gas_force_ = on; }
+    // Sintering bonds (dem/sintering.hpp; 2-D only): call before initialise(). Off by default; when off
+    // nothing of it runs and the pair loop is the one without it.
+    void enable_sintering(const SinteringModel& s);
+    bool sintering() const { return sintering_; }
+    // s = x^2 of every pair of the half list (0 = no bond), m^2; empty without sintering
+    std::span<const double> necks() const { return neck_; }
+    std::size_t bond_count() const;  // pairs with a neck
 
     const DemStepStats& stats() const { return stats_; }
     std::int64_t rebuild_count() const { return rebuild_count_; }
@@ -84,6 +92,13 @@ public:
     double dt() const { return dt_; }
     const ContactModel& model() const { return model_; }
     bool uniform_sizes() const { return uniform_; }
+
+    // The half list as it stands: the pairs of particle i are [pair_row_starts()[i], pair_row_starts()[i+1])
+    // with partners pair_partners() (j > i).
+    std::span<const std::int32_t> pair_row_starts() const { return row_start_; }
+    std::span<const std::int32_t> pair_partners() const { return partner_; }
+    // the tangential spring of every pair (2-D: along t; 3-D: its x component), m
+    std::span<const double> springs() const { return spring_; }
 
     // Checkpoints: the pair list exactly as it is (rows, partners, spring history, the positions it was
     // built at), so that the next rebuild comes at the same step and the forces sum in the same order.
@@ -107,6 +122,10 @@ private:
     // bit w: the particle may reach wall w (Wall, SlabWall) before the next rebuild
     int wall_flags(double x, double y, double z, double r) const;
     void mark_wall_candidates(const Particles& p);
+    // sintering: the springs of the pairs [begin, end) before the kernel, and after it the bonds' forces,
+    // the necks' growth and the breaking of bonds (dem/sintering.hpp)
+    void keep_springs(std::size_t begin, std::size_t end);
+    void bond_pass(const Particles& p, std::size_t begin, std::size_t end);
     void rebuild(Particles& p);
     void bin(const Particles& p);
 
@@ -160,6 +179,11 @@ private:
     // the previous list during a rebuild (the spring history is carried over from it)
     std::vector<std::int32_t> old_row_start_, old_partner_;
     std::vector<double> old_spring_, old_spring_y_, old_spring_z_;
+    // sintering: per pair the neck s = x^2 and the time in touch (history, carried over and checkpointed),
+    // and the spring before this step's kernel (scratch)
+    bool sintering_ = false;
+    SinteringModel sinter_;
+    std::vector<double> neck_, touch_time_, spring_before_, old_neck_, old_touch_time_;
 };
 
 }  // namespace hotbed

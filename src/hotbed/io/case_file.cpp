@@ -353,6 +353,24 @@ constexpr auto param_table = std::to_array<Param>({
         "0 = none (with wall_rolling_friction 0, the rolling part is off)"),
     real(HOTBED_FIELD(contact, wall_rolling_friction), at_least(0), "", "rolling resistance mu_r particle-wall"),
 
+    boolean(HOTBED_FIELD(sintering, enabled),
+        "sintering of softened particles: necks grow in enduring contacts above reaction.softening_temperature "
+        "and bond the pairs (2-D; needs reaction.softening_temperature given)"),
+    real(HOTBED_FIELD(sintering, reference_viscosity), above(0), "Pa s",
+        "melt viscosity eta_ref at reference_temperature"),
+    with_rule(real(HOTBED_FIELD(sintering, reference_temperature), above(0), "K",
+        "reference temperature T_ref of the melt viscosity"), ">= reaction.softening_temperature"),
+    real(HOTBED_FIELD(sintering, activation_energy), at_least(0), "J/mol",
+        "activation energy E of the melt's flow: eta(T) = eta_ref exp(E/R (1/T - 1/T_ref))"),
+    real(HOTBED_FIELD(sintering, surface_tension), above(0), "N/m",
+        "surface tension gamma of the melt (Frenkel: ds/dt = 3 gamma a / (2 eta), s = x^2)"),
+    real(HOTBED_FIELD(sintering, bridge_strength), above(0), "Pa",
+        "strength sigma_b of a bridge: a bond of neck radius x holds up to sigma_b pi x^2 in tension"),
+    with_rule(real(HOTBED_FIELD(sintering, bridge_length), above(0), "d_max",
+        "the largest gap a bond holds over, in largest particle diameters"), "< particles.neighbour_skin"),
+    real(HOTBED_FIELD(sintering, neck_cap), zero_to_one_open_closed(), "",
+        "neck radius over the pair's radius, x/a, where the neck stops growing (Frenkel's law holds to ~0.3)"),
+
     seed(HOTBED_FIELD(random, seed), "seed of the random generator (initial jitter); same seed, same run"),
 });
 // clang-format on
@@ -420,6 +438,15 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "either rolling coefficient is above 0. A coefficient of a part that is not chosen draws a warning from "
      "`validate` and `run`. Particle-wall contacts use the same model, the wall as a body of infinite radius "
      "and mass of the particles' material."},
+    {"sintering", "sintering of softened particles (dem/sintering.hpp)",
+     "Off by default. Above `reaction.softening_temperature` (which the case must then give itself) the "
+     "neck s = x^2 of every contact that has lasted longer than the run's longest binary collision grows by "
+     "Frenkel's law ds/dt = 3 gamma a / (2 eta(T)), a = 2 r_i r_j / (r_i + r_j), T the pair's mean "
+     "temperature, up to x = neck_cap a (capped there; no later-stage law); it persists below the softening "
+     "point. A pair with a neck is bonded: its normal spring acts in tension too, also apart up to "
+     "`bridge_length`, and its tangential spring is elastic up to Coulomb's limit plus the bridge's "
+     "strength F_max = sigma_b pi x^2; beyond F_max in tension, that limit in shear, or the bridge length it "
+     "breaks (and may form again). 2-D only (`bed.dimension = 2`). See docs/physics.md."},
     {"random", "random numbers",
      "The seed is a TOML integer (0 to 2^63-1) or a string of decimal digits (up to 2^64-1)."},
 });
@@ -807,6 +834,7 @@ class CaseReader {
         check_profile();
         check_initial();
         check_reaction();
+        check_sintering();
         check_sizes();
         if (!c_.particles.diameter_file.empty()) {  // absolute, so that the resolved case reads it from anywhere
             c_.particles.diameter_file =
@@ -1029,6 +1057,27 @@ class CaseReader {
                  "initial.jitter must be <= (initial.lattice_spacing - 1) / 2 = " + human(limit) +
                      " (d_max) so that neighbouring particles cannot overlap, got " + human(i.jitter));
         }
+    }
+
+    void check_sintering() const {
+        const SinteringSpec& s = c_.sintering;
+        if (!s.enabled) return;
+        if (!is_given("reaction.softening_temperature"))
+            fail(where_given({"sintering.enabled"}),
+                 "sintering.enabled = true needs reaction.softening_temperature given in the case (its default, "
+                 "430 K, serves the hot-spot reports only)");
+        if (s.reference_temperature < c_.reaction.softening_temperature)
+            fail(where_given({"sintering.reference_temperature", "reaction.softening_temperature"}),
+                 "sintering.reference_temperature must be >= reaction.softening_temperature = " +
+                     human(c_.reaction.softening_temperature) + " (K), got " + human(s.reference_temperature));
+        if (!(s.bridge_length < c_.particles.neighbour_skin))
+            fail(where_given({"sintering.bridge_length", "particles.neighbour_skin"}),
+                 "sintering.bridge_length must be < particles.neighbour_skin = " +
+                     human(c_.particles.neighbour_skin) + " (d_max) so that the neighbour list keeps every bonded "
+                     "pair, got " + human(s.bridge_length));
+        if (c_.bed.dimension != 2)
+            fail(where_given({"sintering.enabled", "bed.dimension"}),
+                 "sintering.enabled = true is 2-D only for now (bed.dimension = 2)");
     }
 
     void check_reaction() const {
