@@ -121,6 +121,14 @@ std::string describe_case(const Case& c) {
                          sizes.bed_mass * (1 - c.gas.density / c.particles.density) * kGravity /
                              (c.bed.width * slab_depth(c)));
     }
+    if (c.sintering.enabled) {
+        const SinteringModel sm = sintering_model_for(c);
+        const double a = 0.5 * c.particles.diameter, t_neck = 0.01 * 2.0 * sm.reference_viscosity * a / (3.0 * sm.surface_tension);
+        s += fmt::format("  sintering          above {} K; necks grow in contacts older than {:.4g} s; at {} K (eta {:.4g} Pa s) "
+                         "x/a = 0.1 after {:.4g} s for a = {:.4g} m, holding {:.4g} N; bonds hold to a gap of {:.4g} m\n",
+                         sm.softening_temperature, sm.enduring_time, sm.reference_temperature, sm.reference_viscosity,
+                         t_neck, a, bridge_force_limit(sm, 0.01 * a * a), sm.bridge_length);
+    }
     return s;
 }
 

@@ -108,7 +108,7 @@ public:
 
 private:
     void forces(Particles& p, bool kick) { (this->*forces_)(p, kick); }
-    template <class Normal, bool kUniform, bool kRolling, int kDim>
+    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
     void forces_of(Particles& p, bool kick);
     template <bool kUniform, int kDim>
     void begin_step_of(Particles& p);

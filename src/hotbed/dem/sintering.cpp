@@ -1,0 +1,87 @@
+// DemSolver's sintering pass (dem/sintering.hpp), in its own file: dem_solver.cpp's kernels compile as they
+// did without it (a larger file changed the compiler's inlining of the 3-D wall law).
+#include <algorithm>
+#include <cmath>
+
+#include "hotbed/dem/dem_solver.hpp"
+
+namespace hotbed {
+
+std::size_t DemSolver::bond_count() const {
+    std::size_t count = 0;
+    for (const double s : neck_) count += s > 0.0;
+    return count;
+}
+
+void DemSolver::keep_springs(std::size_t begin, std::size_t end) {
+    std::copy(spring_.begin() + std::ptrdiff_t(begin), spring_.begin() + std::ptrdiff_t(end),
+              spring_before_.begin() + std::ptrdiff_t(begin));
+}
+
+// After the kernel, over the pairs [begin, end) (a thread's own rows): the time in touch, the neck's growth
+// (Frenkel, in contacts that have lasted longer than the run's longest collision, above the softening
+// point), and for bonded pairs the bond's force in place of the kernel's (dem/sintering.hpp): the normal
+// spring acts in tension too, apart within the bridge length; the tangential spring is elastic, up to
+// Coulomb's limit plus the bridge's strength. A bond breaks (s = 0) beyond F_max in tension, beyond that
+// limit in shear, or beyond the bridge length; the kernel's contact force then stands.
+void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end) {
+    const SinteringModel& s = sinter_;
+    const ContactCoefficients& k = model_.pair;
+    const bool hertz = model_.normal == NormalModel::hertz;
+    const double dt = dt_;
+    const double* x = p.x.data();
+    const double* y = p.y.data();
+    const double* vx = p.vx.data();
+    const double* vy = p.vy.data();
+    const double* w = p.omega.data();
+    const double* radius = p.radius.data();
+    const double* mass = p.mass.data();
+    const double* temperature = p.temperature.data();
+    for (std::size_t m = begin; m < end; ++m) {
+        const std::int32_t i = pair_row_[m], j = partner_[m];
+        const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
+        const double ri = radius[i], rj = radius[j], contact = ri + rj;
+        const bool touching = d2 < contact * contact;
+        const double in_touch = touching ? touch_time_[m] + dt : 0.0;
+        touch_time_[m] = in_touch;
+        double neck = neck_[m];
+        if (touching && in_touch > s.enduring_time)
+            neck = grown_neck(s, neck, sintering_radius(ri, rj), 0.5 * (temperature[i] + temperature[j]), dt);
+        if (neck == 0.0) continue;
+        const double d = std::sqrt(d2), gap = d - contact;
+        if (gap > s.bridge_length) {  // torn apart beyond the bridge (the kernel's force is zero)
+            neck_[m] = 0.0;
+            continue;
+        }
+        const double nx = dx / d, ny = dy / d;
+        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+        const double v_n = dvx * nx + dvy * ny;
+        const double v_t = -dvx * ny + dvy * nx + w[i] * ri + w[j] * rj;
+        const double m_eff = effective(mass[i], mass[j]), r_eff = effective(ri, rj);
+        const double x_neck = std::sqrt(neck);
+        double f_n;  // > 0 compression
+        if (touching) {
+            f_n = -(pair_fx_[m] * nx + pair_fy_[m] * ny);
+        } else {
+            const double k_b = hertz ? 1.5 * k.stiffness * x_neck : k.stiffness;
+            f_n = -k_b * gap + k.damping * std::sqrt(m_eff * k_b) * v_n;
+        }
+        const double k_t = hertz ? k.tangential_stiffness * std::max(std::sqrt(r_eff * std::max(-gap, 0.0)), x_neck)
+                                 : k.stiffness;
+        const double c_t = k.damping * std::sqrt(m_eff * (hertz ? k_t : k.stiffness));
+        const double xi = spring_before_[m] + v_t * dt;
+        const double f_t = -k_t * xi - c_t * v_t;
+        const double limit = bridge_force_limit(s, neck);
+        if (-f_n > limit || std::fabs(f_t) > limit + k.friction * std::max(f_n, 0.0)) {
+            neck_[m] = 0.0;  // broken: the kernel's contact force and spring stand
+            continue;
+        }
+        neck_[m] = neck;
+        spring_[m] = xi;
+        pair_fx_[m] = -f_n * nx - f_t * ny;
+        pair_fy_[m] = -f_n * ny + f_t * nx;
+        pair_ft_[m] = f_t;
+    }
+}
+
+}  // namespace hotbed
