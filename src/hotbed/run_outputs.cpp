@@ -1,5 +1,7 @@
 #include "hotbed/run_outputs.hpp"
 
+#include "hotbed/analysis/agglomerates.hpp"
+
 #include "hotbed/core/derived.hpp"
 
 #include <fmt/format.h>
@@ -56,7 +58,9 @@ std::vector<std::string> RunOutputs::columns() {
             "fraction_above_softening", "longest_time_above_softening", "bubble_count", "mean_bubble_diameter",
             // robust hot-spot measures (analysis/hot_spot_measures.hpp)
             "p999_particle_temperature", "hottest_cell_mean_temperature", "hottest_cell_x", "hottest_cell_y",
-            "hottest_interior_particle_temperature", "hottest_interior_particle_x", "hottest_interior_particle_y"};
+            "hottest_interior_particle_temperature", "hottest_interior_particle_x", "hottest_interior_particle_y",
+            // sintering (dem/sintering.hpp)
+            "bonds", "agglomerates", "largest_agglomerate_particles", "largest_agglomerate_mass"};
 }
 
 void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vector<double>& row) {
@@ -88,6 +92,10 @@ void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vecto
     last_interior_ = hottest_interior_particle(p.temperature, p.id, p.x, p.y, p.radius, case_.bed.width, case_.bed.height);
     row.insert(row.end(), {last_p999_, cell.temperature, cell.x, cell.y, last_interior_.temperature, last_interior_.x,
                            last_interior_.y});
+    // Sintering: the bonded clusters (zeros without sintering)
+    const AgglomerateStatistics ag = find_agglomerates(sim.dem().pair_row_starts(), sim.dem().pair_partners(),
+                                                       sim.dem().necks(), p.mass, agglomerate_parent_);
+    row.insert(row.end(), {double(ag.bonds), double(ag.agglomerates), double(ag.largest_particles), ag.largest_mass});
     // Time averages
     if (sim.has_gas()) {
         histogram_.sample(t, sim.gas().voidage);

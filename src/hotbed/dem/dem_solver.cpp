@@ -28,21 +28,37 @@ void DemSolver::choose_kernel(const Particles& p) {
     uniform_mass_ = n ? p.mass[0] : 0.0;
     uniform_inertia_ = n ? p.inertia[0] : 0.0;
     using Kernel = void (DemSolver::*)(Particles&, bool);
-    // [dimension 3][normal][uniform][rolling]: the compositions that cases use (docs/architecture.md)
-#define HOTBED_KERNELS(dim)                                                                                     \
-    {{{&DemSolver::forces_of<LinearNormal, false, false, dim>, &DemSolver::forces_of<LinearNormal, false, true, dim>}, \
-      {&DemSolver::forces_of<LinearNormal, true, false, dim>, &DemSolver::forces_of<LinearNormal, true, true, dim>}},  \
-     {{&DemSolver::forces_of<HertzNormal, false, false, dim>, &DemSolver::forces_of<HertzNormal, false, true, dim>},   \
-      {&DemSolver::forces_of<HertzNormal, true, false, dim>, &DemSolver::forces_of<HertzNormal, true, true, dim>}}}
-    static constexpr Kernel kernels[2][2][2][2] = {HOTBED_KERNELS(2), HOTBED_KERNELS(3)};
+    // [sintering][dimension 3][normal][uniform][rolling]: the compositions that cases use
+    // (docs/architecture.md); sintering is 2-D only (initialise refuses it in 3-D)
+#define HOTBED_KERNELS(dim, sinter)                                                                             \
+    {{{&DemSolver::forces_of<LinearNormal, false, false, dim, sinter>,                                          \
+       &DemSolver::forces_of<LinearNormal, false, true, dim, sinter>},                                          \
+      {&DemSolver::forces_of<LinearNormal, true, false, dim, sinter>,                                           \
+       &DemSolver::forces_of<LinearNormal, true, true, dim, sinter>}},                                          \
+     {{&DemSolver::forces_of<HertzNormal, false, false, dim, sinter>,                                           \
+       &DemSolver::forces_of<HertzNormal, false, true, dim, sinter>},                                           \
+      {&DemSolver::forces_of<HertzNormal, true, false, dim, sinter>,                                            \
+       &DemSolver::forces_of<HertzNormal, true, true, dim, sinter>}}}
+    static constexpr Kernel kernels[2][2][2][2][2] = {{HOTBED_KERNELS(2, false), HOTBED_KERNELS(3, false)},
+                                                      {HOTBED_KERNELS(2, true), HOTBED_KERNELS(3, false)}};
 #undef HOTBED_KERNELS
     dimension_ = p.dimension;
-    forces_ = kernels[dimension_ == 3][model_.normal == NormalModel::hertz][uniform_][model_.rolling];
+    forces_ = kernels[sintering_][dimension_ == 3][model_.normal == NormalModel::hertz][uniform_][model_.rolling];
+}
+
+void DemSolver::enable_sintering(const SinteringModel& s) {
+    sintering_ = true;
+    sinter_ = s;
 }
 
 void DemSolver::initialise(Particles& p) {
     const std::size_t n = p.size();
     choose_kernel(p);
+    if (sintering_ && dimension_ == 3) throw Error("sintering bonds are 2-D only (bed.dimension = 2)");
+    if (sintering_ && !(sinter_.bridge_length < skin_))
+        throw Error(fmt::format("the bridge length ({} m) must be shorter than the neighbour skin ({} m): the list "
+                                "must keep every bonded pair",
+                                sinter_.bridge_length, skin_));
     // Cells no smaller than the longest list distance, 2 r_max + skin.
     set_cells(2.0 * p.max_radius() + skin_);
     grown_since_build_ = 0;
@@ -145,6 +161,9 @@ void DemSolver::rebuild(Particles& p) {
     old_spring_.swap(spring_);
     old_spring_y_.swap(spring_y_);
     old_spring_z_.swap(spring_z_);
+    old_neck_.swap(neck_);
+    old_touch_time_.swap(touch_time_);
+    const bool sinter = sintering_;
 
     // Sort by cell (counting sort, stable): order_[k] = old index of the particle that goes to k.
     bin(p);
@@ -246,6 +265,10 @@ void DemSolver::rebuild(Particles& p) {
     const std::int32_t* __restrict old_partner = old_partner_.data();
     const double* __restrict old_spring = old_spring_.data();
     double* __restrict spring = spring_.data();
+    const double* __restrict old_neck = old_neck_.data();
+    const double* __restrict old_touch = old_touch_time_.data();
+    double* __restrict neck = neck_.data();
+    double* __restrict touch = touch_time_.data();
     std::int32_t* __restrict pair_row = pair_row_.data();
     double* __restrict x0 = x_built_.data();
     double* __restrict y0 = y_built_.data();
@@ -289,7 +312,7 @@ void DemSolver::rebuild(Particles& p) {
                         }
                 }
                 for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
-                    double xi = 0.0, xi_y = 0.0, xi_z = 0.0;
+                    double xi = 0.0, xi_y = 0.0, xi_z = 0.0, s = 0.0, in_touch = 0.0;
                     if (carry) {
                         std::int32_t a = order[i], b = order[partner[m]];
                         if (a > b) std::swap(a, b);
@@ -297,11 +320,13 @@ void DemSolver::rebuild(Particles& p) {
                             if (old_partner[q] == b) {
                                 xi = old_spring[q];
                                 if (slab) xi_y = old_spring_y[q], xi_z = old_spring_z[q];
+                                if (sinter) s = old_neck[q], in_touch = old_touch[q];
                                 break;
                             }
                     }
                     spring[m] = xi;
                     if (slab) spring_y[m] = xi_y, spring_z[m] = xi_z;
+                    if (sinter) neck[m] = s, touch[m] = in_touch;
                     pair_row[m] = i;
                     span = std::max(span, partner[m] - i);
                 }
@@ -340,6 +365,8 @@ void DemSolver::resize_pair_arrays() {
     }
     pair_row_.resize(pairs);
     col_pair_.resize(pairs);
+    if (sintering_)
+        for (auto* a : {&neck_, &touch_time_, &spring_before_}) a->resize(pairs);
 }
 
 void DemSolver::build_transpose() {
@@ -467,6 +494,10 @@ void DemSolver::save_state(StateWriter& w) const {
     w.i32(stats_.rebuilds);
     w.f64(cutoff_);  // the cells (widened by growth) and the growth since the list was built
     w.f64(grown_since_build_);
+    if (!sintering_) return;  // the format without sintering is the one before it
+    w.tag("SINT");
+    w.vec(neck_);
+    w.vec(touch_time_);
 }
 
 void DemSolver::load_state(StateReader& r, const Particles& p) {
@@ -496,7 +527,12 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     if (!(cutoff > 0.0) || !(grown_since_build_ >= 0.0)) r.fail("the neighbour cells are not positive");
     if (cutoff != cutoff_) set_cells(cutoff);
     choose_kernel(p);  // the saved sizes (grown particles differ from the placed ones)
-    build_transpose();
+    build_transpose();  // sizes the pair arrays
+    if (sintering_) {
+        r.expect_tag("SINT");
+        r.vec_exact(neck_, partner_.size(), "the sintering necks");
+        r.vec_exact(touch_time_, partner_.size(), "the sintering contact times");
+    }
     mark_wall_candidates(p);
 }
 
@@ -816,7 +852,7 @@ constexpr PairKernel pair_kernel() {
 
 }  // namespace
 
-template <class Normal, bool kUniform, bool kRolling, int kDim>
+template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
 void DemSolver::forces_of(Particles& p, bool kick) {
     constexpr PairKernel kernel = pair_kernel<Normal, kUniform, kRolling, kDim>();
     const std::int32_t* first = thread_first_.data();
@@ -879,9 +915,13 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         const int team = omp_get_num_threads(), me = omp_get_thread_num();
         const double start = omp_get_wtime();
         // Pass 1: the pairs of the thread's rows.
-        for (int part = me; part < parts; part += team)
-            max_overlap = std::max(max_overlap, kernel(std::size_t(row[first[part]]), std::size_t(row[first[part + 1]]),
-                                                       constants, arrays));
+        // With sintering, the bonds' pass follows the kernel over the same pairs (bond_pass).
+        for (int part = me; part < parts; part += team) {
+            const std::size_t begin = std::size_t(row[first[part]]), end = std::size_t(row[first[part + 1]]);
+            if constexpr (kSinter) keep_springs(begin, end);
+            max_overlap = std::max(max_overlap, kernel(begin, end, constants, arrays));
+            if constexpr (kSinter) bond_pass(p, begin, end);
+        }
         const double pass1_end = omp_get_wtime();
 #pragma omp barrier
         const double pass2_start = omp_get_wtime();
