@@ -198,7 +198,8 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     std::vector<std::string> columns = {"t", "bed_height", "kinetic_energy", "max_overlap_ratio", "pressure_drop",
                            "mass_imbalance", "mean_particle_temperature", "max_particle_temperature",
                            "max_particle_x", "max_particle_y", "max_particle_id", "mean_gas_temperature", "outlet_gas_temperature",
-                           "heat_generated", "heat_removed", "energy_imbalance"};
+                           "heat_generated", "heat_removed", "energy_imbalance", "heat_to_walls",
+                           "heat_to_left_wall", "heat_to_right_wall", "heat_to_plate", "heat_to_front_back"};
     for (const auto& col : RunOutputs::columns()) columns.push_back(col);
     TimeSeriesFile series(options.out_dir / "timeseries.csv", columns);
     if (options.restart) {
@@ -227,7 +228,9 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         row = {sim.time(), o.bed_height, o.kinetic_energy, o.max_overlap_ratio, o.pressure_drop,
                o.mass_imbalance, o.mean_particle_temperature, o.max_particle_temperature, o.max_particle_x,
                o.max_particle_y, double(o.max_particle_id), o.mean_gas_temperature, o.outlet_gas_temperature, o.heat_generated,
-               o.heat_removed, o.energy_imbalance};
+               o.heat_removed, o.energy_imbalance, o.heat_to_walls, o.heat_to_wall[kWallLeft],
+               o.heat_to_wall[kWallRight], o.heat_to_wall[kWallBottom],
+               o.heat_to_wall[kWallFront] + o.heat_to_wall[kWallBack]};
         outputs.sample_row(sim, o.bed_height, row);
         series.append(row);
     };

@@ -83,6 +83,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     for (std::size_t i = 0; i < particles_.size(); ++i) {
         particles_.temperature[i] = c.particles.initial_temperature;
     }
+    if (case_has_contact_heat(c)) heat_ = std::make_unique<ContactHeat>(contact_heat_for(c, dem_.model()), dem_.threads());
     gas_on_ = c.gas.enabled;
     umf_ = case_wen_yu_umf(c);
     if (!gas_on_) return;
@@ -247,11 +248,49 @@ void Simulation::particle_energy_update(double dt_energy) {
     // Deliver the heat as a constant source: A_c = heat_c / dt_energy, B = 0 (explicit in the gas).
     for (std::size_t cidx = 0; cidx < exchange_a_.size(); ++cidx)
         exchange_a_[cidx] -= cell_heat_b_[cidx] * gas_temperature_[cidx];
+    // Convection from the gas to the walls over the same interval, taken out of the cells' source.
+    const double to_walls = heat_ ? gas_wall_convection() * dt_energy : 0.0;
     heat_rate_generated_ = generated;
     energy_totals_.generated += generated * dt_energy;
     energy_totals_.particle_stored += equal ? mc * (stored_after - stored_before) : stored_after - stored_before;
-    energy_totals_.in_transit += heat;
+    energy_totals_.in_transit += heat - to_walls;
+    energy_totals_.to_walls += to_walls;
     energy_totals_.polymer += polymer;
+}
+
+// Gas-wall convection, h_gw A (T_g - T_s) from each fixed or cooled wall's cells (the side walls' edge
+// columns, the plate's bottom row, the front and back walls' every cell), with the gas temperature at the
+// update and the wall surface's temperature, held over the energy interval like the particles' source.
+double Simulation::gas_wall_convection() {
+    const double h = case_.heat.gas_wall_coefficient;
+    const ContactHeatSettings& s = heat_->settings();
+    const double depth = slab_depth(case_);
+    double total = 0;
+    for (int w = 0; w < kHeatWalls; ++w) {
+        gas_wall_rate_[std::size_t(w)] = 0.0;
+        if (s.walls[std::size_t(w)].kind == WallHeatKind::adiabatic || !(h > 0)) continue;
+        const double ts = heat_->surface_temperature(w);
+        double ha = 0, hat = 0, rate = 0;
+        auto cell = [&](int i, int j, double area) {
+            const std::size_t c = std::size_t(grid_.cell(i, j));
+            const double q = h * area * (gas_temperature_[c] - ts);
+            exchange_a_[c] -= q;
+            rate += q;
+            ha += h * area;
+            hat += h * area * gas_temperature_[c];
+        };
+        if (w == kWallLeft || w == kWallRight)
+            for (int j = 0; j < grid_.ny; ++j) cell(w == kWallLeft ? 0 : grid_.nx - 1, j, grid_.dy * depth);
+        else if (w == kWallBottom)
+            for (int i = 0; i < grid_.nx; ++i) cell(i, 0, grid_.dx * depth);
+        else if (w == kWallFront || w == kWallBack)
+            for (int j = 0; j < grid_.ny; ++j)
+                for (int i = 0; i < grid_.nx; ++i) cell(i, j, grid_.dx * grid_.dy);
+        gas_wall_rate_[std::size_t(w)] = rate;
+        heat_->set_gas_convection(w, ha, hat);
+        total += rate;
+    }
+    return total;
 }
 
 std::unique_ptr<Simulation> Simulation::from_state(const Case& c, int threads, std::string_view state,
@@ -297,7 +336,7 @@ void read_doubles(StateReader& r, T& t) {
     for (double& x : v) x = r.f64();
     std::memcpy(&t, v, sizeof(T));
 }
-static_assert(sizeof(EnergyTotals) == 8 * sizeof(double));
+static_assert(sizeof(EnergyTotals) == 9 * sizeof(double));
 static_assert(sizeof(GasEnergyReport) == 9 * sizeof(double));
 static_assert(sizeof(CouplingTotals) == 4 * sizeof(double));
 }  // namespace
@@ -309,6 +348,8 @@ void Simulation::save_state(StateWriter& w) const {
     w.i64(steps_);
     particles_.save_state(w);
     dem_.save_state(w);
+    w.boolean(heat_ != nullptr);
+    if (heat_) heat_->save_state(w);
     w.boolean(gas_on_);
     if (!gas_on_) return;
     w.tag("GAS_");
@@ -331,6 +372,7 @@ void Simulation::save_state(StateWriter& w) const {
     w.f64(catalyst_mass_);
     w.f64(heat_rate_generated_);
     w.i32(transit_steps_left_);
+    for (const double v : gas_wall_rate_) w.f64(v);
 }
 
 void Simulation::load_state(StateReader& r) {
@@ -341,6 +383,8 @@ void Simulation::load_state(StateReader& r) {
     const std::size_t n = std::size_t(case_.particles.count);
     particles_.load_state(r, n);
     dem_.load_state(r, particles_);
+    if (r.boolean() != (heat_ != nullptr)) r.fail("contact heat is on in one and off in the other");
+    if (heat_) heat_->load_state(r, dem_, n);
     if (r.boolean() != gas_on_) r.fail("the gas phase is on in one and off in the other");
     if (!gas_on_) return;
     r.expect_tag("GAS_");
@@ -368,6 +412,7 @@ void Simulation::load_state(StateReader& r) {
     catalyst_mass_ = r.f64();
     heat_rate_generated_ = r.f64();
     transit_steps_left_ = r.i32();
+    for (double& v : gas_wall_rate_) v = r.f64();
 }
 
 void Simulation::add_profile(const StageProfile& earlier) {
@@ -422,6 +467,13 @@ void Simulation::step() {
     auto t3 = clock::now();
     profile_.seconds[kStageDrift] += std::chrono::duration<double>(t1 - t0).count();
     profile_.seconds[kStageContacts] += std::chrono::duration<double>(t3 - t2).count();
+    if (heat_) {  // conduction through contacts and walls (off: no pass, no cost)
+        heat_->step(particles_, dem_, dt_);
+        const double to_walls = heat_->heat_to_walls_rate() * dt_;
+        energy_totals_.to_walls += to_walls;
+        energy_totals_.particle_stored -= to_walls;
+        profile_.seconds[kStageHeat] += std::chrono::duration<double>(clock::now() - t3).count();
+    }
     ++steps_;
     time_ = double(steps_) * dt_;
 }
@@ -457,6 +509,11 @@ BedObservations Simulation::observe() const {
     o.bed_height = bed_surface_height(particles_, case_.bed.width, 2.0 * particles_.max_radius());
     o.kinetic_energy = kinetic_energy(particles_);
     o.max_overlap_ratio = dem_.stats().max_overlap_ratio;
+    if (heat_) {
+        for (int w = 0; w < kHeatWalls; ++w)
+            o.heat_to_wall[std::size_t(w)] = heat_->wall_heat_rate()[std::size_t(w)] + gas_wall_rate_[std::size_t(w)];
+        for (const double q : o.heat_to_wall) o.heat_to_walls += q;
+    }
     if (gas_on_) {
         o.pressure_drop = distributor_pressure_drop(gas_, grid_, case_.gas.density);
         o.mass_imbalance = gas_report_.relative_mass_imbalance;
@@ -489,8 +546,9 @@ BedObservations Simulation::observe() const {
         const EnergyTotals& e = energy_totals_;
         // The gas step's stored change includes its continuity term T r_c (defect), which is not a heat source.
         const double residual = e.generated - (e.carried_out - e.carried_in) - e.particle_stored - e.gas_stored +
-                                e.continuity_defect - e.in_transit;
-        const double scale = std::max({e.generated, std::fabs(e.particle_stored), std::fabs(e.gas_stored), 1e-300});
+                                e.continuity_defect - e.in_transit - e.to_walls;
+        const double scale = std::max({e.generated, std::fabs(e.particle_stored), std::fabs(e.gas_stored),
+                                       std::fabs(e.to_walls), 1e-300});
         o.energy_imbalance = residual / scale;
     }
     return o;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hotbed/core/case.hpp"
+#include "hotbed/dem/contact_heat.hpp"
 #include "hotbed/dem/dem_solver.hpp"
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/dem/particles.hpp"
@@ -30,10 +31,11 @@ enum Stage : int {
     kStageGasForces,   // gas force on each particle
     kStageEnergy,      // particle and gas energy balances
     kStageContacts,    // contact forces, walls, gravity, the gas force, second half kick
+    kStageHeat,        // conduction through contacts and walls (dem/contact_heat.hpp; 0 when off)
     kStageCount
 };
 inline constexpr std::array<const char*, kStageCount> kStageNames = {"drift+list", "deposit", "gas",
-                                                                     "gas_forces", "energy", "contacts"};
+                                                                     "gas_forces", "energy", "contacts", "heat"};
 
 struct StageProfile {
     std::array<double, kStageCount> seconds{};
@@ -55,6 +57,10 @@ struct BedObservations {
     double heat_generated = 0;          // W, polymerization heat of all particles (Eq. 5 x -dH_r)
     double heat_removed = 0;            // W, rho c_p,g Q_out (T_out - T_in): heat the gas carries away
     double energy_imbalance = 0;        // relative: (generated - carried out - stored) / generated since t = 0
+    // heat through the walls (heat.walls; 0 when adiabatic), W, positive when the bed loses heat: particle-wall
+    // conduction of the last step plus the gas's convection of the last energy update
+    double heat_to_walls = 0;
+    std::array<double, 6> heat_to_wall{};  // per wall: left, right, plate, top (always 0), front, back
 };
 
 // Energy bookkeeping since t = 0, J (Eqs. 1, 7): generated = net carried out + stored in particles and gas.
@@ -67,6 +73,7 @@ struct EnergyTotals {
     double continuity_defect = 0; // the gas step's T r_c term (round-off of continuity)
     double in_transit = 0;        // heat the particles gave, not yet delivered to the gas (held source)
     double polymer = 0;           // kg of polymer produced
+    double to_walls = 0;          // heat that left the bed through the walls (particles and gas; heat.walls)
 };
 
 class Simulation {
@@ -98,6 +105,8 @@ public:
     const Particles& particles() const { return particles_; }
     Particles& particles() { return particles_; }
     const DemSolver& dem() const { return dem_; }
+    // The contact and wall heat part, or null when the case has none (heat.*).
+    const ContactHeat* contact_heat() const { return heat_.get(); }
     const StageProfile& profile() const { return profile_; }
     int threads() const { return dem_.threads(); }
     bool has_gas() const { return gas_on_; }
@@ -129,6 +138,8 @@ private:
     double dt_;
     Particles particles_;
     DemSolver dem_;
+    std::unique_ptr<ContactHeat> heat_;  // heat through contacts and walls; null when off
+    std::array<double, 6> gas_wall_rate_{};  // W from the gas to each wall, held over the energy interval
     double time_ = 0;
     std::int64_t steps_ = 0;
     StageProfile profile_;
@@ -161,6 +172,7 @@ private:
     int transit_steps_left_ = 0;
     void gas_step();
     void particle_energy_update(double dt_energy);
+    double gas_wall_convection();  // returns the total W; subtracts it from the cells' exchange source
 };
 
 // The case's contact model (dem/contact_model.hpp); throws hotbed::Error for a part without its coefficients.

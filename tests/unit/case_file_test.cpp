@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/case_checks.hpp"
 #include "support/test_files.hpp"
 
 namespace {
@@ -112,6 +113,25 @@ void expect_same_case(const Case& a, const Case& b) {
     EXPECT_EQ(a.output.snapshot_interval, b.output.snapshot_interval);
     EXPECT_EQ(a.output.progress_interval, b.output.progress_interval);
     EXPECT_EQ(a.random.seed, b.random.seed);
+    EXPECT_EQ(a.heat.contact_conduction, b.heat.contact_conduction);
+    EXPECT_EQ(a.heat.gas_lens, b.heat.gas_lens);
+    EXPECT_EQ(a.heat.walls, b.heat.walls);
+    EXPECT_EQ(a.heat.side_walls, b.heat.side_walls);
+    EXPECT_EQ(a.heat.plate, b.heat.plate);
+    EXPECT_EQ(a.heat.front_back, b.heat.front_back);
+    EXPECT_EQ(a.heat.conductivity, b.heat.conductivity);
+    EXPECT_EQ(a.heat.wall_conductivity, b.heat.wall_conductivity);
+    EXPECT_EQ(a.heat.youngs_modulus, b.heat.youngs_modulus);
+    EXPECT_EQ(a.heat.poisson_ratio, b.heat.poisson_ratio);
+    EXPECT_EQ(a.heat.wall_youngs_modulus, b.heat.wall_youngs_modulus);
+    EXPECT_EQ(a.heat.wall_poisson_ratio, b.heat.wall_poisson_ratio);
+    EXPECT_EQ(a.heat.contact_radius, b.heat.contact_radius);
+    EXPECT_EQ(a.heat.wall_temperature, b.heat.wall_temperature);
+    EXPECT_EQ(a.heat.coolant_temperature, b.heat.coolant_temperature);
+    EXPECT_EQ(a.heat.coolant_coefficient, b.heat.coolant_coefficient);
+    EXPECT_EQ(a.heat.gas_wall_coefficient, b.heat.gas_wall_coefficient);
+    EXPECT_EQ(a.heat.lens_thickness, b.heat.lens_thickness);
+    EXPECT_EQ(a.heat.min_gap, b.heat.min_gap);
 }
 
 // Every key set away from its default (the PE perforated-plate case, more or less).
@@ -302,6 +322,28 @@ TEST(CaseFile, LoadCaseOfAMissingFileNamesIt) {
 TEST(CaseFile, ErrorsNameFileLineColumnKeyRangeAndUnit) {
     const std::string message = parse_error("[bed]\nwidth = 0.154\n\n[particles]\ndiameter = -1.0e-3\n");
     EXPECT_EQ(message, "cases/test.toml:5:12: particles.diameter must be > 0 (m), got -0.001");
+}
+
+TEST(CaseFile, HeatKeysRefuseBadInputNamingFileLineAndKey) {
+    EXPECT_EQ(parse_error("[heat]\nconductivity = 0\n"), "cases/test.toml:2:16: heat.conductivity must be > 0 (W/m/K), got 0");
+    EXPECT_EQ(parse_error("[heat]\nwall_conductivity = -1\n"),
+              "cases/test.toml:2:21: heat.wall_conductivity must be > 0 (W/m/K), got -1");
+    EXPECT_EQ(parse_error("[heat]\nyoungs_modulus = 0\n"), "cases/test.toml:2:18: heat.youngs_modulus must be > 0 (Pa), got 0");
+    EXPECT_EQ(parse_error("[heat]\nwall_temperature = -5\n"),
+              "cases/test.toml:2:20: heat.wall_temperature must be > 0 (K), got -5");
+    EXPECT_NE(parse_error("[heat]\nwalls = \"cold\"\n").find("heat.walls"), std::string::npos);
+    // a coolant without its heat transfer coefficient: refused by the physics checks, naming where the wall was set
+    const Case c = parse("[heat]\nplate = \"cooled\"\n");
+    try {
+        hotbed::check_case_physics(c);
+        ADD_FAILURE() << "cooled walls without heat.coolant_coefficient accepted";
+    } catch (const hotbed::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("cases/test.toml:2:"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("heat.coolant_coefficient"), std::string::npos) << e.what();
+    }
+    const Case ok = parse("[heat]\nwalls = \"cooled\"\ncoolant_coefficient = 100\ncontact_conduction = true\n");
+    EXPECT_NO_THROW(hotbed::check_case_physics(ok));
+    EXPECT_EQ(ok.heat.walls, "cooled");
 }
 
 TEST(CaseFile, UnknownKeySuggestsTheClosest) {

@@ -136,6 +136,31 @@ struct ContactSpec {
     double wall_rolling_friction = 0.0; // mu_r particle-wall
 };
 
+// Heat through contacts and walls (dem/contact_heat.hpp; the paper neglects both, assumptions 9 and 13).
+// Off by default: the paper's cases run as before.
+struct HeatSpec {
+    bool contact_conduction = false;   // conduction through each particle-particle and particle-wall contact
+    bool gas_lens = false;             // conduction through the gas lens of near or touching pairs (Rong & Horio)
+    std::string walls = "adiabatic";   // "adiabatic", "fixed" or "cooled": all walls (side walls, plate, front/back)
+    std::string side_walls = "";       // the same choice for the side walls alone; "" = heat.walls
+    std::string plate = "";            // for the distributor plate alone; "" = heat.walls
+    std::string front_back = "";       // for the front and back walls alone; "" = heat.walls
+    double conductivity = 0.2;         // k_p of the particles, W/m/K (PP about 0.2, HDPE about 0.45)
+    double wall_conductivity = 16.0;   // k_w of the walls, W/m/K (stainless steel)
+    double youngs_modulus = 1.5e9;     // E of the real particle material, Pa (PP about 1.5 GPa), for the contact
+                                       // radius (not the simulated spring: particles.spring_constant)
+    double poisson_ratio = 0.4;        // nu of the particle material
+    double wall_youngs_modulus = 2.0e11;  // E of the wall material, Pa (steel)
+    double wall_poisson_ratio = 0.3;      // nu of the wall material
+    std::optional<double> contact_radius{};  // m: every contact's radius held at this (tests); unset = from the contact
+    std::optional<double> wall_temperature{};     // K, "fixed" walls; unset = the inlet gas temperature
+    std::optional<double> coolant_temperature{};  // K, "cooled" walls; unset = the inlet gas temperature
+    std::optional<double> coolant_coefficient{};  // W/m^2/K, wall surface to coolant ("cooled": required)
+    double gas_wall_coefficient = 0.0;  // h_gw, W/m^2/K, gas to the wall surface (0 = no gas-wall convection)
+    double lens_thickness = 0.2;        // the gas lens reaches (1 + this) R from a particle's centre (MFiX's FLPC)
+    double min_gap = 1.0e-5;            // m, the smallest gap the lens conducts across (Rong & Horio's cut-off)
+};
+
 struct RandomSpec {
     std::uint64_t seed = 1;
 };
@@ -157,6 +182,7 @@ struct Case {
     OutputSpec output;
     MixingSpec mixing;
     ContactSpec contact;
+    HeatSpec heat;
     RandomSpec random;
 };
 

@@ -66,11 +66,35 @@ void check_coupling_physics(const Case& c) {
                                 c.particles.density));
 }
 
+// Heat through contacts and walls (dem/contact_heat.hpp).
+void check_heat(const Case& c, std::vector<std::string>& warnings) {
+    const HeatSpec& h = c.heat;
+    auto kind = [&](const std::string& own) { return own.empty() ? h.walls : own; };
+    const bool cooled = kind(h.side_walls) == "cooled" || kind(h.plate) == "cooled" || kind(h.front_back) == "cooled";
+    if (cooled && !h.coolant_coefficient)
+        throw Error(fmt::format("{}: heat.walls, heat.side_walls, heat.plate or heat.front_back makes a wall \"cooled\" "
+                                "but heat.coolant_coefficient (W/m^2/K, wall to coolant) is not given",
+                                where_set(c, {"heat.walls", "heat.side_walls", "heat.plate", "heat.front_back"})));
+    if (h.gas_lens && c.particles.neighbour_skin < h.lens_thickness)
+        throw Error(fmt::format("{}: heat.gas_lens needs particles.neighbour_skin ({} diameters) at least "
+                                "heat.lens_thickness ({}): the neighbour list must hold every pair whose lenses meet",
+                                where_set(c, {"heat.lens_thickness", "particles.neighbour_skin", "heat.gas_lens"}),
+                                c.particles.neighbour_skin, h.lens_thickness));
+    const bool exchange = kind(h.side_walls) != "adiabatic" || kind(h.plate) != "adiabatic" ||
+                          kind(h.front_back) != "adiabatic";
+    if (h.gas_wall_coefficient > 0 && (!exchange || !c.gas.enabled))
+        warnings.push_back("heat.gas_wall_coefficient is set but no wall exchanges heat with the gas (adiabatic "
+                           "walls or no gas phase): it is not used");
+    if (h.coolant_coefficient && !cooled)
+        warnings.push_back("heat.coolant_coefficient is set but no wall is \"cooled\": it is not used");
+}
+
 }  // namespace
 
 std::vector<std::string> check_case_physics(const Case& c) {
     std::vector<std::string> warnings;
     check_contact_parts(c, warnings);
+    check_heat(c, warnings);
     if (c.bed.dimension != 3) {
         const ParticleSpec defaults;
         for (auto [given, key] : {std::pair{c.particles.front_back_friction != defaults.front_back_friction,

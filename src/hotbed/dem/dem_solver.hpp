@@ -84,6 +84,18 @@ public:
     double dt() const { return dt_; }
     const ContactModel& model() const { return model_; }
     bool uniform_sizes() const { return uniform_; }
+    const Box& box() const { return box_; }
+
+    // The half list as it stands, for passes over the pairs outside the force kernels (contact heat,
+    // dem/contact_heat.hpp): the pairs of particle i are [pair_row_starts()[i], pair_row_starts()[i+1]) with
+    // partners pair_partners() (j > i); the pairs where j is the partner are partner_pairs()
+    // [partner_pair_starts()[j], partner_pair_starts()[j+1]), in increasing pair index. last_order(): after
+    // a rebuild, the new index k holds the particle that had index last_order()[k] before it.
+    std::span<const std::int32_t> pair_row_starts() const { return row_start_; }
+    std::span<const std::int32_t> pair_partners() const { return partner_; }
+    std::span<const std::int32_t> partner_pair_starts() const { return col_start_; }
+    std::span<const std::int32_t> partner_pairs() const { return col_pair_; }
+    std::span<const std::int32_t> last_order() const { return order_; }
 
     // Checkpoints: the pair list exactly as it is (rows, partners, spring history, the positions it was
     // built at), so that the next rebuild comes at the same step and the forces sum in the same order.

@@ -169,6 +169,8 @@ constexpr std::array<std::string_view, 4> distributor_types{"none", "porous", "p
 constexpr std::array<std::string_view, 3> drag_laws{"gidaspow", "paper", "beetstra"};
 constexpr std::array<std::string_view, 2> normal_parts{"linear", "hertz"};
 constexpr std::array<std::string_view, 5> size_distributions{"mono", "normal", "lognormal", "discrete", "file"};
+constexpr std::array<std::string_view, 3> wall_heat_kinds{"adiabatic", "fixed", "cooled"};
+constexpr std::array<std::string_view, 4> wall_heat_overrides{"", "adiabatic", "fixed", "cooled"};
 constexpr std::array<std::string_view, 2> fraction_bases{"number", "mass"};
 
 bool diameter_file_is_unset(const Case& c) { return c.particles.diameter_file.empty(); }
@@ -353,6 +355,45 @@ constexpr auto param_table = std::to_array<Param>({
         "0 = none (with wall_rolling_friction 0, the rolling part is off)"),
     real(HOTBED_FIELD(contact, wall_rolling_friction), at_least(0), "", "rolling resistance mu_r particle-wall"),
 
+    boolean(HOTBED_FIELD(heat, contact_conduction),
+        "conduction through each particle-particle and particle-wall contact, H = 4 a k1 k2 / (k1 + k2) "
+        "(Batchelor & O'Brien 1977), a the contact radius of the real material (docs/physics.md)"),
+    boolean(HOTBED_FIELD(heat, gas_lens),
+        "conduction through the gas lens between near or touching particles and between a particle and a wall "
+        "(Rong & Horio 1999, as MFiX's DES conduction)"),
+    choice(HOTBED_FIELD(heat, walls), wall_heat_kinds,
+        "all walls (side walls, plate, front and back): adiabatic (the paper, assumption 9), fixed (the wall "
+        "surface at heat.wall_temperature) or cooled (the surface exchanges heat with a coolant through "
+        "heat.coolant_coefficient)"),
+    choice(HOTBED_FIELD(heat, side_walls), wall_heat_overrides, "the side walls alone; \"\" = heat.walls"),
+    choice(HOTBED_FIELD(heat, plate), wall_heat_overrides, "the distributor plate alone; \"\" = heat.walls"),
+    choice(HOTBED_FIELD(heat, front_back), wall_heat_overrides,
+        "the front and back walls alone (a 2-D bed: the gas only; a slab: particles and gas); \"\" = heat.walls"),
+    real(HOTBED_FIELD(heat, conductivity), above(0), "W/m/K", "thermal conductivity k_p of the particles"),
+    real(HOTBED_FIELD(heat, wall_conductivity), above(0), "W/m/K", "thermal conductivity k_w of the walls"),
+    real(HOTBED_FIELD(heat, youngs_modulus), above(0), "Pa",
+        "Young's modulus of the real particle material, for the contact radius of conduction (the simulated "
+        "spring is far softer; docs/physics.md)"),
+    real(HOTBED_FIELD(heat, poisson_ratio), Range{Bound{0.0, true}, Bound{0.5, false}}, "",
+        "Poisson ratio of the real particle material"),
+    real(HOTBED_FIELD(heat, wall_youngs_modulus), above(0), "Pa", "Young's modulus of the wall material"),
+    real(HOTBED_FIELD(heat, wall_poisson_ratio), Range{Bound{0.0, true}, Bound{0.5, false}}, "",
+        "Poisson ratio of the wall material"),
+    optional_real(HOTBED_FIELD(heat, contact_radius), above(0), "m",
+        "every contact's radius held at this value (closed-form tests)", "the contact radius of each contact"),
+    optional_real(HOTBED_FIELD(heat, wall_temperature), above(0), "K", "temperature of fixed walls",
+        "the inlet gas temperature"),
+    optional_real(HOTBED_FIELD(heat, coolant_temperature), above(0), "K", "coolant temperature of cooled walls",
+        "the inlet gas temperature"),
+    optional_real(HOTBED_FIELD(heat, coolant_coefficient), above(0), "W/m^2/K",
+        "heat transfer coefficient from a cooled wall's surface to its coolant (required by cooled walls)",
+        "none"),
+    real(HOTBED_FIELD(heat, gas_wall_coefficient), at_least(0), "W/m^2/K",
+        "heat transfer coefficient from the gas to the surface of a fixed or cooled wall (0 = none)"),
+    real(HOTBED_FIELD(heat, lens_thickness), above(0), "",
+        "the gas lens reaches (1 + this) R from the centre (MFiX's FLPC; the neighbour skin must cover it)"),
+    real(HOTBED_FIELD(heat, min_gap), above(0), "m", "smallest gap the gas lens conducts across"),
+
     seed(HOTBED_FIELD(random, seed), "seed of the random generator (initial jitter); same seed, same run"),
 });
 // clang-format on
@@ -420,6 +461,11 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "either rolling coefficient is above 0. A coefficient of a part that is not chosen draws a warning from "
      "`validate` and `run`. Particle-wall contacts use the same model, the wall as a body of infinite radius "
      "and mass of the particles' material."},
+    {"heat", "heat through contacts and walls (dem/contact_heat.hpp, docs/physics.md)",
+     "Off by default (the paper's assumptions 9 and 13). Conduction between particles is an exchange: it sums "
+     "to zero. Heat leaving through the walls is the time series' `heat_to_walls` (W, positive when the bed "
+     "loses heat) and its columns per wall. `cooled` walls need `coolant_coefficient`; the gas lens needs a "
+     "neighbour skin (`particles.neighbour_skin`) at least `2 lens_thickness` radii."},
     {"random", "random numbers",
      "The seed is a TOML integer (0 to 2^63-1) or a string of decimal digits (up to 2^64-1)."},
 });

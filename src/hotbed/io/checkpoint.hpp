@@ -20,7 +20,7 @@
 
 namespace hotbed {
 
-inline constexpr std::uint32_t kCheckpointVersion = 7;  // 7: ids by slot, voidage sums, slab fields
+inline constexpr std::uint32_t kCheckpointVersion = 8;  // 7: ids by slot, voidage sums, slab fields; 8: heat
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 
 // The run loop's own state (run.cpp) at the checkpoint.

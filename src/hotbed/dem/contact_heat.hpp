@@ -1,0 +1,204 @@
+#pragma once
+// Heat through contacts and walls: the contact model's heat part (issue 14). The paper neglects direct
+// particle-to-particle heat transfer (assumption 13) and heat loss through the walls (assumption 9); this
+// part relaxes both, and is off (not built, no pass) unless the case asks for it.
+//
+// Conduction through a contact (Batchelor & O'Brien 1977): H = 4 a k1 k2 / (k1 + k2), a the contact
+// radius. A soft-sphere run's spring (the paper's 800 N/m) is orders of magnitude softer than polyolefin, so
+// the radius of the simulated overlap, sqrt(R* delta), overstates conduction, and a softer spring also makes
+// each impact last longer. The radius is therefore taken from the REAL material (heat.youngs_modulus, not the
+// spring), in two regimes (docs/physics.md, "Contact conduction"):
+//   - an enduring contact (in touch longer than 1.5 simulated impacts): the simulated contact carries the
+//     same load as the real one, so a = (3 F R* / (4 E*))^(1/3) (Hertz, Johnson 1985 Eq. 4.22) with the
+//     elastic force F of the contact: the static conductance does not depend on the spring at all;
+//   - an impact (younger): the state (delta, v_n) gives the approach speed v0 the contact had when it touched
+//     (its elastic energy), hence the simulated impact's largest overlap delta_s and duration t_s; the real
+//     material's impact at v0 has delta_r and t_r (Hertz). The contact is given the real radius at the same
+//     phase, a = sqrt(R* delta_r delta / delta_s), and its conductance is scaled by t_r / t_s, so that the
+//     heat passed in the impact, the integral of H over the contact, is the real one. This undoes both the
+//     wider and the longer contact of the soft spring: the correction of Zhou, Yu & Zulli (2009) corrects
+//     the radius only (a factor (E_s/E)^(1/5)), and Morris et al. (2016) showed that the duration must be
+//     corrected as well.
+// Conduction through the gas lens (Rong & Horio 1999, as MFiX's DES conduction): between two spheres (or a
+// sphere and a wall) the gas in the lens reaching (1 + f) R from the centres conducts across the local gap,
+// no thinner than a minimum gap S; the integral over the lens is in closed form (gas_lens_* below).
+//
+// The pass (ContactHeat::step, once per DEM step, after the forces): every pair of the DEM's half list gets
+// its conductance and the heat flow q = H (T_j - T_i), stored per pair; then each particle sums its pairs in
+// a fixed order (its own row, then the pairs where it is the partner, as the force gather does), adds its
+// walls, and its temperature advances by Q dt / (m c_p,p) (explicit: H dt / (m c) is ~1e-7). Each pair's
+// flow enters one particle and leaves the other: conduction between particles sums to zero to round-off.
+// Results do not depend on the number of threads (no shared sums; per-wall totals in fixed chunks).
+//
+// Walls (left, right, plate, top, front, back; the top is the outlet and stays adiabatic): "fixed" holds the
+// wall's surface at its temperature; "cooled" lets the surface float: its temperature is the one at which
+// what the bed gives it (particle contacts, gas convection) equals what it gives the coolant, U A (T_s - T_c),
+// from the last step's sums (the surface holds no heat).
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "hotbed/core/constants.hpp"
+#include "hotbed/dem/contact_model.hpp"
+#include "hotbed/dem/dem_solver.hpp"
+#include "hotbed/dem/particles.hpp"
+
+namespace hotbed {
+
+// Batchelor & O'Brien (1977), Eq. (4.10) for a contact small against the spheres: conductance (W/K) of a
+// contact of radius a between bodies of conductivity k1 and k2.
+inline double contact_conductance(double contact_radius, double k1, double k2) {
+    return 4.0 * contact_radius * k1 * k2 / (k1 + k2);
+}
+
+// Effective modulus of two bodies (Johnson 1985, Eq. 4.17): 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2.
+inline double effective_modulus(double e1, double nu1, double e2, double nu2) {
+    return 1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2);
+}
+
+// Hertz contact radius under a normal force (Johnson 1985, Eq. 4.22): a = (3 F R* / (4 E*))^(1/3).
+inline double hertz_radius_for_force(double force, double r_eff, double e_star) {
+    return std::cbrt(0.75 * (force > 0.0 ? force : 0.0) * r_eff / e_star);
+}
+
+// Largest overlap of an undamped Hertz impact at normal speed v (Johnson 1985, Eq. 11.23):
+// delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5).
+inline double hertz_max_overlap(double m_eff, double r_eff, double e_star, double v) {
+    return std::pow(15.0 * m_eff * v * v / (16.0 * e_star * std::sqrt(r_eff)), 0.4);
+}
+
+// The simulated contact seen as an impact: from its overlap and approach speed now, the speed v0 it had when
+// it touched (elastic energy, undamped), its largest overlap and its (undamped) duration. Linear part:
+// k delta^2 / 2 of energy, omega = sqrt(k / m*), delta_max = v0 / omega, t = pi / omega. Hertz part
+// (stiffness = 4/3 E*): 2/5 K sqrt(R*) delta^(5/2), delta_max from the same energy, t from Johnson's Eq. 11.24.
+struct SimulatedImpact {
+    double v0, max_overlap, duration;
+};
+inline SimulatedImpact simulated_impact(NormalModel normal, double stiffness, double overlap, double v_n,
+                                        double m_eff, double r_eff) {
+    if (normal == NormalModel::linear) {
+        const double omega = std::sqrt(stiffness / m_eff);
+        const double v0 = std::sqrt(v_n * v_n + omega * omega * overlap * overlap);
+        return {v0, v0 / omega, kPi / omega};
+    }
+    const double energy = 0.4 * stiffness * std::sqrt(r_eff) * overlap * overlap * std::sqrt(overlap);
+    const double v0 = std::sqrt(v_n * v_n + 2.0 * energy / m_eff);
+    const double max_overlap = std::pow(1.25 * m_eff * v0 * v0 / (stiffness * std::sqrt(r_eff)), 0.4);
+    return {v0, max_overlap, hertz_contact_duration(m_eff, r_eff, 0.75 * stiffness, v0)};
+}
+
+// The simulated normal part and the real material of one kind of contact (particle-particle or -wall).
+struct ConductionContact {
+    NormalModel normal = NormalModel::linear;
+    double stiffness = 0;     // the simulated part's: linear k (N/m), Hertz 4/3 E*_sim (Pa)
+    double real_modulus = 0;  // E* of the real materials, Pa
+};
+
+// The effective radius a of a touching contact for contact_conductance (see the rationale above): enduring
+// contacts (age > 1.5 simulated impact durations) the real Hertz radius of their elastic force; impacts the
+// real radius at the same phase times the real over the simulated duration. overlap > 0; v_n > 0 approaching;
+// age: time the contact has touched before this step, s.
+inline double corrected_contact_radius(const ConductionContact& c, double overlap, double v_n, double m_eff,
+                                       double r_eff, double age) {
+    const SimulatedImpact s = simulated_impact(c.normal, c.stiffness, overlap, v_n, m_eff, r_eff);
+    if (age > 1.5 * s.duration) {
+        const double force = c.normal == NormalModel::linear ? c.stiffness * overlap
+                                                             : c.stiffness * std::sqrt(r_eff * overlap) * overlap;
+        return hertz_radius_for_force(force, r_eff, c.real_modulus);
+    }
+    if (!(s.v0 > 0.0)) return 0.0;
+    const double real_overlap = hertz_max_overlap(m_eff, r_eff, c.real_modulus, s.v0);
+    const double real_duration = hertz_contact_duration(m_eff, r_eff, c.real_modulus, s.v0);
+    const double phase = std::min(1.0, overlap / s.max_overlap);
+    return std::sqrt(r_eff * real_overlap * phase) * (real_duration / s.duration);
+}
+
+// Gas lens between two equal spheres of radius R, centres `distance` apart (Rong & Horio 1999; MFiX's DES
+// conduction): the gas of conductivity k_g in the lens out to r_out = min(R, sqrt(((1 + f) R)^2 - d^2/4))
+// from the axis conducts across the local gap L(r) = d - 2 sqrt(R^2 - r^2), never less than min_gap S:
+//   H = int_{r_in}^{r_out} 2 pi r k_g / max(S, L(r)) dr,
+// r_in the radius of the overlap circle (0 apart). With u = sqrt(R^2 - r^2) the part where L > S is
+//   2 pi k_g [(u_out - u_lo)/2 + d/4 ln((d - 2 u_out)/(d - 2 u_lo))],
+// and where L <= S it is pi k_g (r^2 difference) / S. Unequal spheres use R = 2 r_i r_j / (r_i + r_j).
+double gas_lens_pair_conductance(double radius, double distance, double k_gas, double lens_thickness,
+                                 double min_gap);
+// The same between a sphere and a plane wall, its centre `height` from the wall: L(r) = h - sqrt(R^2 - r^2),
+// r_out = min(R, sqrt(((1 + f) R)^2 - h^2)), the curved part 2 pi k_g [(u_out - u_lo) + h ln((h - u_out)/(h - u_lo))].
+double gas_lens_wall_conductance(double radius, double height, double k_gas, double lens_thickness, double min_gap);
+
+enum class WallHeatKind { adiabatic, fixed, cooled };
+
+struct WallHeat {
+    WallHeatKind kind = WallHeatKind::adiabatic;
+    double temperature = 0;          // K: fixed, the surface; cooled, the coolant
+    double coolant_coefficient = 0;  // U, W/m^2/K (cooled)
+    double area = 0;                 // m^2, the wall's surface (cooled: U A)
+};
+inline constexpr int kHeatWalls = 6;  // Wall and SlabWall: left, right, bottom (plate), top, front, back
+
+struct ContactHeatSettings {
+    bool conduction = false;  // contact conduction
+    bool gas_lens = false;
+    double particle_conductivity = 0.2, wall_conductivity = 16.0, gas_conductivity = 0.0;  // W/m/K
+    ConductionContact pair, wall;             // the simulated parts and the real moduli
+    std::optional<double> contact_radius{};   // every contact held at this radius (tests)
+    double lens_thickness = 0.2, min_gap = 1e-5;
+    double specific_heat = 0;  // c_p,p, J/kg/K
+    std::array<WallHeat, kHeatWalls> walls{};
+};
+
+class StateReader;
+class StateWriter;
+
+class ContactHeat {
+public:
+    ContactHeat(const ContactHeatSettings& settings, int threads);
+
+    // One DEM step of dt: conduction through every contact and through the walls, temperatures advanced.
+    // Call after DemSolver::finish_step (positions, velocities and the list of this step).
+    void step(Particles& p, const DemSolver& dem, double dt);
+
+    // Heat leaving the bed through each wall in the last step, W (positive: the bed loses heat), and in all.
+    const std::array<double, kHeatWalls>& wall_heat_rate() const { return wall_rate_; }
+    double heat_to_walls_rate() const;
+    // Per particle: the heat flowing in during the last step, W (contacts and walls).
+    std::span<const double> heat_flow() const { return heat_flow_; }
+    // Per pair of the DEM list: the conductance in the last step, W/K.
+    std::span<const double> pair_conductance() const { return pair_h_; }
+    // The surface temperature of each wall (fixed: its temperature; cooled: from the last step's balance).
+    double surface_temperature(int wall) const { return surface_t_[std::size_t(wall)]; }
+    const ContactHeatSettings& settings() const { return s_; }
+    bool walls_exchange() const;  // some wall is not adiabatic
+    // The gas's convection to wall w (sum of h A and of h A T_g over its cells), for a cooled wall's balance.
+    void set_gas_convection(int wall, double h_area, double h_area_t);
+
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r, const DemSolver& dem, std::size_t particles);
+
+private:
+    void carry_history(const Particles& p, const DemSolver& dem);
+    void keep_list(const DemSolver& dem);
+
+    ContactHeatSettings s_;
+    int threads_;
+    std::int64_t seen_rebuilds_ = -1;
+    std::vector<double> pair_age_, pair_q_, pair_h_;  // per pair: time in touch, s; heat flow into row i, W; H
+    std::vector<double> wall_age_;                    // per particle x kHeatWalls, s
+    std::vector<double> heat_flow_;                   // per particle, W
+    std::vector<std::int32_t> old_row_, old_partner_;  // the list when it was last built (history carry)
+    std::vector<double> scratch_;
+    std::vector<double> partials_;  // per chunk of particles x (heat out, sum H, sum H T) per wall
+    std::array<double, kHeatWalls> wall_rate_{}, surface_t_{}, particle_h_{}, particle_ht_{}, gas_ha_{}, gas_hat_{};
+};
+
+// The case's heat part (throws hotbed::Error naming a key for inconsistent input); inlet_temperature is the
+// default of the wall and coolant temperatures.
+struct Case;
+ContactHeatSettings contact_heat_for(const Case& c, const ContactModel& model);
+// Whether the case asks for any heat through contacts or walls (otherwise nothing is built).
+bool case_has_contact_heat(const Case& c);
+
+}  // namespace hotbed

@@ -1,0 +1,326 @@
+// Verification of the heat part of the contact model (dem/contact_heat.hpp, issue 14) against closed forms:
+// two spheres at a fixed contact radius, the conductance's independence of the simulated spring (static and
+// impact), a chain between walls, a simple-cubic block, the gas lens's integral, and the energy bookkeeping
+// (conduction between particles sums to zero; a hotter wall's heat is what the bed stores).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "hotbed/core/derived.hpp"
+#include "hotbed/dem/contact_heat.hpp"
+#include "hotbed/simulation.hpp"
+#include "support/dem_fixtures.hpp"
+
+namespace hotbed::test {
+namespace {
+
+ContactModel linear_model(double stiffness, double restitution = 0.9) {
+    ContactModel m;
+    m.normal = NormalModel::linear;
+    m.pair.stiffness = m.pair.tangential_stiffness = stiffness;
+    m.pair.damping = damping_eta(restitution);
+    m.pair.friction = 0.3;
+    m.wall = m.pair;
+    m.front_back = m.pair;
+    return m;
+}
+
+// The settings of a conduction run: particles of conductivity k_p, the paper's soft spring (or another)
+// corrected to a real modulus (PP, 1.5 GPa, nu 0.4; steel walls).
+ContactHeatSettings conduction_settings(const ContactModel& model, double kp, double cp) {
+    ContactHeatSettings s;
+    s.conduction = true;
+    s.particle_conductivity = kp;
+    s.wall_conductivity = 16.0;
+    s.specific_heat = cp;
+    s.pair = {model.normal, model.pair.stiffness, effective_modulus(1.5e9, 0.4, 1.5e9, 0.4)};
+    s.wall = {model.normal, model.wall.stiffness, effective_modulus(1.5e9, 0.4, 2.0e11, 0.3)};
+    return s;
+}
+
+double total_heat(const Particles& p, double cp) {
+    double e = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) e += p.mass[i] * cp * p.temperature[i];
+    return e;
+}
+
+TEST(ContactHeat, TwoSpheresAtAFixedRadiusRelaxWithTheClosedFormTime) {
+    // R = 1 mm, k = 0.4 W/m/K, rho = 950 kg/m^3, c = 2000 J/kg/K, a = 50 um: H = 2 a k = 4.0e-5 W/K and
+    // the difference decays as exp(-t/tau), tau = m c / (2 H) = 99.5 s (issue 14).
+    const double r = 1e-3, kp = 0.4, cp = 2000.0, a = 50e-6;
+    EXPECT_NEAR(contact_conductance(a, kp, kp), 4.0e-5, 1e-15);
+    Particles p;
+    p.resize(2);
+    p.set_spheres(r, 950.0);
+    p.x = {0.05 - r + 1e-9, 0.05 + r - 1e-9};
+    p.y = {0.05, 0.05};
+    p.temperature = {350.0, 340.0};
+    DemSolver dem(linear_model(800.0), Box{0.1, 0.1}, 1e-5, 0.0, 0.2e-3, 1);
+    dem.initialise(p);
+    ContactHeatSettings s = conduction_settings(dem.model(), kp, cp);
+    s.contact_radius = a;
+    ContactHeat heat(s, 1);
+    const double tau = p.mass[0] * cp / (2.0 * 4.0e-5);
+    EXPECT_NEAR(tau, 99.5, 0.05);
+    const double before = total_heat(p, cp), dt = 0.01, t_end = 100.0;
+    for (int k = 0; k < int(t_end / dt); ++k) heat.step(p, dem, dt);  // the particles held in place
+    ASSERT_EQ(heat.pair_conductance().size(), 1u);
+    EXPECT_NEAR(heat.pair_conductance()[0], 4.0e-5, 1e-15);
+    const double ratio = (p.temperature[index_of(p, 0)] - p.temperature[index_of(p, 1)]) / 10.0;
+    const double tau_measured = -t_end / std::log(ratio);
+    std::printf("[ report ] two spheres: tau %.4f s (closed form %.4f s)\n", tau_measured, tau);
+    EXPECT_NEAR(tau_measured, tau, 0.01 * tau);
+    EXPECT_NEAR(total_heat(p, cp), before, 1e-13 * before);  // an exchange
+}
+
+// Two PP spheres stacked on the plate under gravity, settled: the conductance of their (enduring) contact.
+double static_pair_conductance(double stiffness) {
+    const double r = 0.5e-3;
+    Particles p;
+    p.resize(2);
+    p.set_spheres(r, 667.0);
+    p.x = {0.005, 0.005};
+    p.y = {r, 3.0 * r};
+    p.temperature = {343.0, 343.0};
+    const ContactModel model = linear_model(stiffness);
+    const double dt = 2e-6;
+    DemSolver dem(model, Box{0.01, 0.01}, dt, kGravity, 0.2e-3, 1);
+    dem.initialise(p);
+    ContactHeat heat(conduction_settings(model, 0.2, 1670.0), 1);
+    for (int k = 0; k < int(0.5 / dt); ++k) {
+        dem.step(p);
+        heat.step(p, dem, dt);
+    }
+    return heat.pair_conductance()[0];
+}
+
+TEST(ContactHeat, StaticConductanceDoesNotDependOnTheSpring) {
+    // The enduring contact carries the particle's weight with any spring: its radius is the real material's
+    // Hertz radius for that force.
+    const double stiff = static_pair_conductance(800.0), soft = static_pair_conductance(0.8);
+    const double m = 667.0 * kPi * 1e-9 / 6.0;
+    const double expected =
+        contact_conductance(hertz_radius_for_force(m * kGravity, 0.25e-3, effective_modulus(1.5e9, 0.4, 1.5e9, 0.4)),
+                            0.2, 0.2);
+    std::printf("[ report ] static contact: H %.5g W/K (800 N/m), %.5g W/K (0.8 N/m), Hertz %.5g W/K\n", stiff, soft,
+                expected);
+    EXPECT_NEAR(stiff, expected, 0.01 * expected);
+    EXPECT_NEAR(soft, stiff, 0.01 * stiff);
+}
+
+// Two PP spheres meeting head-on at 0.5 m/s relative speed, 10 K apart: the heat that passes in the impact.
+double impact_heat(double stiffness) {
+    const double r = 0.5e-3, v = 0.25;
+    Particles p;
+    p.resize(2);
+    p.set_spheres(r, 667.0);
+    p.x = {0.005 - r - 2e-6, 0.005 + r + 2e-6};
+    p.y = {0.005, 0.005};
+    p.vx = {v, -v};
+    p.temperature = {350.0, 340.0};
+    const ContactModel model = linear_model(stiffness);
+    const double t_c = contact_duration(0.9, 0.5 * p.mass[0], stiffness), dt = t_c / 200.0;
+    DemSolver dem(model, Box{0.01, 0.01}, dt, 0.0, 0.2e-3, 1);
+    dem.initialise(p);
+    ContactHeat heat(conduction_settings(model, 0.2, 1670.0), 1);
+    double passed = 0;
+    const int steps = int((2.0 * t_c + 1e-5 / v) / dt);
+    for (int k = 0; k < steps; ++k) {
+        dem.step(p);
+        heat.step(p, dem, dt);
+        passed -= heat.heat_flow()[index_of(p, 0)] * dt;
+    }
+    return passed;
+}
+
+TEST(ContactHeat, ImpactHeatDoesNotDependOnTheSpring) {
+    // A softer spring makes the contact wider and longer; the correction gives the real material's contact
+    // at the same phase over the real duration, so the heat passed stays that of the real impact.
+    const double stiff = impact_heat(800.0), soft = impact_heat(0.8);
+    // The real (Hertz) impact at 0.5 m/s: H(t) = 2 k_p sqrt(R* delta(t)) over t_r; with delta ~ delta_max sin,
+    // the mean of sqrt(sin) over a half period is 2.3963 / pi.
+    const double m_eff = 0.5 * 667.0 * kPi * 1e-9 / 6.0, r_eff = 0.25e-3, e_star = effective_modulus(1.5e9, 0.4, 1.5e9, 0.4);
+    const double d_max = hertz_max_overlap(m_eff, r_eff, e_star, 0.5), t_r = hertz_contact_duration(m_eff, r_eff, e_star, 0.5);
+    const double hertz = 2.0 * 0.2 * std::sqrt(r_eff * d_max) * t_r * (2.3963 / kPi) * 10.0;
+    std::printf("[ report ] impact at 0.5 m/s: heat %.4g J (800 N/m), %.4g J (0.8 N/m), sine-Hertz estimate %.4g J\n",
+                stiff, soft, hertz);
+    EXPECT_NEAR(soft, stiff, 0.05 * stiff);
+    EXPECT_NEAR(stiff, hertz, 0.10 * hertz);  // damping (e = 0.9) and the sine shape of the linear contact
+}
+
+TEST(ContactHeat, ChainBetweenWallsCarriesTheSeriesHeatFlow) {
+    // N spheres in a row between a wall at 350 K and one at 340 K, each contact at 50 um: the steady flow is
+    // Q = dT / ((N - 1)/H_pp + 2/H_pw), and the profile is linear with a jump at each contact.
+    const int n = 5;
+    const double r = 0.5e-3, eps = 1e-9, a = 50e-6, kp = 0.4, cp = 1.0;
+    Particles p;
+    p.resize(n);
+    p.set_spheres(r, 667.0);
+    for (int k = 0; k < n; ++k) p.x[std::size_t(k)] = r - eps + k * (2.0 * r - eps), p.y[std::size_t(k)] = 0.005;
+    const double width = p.x[std::size_t(n - 1)] + r - eps;
+    for (int k = 0; k < n; ++k) p.temperature[std::size_t(k)] = 345.0;
+    DemSolver dem(linear_model(800.0), Box{width, 0.01}, 1e-5, 0.0, 0.2e-3, 1);
+    dem.initialise(p);
+    ContactHeatSettings s = conduction_settings(dem.model(), kp, cp);
+    s.contact_radius = a;
+    s.walls[kWallLeft] = {WallHeatKind::fixed, 350.0, 0, 0};
+    s.walls[kWallRight] = {WallHeatKind::fixed, 340.0, 0, 0};
+    ContactHeat heat(s, 1);
+    for (int k = 0; k < 40000; ++k) heat.step(p, dem, 5e-4);
+    const double h_pp = contact_conductance(a, kp, kp), h_pw = contact_conductance(a, kp, 16.0);
+    const double q = 10.0 / ((n - 1) / h_pp + 2.0 / h_pw);
+    std::printf("[ report ] chain of %d: heat to the cold wall %.6g W, closed form %.6g W\n", n,
+                heat.wall_heat_rate()[kWallRight], q);
+    EXPECT_NEAR(heat.wall_heat_rate()[kWallRight], q, 1e-6 * q);
+    EXPECT_NEAR(heat.wall_heat_rate()[kWallLeft], -q, 1e-6 * q);
+    for (int k = 0; k < n; ++k) {
+        const double expected = 350.0 - q * (1.0 / h_pw + k / h_pp);
+        EXPECT_NEAR(p.temperature[index_of(p, k)], expected, 1e-5) << "sphere " << k;
+    }
+}
+
+TEST(ContactHeat, SimpleCubicBlockConductsWithHOverTwoR) {
+    // A simple-cubic (square, one layer deep) block of 6 x 3 spheres of pitch 2R between a hot and a cold
+    // wall, contact conduction only: the effective conductivity q'' / (dT/dx) is H / (2R).
+    const int nx = 6, ny = 3;
+    const double r = 0.5e-3, eps = 1e-9, a = 50e-6, kp = 0.4;
+    Particles p;
+    p.resize(nx * ny);
+    p.set_spheres(r, 667.0);
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const std::size_t k = std::size_t(j * nx + i);
+            p.x[k] = r - eps + i * (2.0 * r - eps);
+            p.y[k] = r + j * (2.0 * r - eps);
+            p.temperature[k] = 345.0;
+        }
+    const double width = p.x[std::size_t(nx - 1)] + r - eps;
+    DemSolver dem(linear_model(800.0), Box{width, 0.01}, 1e-5, 0.0, 0.2e-3, 1);
+    dem.initialise(p);
+    ContactHeatSettings s = conduction_settings(dem.model(), kp, 1.0);
+    s.contact_radius = a;
+    s.walls[kWallLeft] = {WallHeatKind::fixed, 350.0, 0, 0};
+    s.walls[kWallRight] = {WallHeatKind::fixed, 340.0, 0, 0};
+    ContactHeat heat(s, 1);
+    for (int k = 0; k < 60000; ++k) heat.step(p, dem, 5e-4);
+    double t_first = 0, t_last = 0;
+    for (int j = 0; j < ny; ++j) {
+        t_first += p.temperature[index_of(p, j * nx + 1)] / ny;
+        t_last += p.temperature[index_of(p, j * nx + nx - 2)] / ny;
+    }
+    const double pitch = 2.0 * r - eps;
+    const double flux = heat.wall_heat_rate()[kWallRight] / (ny * pitch * pitch);  // W/m^2 through a face
+    const double k_eff = flux / ((t_first - t_last) / ((nx - 3) * pitch));
+    const double expected = contact_conductance(a, kp, kp) / (2.0 * r);
+    std::printf("[ report ] simple cubic: k_eff %.6g W/m/K, H/(2R) %.6g W/m/K\n", k_eff, expected);
+    EXPECT_NEAR(k_eff, expected, 1e-5 * expected);
+}
+
+// The lens integral by the midpoint rule, for comparison with the closed forms.
+double lens_by_quadrature(bool wall, double r, double d, double kg, double f, double s) {
+    const double lens = (1.0 + f) * r;
+    const double along = wall ? d : 0.5 * d;
+    if (!(along < lens)) return 0.0;
+    const double r_out = std::sqrt(std::min(r * r, lens * lens - along * along));
+    const double r_in = along < r ? std::sqrt(r * r - along * along) : 0.0;
+    const int steps = 2000000;
+    double h = 0.0;
+    for (int k = 0; k < steps; ++k) {
+        const double x = r_in + (k + 0.5) * (r_out - r_in) / steps;
+        const double gap = wall ? d - std::sqrt(r * r - x * x) : d - 2.0 * std::sqrt(r * r - x * x);
+        h += 2.0 * kPi * x * kg / std::max(s, gap) * (r_out - r_in) / steps;
+    }
+    return h;
+}
+
+TEST(ContactHeat, GasLensMatchesItsIntegral) {
+    const double r = 0.5e-3, kg = 2.09e-2, f = 0.2, s = 1e-5;
+    for (const double gap : {-2e-6, 0.0, 5e-6, 2e-5, 1e-4, 1.9e-4}) {
+        const double pair = gas_lens_pair_conductance(r, 2.0 * r + gap, kg, f, s);
+        const double wall = gas_lens_wall_conductance(r, r + gap, kg, f, s);
+        EXPECT_NEAR(pair, lens_by_quadrature(false, r, 2.0 * r + gap, kg, f, s), 1e-5 * pair) << "gap " << gap;
+        EXPECT_NEAR(wall, lens_by_quadrature(true, r, r + gap, kg, f, s), 1e-5 * wall) << "gap " << gap;
+    }
+    EXPECT_EQ(gas_lens_pair_conductance(r, 2.0 * r + 2.01 * f * r, kg, f, s), 0.0);  // the lenses do not meet
+    std::printf("[ report ] gas lens of touching 1 mm spheres: %.4g W/K (PP gas, S = 10 um)\n",
+                gas_lens_pair_conductance(r, 2.0 * r, kg, f, s));
+}
+
+// A small bed at rest, gas off: the case's conduction through the Simulation.
+Case resting_bed() {
+    Case c;
+    c.particles.count = 300;
+    c.bed.width = 0.02;
+    c.bed.height = 0.04;
+    c.gas.enabled = false;
+    c.distributor.type = "none";
+    c.mixing.enabled = false;
+    c.initial.settle_time = 0.15;
+    c.time.step = 1.298e-5;
+    c.heat.contact_conduction = true;
+    return c;
+}
+
+TEST(ContactHeat, ConductionBetweenParticlesSumsToZero) {
+    Case c = resting_bed();
+    c.heat.gas_lens = true;
+    Simulation sim(c, 2);
+    Particles& p = sim.particles();
+    for (std::size_t k = 0; k < p.size(); ++k) p.temperature[k] = 330.0 + double((p.id[k] * 7919) % 41);
+    sim.run_until(0.01);
+    double sum = 0, size = 0;
+    for (const double q : sim.contact_heat()->heat_flow()) sum += q, size += std::fabs(q);
+    std::printf("[ report ] conduction in a resting bed: sum %.3g W of sum |q| %.3g W\n", sum, size);
+    ASSERT_GT(size, 0.0);
+    EXPECT_LT(std::fabs(sum), 1e-13 * size);
+}
+
+TEST(ContactHeat, HeatFromAHotterWallIsStoredToRoundOff) {
+    Case c = resting_bed();
+    c.heat.plate = "fixed";
+    c.heat.side_walls = "fixed";
+    c.heat.wall_temperature = 380.0;
+    c.heat.contact_radius = 50e-6;
+    Simulation sim(c, 2);
+    const double cp = c.particles.specific_heat;
+    const double before = total_heat(sim.particles(), cp);
+    sim.run_until(0.05);
+    const double stored = total_heat(sim.particles(), cp) - before;
+    const double entered = -sim.energy_totals().to_walls;
+    std::printf("[ report ] hotter walls: %.6g J entered, %.6g J stored (difference %.2g J)\n", entered, stored,
+                stored - entered);
+    ASSERT_GT(entered, 0.0);
+    EXPECT_NEAR(stored, entered, 1e-9 * entered);
+    EXPECT_NEAR(sim.energy_totals().particle_stored, stored, 1e-9 * entered);
+}
+
+TEST(ContactHeat, ReactingBedWithCooledWallsClosesItsEnergyBalance) {
+    Case c;
+    c.particles.count = 600;
+    c.bed.width = 0.03;
+    c.bed.height = 0.08;
+    c.grid.nx = 8;
+    c.grid.ny = 21;
+    c.reaction.enabled = true;
+    c.reaction.catalyst_mass = 7.0e-9;
+    c.initial.settle_time = 0.02;
+    c.time.step = 1.298e-5;
+    c.heat.contact_conduction = true;
+    c.heat.gas_lens = true;
+    c.heat.walls = "cooled";
+    c.heat.coolant_coefficient = 200.0;
+    c.heat.coolant_temperature = 320.0;
+    c.heat.gas_wall_coefficient = 100.0;
+    Simulation sim(c, 2);
+    sim.run_until(0.1);
+    const BedObservations o = sim.observe();
+    std::printf("[ report ] reacting bed, cooled walls: heat to walls %.4g W, %.4g J since t = 0, imbalance %.2e\n",
+                o.heat_to_walls, sim.energy_totals().to_walls, o.energy_imbalance);
+    EXPECT_GT(sim.energy_totals().to_walls, 0.0);
+    EXPECT_GT(o.heat_to_walls, 0.0);
+    EXPECT_LT(std::fabs(o.energy_imbalance), 1e-10);
+}
+
+}  // namespace
+}  // namespace hotbed::test
