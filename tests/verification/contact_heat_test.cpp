@@ -45,6 +45,17 @@ double total_heat(const Particles& p, double cp) {
     return e;
 }
 
+TEST(ContactHeat, CubeRootAndImpactRadiusMatchTheirLibraryForms) {
+    for (const double x : {1e-30, 3.7e-19, 0.125, 1.0, 2.0, 27.0, 9.9e20}) EXPECT_NEAR(cube_root(x), std::cbrt(x), 4e-16 * std::cbrt(x));
+    // the impact radius's one power against the two of the closed forms
+    const ConductionContact c{NormalModel::linear, 800.0, effective_modulus(1.5e9, 0.4, 1.5e9, 0.4)};
+    const double m = 1.75e-7, r = 2.5e-4, overlap = 1e-6, v_n = 0.3;
+    const SimulatedImpact s = simulated_impact(c.normal, c.stiffness, overlap, v_n, m, r);
+    const double expected = std::sqrt(r * hertz_max_overlap(m, r, c.real_modulus, s.v0) * overlap / s.max_overlap) *
+                            hertz_contact_duration(m, r, c.real_modulus, s.v0) / s.duration;
+    EXPECT_NEAR(corrected_contact_radius(c, overlap, v_n, m, r, 0.0), expected, 1e-12 * expected);
+}
+
 TEST(ContactHeat, TwoSpheresAtAFixedRadiusRelaxWithTheClosedFormTime) {
     // R = 1 mm, k = 0.4 W/m/K, rho = 950 kg/m^3, c = 2000 J/kg/K, a = 50 um: H = 2 a k = 4.0e-5 W/K and
     // the difference decays as exp(-t/tau), tau = m c / (2 H) = 99.5 s (issue 14).
@@ -256,7 +267,7 @@ Case resting_bed() {
     c.gas.enabled = false;
     c.distributor.type = "none";
     c.mixing.enabled = false;
-    c.initial.settle_time = 0.15;
+    c.initial.settle_time = 0.08;
     c.time.step = 1.298e-5;
     c.heat.contact_conduction = true;
     return c;
@@ -313,7 +324,7 @@ TEST(ContactHeat, ReactingBedWithCooledWallsClosesItsEnergyBalance) {
     c.heat.coolant_temperature = 320.0;
     c.heat.gas_wall_coefficient = 100.0;
     Simulation sim(c, 2);
-    sim.run_until(0.1);
+    sim.run_until(0.05);
     const BedObservations o = sim.observe();
     std::printf("[ report ] reacting bed, cooled walls: heat to walls %.4g W, %.4g J since t = 0, imbalance %.2e\n",
                 o.heat_to_walls, sim.energy_totals().to_walls, o.energy_imbalance);

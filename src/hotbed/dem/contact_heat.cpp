@@ -145,9 +145,28 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
     double* q = pair_q_.data();
     double* hp = pair_h_.data();
 
+    constexpr std::size_t chunk = 1024;
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    constexpr int kSums = 3;  // heat out, sum H, sum H T
+    partials_.resize(chunks * kHeatWalls * kSums);
+    const double width = dem.box().width, height = dem.box().height, depth = dem.box().depth;
+    std::array<bool, kHeatWalls> conducting{};
+    bool any_wall = false;
+    for (int w = 0; w < kHeatWalls; ++w) {
+        const bool on = s_.walls[std::size_t(w)].kind != WallHeatKind::adiabatic && w != kWallTop &&
+                        (slab || w < kWallFront);
+        conducting[std::size_t(w)] = on;
+        any_wall = any_wall || on;
+    }
+    if (wall_age_.size() != n * kHeatWalls) wall_age_.assign(n * kHeatWalls, 0.0);
+    double* wall_age = wall_age_.data();
+    const std::array<double, kHeatWalls> ts = surface_t_;
+    const double cp = s_.specific_heat;
+    // One parallel region, two passes (the barrier between them: pass 2 reads every pair's flow).
+#pragma omp parallel num_threads(threads_)
+    {
     // Pass 1: every pair of the half list once.
-    if (contacts) {
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i)
             for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
                 const std::size_t j = std::size_t(partner[m]);
@@ -173,37 +192,18 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
                 hp[m] = h;
                 q[m] = h * (temp[j] - temp[i]);
             }
-    }
 
     // Pass 2: each particle its pairs in a fixed order, its walls, then its temperature. Per-wall sums in
     // fixed chunks, added in chunk order.
-    constexpr std::size_t chunk = 1024;
-    const std::size_t chunks = (n + chunk - 1) / chunk;
-    constexpr int kSums = 3;  // heat out, sum H, sum H T
-    partials_.assign(chunks * kHeatWalls * kSums, 0.0);
-    const double width = dem.box().width, height = dem.box().height, depth = dem.box().depth;
-    std::array<bool, kHeatWalls> conducting{};
-    bool any_wall = false;
-    for (int w = 0; w < kHeatWalls; ++w) {
-        const bool on = contacts && s_.walls[std::size_t(w)].kind != WallHeatKind::adiabatic && w != kWallTop &&
-                        (slab || w < kWallFront);
-        conducting[std::size_t(w)] = on;
-        any_wall = any_wall || on;
-    }
-    if (wall_age_.size() != n * kHeatWalls) wall_age_.assign(n * kHeatWalls, 0.0);
-    double* wall_age = wall_age_.data();
-    const std::array<double, kHeatWalls> ts = surface_t_;
-    const double cp = s_.specific_heat;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp for schedule(static)
     for (std::size_t c = 0; c < chunks; ++c) {
         double* part = partials_.data() + c * kHeatWalls * kSums;
+        std::fill(part, part + kHeatWalls * kSums, 0.0);
         const std::size_t end = std::min(n, (c + 1) * chunk);
         for (std::size_t i = c * chunk; i < end; ++i) {
             double flow = 0.0;
-            if (contacts) {
-                for (std::int32_t m = row[i]; m < row[i + 1]; ++m) flow += q[m];
-                for (std::int32_t k = col[i]; k < col[i + 1]; ++k) flow -= q[col_pair[k]];
-            }
+            for (std::int32_t m = row[i]; m < row[i + 1]; ++m) flow += q[m];
+            for (std::int32_t k = col[i]; k < col[i + 1]; ++k) flow -= q[col_pair[k]];
             if (any_wall) {
                 const double ri = rad[i];
                 // the distance from the centre to each wall and the particle's speed towards it
@@ -237,6 +237,7 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
             temp[i] += flow * dt / (mass[i] * cp);
         }
     }
+    }  // omp parallel
     for (int w = 0; w < kHeatWalls; ++w) {
         double out = 0, sum_h = 0, sum_ht = 0;
         for (std::size_t c = 0; c < chunks; ++c) {

@@ -37,6 +37,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <span>
 #include <vector>
@@ -59,9 +60,24 @@ inline double effective_modulus(double e1, double nu1, double e2, double nu2) {
     return 1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2);
 }
 
+// The cube root of x > 0 to round-off (a few ulp), without libm's cbrt (which costs as much as the rest of
+// the pass): Kahan's exponent estimate (3 % off), then three Halley steps (cubic convergence).
+inline double cube_root(double x) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    bits = bits / 3 + 0x2A9F7893782DA1CEull;
+    double y;
+    std::memcpy(&y, &bits, sizeof y);
+    for (int k = 0; k < 3; ++k) {
+        const double y3 = y * y * y;
+        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    return y;
+}
+
 // Hertz contact radius under a normal force (Johnson 1985, Eq. 4.22): a = (3 F R* / (4 E*))^(1/3).
 inline double hertz_radius_for_force(double force, double r_eff, double e_star) {
-    return std::cbrt(0.75 * (force > 0.0 ? force : 0.0) * r_eff / e_star);
+    return force > 0.0 ? cube_root(0.75 * force * r_eff / e_star) : 0.0;
 }
 
 // Largest overlap of an undamped Hertz impact at normal speed v (Johnson 1985, Eq. 11.23):
@@ -110,10 +126,13 @@ inline double corrected_contact_radius(const ConductionContact& c, double overla
         return hertz_radius_for_force(force, r_eff, c.real_modulus);
     }
     if (!(s.v0 > 0.0)) return 0.0;
-    const double real_overlap = hertz_max_overlap(m_eff, r_eff, c.real_modulus, s.v0);
-    const double real_duration = hertz_contact_duration(m_eff, r_eff, c.real_modulus, s.v0);
+    // sqrt(R* delta_r phase) t_r / t_s with delta_r = X^(2/5) v0^(4/5) (hertz_max_overlap) and t_r =
+    // 2.868 Y^(1/5) v0^(-1/5) (hertz_contact_duration), X = 15 m* / (16 E* sqrt R*), Y = m*^2 / (R* E*^2):
+    // one power, 2.868 (X Y v0)^(1/5).
+    const double e = c.real_modulus;
+    const double xy = 15.0 * m_eff / (16.0 * e * std::sqrt(r_eff)) * (m_eff * m_eff / (r_eff * e * e));
     const double phase = std::min(1.0, overlap / s.max_overlap);
-    return std::sqrt(r_eff * real_overlap * phase) * (real_duration / s.duration);
+    return std::sqrt(r_eff * phase) * 2.868 * std::pow(xy * s.v0, 0.2) / s.duration;
 }
 
 // Gas lens between two equal spheres of radius R, centres `distance` apart (Rong & Horio 1999; MFiX's DES
