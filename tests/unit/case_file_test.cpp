@@ -325,12 +325,12 @@ TEST(CaseFile, ErrorsNameFileLineColumnKeyRangeAndUnit) {
 }
 
 TEST(CaseFile, HeatKeysRefuseBadInputNamingFileLineAndKey) {
-    EXPECT_EQ(parse_error("[heat]\nconductivity = 0\n"), "cases/test.toml:2:16: heat.conductivity must be > 0 (W/m/K), got 0");
+    EXPECT_EQ(parse_error("[heat]\nconductivity = 0\n"), "cases/test.toml:2:16: heat.conductivity must be > 0 (W/m/K), got 0.0");
     EXPECT_EQ(parse_error("[heat]\nwall_conductivity = -1\n"),
-              "cases/test.toml:2:21: heat.wall_conductivity must be > 0 (W/m/K), got -1");
-    EXPECT_EQ(parse_error("[heat]\nyoungs_modulus = 0\n"), "cases/test.toml:2:18: heat.youngs_modulus must be > 0 (Pa), got 0");
+              "cases/test.toml:2:21: heat.wall_conductivity must be > 0 (W/m/K), got -1.0");
+    EXPECT_EQ(parse_error("[heat]\nyoungs_modulus = 0\n"), "cases/test.toml:2:18: heat.youngs_modulus must be > 0 (Pa), got 0.0");
     EXPECT_EQ(parse_error("[heat]\nwall_temperature = -5\n"),
-              "cases/test.toml:2:20: heat.wall_temperature must be > 0 (K), got -5");
+              "cases/test.toml:2:20: heat.wall_temperature must be > 0 (K), got -5.0");
     EXPECT_NE(parse_error("[heat]\nwalls = \"cold\"\n").find("heat.walls"), std::string::npos);
     // a coolant without its heat transfer coefficient: refused by the physics checks, naming where the wall was set
     const Case c = parse("[heat]\nplate = \"cooled\"\n");
