@@ -62,6 +62,7 @@ void DemSolver::initialise(Particles& p) {
     // Room for ~8 half-list partners per particle before the first rebuild grows it.
     partner_.reserve(8 * n);
     pair_row_.reserve(8 * n);
+    pair_origin_.reserve(8 * n);
     spring_.reserve(8 * n);
     near_wall_.assign(n, 0);
     old_row_start_.assign(n + 1, 0);
@@ -231,6 +232,7 @@ void DemSolver::rebuild(Particles& p) {
     const double* __restrict old_spring = old_spring_.data();
     double* __restrict spring = spring_.data();
     std::int32_t* __restrict pair_row = pair_row_.data();
+    std::int32_t* __restrict pair_origin = pair_origin_.data();
     double* __restrict x0 = x_built_.data();
     double* __restrict y0 = y_built_.data();
     std::uint8_t* __restrict near_wall = near_wall_.data();
@@ -274,6 +276,7 @@ void DemSolver::rebuild(Particles& p) {
                 }
                 for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
                     double xi = 0.0, xi_y = 0.0, xi_z = 0.0;
+                    std::int32_t origin = -1;
                     if (carry) {
                         std::int32_t a = order[i], b = order[partner[m]];
                         if (a > b) std::swap(a, b);
@@ -281,9 +284,11 @@ void DemSolver::rebuild(Particles& p) {
                             if (old_partner[q] == b) {
                                 xi = old_spring[q];
                                 if (slab) xi_y = old_spring_y[q], xi_z = old_spring_z[q];
+                                origin = q;
                                 break;
                             }
                     }
+                    pair_origin[m] = origin;
                     spring[m] = xi;
                     if (slab) spring_y[m] = xi_y, spring_z[m] = xi_z;
                     pair_row[m] = i;
@@ -323,6 +328,7 @@ void DemSolver::resize_pair_arrays() {
         if (model_.rolling) pair_roll_x_.resize(pairs), pair_roll_y_.resize(pairs);
     }
     pair_row_.resize(pairs);
+    pair_origin_.resize(pairs);
     col_pair_.resize(pairs);
 }
 
@@ -474,6 +480,7 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     stats_.max_overlap_ratio = r.f64();
     stats_.rebuilds = r.i32();
     build_transpose();
+    std::fill(pair_origin_.begin(), pair_origin_.end(), -1);  // the list before this one is not known
     mark_wall_candidates(p);
 }
 

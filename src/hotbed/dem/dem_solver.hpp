@@ -96,6 +96,13 @@ public:
     std::span<const std::int32_t> partner_pair_starts() const { return col_start_; }
     std::span<const std::int32_t> partner_pairs() const { return col_pair_; }
     std::span<const std::int32_t> last_order() const { return order_; }
+    // pair_rows()[m]: the row particle i of pair m; pair_origins()[m]: the index pair m had in the list
+    // before the last rebuild, or -1 (new pair, or a list restored from a checkpoint): per-pair histories
+    // outside the DEM follow their pairs with it, as the spring history does. near_walls()[i]: bit w set if
+    // particle i may touch wall w (Wall, SlabWall) before the next rebuild.
+    std::span<const std::int32_t> pair_rows() const { return pair_row_; }
+    std::span<const std::int32_t> pair_origins() const { return pair_origin_; }
+    std::span<const std::uint8_t> near_walls() const { return near_wall_; }
 
     // Checkpoints: the pair list exactly as it is (rows, partners, spring history, the positions it was
     // built at), so that the next rebuild comes at the same step and the forces sum in the same order.
@@ -142,6 +149,7 @@ private:
     std::vector<std::int32_t> cell_start_, cell_cursor_, cell_of_, order_;
     // half list, CSR by particle; spring_ is the tangential history of each pair
     std::vector<std::int32_t> row_start_, partner_, pair_row_;  // pair_row_[m]: the row particle i of pair m
+    std::vector<std::int32_t> pair_origin_;  // pair_origins()
     std::vector<double> spring_;               // 2-D: along t; 3-D: the x component of the spring vector
     std::vector<double> spring_y_, spring_z_;  // 3-D: its y and z components
     std::vector<double> x_built_, y_built_, z_built_;
