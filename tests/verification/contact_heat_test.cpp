@@ -56,6 +56,14 @@ TEST(ContactHeat, CubeRootAndImpactRadiusMatchTheirLibraryForms) {
     EXPECT_NEAR(corrected_contact_radius(c, overlap, v_n, m, r, 0.0), expected, 1e-12 * expected);
 }
 
+TEST(ContactHeat, InverseRootsReachRoundOff) {
+    // the pair kernel's x^(-1/3) and x^(-1/20) (no division, no libm) over float's range
+    for (double x = 1.1e-30; x < 1e30; x *= 1.37) {
+        EXPECT_NEAR((inverse_root<3, 5>(x, 1e-30, 1e30)) * std::cbrt(x), 1.0, 4e-15) << x;
+        EXPECT_NEAR((inverse_root<20, 7>(x, 1e-30, 1e30)) * std::pow(x, 0.05), 1.0, 4e-15) << x;
+    }
+}
+
 TEST(ContactHeat, TwoSpheresAtAFixedRadiusRelaxWithTheClosedFormTime) {
     // R = 1 mm, k = 0.4 W/m/K, rho = 950 kg/m^3, c = 2000 J/kg/K, a = 50 um: H = 2 a k = 4.0e-5 W/K and
     // the difference decays as exp(-t/tau), tau = m c / (2 H) = 99.5 s (issue 14).

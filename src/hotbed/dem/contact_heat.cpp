@@ -2,11 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
+
 #include <algorithm>
+#include <bit>
 
 #include "hotbed/core/case.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/simd.hpp"
 #include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
@@ -65,48 +69,243 @@ void ContactHeat::set_gas_convection(int wall, double h_area, double h_area_t) {
     gas_hat_[std::size_t(wall)] = h_area_t;
 }
 
-void ContactHeat::keep_list(const DemSolver& dem) {
-    old_row_.assign(dem.pair_row_starts().begin(), dem.pair_row_starts().end());
-    old_partner_.assign(dem.pair_partners().begin(), dem.pair_partners().end());
+// After a rebuild: the time in touch of every pair follows it by the DEM's pair_origins() (the index it had
+// in the list before), and every wall contact its particle through the permutation, as the DEM carries its
+// spring history. More than one rebuild since the last call: the history starts afresh.
+void ContactHeat::carry_history(const Particles& p, const DemSolver& dem) {
+    const std::size_t n = p.size(), pairs = dem.pair_partners().size();
+    const bool carry = seen_rebuilds_ >= 0 && dem.rebuild_count() == seen_rebuilds_ + 1 &&
+                       wall_age_.size() == n * kHeatWalls;
+    pair_age_next_.resize(pairs);
+    if (carry) {
+        const std::int32_t* origin = dem.pair_origins().data();
+        const std::int32_t* order = dem.last_order().data();
+        const std::int64_t old_pairs = std::int64_t(pair_age_.size());
+        const double* old_age = pair_age_.data();
+        const double* old_wall = wall_age_.data();
+        wall_age_next_.resize(n * kHeatWalls);
+        double* age = pair_age_next_.data();
+        double* wall = wall_age_next_.data();
+#pragma omp parallel num_threads(threads_)
+        {
+#pragma omp for schedule(static) nowait
+            for (std::size_t m = 0; m < pairs; ++m) {
+                const std::int32_t q = origin[m];
+                age[m] = q >= 0 && q < old_pairs ? old_age[q] : 0.0;
+            }
+#pragma omp for schedule(static)
+            for (std::size_t i = 0; i < n; ++i)
+                for (int w = 0; w < kHeatWalls; ++w)
+                    wall[i * kHeatWalls + std::size_t(w)] = old_wall[std::size_t(order[i]) * kHeatWalls + std::size_t(w)];
+        }
+        wall_age_.swap(wall_age_next_);
+    } else {
+        std::fill(pair_age_next_.begin(), pair_age_next_.end(), 0.0);
+        wall_age_.assign(n * kHeatWalls, 0.0);
+    }
+    pair_age_.swap(pair_age_next_);
+    pair_q_.resize(pairs);
+    pair_h_.resize(pairs);
     seen_rebuilds_ = dem.rebuild_count();
 }
 
-// After a rebuild: the time in touch of every pair and wall contact follows its particles through the
-// permutation (pair (i, j) was pair (order[i], order[j]), in the row of the smaller old index), as the
-// DEM carries its spring history. More than one rebuild since the last call: the history starts afresh.
-void ContactHeat::carry_history(const Particles& p, const DemSolver& dem) {
-    const std::size_t n = p.size(), pairs = dem.pair_partners().size();
-    const bool carry = seen_rebuilds_ >= 0 && dem.rebuild_count() == seen_rebuilds_ + 1 && old_row_.size() == n + 1 &&
-                       wall_age_.size() == n * kHeatWalls;
-    scratch_.assign(pairs, 0.0);
-    if (carry) {
-        const auto order = dem.last_order();
-        const auto row = dem.pair_row_starts();
-        const auto partner = dem.pair_partners();
-#pragma omp parallel for schedule(static) num_threads(threads_)
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
-                std::int32_t a = order[i], b = order[std::size_t(partner[std::size_t(m)])];
-                if (a > b) std::swap(a, b);
-                for (std::int32_t q = old_row_[std::size_t(a)]; q < old_row_[std::size_t(a) + 1]; ++q)
-                    if (old_partner_[std::size_t(q)] == b) {
-                        scratch_[std::size_t(m)] = pair_age_[std::size_t(q)];
-                        break;
+namespace {
+
+// What the pair pass needs besides the arrays: the simulated contact and the real material, and the
+// particles' size and mass when they are all equal.
+struct PairHeatConstants {
+    ConductionContact contact;
+    double h_factor;     // 4 k1 k2 / (k1 + k2): H = h_factor a
+    double endure;       // linear: 0.75 k / E*, the enduring radius a = (endure delta R*)^(1/3)
+    double dt;
+    bool fixed_radius, lens;
+    double radius_fixed, k_gas, lens_thickness, min_gap;
+    double radius, mass;  // uniform sizes: every particle's
+    // uniform sizes and linear: m*, R*, the simulated impact's duration t_s = pi sqrt(m*/k) and
+    // X Y = 15 m* / (16 E* sqrt R*) m*^2 / (R* E*^2) (corrected_contact_radius)
+    double m_eff, r_eff, duration, xy;
+    double impact;  // uniform: 2.868 sqrt(R* omega) (X Y)^(1/5) / t_s, a = impact sqrt(delta) (v0^2)^(-3/20)
+    // the linear kernel's roots in float range (root3 and root5): their arguments times a power of two
+    // the roots' arguments times powers of two (exact) that bring them near 1, and the results' inverse
+    // factors: (s3 x)^(1/3) u3, (s5 x)^(1/5) u5, (s20 v0^2)^(-3/20) u20
+    double scale3, unscale3, scale5, unscale5, scale20, unscale20;
+    double root_lo = 1e-30, root_hi = 1e30;
+    // 1 and 0 as run-time values: selects between constants let the compiler split the loop into branches
+    // (jump threading), which keeps it from vectorizing
+    double one = 1.0, zero = 0.0;
+};
+
+// The conductance and heat flow of the pairs [begin, end) of the half list (the rationale at the top of
+// contact_heat.hpp; corrected_contact_radius written out for the linear spring, the constants of equal
+// particles hoisted): pairs apart get H = 0 (and the gas lens, if on) and lose their time in touch. The
+// arrays come as restrict parameters: the stores do not alias the loads.
+template <bool kLinear, bool kUniform, bool kSlab>
+void pair_heat(std::size_t begin, std::size_t end, const PairHeatConstants& c, const std::int32_t* __restrict row_of,
+               const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
+               const double* __restrict z, const double* __restrict vx, const double* __restrict vy,
+               const double* __restrict vz, const double* __restrict radius, const double* __restrict mass,
+               const double* __restrict temp, double* __restrict age, double* __restrict q, double* __restrict hp) {
+    const double k = c.contact.stiffness, e = c.contact.real_modulus;
+    for (std::size_t m = begin; m < end; ++m) {
+        const std::size_t i = std::size_t(row_of[m]), j = std::size_t(partner[m]);
+        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = kSlab ? z[j] - z[i] : 0.0;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const double ri = kUniform ? c.radius : radius[i], rj = kUniform ? c.radius : radius[j];
+        const double contact = ri + rj;
+        double h = 0.0;
+        if (d2 < contact * contact) {
+            const double d = std::sqrt(d2), overlap = contact - d;
+            double a = c.radius_fixed;
+            if (!c.fixed_radius) {
+                const double mi = kUniform ? c.mass : mass[i], mj = kUniform ? c.mass : mass[j];
+                const double m_eff = kUniform ? c.m_eff : effective(mi, mj);
+                const double r_eff = kUniform ? c.r_eff : effective(ri, rj);
+                if constexpr (kLinear) {
+                    const double duration = kUniform ? c.duration : kPi * std::sqrt(m_eff / k);
+                    if (age[m] > 1.5 * duration) {  // enduring: the real Hertz radius of the force k delta
+                        a = cube_root(c.endure * overlap * r_eff);
+                    } else {  // an impact: v0 from (delta, v_n), the real radius at its phase, t_r / t_s
+                        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = kSlab ? vz[i] - vz[j] : 0.0;
+                        const double v_n = (dvx * dx + dvy * dy + dvz * dz) / d;
+                        const double s = kPi / duration * overlap;  // omega delta
+                        const double v0 = std::sqrt(v_n * v_n + s * s);
+                        const double xy = kUniform ? c.xy
+                                                   : 15.0 * m_eff / (16.0 * e * std::sqrt(r_eff)) *
+                                                         (m_eff * m_eff / (r_eff * e * e));
+                        a = std::sqrt(r_eff * std::min(1.0, s / v0)) * 2.868 * std::pow(xy * v0, 0.2) / duration;
                     }
+                } else {
+                    const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = kSlab ? vz[i] - vz[j] : 0.0;
+                    const double v_n = (dvx * dx + dvy * dy + dvz * dz) / d;
+                    a = corrected_contact_radius(c.contact, overlap, v_n, m_eff, r_eff, age[m]);
+                }
             }
-        std::vector<double> walls(n * kHeatWalls);
-        for (std::size_t i = 0; i < n; ++i)
-            for (int w = 0; w < kHeatWalls; ++w)
-                walls[i * kHeatWalls + std::size_t(w)] = wall_age_[std::size_t(order[i]) * kHeatWalls + std::size_t(w)];
-        wall_age_.swap(walls);
-    } else {
-        wall_age_.assign(n * kHeatWalls, 0.0);
+            h = c.h_factor * a;
+            age[m] += c.dt;
+        } else {
+            age[m] = 0.0;
+        }
+        if (c.lens)
+            h += gas_lens_pair_conductance(2.0 * effective(ri, rj), std::sqrt(d2), c.k_gas, c.lens_thickness, c.min_gap);
+        hp[m] = h;
+        q[m] = h * (temp[j] - temp[i]);
     }
-    pair_age_.swap(scratch_);
-    pair_q_.assign(pairs, 0.0);
-    pair_h_.assign(pairs, 0.0);
-    keep_list(dem);
 }
+
+// The linear spring's pairs without a branch, so that the loop vectorizes (as the force kernel): both
+// regimes of corrected_contact_radius are computed for every pair and the right one kept, the roots by
+// inverse_root. Pairs apart are computed with a small positive overlap and then given H = 0. The gas lens is not
+// here (pair_heat_lens after it).
+template <bool kUniform, bool kSlab>
+[[gnu::always_inline]] inline void pair_heat_linear(
+    std::size_t begin, std::size_t end, const PairHeatConstants& c, const std::int32_t* __restrict row_of,
+    const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
+    const double* __restrict z, const double* __restrict vx, const double* __restrict vy,
+    const double* __restrict vz, const double* __restrict radius, const double* __restrict mass,
+    const double* __restrict temp, double* __restrict age, double* __restrict q, double* __restrict hp) {
+    const double k = c.contact.stiffness, e = c.contact.real_modulus, dt = c.dt, h_factor = c.h_factor;
+    const double s3 = c.scale3, u3 = c.unscale3, s5 = c.scale5, u5 = c.unscale5, one = c.one, zero = c.zero;
+    const double s20 = c.scale20, u20 = c.unscale20, lo = c.root_lo, hi = c.root_hi;
+#pragma omp simd
+    for (std::size_t m = begin; m < end; ++m) {
+        const std::int32_t i = row_of[m], j = partner[m];
+        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = kSlab ? z[j] - z[i] : 0.0;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const double ri = kUniform ? c.radius : radius[i], rj = kUniform ? c.radius : radius[j];
+        const double contact = ri + rj;
+        const bool touching = d2 < contact * contact;
+        const double d = std::sqrt(d2);
+        // (no operation under a condition, which could trap and keep the loop from vectorizing: pairs apart
+        // get a tiny overlap and a factor 0; an overlap below 1e-12 of the diameters counts as that)
+        const double overlap = std::max(contact - d, 1e-12 * contact);
+        const double in_contact = touching ? one : zero;
+        const double m_eff = kUniform ? c.m_eff : effective(mass[i], mass[j]);
+        const double r_eff = kUniform ? c.r_eff : effective(ri, rj);
+        const double duration = kUniform ? c.duration : kPi * std::sqrt(m_eff / k);  // the simulated impact's
+        // enduring: the real Hertz radius of the force k delta, x^(1/3) = x (x^(-1/3))^2, x = 3 F R* / (4 E*)
+        const double x3 = c.endure * overlap * r_eff * s3;
+        const double r3 = inverse_root<3, 5>(x3, lo, hi);
+        const double a_enduring = x3 * r3 * r3 * u3;
+        // an impact: sqrt(R* delta / delta_max) 2.868 (X Y v0)^(1/5) / t_s (corrected_contact_radius) with
+        // delta_max = v0 / omega, written as sqrt(R* omega delta) 2.868 (X Y)^(1/5) (v0^2)^(-3/20) / t_s
+        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = kSlab ? vz[i] - vz[j] : 0.0;
+        const double dv_d = dvx * dx + dvy * dy + dvz * dz;
+        const double omega_delta = kPi / duration * overlap;
+        const double v0_2 = dv_d * dv_d / std::max(d2, lo) + omega_delta * omega_delta;  // v_n^2 + (omega delta)^2
+        const double r20 = inverse_root<20, 7>(v0_2 * s20, lo, hi);
+        const double v0_factor = r20 * r20 * r20 * u20;  // (v0^2)^(-3/20)
+        double impact;
+        if constexpr (kUniform) {
+            impact = c.impact * std::sqrt(overlap);
+        } else {
+            const double xy = 15.0 * m_eff / (16.0 * e * std::sqrt(r_eff)) * (m_eff * m_eff / (r_eff * e * e));
+            const double x5 = xy * s5;
+            const double r5 = inverse_root<20, 7>(x5 * x5 * x5 * x5, lo, hi);  // (xy s5)^(-1/5)
+            impact = std::sqrt(r_eff * omega_delta) * 2.868 * (x5 * (r5 * r5) * (r5 * r5) * u5) / duration;
+        }
+        const double a_impact = impact * v0_factor;
+        const double in_touch = age[m];
+        const bool enduring = in_touch > 1.5 * duration;  // both finite: the sum is exact
+        const double a = (enduring ? one : zero) * a_enduring + (enduring ? zero : one) * a_impact;
+        const double h = in_contact * (h_factor * a);
+        age[m] = in_contact * (in_touch + dt);
+        hp[m] = h;
+        q[m] = h * (temp[j] - temp[i]);
+    }
+}
+
+// Tests' fixed contact radius (heat.contact_radius): the pairs in touch [begin, end) after pair_heat_linear.
+void pair_heat_fixed(std::size_t begin, std::size_t end, const PairHeatConstants& c, const std::int32_t* row_of,
+                     const std::int32_t* partner, const double* temp, double* q, double* hp) {
+    for (std::size_t m = begin; m < end; ++m) {
+        if (hp[m] == 0.0) continue;
+        hp[m] = c.h_factor * c.radius_fixed;
+        q[m] = hp[m] * (temp[partner[m]] - temp[row_of[m]]);
+    }
+}
+
+// The gas lens of the pairs [begin, end), added to what pair_heat_linear gave them.
+void pair_heat_lens(std::size_t begin, std::size_t end, const PairHeatConstants& c, const std::int32_t* row_of,
+                    const std::int32_t* partner, const double* x, const double* y, const double* z,
+                    const double* radius, const double* temp, double* q, double* hp) {
+    for (std::size_t m = begin; m < end; ++m) {
+        const std::size_t i = std::size_t(row_of[m]), j = std::size_t(partner[m]);
+        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z ? z[j] - z[i] : 0.0;
+        const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double r = 2.0 * effective(radius[i], radius[j]);
+        if (!(d < 2.0 * (1.0 + c.lens_thickness) * r)) continue;
+        hp[m] += gas_lens_pair_conductance(r, d, c.k_gas, c.lens_thickness, c.min_gap);
+        q[m] = hp[m] * (temp[j] - temp[i]);
+    }
+}
+
+using PairHeatKernel = decltype(&pair_heat<false, true, false>);
+
+// One SIMD-cloned function per linear composition (target_clones does not apply to templates).
+#define HOTBED_HEAT_KERNEL(name, uniform, slab)                                                                   \
+    HOTBED_SIMD_CLONES void name(std::size_t begin, std::size_t end, const PairHeatConstants& c,                 \
+                                 const std::int32_t* row_of, const std::int32_t* partner, const double* x,       \
+                                 const double* y, const double* z, const double* vx, const double* vy,           \
+                                 const double* vz, const double* radius, const double* mass, const double* temp, \
+                                 double* age, double* q, double* hp) {                                           \
+        pair_heat_linear<uniform, slab>(begin, end, c, row_of, partner, x, y, z, vx, vy, vz, radius, mass, temp,  \
+                                        age, q, hp);                                                             \
+    }
+HOTBED_HEAT_KERNEL(heat_linear_sized_2d, false, false)
+HOTBED_HEAT_KERNEL(heat_linear_sized_3d, false, true)
+HOTBED_HEAT_KERNEL(heat_linear_uniform_2d, true, false)
+HOTBED_HEAT_KERNEL(heat_linear_uniform_3d, true, true)
+#undef HOTBED_HEAT_KERNEL
+
+PairHeatKernel pair_heat_kernel(bool linear, bool uniform, bool slab) {
+    static constexpr PairHeatKernel kernels[8] = {
+        pair_heat<false, false, false>, pair_heat<false, false, true>, pair_heat<false, true, false>,
+        pair_heat<false, true, true>,   heat_linear_sized_2d,          heat_linear_sized_3d,
+        heat_linear_uniform_2d,         heat_linear_uniform_3d};
+    return kernels[(linear ? 4 : 0) + (uniform ? 2 : 0) + (slab ? 1 : 0)];
+}
+
+}  // namespace
 
 void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
     const std::size_t n = p.size();
@@ -120,7 +319,8 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
         }
         return;
     }
-    if (dem.rebuild_count() != seen_rebuilds_ || pair_age_.size() != dem.pair_partners().size()) carry_history(p, dem);
+    const std::size_t pairs = dem.pair_partners().size();
+    if (dem.rebuild_count() != seen_rebuilds_ || pair_age_.size() != pairs) carry_history(p, dem);
     heat_flow_.resize(n);
     const bool slab = p.dimension == 3;
     const double* x = p.x.data();
@@ -133,14 +333,59 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
     const double* mass = p.mass.data();
     double* temp = p.temperature.data();
     const std::int32_t* row = dem.pair_row_starts().data();
+    const std::int32_t* row_of = dem.pair_rows().data();
     const std::int32_t* partner = dem.pair_partners().data();
     const std::int32_t* col = dem.partner_pair_starts().data();
     const std::int32_t* col_pair = dem.partner_pairs().data();
+    const std::uint8_t* near_wall = dem.near_walls().data();
     const double kp = s_.particle_conductivity, kw = s_.wall_conductivity, kg = s_.gas_conductivity;
-    const double h_pp_factor = contact_conductance(1.0, kp, kp), h_pw_factor = contact_conductance(1.0, kp, kw);
+    const double h_pw_factor = contact_conductance(1.0, kp, kw);
     const bool fixed_radius = s_.contact_radius.has_value();
     const double radius_fixed = fixed_radius ? *s_.contact_radius : 0.0;
     const bool conduction = s_.conduction, lens = s_.gas_lens;
+
+    // the pair pass's constants; conduction off (the lens only): every pair as if apart, H from the lens
+    PairHeatConstants pc{};
+    pc.contact = s_.pair;
+    pc.h_factor = contact_conductance(1.0, kp, kp);
+    pc.endure = 0.75 * s_.pair.stiffness / s_.pair.real_modulus;
+    pc.dt = dt;
+    pc.fixed_radius = fixed_radius;
+    pc.lens = lens;
+    pc.radius_fixed = radius_fixed;
+    pc.k_gas = kg;
+    pc.lens_thickness = s_.lens_thickness;
+    pc.min_gap = s_.min_gap;
+    const bool uniform = dem.uniform_sizes() && n > 0;
+    if (uniform) {
+        pc.radius = rad[0];
+        pc.mass = mass[0];
+        pc.m_eff = effective(pc.mass, pc.mass);
+        pc.r_eff = effective(pc.radius, pc.radius);
+        pc.duration = kPi * std::sqrt(pc.m_eff / s_.pair.stiffness);
+        const double e = s_.pair.real_modulus;
+        pc.xy = 15.0 * pc.m_eff / (16.0 * e * std::sqrt(pc.r_eff)) * (pc.m_eff * pc.m_eff / (pc.r_eff * e * e));
+        pc.impact = 2.868 * std::sqrt(pc.r_eff * kPi / pc.duration) * std::pow(pc.xy, 0.2) / pc.duration;
+    }
+    // the roots' arguments brought near 1 by powers of two (exact), from the first particle's sizes
+    if (n > 0) {
+        const double r = effective(rad[0], rad[0]), me = effective(mass[0], mass[0]), e = s_.pair.real_modulus;
+        const double x3 = pc.endure * 1e-3 * r * r;
+        const double x5 = 15.0 * me / (16.0 * e * std::sqrt(r)) * (me * me / (r * e * e)) * 0.1;
+        const int k3 = x3 > 0 ? int(std::lround(-std::log2(x3) / 3.0)) : 0;
+        const int k5 = x5 > 0 ? int(std::lround(-std::log2(x5) / 5.0)) : 0;
+        pc.scale3 = std::ldexp(1.0, 3 * k3), pc.unscale3 = std::ldexp(1.0, -k3);
+        pc.scale5 = std::ldexp(1.0, 5 * k5), pc.unscale5 = std::ldexp(1.0, -k5);
+        pc.scale20 = 1.0, pc.unscale20 = 1.0;  // v0^2 in m^2/s^2 is well inside float's range
+    }
+    // without conduction the lens still needs every pair: a contact radius of 0 (h_factor 0) does that
+    if (!conduction) {
+        pc.fixed_radius = true;
+        pc.radius_fixed = 0.0;
+        pc.h_factor = 0.0;
+    }
+    const bool linear = s_.pair.normal == NormalModel::linear;
+    const PairHeatKernel kernel = pair_heat_kernel(linear, uniform, slab);
     double* age = pair_age_.data();
     double* q = pair_q_.data();
     double* hp = pair_h_.data();
@@ -151,13 +396,15 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
     partials_.resize(chunks * kHeatWalls * kSums);
     const double width = dem.box().width, height = dem.box().height, depth = dem.box().depth;
     std::array<bool, kHeatWalls> conducting{};
-    bool any_wall = false;
+    int wall_bits = 0;  // the walls that exchange heat
     for (int w = 0; w < kHeatWalls; ++w) {
         const bool on = s_.walls[std::size_t(w)].kind != WallHeatKind::adiabatic && w != kWallTop &&
                         (slab || w < kWallFront);
         conducting[std::size_t(w)] = on;
-        any_wall = any_wall || on;
+        wall_bits |= on ? 1 << w : 0;
     }
+    // the DEM's near-wall marks reach r + skin: enough for contacts; the gas lens may reach farther
+    const bool all_near = lens;
     if (wall_age_.size() != n * kHeatWalls) wall_age_.assign(n * kHeatWalls, 0.0);
     double* wall_age = wall_age_.data();
     const std::array<double, kHeatWalls> ts = surface_t_;
@@ -165,78 +412,59 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
     // One parallel region, two passes (the barrier between them: pass 2 reads every pair's flow).
 #pragma omp parallel num_threads(threads_)
     {
-    // Pass 1: every pair of the half list once.
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
-                const std::size_t j = std::size_t(partner[m]);
-                const double dx = x[j] - x[i], dy = y[j] - y[i], dz = slab ? z[j] - z[i] : 0.0;
-                const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-                const double overlap = rad[i] + rad[j] - d;
-                double h = 0.0;
-                if (conduction && overlap > 0.0) {
-                    double a = radius_fixed;
-                    if (!fixed_radius) {
-                        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = slab ? vz[i] - vz[j] : 0.0;
-                        const double v_n = (dvx * dx + dvy * dy + dvz * dz) / d;
-                        a = corrected_contact_radius(s_.pair, overlap, v_n, effective(mass[i], mass[j]),
-                                                     effective(rad[i], rad[j]), age[m]);
-                    }
-                    h += h_pp_factor * a;
-                    age[m] += dt;
-                } else {
-                    age[m] = 0.0;
-                }
-                if (lens)
-                    h += gas_lens_pair_conductance(2.0 * effective(rad[i], rad[j]), d, kg, s_.lens_thickness, s_.min_gap);
-                hp[m] = h;
-                q[m] = h * (temp[j] - temp[i]);
-            }
-
-    // Pass 2: each particle its pairs in a fixed order, its walls, then its temperature. Per-wall sums in
-    // fixed chunks, added in chunk order.
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < chunks; ++c) {
-        double* part = partials_.data() + c * kHeatWalls * kSums;
-        std::fill(part, part + kHeatWalls * kSums, 0.0);
-        const std::size_t end = std::min(n, (c + 1) * chunk);
-        for (std::size_t i = c * chunk; i < end; ++i) {
-            double flow = 0.0;
-            for (std::int32_t m = row[i]; m < row[i + 1]; ++m) flow += q[m];
-            for (std::int32_t k = col[i]; k < col[i + 1]; ++k) flow -= q[col_pair[k]];
-            if (any_wall) {
-                const double ri = rad[i];
-                // the distance from the centre to each wall and the particle's speed towards it
-                const double gap[kHeatWalls] = {x[i], width - x[i], y[i], height - y[i], slab ? z[i] : 0.0,
-                                                slab ? depth - z[i] : 0.0};
-                const double toward[kHeatWalls] = {-vx[i], vx[i], -vy[i], vy[i], slab ? -vz[i] : 0.0,
-                                                   slab ? vz[i] : 0.0};
-                for (int w = 0; w < kHeatWalls; ++w) {
-                    if (!conducting[std::size_t(w)]) continue;
-                    double& a_w = wall_age[i * kHeatWalls + std::size_t(w)];
-                    const double overlap = ri - gap[w];
-                    double h = 0.0;
-                    if (conduction && overlap > 0.0) {
-                        const double a = fixed_radius ? radius_fixed
-                                                      : corrected_contact_radius(s_.wall, overlap, toward[w], mass[i], ri, a_w);
-                        h += h_pw_factor * a;
-                        a_w += dt;
-                    } else {
-                        a_w = 0.0;
-                    }
-                    if (lens) h += gas_lens_wall_conductance(ri, gap[w], kg, s_.lens_thickness, s_.min_gap);
-                    if (h == 0.0) continue;
-                    const double into = h * (ts[std::size_t(w)] - temp[i]);
-                    flow += into;
-                    part[w * kSums] -= into;
-                    part[w * kSums + 1] += h;
-                    part[w * kSums + 2] += h * temp[i];
-                }
-            }
-            heat_flow_[i] = flow;
-            temp[i] += flow * dt / (mass[i] * cp);
+        // Pass 1: every pair of the half list once, in equal shares of the pairs.
+        {
+            const std::size_t team = std::size_t(omp_get_num_threads()), me = std::size_t(omp_get_thread_num());
+            const std::size_t begin = pairs * me / team, end = pairs * (me + 1) / team;
+            kernel(begin, end, pc, row_of, partner, x, y, z, vx, vy, vz, rad, mass, temp, age, q, hp);
+            if (linear && fixed_radius && conduction) pair_heat_fixed(begin, end, pc, row_of, partner, temp, q, hp);
+            if (linear && lens) pair_heat_lens(begin, end, pc, row_of, partner, x, y, z, rad, temp, q, hp);
         }
-    }
+#pragma omp barrier
+        // Pass 2: each particle its pairs in a fixed order, its walls, then its temperature. Per-wall sums in
+        // fixed chunks, added in chunk order.
+#pragma omp for schedule(static) nowait
+        for (std::size_t c = 0; c < chunks; ++c) {
+            double* part = partials_.data() + c * kHeatWalls * kSums;
+            std::fill(part, part + kHeatWalls * kSums, 0.0);
+            const std::size_t end = std::min(n, (c + 1) * chunk);
+            for (std::size_t i = c * chunk; i < end; ++i) {
+                double flow = 0.0;
+                for (std::int32_t m = row[i]; m < row[i + 1]; ++m) flow += q[m];
+                for (std::int32_t k = col[i]; k < col[i + 1]; ++k) flow -= q[col_pair[k]];
+                if (wall_bits & (all_near ? 0xff : near_wall[i])) {
+                    const double ri = rad[i];
+                    // the distance from the centre to each wall and the particle's speed towards it
+                    const double gap[kHeatWalls] = {x[i], width - x[i], y[i], height - y[i], slab ? z[i] : 0.0,
+                                                    slab ? depth - z[i] : 0.0};
+                    const double toward[kHeatWalls] = {-vx[i], vx[i], -vy[i], vy[i], slab ? -vz[i] : 0.0,
+                                                       slab ? vz[i] : 0.0};
+                    for (int w = 0; w < kHeatWalls; ++w) {
+                        if (!conducting[std::size_t(w)]) continue;
+                        double& a_w = wall_age[i * kHeatWalls + std::size_t(w)];
+                        const double overlap = ri - gap[w];
+                        double h = 0.0;
+                        if (conduction && overlap > 0.0) {
+                            const double a = fixed_radius ? radius_fixed
+                                                          : corrected_contact_radius(s_.wall, overlap, toward[w], mass[i], ri, a_w);
+                            h += h_pw_factor * a;
+                            a_w += dt;
+                        } else {
+                            a_w = 0.0;
+                        }
+                        if (lens) h += gas_lens_wall_conductance(ri, gap[w], kg, s_.lens_thickness, s_.min_gap);
+                        if (h == 0.0) continue;
+                        const double into = h * (ts[std::size_t(w)] - temp[i]);
+                        flow += into;
+                        part[w * kSums] -= into;
+                        part[w * kSums + 1] += h;
+                        part[w * kSums + 2] += h * temp[i];
+                    }
+                }
+                heat_flow_[i] = flow;
+                temp[i] += flow * dt / (mass[i] * cp);
+            }
+        }
     }  // omp parallel
     for (int w = 0; w < kHeatWalls; ++w) {
         double out = 0, sum_h = 0, sum_ht = 0;
@@ -275,7 +503,7 @@ void ContactHeat::load_state(StateReader& r, const DemSolver& dem, std::size_t p
         for (double& v : *a) v = r.f64();
     pair_q_.assign(pair_age_.size(), 0.0);
     pair_h_.assign(pair_age_.size(), 0.0);
-    keep_list(dem);  // the list was restored as it was built
+    seen_rebuilds_ = dem.rebuild_count();  // the list was restored as it was built
 }
 
 namespace {

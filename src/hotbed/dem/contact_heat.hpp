@@ -24,17 +24,22 @@
 // no thinner than a minimum gap S; the integral over the lens is in closed form (gas_lens_* below).
 //
 // The pass (ContactHeat::step, once per DEM step, after the forces): every pair of the DEM's half list gets
-// its conductance and the heat flow q = H (T_j - T_i), stored per pair; then each particle sums its pairs in
-// a fixed order (its own row, then the pairs where it is the partner, as the force gather does), adds its
-// walls, and its temperature advances by Q dt / (m c_p,p) (explicit: H dt / (m c) is ~1e-7). Each pair's
-// flow enters one particle and leaves the other: conduction between particles sums to zero to round-off.
-// Results do not depend on the number of threads (no shared sums; per-wall totals in fixed chunks).
+// its conductance and the heat flow q = H (T_j - T_i), stored per pair (one flat loop over the pairs, as the
+// force kernel; the radius maths only for pairs in touch, without a power for enduring contacts); then each
+// particle sums its pairs in a fixed order (its own row, then the pairs where it is the partner, as the force
+// gather does), adds its walls (only the particles the DEM marked near one), and its temperature advances by
+// Q dt / (m c_p,p) (explicit: H dt / (m c) is ~1e-7). Each pair's flow enters one particle and leaves the
+// other: conduction between particles sums to zero to round-off. Results do not depend on the number of
+// threads (no shared sums; per-wall totals in fixed chunks). The time in touch of each pair follows it
+// through a rebuild by the DEM's pair_origins(); nothing is allocated once the buffers have grown.
 //
 // Walls (left, right, plate, top, front, back; the top is the outlet and stays adiabatic): "fixed" holds the
 // wall's surface at its temperature; "cooled" lets the surface float: its temperature is the one at which
 // what the bed gives it (particle contacts, gas convection) equals what it gives the coolant, U A (T_s - T_c),
 // from the last step's sums (the surface holds no heat).
+#include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -71,6 +76,32 @@ inline double cube_root(double x) {
     for (int k = 0; k < 3; ++k) {
         const double y3 = y * y * y;
         y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    return y;
+}
+
+// x^(-1/n) for x > 0 in a vectorized loop, without a division, a libm call or a branch: the float exponent
+// estimate (under 9 % off for n = 3 to 20), then Newton steps y (n + 1 - x y^n) / n, each squaring the
+// error: kSteps = 5 (n = 3) and 7 (n = 20) reach round-off (2e-15 over 1e-30..1e30, checked in
+// contact_heat_test). The argument is clamped to [lo, hi] (1e-30, 1e30: float's range), passed in at run
+// time (as constants the compiler splits the loop into branches, which keeps it from vectorizing).
+template <int kN, int kSteps>
+[[gnu::always_inline]] inline double inverse_root(double x, double lo, double hi) {
+    constexpr float kMagic = float((1.0 + 1.0 / kN) * 127.0 * 8388608.0);  // (1 + 1/n) of the bias, in bits
+    const double xc = std::min(std::max(x, lo), hi);
+    const float guess_bits = kMagic - float(std::bit_cast<std::int32_t>(float(xc))) * float(1.0 / kN);
+    double y = double(std::bit_cast<float>(std::int32_t(guess_bits)));
+#pragma GCC unroll 8
+    for (int k = 0; k < kSteps; ++k) {
+        double yn;
+        if constexpr (kN == 3) {
+            yn = y * y * y;
+        } else {
+            static_assert(kN == 20);
+            const double y2 = y * y, y5 = y2 * y2 * y, y10 = y5 * y5;
+            yn = y10 * y10;
+        }
+        y = y * (double(kN + 1) - xc * yn) * (1.0 / kN);
     }
     return y;
 }
@@ -199,16 +230,14 @@ public:
 
 private:
     void carry_history(const Particles& p, const DemSolver& dem);
-    void keep_list(const DemSolver& dem);
 
     ContactHeatSettings s_;
     int threads_;
-    std::int64_t seen_rebuilds_ = -1;
+    std::int64_t seen_rebuilds_ = -1;  // the DEM's rebuild count that pair_age_ belongs to
     std::vector<double> pair_age_, pair_q_, pair_h_;  // per pair: time in touch, s; heat flow into row i, W; H
     std::vector<double> wall_age_;                    // per particle x kHeatWalls, s
     std::vector<double> heat_flow_;                   // per particle, W
-    std::vector<std::int32_t> old_row_, old_partner_;  // the list when it was last built (history carry)
-    std::vector<double> scratch_;
+    std::vector<double> pair_age_next_, wall_age_next_;  // the histories' carry after a rebuild (reused)
     std::vector<double> partials_;  // per chunk of particles x (heat out, sum H, sum H T) per wall
     std::array<double, kHeatWalls> wall_rate_{}, surface_t_{}, particle_h_{}, particle_ht_{}, gas_ha_{}, gas_hat_{};
 };
