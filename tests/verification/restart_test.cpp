@@ -123,6 +123,40 @@ TEST(Restart, PolydisperseSlabRestartsBitIdentically) {
     EXPECT_TRUE(a.outputs == b.outputs);
 }
 
+TEST(Restart, HeatThroughContactsAndWallsRestartsBitIdentically) {
+    // Contact conduction, the gas lens and cooled walls (issue 14): the time in touch of every pair and wall
+    // contact, the cooled walls' surfaces and their gas sums go through the checkpoint; 1 and 2 threads
+    // give the same run.
+    const std::string heat = kCase + " --set heat.contact_conduction=true --set heat.gas_lens=true"
+                                     " --set heat.walls=cooled --set heat.coolant_coefficient=200"
+                                     " --set heat.coolant_temperature=320 --set heat.gas_wall_coefficient=100";
+    std::string two = heat;
+    two.replace(two.find("--threads 1"), 11, "--threads 2");
+    const fs::path straight = fresh_dir("heat_straight"), split = fresh_dir("heat_split"),
+                   threads = fresh_dir("heat_threads");
+    CommandResult r = run_hotbed("run " + heat + " --set time.end=0.04 --out " + straight.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_hotbed("run " + heat + " --set time.end=0.02 --out " + split.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_hotbed("run " + heat + " --set time.end=0.04 --out " + split.string() + " --restart");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("restarting from"), std::string::npos) << r.output;
+    r = run_hotbed("run " + two + " --set time.end=0.04 --out " + threads.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string ts = read_file(straight / "timeseries.csv");
+    EXPECT_NE(ts.find("heat_to_walls"), std::string::npos);
+    EXPECT_EQ(ts, read_file(split / "timeseries.csv"));
+    EXPECT_EQ(ts, read_file(threads / "timeseries.csv")) << "1 vs 2 threads";
+    EXPECT_EQ(read_file(straight / "snapshots/particles_00002.vtp"), read_file(split / "snapshots/particles_00002.vtp"));
+    EXPECT_EQ(read_file(straight / "snapshots/particles_00002.vtp"), read_file(threads / "snapshots/particles_00002.vtp"));
+    const hotbed::Checkpoint a = hotbed::read_checkpoint(straight / "checkpoints" / checkpoint_name(4000));
+    const hotbed::Checkpoint b = hotbed::read_checkpoint(split / "checkpoints" / checkpoint_name(4000));
+    const hotbed::Checkpoint c = hotbed::read_checkpoint(threads / "checkpoints" / checkpoint_name(4000));
+    EXPECT_TRUE(a.simulation == b.simulation);
+    EXPECT_TRUE(a.outputs == b.outputs);
+    EXPECT_TRUE(a.simulation == c.simulation) << "1 vs 2 threads";
+}
+
 TEST(Restart, RefusesBadCheckpointsAndChangedPhysics) {
     const fs::path dir = fresh_dir("refusals");
     CommandResult r = run_hotbed("run " + kCase + " --set time.end=0.02 --out " + dir.string());
