@@ -73,6 +73,7 @@ void DemSolver::initialise(Particles& p) {
     // Room for ~8 half-list partners per particle before the first rebuild grows it.
     partner_.reserve(8 * n);
     pair_row_.reserve(8 * n);
+    pair_origin_.reserve(8 * n);
     spring_.reserve(8 * n);
     near_wall_.assign(n, 0);
     old_row_start_.assign(n + 1, 0);
@@ -270,6 +271,7 @@ void DemSolver::rebuild(Particles& p) {
     double* __restrict neck = neck_.data();
     double* __restrict touch = touch_time_.data();
     std::int32_t* __restrict pair_row = pair_row_.data();
+    std::int32_t* __restrict pair_origin = pair_origin_.data();
     double* __restrict x0 = x_built_.data();
     double* __restrict y0 = y_built_.data();
     std::uint8_t* __restrict near_wall = near_wall_.data();
@@ -313,6 +315,7 @@ void DemSolver::rebuild(Particles& p) {
                 }
                 for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
                     double xi = 0.0, xi_y = 0.0, xi_z = 0.0, s = 0.0, in_touch = 0.0;
+                    std::int32_t origin = -1;
                     if (carry) {
                         std::int32_t a = order[i], b = order[partner[m]];
                         if (a > b) std::swap(a, b);
@@ -321,9 +324,11 @@ void DemSolver::rebuild(Particles& p) {
                                 xi = old_spring[q];
                                 if (slab) xi_y = old_spring_y[q], xi_z = old_spring_z[q];
                                 if (sinter) s = old_neck[q], in_touch = old_touch[q];
+                                origin = q;
                                 break;
                             }
                     }
+                    pair_origin[m] = origin;
                     spring[m] = xi;
                     if (slab) spring_y[m] = xi_y, spring_z[m] = xi_z;
                     if (sinter) neck[m] = s, touch[m] = in_touch;
@@ -364,6 +369,7 @@ void DemSolver::resize_pair_arrays() {
         if (model_.rolling) pair_roll_x_.resize(pairs), pair_roll_y_.resize(pairs);
     }
     pair_row_.resize(pairs);
+    pair_origin_.resize(pairs);
     col_pair_.resize(pairs);
     if (sintering_)
         for (auto* a : {&neck_, &touch_time_, &spring_before_}) a->resize(pairs);
@@ -528,6 +534,7 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     if (cutoff != cutoff_) set_cells(cutoff);
     choose_kernel(p);  // the saved sizes (grown particles differ from the placed ones)
     build_transpose();  // sizes the pair arrays
+    std::fill(pair_origin_.begin(), pair_origin_.end(), -1);  // the list before this one is not known
     if (sintering_) {
         r.expect_tag("SINT");
         r.vec_exact(neck_, partner_.size(), "the sintering necks");
