@@ -134,7 +134,8 @@ inline double tangential_force(double& xi, double v_t, double f_n, double k, dou
 struct Vec3 {
     double x, y, z;
 };
-inline Vec3 tangential_force(Vec3& xi, const Vec3& v_t, double f_n, double k, double c, double mu, double dt) {
+[[gnu::always_inline]] inline Vec3 tangential_force(Vec3& xi, const Vec3& v_t, double f_n, double k, double c,
+                                                   double mu, double dt) {
     const Vec3 trial{xi.x + v_t.x * dt, xi.y + v_t.y * dt, xi.z + v_t.z * dt};
     const Vec3 f{-k * trial.x - c * v_t.x, -k * trial.y - c * v_t.y, -k * trial.z - c * v_t.z};
     const double limit = mu * std::fabs(f_n);
@@ -186,9 +187,12 @@ struct ContactForce3 {
     double f_n;
     Vec3 f_t;
 };
+// (always inlined: the 3-D walls call it once per wall in the particle loop, where a call costs more than
+// the law; the pair kernels inline it anyway to vectorize)
 template <class Normal>
-inline ContactForce3 contact_force(const ContactCoefficients& k, double overlap, double v_n, const Vec3& v_t,
-                                   Vec3& xi, double m_eff, double r_eff, double dt) {
+[[gnu::always_inline]] inline ContactForce3 contact_force(const ContactCoefficients& k, double overlap, double v_n,
+                                                          const Vec3& v_t, Vec3& xi, double m_eff, double r_eff,
+                                                          double dt) {
     const NormalForce n = Normal::evaluate(k, overlap, v_n, m_eff, r_eff);
     const Vec3 f_t = tangential_force(xi, v_t, n.f_n, n.k_t, n.c_t, k.friction, dt);
     return {n.f_n, f_t};

@@ -121,10 +121,6 @@ public:
     std::span<const std::int32_t> pair_origins() const { return pair_origin_; }
     std::span<const std::uint8_t> near_walls() const { return near_wall_; }
 
-    // The half list as it stands: the pairs of particle i are [pair_row_starts()[i], pair_row_starts()[i+1])
-    // with partners pair_partners() (j > i).
-    std::span<const std::int32_t> pair_row_starts() const { return row_start_; }
-    std::span<const std::int32_t> pair_partners() const { return partner_; }
     // the tangential spring of every pair (2-D: along t; 3-D: its x component), m
     std::span<const double> springs() const { return spring_; }
 
