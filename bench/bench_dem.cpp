@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hotbed/core/derived.hpp"
+#include "hotbed/core/error.hpp"
 #include "hotbed/core/state_io.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/simulation.hpp"
@@ -47,9 +48,13 @@ SettledBed settle(const char* case_file, const std::vector<std::string>& overrid
                 hotbed::StateReader r(data, cached);
                 b.particles.dimension = b.c.bed.dimension;
                 b.particles.resize(std::size_t(b.c.particles.count));
-                b.particles.load_state(r, std::size_t(b.c.particles.count));
-                std::fprintf(stderr, "settled bed: %zu particles, from %s\n", b.particles.size(), cached.c_str());
-                return b;
+                try {
+                    b.particles.load_state(r, std::size_t(b.c.particles.count));
+                    std::fprintf(stderr, "settled bed: %zu particles, from %s\n", b.particles.size(), cached.c_str());
+                    return b;
+                } catch (const hotbed::Error& e) {  // another build's particle table: settle again
+                    std::fprintf(stderr, "%s: settling again\n", e.what());
+                }
             }
         }
         hotbed::Simulation sim(b.c, 2);
