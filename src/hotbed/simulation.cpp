@@ -109,6 +109,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
         particles_.temperature[i] = c.particles.initial_temperature;
     }
     if (case_has_contact_heat(c)) heat_ = std::make_unique<ContactHeat>(contact_heat_for(c, dem_.model()), dem_.threads());
+    heat_interval_ = c.heat.step_interval;
     gas_on_ = c.gas.enabled;
     umf_ = case_wen_yu_umf(c);
     if (!gas_on_) return;
@@ -613,11 +614,17 @@ void Simulation::step() {
     profile_.seconds[kStageDrift] += std::chrono::duration<double>(t1 - t0).count();
     profile_.seconds[kStageContacts] += std::chrono::duration<double>(t3 - t2).count();
     if (heat_) {  // conduction through contacts and walls (off: no pass, no cost)
-        heat_->step(particles_, dem_, dt_);
-        const double to_walls = heat_->heat_to_walls_rate() * dt_;
-        energy_totals_.to_walls += to_walls;
-        energy_totals_.particle_stored -= to_walls;
-        profile_.seconds[kStageHeat] += std::chrono::duration<double>(clock::now() - t3).count();
+        // every heat_interval_-th step over that many steps' time; the contacts' history follows every rebuild
+        const auto t4 = clock::now();
+        heat_->follow_list(particles_, dem_);
+        if (steps_ % heat_interval_ == 0) {
+            const double dt_heat = dt_ * heat_interval_;
+            heat_->step(particles_, dem_, dt_heat);
+            const double to_walls = heat_->heat_to_walls_rate() * dt_heat;
+            energy_totals_.to_walls += to_walls;
+            energy_totals_.particle_stored -= to_walls;
+        }
+        profile_.seconds[kStageHeat] += std::chrono::duration<double>(clock::now() - t4).count();
     }
     ++steps_;
     time_ = double(steps_) * dt_;

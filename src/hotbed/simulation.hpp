@@ -161,6 +161,7 @@ private:
     // gas phase
     bool gas_on_ = false;
     int gas_interval_ = 1;
+    int heat_interval_ = 1;  // heat.step_interval
     double umf_ = 0;
     StaggeredGrid grid_;
     GasFields gas_;

@@ -4,8 +4,11 @@
 // (conduction between particles sums to zero; a hotter wall's heat is what the bed stores).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <vector>
 
 #include "hotbed/core/derived.hpp"
 #include "hotbed/dem/contact_heat.hpp"
@@ -129,7 +132,9 @@ TEST(ContactHeat, StaticConductanceDoesNotDependOnTheSpring) {
 }
 
 // Two PP spheres meeting head-on at 0.5 m/s relative speed, 10 K apart: the heat that passes in the impact.
-double impact_heat(double stiffness) {
+// The heat passed from the hotter to the colder sphere in one head-on impact at 0.5 m/s, with the
+// conduction pass every `interval`-th step over that many steps' time, the first at step `phase`.
+double impact_heat(double stiffness, double steps_per_contact = 200.0, int interval = 1, int phase = 0) {
     const double r = 0.5e-3, v = 0.25;
     Particles p;
     p.resize(2);
@@ -139,7 +144,7 @@ double impact_heat(double stiffness) {
     p.vx = {v, -v};
     p.temperature = {350.0, 340.0};
     const ContactModel model = linear_model(stiffness);
-    const double t_c = contact_duration(0.9, 0.5 * p.mass[0], stiffness), dt = t_c / 200.0;
+    const double t_c = contact_duration(0.9, 0.5 * p.mass[0], stiffness), dt = t_c / steps_per_contact;
     DemSolver dem(model, Box{0.01, 0.01}, dt, 0.0, 0.2e-3, 1);
     dem.initialise(p);
     ContactHeat heat(conduction_settings(model, 0.2, 1670.0), 1);
@@ -147,8 +152,10 @@ double impact_heat(double stiffness) {
     const int steps = int((2.0 * t_c + 1e-5 / v) / dt);
     for (int k = 0; k < steps; ++k) {
         dem.step(p);
-        heat.step(p, dem, dt);
-        passed -= heat.heat_flow()[index_of(p, 0)] * dt;
+        heat.follow_list(p, dem);
+        if ((k - phase) % interval != 0) continue;
+        heat.step(p, dem, dt * interval);
+        passed -= heat.heat_flow()[index_of(p, 0)] * dt * interval;
     }
     return passed;
 }
@@ -166,6 +173,27 @@ TEST(ContactHeat, ImpactHeatDoesNotDependOnTheSpring) {
                 stiff, soft, hertz);
     EXPECT_NEAR(soft, stiff, 0.05 * stiff);
     EXPECT_NEAR(stiff, hertz, 0.10 * hertz);  // damping (e = 0.9) and the sine shape of the linear contact
+}
+
+// heat.step_interval = 5: an impact is seen every 5th step at a phase set by when it began, each look
+// weighted 5 dt. The heat of one impact then depends on the phase, but its mean over the five phases is the
+// heat of the every-step pass: the sampling is unbiased. At the paper's step (3.6 steps per contact) an
+// impact is seen once or not at all; at 20 steps per contact four times.
+TEST(ContactHeat, ImpactSampledEveryFifthStepPassesItsHeatOnAverage) {
+    for (const double resolution : {20.0, 3.6}) {
+        const double every = impact_heat(800.0, resolution);
+        double mean = 0, lo = 1e300, hi = 0;
+        for (int phase = 0; phase < 5; ++phase) {
+            const double q = impact_heat(800.0, resolution, 5, phase);
+            mean += q / 5.0, lo = std::min(lo, q), hi = std::max(hi, q);
+        }
+        std::printf("[ report ] impact, %.1f steps per contact: %.5g J every step; every 5th: mean %.5g J over the "
+                    "phases (%.3g to %.3g J)\n",
+                    resolution, every, mean, lo, hi);
+        ASSERT_GT(every, 0.0);
+        EXPECT_GT(hi - lo, 0.01 * every);              // the phases differ: the test samples something
+        EXPECT_NEAR(mean, every, 1e-6 * every);        // and their mean is the every-step heat
+    }
 }
 
 TEST(ContactHeat, ChainBetweenWallsCarriesTheSeriesHeatFlow) {
@@ -293,6 +321,47 @@ TEST(ContactHeat, ConductionBetweenParticlesSumsToZero) {
     std::printf("[ report ] conduction in a resting bed: sum %.3g W of sum |q| %.3g W\n", sum, size);
     ASSERT_GT(size, 0.0);
     EXPECT_LT(std::fabs(sum), 1e-13 * size);
+}
+
+// heat.step_interval = n: conduction every n-th step over n steps' time. Heat does not move the particles, so
+// the runs with n = 1 and 5 follow the same trajectories, and any difference in their temperatures is the
+// sampling: an impact shorter than n steps is seen at a random phase, weighted n dt (the paper's step
+// resolves a collision with 3.6 steps: most impacts are seen once or not at all). Over the many impacts of
+// an agitated bed the heat passed is the same (unbiased), and the exchange still sums to zero.
+TEST(ContactHeat, ConductionEveryFifthStepPassesTheSameHeatAsEveryStep) {
+    Case c = resting_bed();
+    c.heat.youngs_modulus = 1.0e7;  // a soft material: wider contacts, so that impacts carry a visible share
+    auto run = [&](int interval) {
+        Case ci = c;
+        ci.heat.step_interval = interval;
+        Simulation sim(ci, 1);
+        Particles& p = sim.particles();
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            const std::uint64_t h = p.id[k] * 2654435761u;
+            p.temperature[k] = 330.0 + double(p.id[k] % 2) * 20.0;  // hot and cold neighbours
+            p.vx[k] = 0.6 * (double(h % 1000) / 500.0 - 1.0);        // agitated: impacts everywhere
+            p.vy[k] = 0.6 * (double((h / 1000) % 1000) / 500.0 - 1.0);
+        }
+        const std::vector<double> start(p.temperature.begin(), p.temperature.end());
+        sim.run_until(0.03);
+        struct Result {
+            double passed, sum, x0;
+        } r{0, 0, p.x[0]};
+        const double mc = p.mass[0] * ci.particles.specific_heat;
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            const double dq = (p.temperature[k] - start[k]) * mc;  // same particle order: same trajectories
+            r.passed += std::fabs(dq), r.sum += dq;
+        }
+        return r;
+    };
+    const auto every = run(1), fifth = run(5);
+    std::printf("[ report ] agitated bed, 0.03 s: heat passed %.9g J every step, %.9g J every 5th (%+.4f %%)\n",
+                every.passed, fifth.passed, 100.0 * (fifth.passed / every.passed - 1.0));
+    ASSERT_EQ(every.x0, fifth.x0);  // the same trajectories
+    ASSERT_GT(every.passed, 0.0);
+    EXPECT_NEAR(fifth.passed, every.passed, 1e-3 * every.passed);  // not 5x, nor 1/5: n dt per pass
+    EXPECT_LT(std::fabs(every.sum), 1e-12 * every.passed);
+    EXPECT_LT(std::fabs(fifth.sum), 1e-12 * fifth.passed);
 }
 
 TEST(ContactHeat, HeatFromAHotterWallIsStoredToRoundOff) {

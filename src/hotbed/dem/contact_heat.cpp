@@ -72,6 +72,11 @@ void ContactHeat::set_gas_convection(int wall, double h_area, double h_area_t) {
 // After a rebuild: the time in touch of every pair follows it by the DEM's pair_origins() (the index it had
 // in the list before), and every wall contact its particle through the permutation, as the DEM carries its
 // spring history. More than one rebuild since the last call: the history starts afresh.
+void ContactHeat::follow_list(const Particles& p, const DemSolver& dem) {
+    if (!(s_.conduction || s_.gas_lens)) return;
+    if (dem.rebuild_count() != seen_rebuilds_ || pair_age_.size() != dem.pair_partners().size()) carry_history(p, dem);
+}
+
 void ContactHeat::carry_history(const Particles& p, const DemSolver& dem) {
     const std::size_t n = p.size(), pairs = dem.pair_partners().size();
     const bool carry = seen_rebuilds_ >= 0 && dem.rebuild_count() == seen_rebuilds_ + 1 &&
@@ -320,7 +325,7 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
         return;
     }
     const std::size_t pairs = dem.pair_partners().size();
-    if (dem.rebuild_count() != seen_rebuilds_ || pair_age_.size() != pairs) carry_history(p, dem);
+    follow_list(p, dem);
     heat_flow_.resize(n);
     const bool slab = p.dimension == 3;
     const double* x = p.x.data();

@@ -207,9 +207,13 @@ class ContactHeat {
 public:
     ContactHeat(const ContactHeatSettings& settings, int threads);
 
-    // One DEM step of dt: conduction through every contact and through the walls, temperatures advanced.
-    // Call after DemSolver::finish_step (positions, velocities and the list of this step).
+    // Conduction through every contact and through the walls over dt (one DEM step, or heat.step_interval of
+    // them), temperatures advanced. Call after DemSolver::finish_step (positions, velocities and the list of
+    // this step).
     void step(Particles& p, const DemSolver& dem, double dt);
+    // The contacts' history carried through a list rebuild (step does it too). With heat.step_interval > 1,
+    // call after every DEM step, so that no rebuild passes unseen.
+    void follow_list(const Particles& p, const DemSolver& dem);
 
     // Heat leaving the bed through each wall in the last step, W (positive: the bed loses heat), and in all.
     const std::array<double, kHeatWalls>& wall_heat_rate() const { return wall_rate_; }
