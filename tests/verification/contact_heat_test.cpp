@@ -67,6 +67,58 @@ TEST(ContactHeat, InverseRootsReachRoundOff) {
     }
 }
 
+TEST(ContactHeat, VectorizedLogMatchesTheLibrary) {
+    // the lens pass's ln x (no libm): absolute error against std::log over double's range
+    double worst = 0;
+    for (double x = 1.3e-300; x < 1e300; x *= 1.0137) {
+        const double err = std::fabs(log_positive(x, 1e-300, 1e300) - std::log(x)) / std::max(1.0, std::fabs(std::log(x)));
+        worst = std::max(worst, err);
+    }
+    for (double x = 0.5; x < 2.0; x += 1.1e-4) worst = std::max(worst, std::fabs(log_positive(x, 1e-300, 1e300) - std::log(x)));
+    std::printf("[ report ] log_positive: largest error %.2g (absolute, relative above e)\n", worst);
+    EXPECT_LT(worst, 4e-16);
+}
+
+// The pass over the pairs computes the gas lens without a branch (vectorized); it must give the lens of
+// gas_lens_pair_conductance, the numbered closed form, at every distance: overlapping, touching, apart,
+// beyond the lens; equal and unequal spheres.
+TEST(ContactHeat, LensPassEqualsTheClosedForm) {
+    const double kg = 0.03, f = 0.2, s = 1e-5;
+    for (const double r2 : {0.5e-3, 0.35e-3}) {
+        const double r1 = 0.5e-3, r_lens = 2.0 * r1 * r2 / (r1 + r2);
+        double worst = 0, largest = 0;
+        for (double gap = -0.08 * r_lens; gap < 0.45 * r_lens; gap += 0.0013 * r_lens) {
+            Particles p;
+            p.resize(2);
+            p.set_spheres(r1, 900.0);
+            p.radius[1] = r2;
+            p.mass[1] = 900.0 * 4.0 / 3.0 * kPi * r2 * r2 * r2;
+            p.inertia[1] = 0.4 * p.mass[1] * r2 * r2;
+            const double d = r1 + r2 + gap;
+            p.x = {0.005 - 0.5 * d, 0.005 + 0.5 * d};
+            p.y = {0.005, 0.005};
+            p.temperature = {350.0, 340.0};
+            const ContactModel model = linear_model(800.0);
+            DemSolver dem(model, Box{0.01, 0.01}, 1e-6, 0.0, 0.3e-3, 1);
+            dem.initialise(p);
+            ContactHeatSettings settings = conduction_settings(model, 0.2, 1670.0);
+            settings.conduction = false;
+            settings.gas_lens = true;
+            settings.gas_conductivity = kg, settings.lens_thickness = f, settings.min_gap = s;
+            ContactHeat heat(settings, 1);
+            heat.step(p, dem, 1e-6);
+            ASSERT_EQ(heat.pair_conductance().size(), 1u);
+            const double expected = gas_lens_pair_conductance(r_lens, d, kg, f, s);
+            worst = std::max(worst, std::fabs(heat.pair_conductance()[0] - expected));
+            largest = std::max(largest, expected);
+        }
+        std::printf("[ report ] lens pass, radii %.2g and %.2g mm: largest difference %.2g of %.4g W/K\n", 1e3 * r1,
+                    1e3 * r2, worst, largest);
+        ASSERT_GT(largest, 0.0);
+        EXPECT_LT(worst, 1e-13 * largest);
+    }
+}
+
 TEST(ContactHeat, TwoSpheresAtAFixedRadiusRelaxWithTheClosedFormTime) {
     // R = 1 mm, k = 0.4 W/m/K, rho = 950 kg/m^3, c = 2000 J/kg/K, a = 50 um: H = 2 a k = 4.0e-5 W/K and
     // the difference decays as exp(-t/tau), tau = m c / (2 H) = 99.5 s (issue 14).

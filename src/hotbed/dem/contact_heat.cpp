@@ -135,6 +135,7 @@ struct PairHeatConstants {
     // factors: (s3 x)^(1/3) u3, (s5 x)^(1/5) u5, (s20 v0^2)^(-3/20) u20
     double scale3, unscale3, scale5, unscale5, scale20, unscale20;
     double root_lo = 1e-30, root_hi = 1e30;
+    double log_lo = 1e-300, log_hi = 1e300;  // log_positive's clamp
     // 1 and 0 as run-time values: selects between constants let the compiler split the loop into branches
     // (jump threading), which keeps it from vectorizing
     double one = 1.0, zero = 0.0;
@@ -269,17 +270,38 @@ void pair_heat_fixed(std::size_t begin, std::size_t end, const PairHeatConstants
     }
 }
 
-// The gas lens of the pairs [begin, end), added to what pair_heat_linear gave them.
-void pair_heat_lens(std::size_t begin, std::size_t end, const PairHeatConstants& c, const std::int32_t* row_of,
-                    const std::int32_t* partner, const double* x, const double* y, const double* z,
-                    const double* radius, const double* temp, double* q, double* hp) {
+// The gas lens of the pairs [begin, end), added to what pair_heat_linear gave them: gas_lens_pair_conductance
+// without a branch, so that the loop vectorizes (the cases as selects, square roots of clamped squares,
+// log_positive for std::log; a test shows it equals gas_lens_pair_conductance to round-off).
+template <bool kUniform, bool kSlab>
+[[gnu::always_inline]] inline void pair_heat_lens(
+    std::size_t begin, std::size_t end, const PairHeatConstants& c, const std::int32_t* __restrict row_of,
+    const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
+    const double* __restrict z, const double* __restrict radius, const double* __restrict temp,
+    double* __restrict q, double* __restrict hp) {
+    const double f = 1.0 + c.lens_thickness, s = c.min_gap, pk = kPi * c.k_gas, lo = c.log_lo, hi = c.log_hi;
+    const double zero = c.zero, one = c.one;
+#pragma omp simd
     for (std::size_t m = begin; m < end; ++m) {
-        const std::size_t i = std::size_t(row_of[m]), j = std::size_t(partner[m]);
-        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z ? z[j] - z[i] : 0.0;
+        const std::int32_t i = row_of[m], j = partner[m];
+        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = kSlab ? z[j] - z[i] : 0.0;
         const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double r = 2.0 * effective(radius[i], radius[j]);
-        if (!(d < 2.0 * (1.0 + c.lens_thickness) * r)) continue;
-        hp[m] += gas_lens_pair_conductance(r, d, c.k_gas, c.lens_thickness, c.min_gap);
+        const double r = kUniform ? c.radius : 2.0 * effective(radius[i], radius[j]);
+        const double r2 = r * r, lens = f * r, quarter_d2 = 0.25 * d * d;
+        const double r_out2 = std::max(std::min(r2, lens * lens - quarter_d2), zero);
+        const double r_in2 = std::max(r2 - quarter_d2, zero);  // the overlap circle (0 apart)
+        const double u_s = 0.5 * (d - s);                      // where the gap is min_gap
+        const double r_s2 = std::max(r2 - u_s * u_s, zero);  // 0 where u_s >= r
+        const double flat = pk * std::max(std::min(r_s2, r_out2) - r_in2, zero) / s;  // gap <= min_gap
+        const double r_lo2 = std::max(r_in2, r_s2);
+        const double u_lo = std::sqrt(std::max(r2 - r_lo2, zero)), u_out = std::sqrt(std::max(r2 - r_out2, zero));
+        const double ratio = (d - 2.0 * u_out) / std::max(d - 2.0 * u_lo, lo);
+        const double curved = 2.0 * pk * (0.5 * (u_out - u_lo) + 0.25 * d * log_positive(ratio, lo, hi));
+        // (selects between run-time 1 and 0, as factors: selects between results let the compiler split the
+        // loop into branches, which keeps it from vectorizing; every term is finite)
+        const double in_lens = d < 2.0 * lens ? one : zero, curved_part = r_out2 > r_lo2 ? one : zero;
+        const double h = in_lens * (flat + curved_part * curved);
+        hp[m] += h;
         q[m] = hp[m] * (temp[j] - temp[i]);
     }
 }
@@ -301,6 +323,26 @@ HOTBED_HEAT_KERNEL(heat_linear_sized_3d, false, true)
 HOTBED_HEAT_KERNEL(heat_linear_uniform_2d, true, false)
 HOTBED_HEAT_KERNEL(heat_linear_uniform_3d, true, true)
 #undef HOTBED_HEAT_KERNEL
+
+using LensKernel = void (*)(std::size_t, std::size_t, const PairHeatConstants&, const std::int32_t*, const std::int32_t*,
+                            const double*, const double*, const double*, const double*, const double*, double*, double*);
+#define HOTBED_LENS_KERNEL(name, uniform, slab)                                                                  \
+    HOTBED_SIMD_CLONES void name(std::size_t begin, std::size_t end, const PairHeatConstants& c,                \
+                                 const std::int32_t* row_of, const std::int32_t* partner, const double* x,      \
+                                 const double* y, const double* z, const double* radius, const double* temp,    \
+                                 double* q, double* hp) {                                                       \
+        pair_heat_lens<uniform, slab>(begin, end, c, row_of, partner, x, y, z, radius, temp, q, hp);            \
+    }
+HOTBED_LENS_KERNEL(lens_sized_2d, false, false)
+HOTBED_LENS_KERNEL(lens_sized_3d, false, true)
+HOTBED_LENS_KERNEL(lens_uniform_2d, true, false)
+HOTBED_LENS_KERNEL(lens_uniform_3d, true, true)
+#undef HOTBED_LENS_KERNEL
+
+LensKernel lens_kernel(bool uniform, bool slab) {
+    static constexpr LensKernel kernels[4] = {lens_sized_2d, lens_sized_3d, lens_uniform_2d, lens_uniform_3d};
+    return kernels[(uniform ? 2 : 0) + (slab ? 1 : 0)];
+}
 
 PairHeatKernel pair_heat_kernel(bool linear, bool uniform, bool slab) {
     static constexpr PairHeatKernel kernels[8] = {
@@ -391,6 +433,7 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
     }
     const bool linear = s_.pair.normal == NormalModel::linear;
     const PairHeatKernel kernel = pair_heat_kernel(linear, uniform, slab);
+    const LensKernel lens_pass = lens_kernel(uniform, slab);
     double* age = pair_age_.data();
     double* q = pair_q_.data();
     double* hp = pair_h_.data();
@@ -423,7 +466,7 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
             const std::size_t begin = pairs * me / team, end = pairs * (me + 1) / team;
             kernel(begin, end, pc, row_of, partner, x, y, z, vx, vy, vz, rad, mass, temp, age, q, hp);
             if (linear && fixed_radius && conduction) pair_heat_fixed(begin, end, pc, row_of, partner, temp, q, hp);
-            if (linear && lens) pair_heat_lens(begin, end, pc, row_of, partner, x, y, z, rad, temp, q, hp);
+            if (linear && lens) lens_pass(begin, end, pc, row_of, partner, x, y, z, rad, temp, q, hp);
         }
 #pragma omp barrier
         // Pass 2: each particle its pairs in a fixed order, its walls, then its temperature. Per-wall sums in
