@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The table of docs/validation.md section 8 (issue 14, item 5) from scripts/heat-study's runs.
 
-For each figure and variant (paper, conduction, cooled) from its own timeseries.csv: the bed's mean particle
+For each figure and variant (paper, conduction, cooled, conduction_every_step) from its own timeseries.csv: the bed's mean particle
 temperature at the end, the hottest particle (at the end, and the largest over the last averaging window),
 the 99.9th percentile, the hottest particle not touching a wall, the hottest sampling cell's mean
 (time-averaged from output.average_start, its value at the end) and the mean heat to the walls over the
@@ -14,7 +14,8 @@ import sys
 from pathlib import Path
 
 VARIANTS = [("paper", "paper's assumptions"), ("conduction", "+ contact conduction, gas lens"),
-            ("cooled", "+ cooled side walls and plate")]
+            ("cooled", "+ cooled side walls and plate"),
+            ("conduction_every_step", "+ conduction, gas lens, in every step")]
 
 
 def load(run):

@@ -79,9 +79,9 @@ TEST(ContactHeat, VectorizedLogMatchesTheLibrary) {
     EXPECT_LT(worst, 4e-16);
 }
 
-// The pass over the pairs computes the gas lens without a branch (vectorized); it must give the lens of
-// gas_lens_pair_conductance, the numbered closed form, at every distance: overlapping, touching, apart,
-// beyond the lens; equal and unequal spheres.
+// The pass over the pairs computes the gas lens without a branch (vectorized), alone or inside the contact
+// kernel; both must give the lens of gas_lens_pair_conductance, the numbered closed form, at every distance:
+// overlapping, touching, apart, beyond the lens; equal and unequal spheres.
 TEST(ContactHeat, LensPassEqualsTheClosedForm) {
     const double kg = 0.03, f = 0.2, s = 1e-5;
     for (const double r2 : {0.5e-3, 0.35e-3}) {
@@ -111,6 +111,14 @@ TEST(ContactHeat, LensPassEqualsTheClosedForm) {
             const double expected = gas_lens_pair_conductance(r_lens, d, kg, f, s);
             worst = std::max(worst, std::fabs(heat.pair_conductance()[0] - expected));
             largest = std::max(largest, expected);
+            // with contact conduction the kernel adds the lens itself: contact + lens, the same lens
+            settings.conduction = true;
+            ContactHeat both(settings, 1);
+            both.step(p, dem, 1e-6);
+            settings.gas_lens = false;
+            ContactHeat contact(settings, 1);
+            contact.step(p, dem, 1e-6);
+            worst = std::max(worst, std::fabs(both.pair_conductance()[0] - contact.pair_conductance()[0] - expected));
         }
         std::printf("[ report ] lens pass, radii %.2g and %.2g mm: largest difference %.2g of %.4g W/K\n", 1e3 * r1,
                     1e3 * r2, worst, largest);

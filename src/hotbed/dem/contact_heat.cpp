@@ -116,6 +116,11 @@ void ContactHeat::carry_history(const Particles& p, const DemSolver& dem) {
 
 namespace {
 
+// The gas lens's constants (lens_conductance).
+struct LensConstants {
+    double reach, min_gap, pi_k, lo, hi, zero, one;  // 1 + f, S, pi k_g, log_positive's clamp, 0 and 1
+};
+
 // What the pair pass needs besides the arrays: the simulated contact and the real material, and the
 // particles' size and mass when they are all equal.
 struct PairHeatConstants {
@@ -135,11 +140,32 @@ struct PairHeatConstants {
     // factors: (s3 x)^(1/3) u3, (s5 x)^(1/5) u5, (s20 v0^2)^(-3/20) u20
     double scale3, unscale3, scale5, unscale5, scale20, unscale20;
     double root_lo = 1e-30, root_hi = 1e30;
-    double log_lo = 1e-300, log_hi = 1e300;  // log_positive's clamp
+    LensConstants lens_constants{};
     // 1 and 0 as run-time values: selects between constants let the compiler split the loop into branches
     // (jump threading), which keeps it from vectorizing
     double one = 1.0, zero = 0.0;
 };
+
+// gas_lens_pair_conductance without a branch, so that the loop it is in vectorizes (the cases as factors,
+// square roots of clamped squares, log_positive for std::log; a test shows it equals the closed form to
+// round-off): the lens of spheres of lens radius r (2 r_i r_j / (r_i + r_j)) with centres d apart.
+[[gnu::always_inline]] inline double lens_conductance(double d, double r, const LensConstants& l) {
+    const double zero = l.zero, s = l.min_gap, pk = l.pi_k;
+    const double r2 = r * r, lens = l.reach * r, quarter_d2 = 0.25 * d * d;
+    const double r_out2 = std::max(std::min(r2, lens * lens - quarter_d2), zero);
+    const double r_in2 = std::max(r2 - quarter_d2, zero);  // the overlap circle (0 apart)
+    const double u_s = 0.5 * (d - s);                      // where the gap is min_gap
+    const double r_s2 = std::max(r2 - u_s * u_s, zero);    // 0 where u_s >= r
+    const double flat = pk * std::max(std::min(r_s2, r_out2) - r_in2, zero) / s;  // gap <= min_gap
+    const double r_lo2 = std::max(r_in2, r_s2);
+    const double u_lo = std::sqrt(std::max(r2 - r_lo2, zero)), u_out = std::sqrt(std::max(r2 - r_out2, zero));
+    const double ratio = (d - 2.0 * u_out) / std::max(d - 2.0 * u_lo, l.lo);
+    const double curved = 2.0 * pk * (0.5 * (u_out - u_lo) + 0.25 * d * log_positive(ratio, l.lo, l.hi));
+    // (selects between run-time 1 and 0, as factors: selects between results let the compiler split the
+    // loop into branches, which keeps it from vectorizing; every term is finite)
+    const double in_lens = d < 2.0 * lens ? l.one : zero, curved_part = r_out2 > r_lo2 ? l.one : zero;
+    return in_lens * (flat + curved_part * curved);
+}
 
 // The conductance and heat flow of the pairs [begin, end) of the half list (the rationale at the top of
 // contact_heat.hpp; corrected_contact_radius written out for the linear spring, the constants of equal
@@ -200,9 +226,9 @@ void pair_heat(std::size_t begin, std::size_t end, const PairHeatConstants& c, c
 
 // The linear spring's pairs without a branch, so that the loop vectorizes (as the force kernel): both
 // regimes of corrected_contact_radius are computed for every pair and the right one kept, the roots by
-// inverse_root. Pairs apart are computed with a small positive overlap and then given H = 0. The gas lens is not
-// here (pair_heat_lens after it).
-template <bool kUniform, bool kSlab>
+// inverse_root. Pairs apart are computed with a small positive overlap and then given H = 0. kLens: the gas lens
+// added here (the same lens_conductance as pair_heat_lens, over the same gathered state).
+template <bool kUniform, bool kSlab, bool kLens>
 [[gnu::always_inline]] inline void pair_heat_linear(
     std::size_t begin, std::size_t end, const PairHeatConstants& c, const std::int32_t* __restrict row_of,
     const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
@@ -212,6 +238,7 @@ template <bool kUniform, bool kSlab>
     const double k = c.contact.stiffness, e = c.contact.real_modulus, dt = c.dt, h_factor = c.h_factor;
     const double s3 = c.scale3, u3 = c.unscale3, s5 = c.scale5, u5 = c.unscale5, one = c.one, zero = c.zero;
     const double s20 = c.scale20, u20 = c.unscale20, lo = c.root_lo, hi = c.root_hi;
+    const LensConstants lens = c.lens_constants;
 #pragma omp simd
     for (std::size_t m = begin; m < end; ++m) {
         const std::int32_t i = row_of[m], j = partner[m];
@@ -253,7 +280,8 @@ template <bool kUniform, bool kSlab>
         const double in_touch = age[m];
         const bool enduring = in_touch > 1.5 * duration;  // both finite: the sum is exact
         const double a = (enduring ? one : zero) * a_enduring + (enduring ? zero : one) * a_impact;
-        const double h = in_contact * (h_factor * a);
+        double h = in_contact * (h_factor * a);
+        if constexpr (kLens) h += lens_conductance(d, kUniform ? c.radius : 2.0 * r_eff, lens);
         age[m] = in_contact * (in_touch + dt);
         hp[m] = h;
         q[m] = h * (temp[j] - temp[i]);
@@ -270,38 +298,22 @@ void pair_heat_fixed(std::size_t begin, std::size_t end, const PairHeatConstants
     }
 }
 
-// The gas lens of the pairs [begin, end), added to what pair_heat_linear gave them: gas_lens_pair_conductance
-// without a branch, so that the loop vectorizes (the cases as selects, square roots of clamped squares,
-// log_positive for std::log; a test shows it equals gas_lens_pair_conductance to round-off).
+// The gas lens of the pairs [begin, end), added to what pair_heat_linear gave them (the lens alone, or with
+// the tests' fixed contact radius; otherwise the linear kernel adds it itself).
 template <bool kUniform, bool kSlab>
 [[gnu::always_inline]] inline void pair_heat_lens(
     std::size_t begin, std::size_t end, const PairHeatConstants& c, const std::int32_t* __restrict row_of,
     const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
     const double* __restrict z, const double* __restrict radius, const double* __restrict temp,
     double* __restrict q, double* __restrict hp) {
-    const double f = 1.0 + c.lens_thickness, s = c.min_gap, pk = kPi * c.k_gas, lo = c.log_lo, hi = c.log_hi;
-    const double zero = c.zero, one = c.one;
+    const LensConstants l = c.lens_constants;
 #pragma omp simd
     for (std::size_t m = begin; m < end; ++m) {
         const std::int32_t i = row_of[m], j = partner[m];
         const double dx = x[j] - x[i], dy = y[j] - y[i], dz = kSlab ? z[j] - z[i] : 0.0;
         const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
         const double r = kUniform ? c.radius : 2.0 * effective(radius[i], radius[j]);
-        const double r2 = r * r, lens = f * r, quarter_d2 = 0.25 * d * d;
-        const double r_out2 = std::max(std::min(r2, lens * lens - quarter_d2), zero);
-        const double r_in2 = std::max(r2 - quarter_d2, zero);  // the overlap circle (0 apart)
-        const double u_s = 0.5 * (d - s);                      // where the gap is min_gap
-        const double r_s2 = std::max(r2 - u_s * u_s, zero);  // 0 where u_s >= r
-        const double flat = pk * std::max(std::min(r_s2, r_out2) - r_in2, zero) / s;  // gap <= min_gap
-        const double r_lo2 = std::max(r_in2, r_s2);
-        const double u_lo = std::sqrt(std::max(r2 - r_lo2, zero)), u_out = std::sqrt(std::max(r2 - r_out2, zero));
-        const double ratio = (d - 2.0 * u_out) / std::max(d - 2.0 * u_lo, lo);
-        const double curved = 2.0 * pk * (0.5 * (u_out - u_lo) + 0.25 * d * log_positive(ratio, lo, hi));
-        // (selects between run-time 1 and 0, as factors: selects between results let the compiler split the
-        // loop into branches, which keeps it from vectorizing; every term is finite)
-        const double in_lens = d < 2.0 * lens ? one : zero, curved_part = r_out2 > r_lo2 ? one : zero;
-        const double h = in_lens * (flat + curved_part * curved);
-        hp[m] += h;
+        hp[m] += lens_conductance(d, r, l);
         q[m] = hp[m] * (temp[j] - temp[i]);
     }
 }
@@ -309,20 +321,34 @@ template <bool kUniform, bool kSlab>
 using PairHeatKernel = decltype(&pair_heat<false, true, false>);
 
 // One SIMD-cloned function per linear composition (target_clones does not apply to templates).
-#define HOTBED_HEAT_KERNEL(name, uniform, slab)                                                                   \
+#define HOTBED_HEAT_KERNEL(name, uniform, slab, lens)                                                             \
     HOTBED_SIMD_CLONES void name(std::size_t begin, std::size_t end, const PairHeatConstants& c,                 \
                                  const std::int32_t* row_of, const std::int32_t* partner, const double* x,       \
                                  const double* y, const double* z, const double* vx, const double* vy,           \
                                  const double* vz, const double* radius, const double* mass, const double* temp, \
                                  double* age, double* q, double* hp) {                                           \
-        pair_heat_linear<uniform, slab>(begin, end, c, row_of, partner, x, y, z, vx, vy, vz, radius, mass, temp,  \
-                                        age, q, hp);                                                             \
+        pair_heat_linear<uniform, slab, lens>(begin, end, c, row_of, partner, x, y, z, vx, vy, vz, radius, mass,  \
+                                              temp, age, q, hp);                                                 \
     }
-HOTBED_HEAT_KERNEL(heat_linear_sized_2d, false, false)
-HOTBED_HEAT_KERNEL(heat_linear_sized_3d, false, true)
-HOTBED_HEAT_KERNEL(heat_linear_uniform_2d, true, false)
-HOTBED_HEAT_KERNEL(heat_linear_uniform_3d, true, true)
+HOTBED_HEAT_KERNEL(heat_linear_sized_2d, false, false, false)
+HOTBED_HEAT_KERNEL(heat_linear_sized_3d, false, true, false)
+HOTBED_HEAT_KERNEL(heat_linear_uniform_2d, true, false, false)
+HOTBED_HEAT_KERNEL(heat_linear_uniform_3d, true, true, false)
+HOTBED_HEAT_KERNEL(heat_lens_linear_sized_2d, false, false, true)
+HOTBED_HEAT_KERNEL(heat_lens_linear_sized_3d, false, true, true)
+HOTBED_HEAT_KERNEL(heat_lens_linear_uniform_2d, true, false, true)
+HOTBED_HEAT_KERNEL(heat_lens_linear_uniform_3d, true, true, true)
 #undef HOTBED_HEAT_KERNEL
+
+// lens: the linear kernel with the gas lens in it (the general kernel does the lens itself)
+PairHeatKernel pair_heat_kernel(bool linear, bool uniform, bool slab, bool lens) {
+    static constexpr PairHeatKernel kernels[12] = {
+        pair_heat<false, false, false>, pair_heat<false, false, true>, pair_heat<false, true, false>,
+        pair_heat<false, true, true>,   heat_linear_sized_2d,          heat_linear_sized_3d,
+        heat_linear_uniform_2d,         heat_linear_uniform_3d,        heat_lens_linear_sized_2d,
+        heat_lens_linear_sized_3d,      heat_lens_linear_uniform_2d,   heat_lens_linear_uniform_3d};
+    return kernels[(linear ? (lens ? 8 : 4) : 0) + (uniform ? 2 : 0) + (slab ? 1 : 0)];
+}
 
 using LensKernel = void (*)(std::size_t, std::size_t, const PairHeatConstants&, const std::int32_t*, const std::int32_t*,
                             const double*, const double*, const double*, const double*, const double*, double*, double*);
@@ -342,14 +368,6 @@ HOTBED_LENS_KERNEL(lens_uniform_3d, true, true)
 LensKernel lens_kernel(bool uniform, bool slab) {
     static constexpr LensKernel kernels[4] = {lens_sized_2d, lens_sized_3d, lens_uniform_2d, lens_uniform_3d};
     return kernels[(uniform ? 2 : 0) + (slab ? 1 : 0)];
-}
-
-PairHeatKernel pair_heat_kernel(bool linear, bool uniform, bool slab) {
-    static constexpr PairHeatKernel kernels[8] = {
-        pair_heat<false, false, false>, pair_heat<false, false, true>, pair_heat<false, true, false>,
-        pair_heat<false, true, true>,   heat_linear_sized_2d,          heat_linear_sized_3d,
-        heat_linear_uniform_2d,         heat_linear_uniform_3d};
-    return kernels[(linear ? 4 : 0) + (uniform ? 2 : 0) + (slab ? 1 : 0)];
 }
 
 }  // namespace
@@ -403,6 +421,7 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
     pc.k_gas = kg;
     pc.lens_thickness = s_.lens_thickness;
     pc.min_gap = s_.min_gap;
+    pc.lens_constants = {1.0 + s_.lens_thickness, s_.min_gap, kPi * kg, 1e-300, 1e300, 0.0, 1.0};
     const bool uniform = dem.uniform_sizes() && n > 0;
     if (uniform) {
         pc.radius = rad[0];
@@ -432,7 +451,9 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
         pc.h_factor = 0.0;
     }
     const bool linear = s_.pair.normal == NormalModel::linear;
-    const PairHeatKernel kernel = pair_heat_kernel(linear, uniform, slab);
+    // the linear kernel adds the lens itself, except where the tests' fixed radius is set after it
+    const bool lens_in_kernel = linear && lens && !pc.fixed_radius;
+    const PairHeatKernel kernel = pair_heat_kernel(linear, uniform, slab, lens_in_kernel);
     const LensKernel lens_pass = lens_kernel(uniform, slab);
     double* age = pair_age_.data();
     double* q = pair_q_.data();
@@ -466,7 +487,7 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
             const std::size_t begin = pairs * me / team, end = pairs * (me + 1) / team;
             kernel(begin, end, pc, row_of, partner, x, y, z, vx, vy, vz, rad, mass, temp, age, q, hp);
             if (linear && fixed_radius && conduction) pair_heat_fixed(begin, end, pc, row_of, partner, temp, q, hp);
-            if (linear && lens) lens_pass(begin, end, pc, row_of, partner, x, y, z, rad, temp, q, hp);
+            if (linear && lens && !lens_in_kernel) lens_pass(begin, end, pc, row_of, partner, x, y, z, rad, temp, q, hp);
         }
 #pragma omp barrier
         // Pass 2: each particle its pairs in a fixed order, its walls, then its temperature. Per-wall sums in
