@@ -34,8 +34,11 @@ TEST(Distributor, PerforatedHolesCarryThePorousPlatesFlow) {
     // 5 holes, each one cell wide: 5 open cells at 41/5 times the mean; the same total flow.
     EXPECT_EQ(std::count_if(u.begin(), u.end(), [](double v) { return v > 0; }), 5);
     EXPECT_NEAR(std::accumulate(u.begin(), u.end(), 0.0) * g.dx, 0.156 * c.bed.width, 1e-12);
-    for (double v : u)
-        if (v > 0) EXPECT_NEAR(v, 0.156 * 41.0 / 5.0, 1e-12);
+    for (double v : u) {
+        if (v > 0) {
+            EXPECT_NEAR(v, 0.156 * 41.0 / 5.0, 1e-12);
+        }
+    }
     // Evenly spaced with half a pitch to each wall (8.2 cells): centres in cells 4, 12, 20, 28, 36.
     for (int i : {4, 12, 20, 28, 36}) EXPECT_GT(u[i], 0.0) << i;
     // A hole reaching outside the bed is refused.

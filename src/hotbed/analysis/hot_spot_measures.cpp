@@ -70,9 +70,7 @@ void CellTemperatureAverage::sample(double t, std::span<const double> x, std::sp
     std::fill(count_.begin(), count_.end(), 0);
     std::fill(temperature_sum_.begin(), temperature_sum_.end(), 0.0);
     for (std::size_t k = 0; k < n; ++k) {
-        const int i = std::clamp(int(std::floor(x[k] * inv_dx_)), 0, cells_.columns - 1);
-        const int j = std::clamp(int(std::floor(y[k] * inv_dy_)), 0, cells_.rows - 1);
-        const std::size_t c = std::size_t(i) + std::size_t(cells_.columns) * std::size_t(j);
+        const std::size_t c = std::size_t(sampling_cell(cells_, inv_dx_, inv_dy_, x[k], y[k]));
         ++count_[c];
         temperature_sum_[c] += temperature[k];
     }

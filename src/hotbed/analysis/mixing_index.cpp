@@ -71,11 +71,7 @@ MixingIndex::MixingIndex(const MixingIndexConfig& config) : config_(config) {
     tracer_count_.assign(count_.size(), 0);
 }
 
-int MixingIndex::cell_of(double x, double y) const {
-    const int i = std::clamp(int(std::floor(x * inv_dx_)), 0, config_.columns - 1);
-    const int j = std::clamp(int(std::floor(y * inv_dy_)), 0, config_.rows - 1);
-    return i + config_.columns * j;
-}
+int MixingIndex::cell_of(double x, double y) const { return sampling_cell(config_, inv_dx_, inv_dy_, x, y); }
 
 MixingResult MixingIndex::evaluate(std::span<const double> x, std::span<const double> y,
                                    std::span<const std::uint8_t> tracer) {

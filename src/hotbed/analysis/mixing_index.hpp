@@ -3,6 +3,8 @@
 // The column [0, width] x [0, height] is divided into sampling cells (20 x 52 in the paper, each about four
 // fluid cells); a particle belongs to the sampling cell holding its centre (clamped into the column). Only
 // sampling cells holding MORE than `min_count` particles (10 in the paper) enter sigma and n-bar.
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -67,6 +69,15 @@ struct MixingResult {
     std::size_t tracers = 0;          // all tracers
     std::size_t particles_in_used_cells = 0;
 };
+
+// The sampling cell (column + columns * row) of a particle at (x, y) on the grid of `config`, given its
+// inverse cell sizes (columns / width, rows / height); particles on or beyond an edge count in the edge cell.
+// The one cell map of Eqs. (9)-(12), shared by the mixing index and the hottest-cell average.
+inline int sampling_cell(const MixingIndexConfig& config, double inv_dx, double inv_dy, double x, double y) {
+    const int i = std::clamp(int(std::floor(x * inv_dx)), 0, config.columns - 1);
+    const int j = std::clamp(int(std::floor(y * inv_dy)), 0, config.rows - 1);
+    return i + config.columns * j;
+}
 
 class MixingIndex {
 public:
