@@ -37,6 +37,14 @@ void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end
     const double* radius = p.radius.data();
     const double* mass = p.mass.data();
     const double* temperature = p.temperature.data();
+    const double* inertia = p.inertia.data();
+    // A bonded cluster's particles turning together like meshed gears (the tangential springs of all their
+    // bonds wound the same way) oscillate at omega^2 = 2 z k_t r^2 / I, z bonds per particle: up to 6 in a
+    // 2-D packing. Unlike a contact's spring, capped by Coulomb's limit, a bond's is elastic up to F_max, so
+    // the explicit step must resolve that mode: omega dt <= 1.6 (the leapfrog's limit 2, less a margin for
+    // the dashpot), that is k_t <= (1.6 / dt)^2 I / (12 r^2). At the paper's step (3.6 steps per
+    // collision) the linear k is about 4.5 times that, and the mode grew until the bonds broke.
+    const double shear_limit = (1.6 / dt) * (1.6 / dt) / 12.0;
     for (std::size_t m = begin; m < end; ++m) {
         const std::int32_t i = pair_row_[m], j = partner_[m];
         const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
@@ -66,9 +74,12 @@ void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end
             const double k_b = hertz ? 1.5 * k.stiffness * x_neck : k.stiffness;
             f_n = -k_b * gap + k.damping * std::sqrt(m_eff * k_b) * v_n;
         }
-        const double k_t = hertz ? k.tangential_stiffness * std::max(std::sqrt(r_eff * std::max(-gap, 0.0)), x_neck)
-                                 : k.stiffness;
-        const double c_t = k.damping * std::sqrt(m_eff * (hertz ? k_t : k.stiffness));
+        // The bond's shear spring, no stiffer than the step resolves in a bonded cluster (below)
+        const double k_t = std::min(hertz ? k.tangential_stiffness *
+                                                std::max(std::sqrt(r_eff * std::max(-gap, 0.0)), x_neck)
+                                          : k.stiffness,
+                                    shear_limit * std::min(inertia[i] / (ri * ri), inertia[j] / (rj * rj)));
+        const double c_t = k.damping * std::sqrt(m_eff * k_t);
         const double xi = spring_before_[m] + v_t * dt;
         const double f_t = -k_t * xi - c_t * v_t;
         const double limit = bridge_force_limit(s, neck);
