@@ -241,7 +241,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                o.heat_removed, o.energy_imbalance, o.heat_to_walls, o.heat_to_wall[kWallLeft],
                o.heat_to_wall[kWallRight], o.heat_to_wall[kWallBottom],
                o.heat_to_wall[kWallFront] + o.heat_to_wall[kWallBack]};
-        outputs.sample_row(sim, o.bed_height, row);
+        outputs.sample_row(sim, o.bed_height, o.pressure_drop, row);
         if (sim.has_growth())
             row.insert(row.end(), {o.particle_count, o.bed_mass, o.mean_diameter, o.sauter_diameter,
                                    o.polymer_produced, o.polymer_withdrawn});
@@ -440,6 +440,22 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("final_hottest_interior_particle_temperature", outputs.last_hottest_interior().temperature)
         .add("final_hottest_interior_particle_x", outputs.last_hottest_interior().x)
         .add("final_hottest_interior_particle_y", outputs.last_hottest_interior().y);
+    {  // sintering's agglomerates (zeros without sintering) and the defluidization watch (runs with gas)
+        const AgglomerateStatistics& ag = outputs.agglomerates();
+        const bool any = ag.agglomerates > 0;
+        const DefluidizationState& d = outputs.defluidization();
+        summary.add("final_bonds", (long long)ag.bonds)
+            .add("final_agglomerates", (long long)ag.agglomerates)
+            .add("final_largest_agglomerate_particles", (long long)ag.largest_particles)
+            .add("final_largest_agglomerate_mass", ag.largest_mass)
+            .add("final_largest_agglomerate_x", any ? ag.largest.x : NAN)
+            .add("final_largest_agglomerate_y", any ? ag.largest.y : NAN)
+            .add("final_largest_agglomerate_formed", any ? ag.largest.formed : NAN)
+            .add_bool("defluidized", !std::isnan(d.first_time))
+            .add("defluidized_at", d.first_time)
+            .add("defluidization_cause", d.first_cause)
+            .add_bool("final_defluidized", d.now);
+    }
     for (int st = 0; st < kStageCount; ++st)
         summary.add(fmt::format("stage_seconds_{}", kStageNames[st]), sim.profile().seconds[st]);
     write_file_atomic(options.out_dir / "summary.json", summary.str());

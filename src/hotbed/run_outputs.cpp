@@ -1,17 +1,17 @@
 #include "hotbed/run_outputs.hpp"
 
-#include "hotbed/analysis/agglomerates.hpp"
-
 #include "hotbed/core/derived.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "hotbed/core/state_io.hpp"
+#include "hotbed/io/output_files.hpp"
 #include "hotbed/io/png_writer.hpp"
 
 namespace hotbed {
@@ -45,7 +45,10 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
       cell_temperature_(mixing_config(sim.config()), averaging(sim.config())),
       histogram_(0.025, 0.9, averaging(sim.config())),
       profiles_(grid_or_default(sim), 0, averaging(sim.config())),
-      solid_velocity_(grid_or_default(sim), averaging(sim.config())) {
+      solid_velocity_(grid_or_default(sim), averaging(sim.config())),
+      agglomerates_(sim.config().bed.width),
+      defluidization_(DefluidizationCriteria{sim.config().sintering.defluidization_fraction,
+                                             sim.config().sintering.defluidization_time}) {
     quantile_scratch_.reserve(sim.particles().size());
     if (case_.output.snapshot_interval > 0) {
         fs::create_directories(dir_ / "snapshots");
@@ -60,10 +63,29 @@ std::vector<std::string> RunOutputs::columns() {
             "p999_particle_temperature", "hottest_cell_mean_temperature", "hottest_cell_x", "hottest_cell_y",
             "hottest_interior_particle_temperature", "hottest_interior_particle_x", "hottest_interior_particle_y",
             // sintering (dem/sintering.hpp)
-            "bonds", "agglomerates", "largest_agglomerate_particles", "largest_agglomerate_mass"};
+            "bonds", "agglomerates", "largest_agglomerate_particles", "largest_agglomerate_mass",
+            "largest_agglomerate_x", "largest_agglomerate_y", "largest_agglomerate_formed", "spanning_agglomerates",
+            // defluidization (analysis/defluidization.hpp)
+            "pressure_drop_over_weight", "defluidized"};
 }
 
-void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vector<double>& row) {
+namespace {
+BondGraph bond_graph(const Simulation& sim) {
+    return {sim.dem().pair_row_starts(), sim.dem().pair_partners(), sim.dem().necks()};
+}
+ClusterParticles cluster_particles(const Particles& p) { return {p.mass, p.x, p.y, p.radius, p.id}; }
+// The bed's weight less buoyancy per distributor area, Pa: sum of (m_i - rho_g V_i) g over width x depth.
+double buoyant_weight(const Simulation& sim) {
+    const Case& c = sim.config();
+    const Particles& p = sim.particles();
+    double w = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        w += p.mass[i] - c.gas.density * (4.0 / 3.0) * kPi * p.radius[i] * p.radius[i] * p.radius[i];
+    return w * kGravity / (c.bed.width * slab_depth(c));
+}
+}  // namespace
+
+void RunOutputs::sample_row(const Simulation& sim, double bed_height, double pressure_drop, std::vector<double>& row) {
     const Particles& p = sim.particles();
     const double t = sim.time();
     // Degree of mixing (Eqs. 9-12): tracers tagged once, by persistent id, at mixing.start_time.
@@ -92,10 +114,21 @@ void RunOutputs::sample_row(const Simulation& sim, double bed_height, std::vecto
     last_interior_ = hottest_interior_particle(p.temperature, p.id, p.x, p.y, p.radius, case_.bed.width, case_.bed.height);
     row.insert(row.end(), {last_p999_, cell.temperature, cell.x, cell.y, last_interior_.temperature, last_interior_.x,
                            last_interior_.y});
-    // Sintering: the bonded clusters (zeros without sintering)
-    const AgglomerateStatistics ag = find_agglomerates(sim.dem().pair_row_starts(), sim.dem().pair_partners(),
-                                                       sim.dem().necks(), p.mass, agglomerate_parent_);
-    row.insert(row.end(), {double(ag.bonds), double(ag.agglomerates), double(ag.largest_particles), ag.largest_mass});
+    // Sintering: the bonded clusters (zeros without sintering; the largest's place and birth NaN without one)
+    const AgglomerateStatistics& ag = agglomerates_.update(t, bond_graph(sim), cluster_particles(p));
+    agglomerates_time_ = t;
+    const bool any = ag.agglomerates > 0;
+    row.insert(row.end(), {double(ag.bonds), double(ag.agglomerates), double(ag.largest_particles), ag.largest_mass,
+                           any ? ag.largest.x : NAN, any ? ag.largest.y : NAN, any ? ag.largest.formed : NAN,
+                           double(ag.spanning)});
+    // Defluidization: the pressure drop against the buoyant weight, or a spanning agglomerate (with gas)
+    double ratio = NAN, flag = 0.0;
+    if (sim.has_gas()) {
+        const double weight = buoyant_weight(sim);
+        ratio = pressure_drop / weight;
+        flag = defluidization_.update(t, pressure_drop, weight, ag.spanning > 0).now ? 1.0 : 0.0;
+    }
+    row.insert(row.end(), {ratio, flag});
     // Time averages
     if (sim.has_gas()) {
         histogram_.sample(t, sim.gas().voidage);
@@ -152,6 +185,7 @@ void RunOutputs::snapshot(const Simulation& sim) {
             pvd_grid_.write(dir_ / "grid.pvd");
         }
     }
+    if (c.sintering.enabled) write_agglomerates(sim, k);
     if (c.output.pictures) {
         BedPictureOptions o;
         o.bed_width = c.bed.width;
@@ -169,6 +203,22 @@ void RunOutputs::snapshot(const Simulation& sim) {
             render_particles_png(dir_ / "pictures" / fmt::format("particles_vy_{:05}.png", k), o, p.x, p.y, radius,
                                  p.vy);
         }
+        if (c.sintering.enabled) {
+            // each particle by its agglomerate's rank by mass (1 = the largest; 10 and beyond alike), grey
+            // without a bond
+            const std::vector<std::int32_t>& cluster = agglomerates_.cluster_of();
+            agglomerate_rank_.assign(p.size(), NAN);
+            for (std::size_t i = 0; i < p.size() && i < cluster.size(); ++i)
+                if (cluster[i] >= 0) agglomerate_rank_[i] = std::min(10.0, double(cluster[i] + 1));
+            BedPictureOptions a = o;
+            a.title = title + "  agglomerates";
+            a.value_label = "agglomerate by mass (1 = largest; grey: no bond)";
+            a.colour_map = ColourMap::kJet;
+            a.value_min = 1.0;
+            a.value_max = 10.0;
+            render_particles_png(dir_ / "pictures" / fmt::format("agglomerates_{:05}.png", k), a, p.x, p.y, radius,
+                                 agglomerate_rank_);
+        }
         if (sim.has_gas()) {
             const StaggeredGrid& g = sim.grid();
             o.colour_map = ColourMap::kJet;
@@ -185,6 +235,22 @@ void RunOutputs::snapshot(const Simulation& sim) {
                                   sim.gas().voidage);
         }
     }
+}
+
+// snapshots/agglomerates_<k>.csv: every agglomerate now, heaviest first (the clusters of the row at this
+// time, or found now when no row fell on it).
+void RunOutputs::write_agglomerates(const Simulation& sim, int k) {
+    const double t = sim.time();
+    if (agglomerates_time_ != t) {
+        agglomerates_.update(t, bond_graph(sim), cluster_particles(sim.particles()));
+        agglomerates_time_ = t;
+    }
+    std::string csv = "t,rank,id,particles,mass,x,y,x_min,x_max,y_min,y_max,spans_width,formed\n";
+    int rank = 0;
+    for (const Agglomerate& a : agglomerates_.clusters())
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, ++rank, a.id, a.particles, a.mass, a.x, a.y,
+                           a.x_min, a.x_max, a.y_min, a.y_max, a.spans_width ? 1 : 0, a.formed);
+    write_file_atomic(dir_ / "snapshots" / fmt::format("agglomerates_{:05}.csv", k), csv);
 }
 
 namespace {
@@ -228,6 +294,9 @@ void RunOutputs::save_state(StateWriter& w) const {
     write_entries(w, pvd_grid_entries_);
     w.i32(snapshot_index_);
     w.f64(last_m_);
+    agglomerates_.save_state(w);
+    w.f64(agglomerates_time_);
+    defluidization_.save_state(w);
 }
 
 void RunOutputs::load_state(StateReader& r) {
@@ -249,6 +318,9 @@ void RunOutputs::load_state(StateReader& r) {
     read_entries(r, pvd_grid_entries_, pvd_grid_);
     snapshot_index_ = r.i32();
     last_m_ = r.f64();
+    agglomerates_.load_state(r);
+    agglomerates_time_ = r.f64();
+    defluidization_.load_state(r);
 }
 
 namespace {
@@ -310,6 +382,16 @@ void RunOutputs::finish(const Simulation& sim, const fs::path& timeseries_csv) {
         const LineSeries series[] = {{"sigma/sigma_0 (M)", cols[0], cols[3]}, {"sigma/sigma_r", cols[0], cols[4]}};
         render_line_plot_png(dir_ / "pictures" / "mixing.png", o, series);
         pictures_.push_back("pictures/mixing.png");
+    }
+    if (c.sintering.enabled) {  // the history of the largest agglomerate (report.html's Lumps section)
+        const auto lumps = read_columns(timeseries_csv, {"t", "largest_agglomerate_particles", "agglomerates"});
+        LinePlotOptions o;
+        o.title = fmt::format("{}  agglomerates", c.name);
+        o.y_label = "particles, agglomerates";
+        const LineSeries series[] = {{"particles of the largest", lumps[0], lumps[1]},
+                                     {"agglomerates", lumps[0], lumps[2]}};
+        render_line_plot_png(dir_ / "pictures" / "lumps.png", o, series);
+        pictures_.push_back("pictures/lumps.png");
     }
     // Time-averaged solid velocity vectors (Fig. 9): blue up, red down.
     if (solid_velocity_.samples() > 0) {

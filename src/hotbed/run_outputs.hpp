@@ -9,7 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include "hotbed/analysis/agglomerates.hpp"
 #include "hotbed/analysis/bubbles.hpp"
+#include "hotbed/analysis/defluidization.hpp"
 #include "hotbed/analysis/hot_spot_measures.hpp"
 #include "hotbed/analysis/hot_spots.hpp"
 #include "hotbed/analysis/mixing_index.hpp"
@@ -26,8 +28,8 @@ public:
 
     // Column names this class adds to timeseries.csv, and their values now (call once per row).
     static std::vector<std::string> columns();
-    // bed_height: the row's bed surface (m), from Simulation::observe().
-    void sample_row(const Simulation& sim, double bed_height, std::vector<double>& row);
+    // bed_height, pressure_drop: the row's bed surface (m) and pressure drop (Pa), from Simulation::observe().
+    void sample_row(const Simulation& sim, double bed_height, double pressure_drop, std::vector<double>& row);
     // A snapshot: VTK files and pictures (as the case asks).
     void snapshot(const Simulation& sim);
     // The averaged fields (CSV), the end pictures and the .pvd collections.
@@ -39,6 +41,9 @@ public:
     void load_state(StateReader& r);
 
     const HotSpotState& hot_spots() const { return hot_.state(); }
+    // Sintering's agglomerates at the last row, and the defluidization watch (every run with gas).
+    const AgglomerateStatistics& agglomerates() const { return agglomerates_.last(); }
+    const DefluidizationState& defluidization() const { return defluidization_.state(); }
     // The robust hot-spot measures of the last row (analysis/hot_spot_measures.hpp).
     double last_p999_temperature() const { return last_p999_; }
     HottestCell hottest_cell() const { return cell_temperature_.hottest(); }
@@ -49,6 +54,8 @@ public:
     std::vector<std::string> pictures() const { return pictures_; }
 
 private:
+    void write_agglomerates(const Simulation& sim, int k);
+
     std::filesystem::path dir_;
     Case case_;
     MixingIndex mixing_;
@@ -68,7 +75,10 @@ private:
     std::vector<std::pair<double, std::string>> pvd_particle_entries_, pvd_grid_entries_;  // the same lists
     int snapshot_index_ = 0;
     double last_m_ = 0;
-    std::vector<std::int32_t> agglomerate_parent_;  // scratch of find_agglomerates
+    AgglomerateTracker agglomerates_;
+    double agglomerates_time_ = -1;  // the time of its last update
+    DefluidizationWatch defluidization_;
+    std::vector<double> agglomerate_rank_;  // pictures: per particle its agglomerate's rank, NaN for none
     std::vector<std::string> pictures_;
     std::vector<double> cell_vx_, cell_vy_;
 };

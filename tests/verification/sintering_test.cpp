@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "hotbed/analysis/agglomerates.hpp"
 #include "hotbed/core/state_io.hpp"
 #include "hotbed/simulation.hpp"
 #include "support/dem_fixtures.hpp"
@@ -235,6 +236,33 @@ TEST(Sintering, RestartWithBondsIsBitIdentical) {
                 straight.dem().bond_count());
     EXPECT_GT(straight.dem().bond_count(), 0u);
     EXPECT_EQ(state_of(restarted), state_of(straight));
+}
+
+// A bed settling above its softening point at the paper's step (3.6 steps per collision): every particle
+// rests on others in enduring contacts, so the bed bonds into one agglomerate of all its particles. (With the
+// bond's shear spring as stiff as the contact's, the bonded cluster's gear-like rotation was unstable at
+// this step: the bonds kept tearing and clusters stayed below ~15 particles.)
+TEST(Sintering, SettledBedAboveTheSofteningPointBondsIntoOneAgglomerate) {
+    const Case c = sintering_bed();
+    Simulation sim(c, 1);
+    sim.run_until(0.15);
+    const Particles& p = sim.particles();
+    std::vector<std::int32_t> scratch;
+    const AgglomerateStatistics a =
+        find_agglomerates({sim.dem().pair_row_starts(), sim.dem().pair_partners(), sim.dem().necks()},
+                          {p.mass, p.x, p.y, p.radius, p.id}, c.bed.width, scratch);
+    double kinetic = 0.0, potential_scale = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        kinetic += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+        potential_scale += p.mass[i] * kGravity * p.radius[i];
+    }
+    std::printf("[ report ] settled sintering bed at 0.15 s: %zu bonds, %zu agglomerates, the largest of %zu "
+                "particles; kinetic energy %.3g of m g r summed\n", a.bonds, a.agglomerates, a.largest_particles,
+                kinetic / potential_scale);
+    EXPECT_EQ(a.agglomerates, 1u);
+    EXPECT_EQ(a.largest_particles, p.size());
+    EXPECT_EQ(a.spanning, 1u);
+    EXPECT_LT(kinetic, 1e-3 * potential_scale);  // at rest: the bonds put no energy into it
 }
 
 TEST(Sintering, BedIsBitIdenticalForOneAndTwoThreads) {

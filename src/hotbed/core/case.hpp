@@ -162,6 +162,11 @@ struct SinteringSpec {
     double bridge_strength = 1.0e6;        // sigma_b, Pa: a bond holds up to sigma_b pi x^2
     double bridge_length = 0.05;           // the largest gap a bond holds over, in largest particle diameters
     double neck_cap = 0.3;                 // x/a where the neck stops growing (Frenkel's range)
+    // Defluidization (analysis/defluidization.hpp; watched in every run with gas, sintering on or off):
+    // the pressure drop below this fraction of the buoyant weight for defluidization_time, or an
+    // agglomerate spanning the bed's width, either for defluidization_time
+    double defluidization_fraction = 0.9;
+    double defluidization_time = 0.5;      // s
 };
 
 // Heat through contacts and walls (dem/contact_heat.hpp; the paper neglects both, assumptions 9 and 13).

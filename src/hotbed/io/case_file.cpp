@@ -391,6 +391,12 @@ constexpr auto param_table = std::to_array<Param>({
         "the largest gap a bond holds over, in largest particle diameters"), "< particles.neighbour_skin"),
     real(HOTBED_FIELD(sintering, neck_cap), zero_to_one_open_closed(), "",
         "neck radius over the pair's radius, x/a, where the neck stops growing (Frenkel's law holds to ~0.3)"),
+    real(HOTBED_FIELD(sintering, defluidization_fraction), zero_to_one_open_closed(), "",
+        "defluidization: the pressure drop below this fraction of the bed's buoyant weight per distributor area "
+        "(for defluidization_time) flags the bed defluidized (watched in every run with gas, sintering on or off)"),
+    real(HOTBED_FIELD(sintering, defluidization_time), at_least(0), "s",
+        "defluidization: how long the pressure drop must stay below defluidization_fraction of the weight, or "
+        "an agglomerate span the bed's width"),
     boolean(HOTBED_FIELD(heat, contact_conduction),
         "conduction through each particle-particle and particle-wall contact, H = 4 a k1 k2 / (k1 + k2) "
         "(Batchelor & O'Brien 1977), a the contact radius of the real material (docs/physics.md)"),
@@ -514,7 +520,12 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "point. A pair with a neck is bonded: its normal spring acts in tension too, also apart up to "
      "`bridge_length`, and its tangential spring is elastic up to Coulomb's limit plus the bridge's "
      "strength F_max = sigma_b pi x^2; beyond F_max in tension, that limit in shear, or the bridge length it "
-     "breaks (and may form again). 2-D only (`bed.dimension = 2`). See docs/physics.md."},
+     "breaks (and may form again). 2-D only (`bed.dimension = 2`). See docs/physics.md. The bonded clusters "
+     "(agglomerates) are counted at each time-series row and listed in `agglomerates.csv` at each snapshot. "
+     "Every run with gas, sintering on or off, is watched for defluidization: the pressure drop below "
+     "`defluidization_fraction` of the buoyant weight, or agglomerates spanning the bed's width (to within a "
+     "largest diameter), either for `defluidization_time` (the time series' `defluidized`, the summary's "
+     "`defluidized_at`)."},
     {"heat", "heat through contacts and walls (dem/contact_heat.hpp, docs/physics.md)",
      "Off by default (the paper's assumptions 9 and 13). Conduction between particles is an exchange: it sums "
      "to zero. Heat leaving through the walls is the time series' `heat_to_walls` (W, positive when the bed "

@@ -134,7 +134,48 @@ std::string end_picture_label(const std::string& file) {
     if (file == "temperature.png") return "mean and hottest particle temperature";
     if (file == "mixing.png") return "degree of mixing (Eqs. 9-12)";
     if (file == "solid_velocity.png") return "time-averaged solid velocity (blue up, red down)";
+    if (file == "lumps.png") return "the largest agglomerate's particles and the number of agglomerates";
     return "";
+}
+
+// The "Lumps" section (issue 15): whether and when the bed was flagged defluidized, and the history of the
+// largest agglomerate from timeseries.csv (at most 16 rows, evenly spaced, the last row included).
+std::string lumps_section(const fs::path& run_dir, const std::vector<JsonField>& summary) {
+    std::string h = "<section>\n<h2>Lumps</h2>\n";
+    const JsonField* when = find_field(summary, "defluidized_at");
+    const JsonField* cause = find_field(summary, "defluidization_cause");
+    if (when && when->value != "null")
+        h += fmt::format("<p class=\"headline\">The bed was flagged <b>defluidized at t = {} s</b> ({}).</p>\n",
+                         html_escape(format_number(when->value)), html_escape(cause ? cause->value : ""));
+    else if (summary.empty())
+        h += "<p class=\"note\">No summary.json.</p>\n";
+    else
+        h += "<p class=\"headline\">The bed was not flagged defluidized.</p>\n";
+    const CsvTable t = read_csv_table(run_dir / "timeseries.csv");
+    const char* names[] = {"t", "bonds", "agglomerates", "largest_agglomerate_particles", "largest_agglomerate_mass",
+                           "largest_agglomerate_x", "largest_agglomerate_y", "largest_agglomerate_formed",
+                           "pressure_drop_over_weight"};
+    int index[9];
+    bool complete = !t.rows.empty();
+    for (int k = 0; k < 9; ++k) complete = complete && (index[k] = t.column(names[k])) >= 0;
+    if (!complete) return h + "<p class=\"note\">No agglomerate history (timeseries.csv).</p>\n</section>\n";
+    h += "<p>The largest agglomerate (heaviest bonded cluster) over the run:</p>\n<table>\n<tr><th>t (s)</th>"
+         "<th>bonds</th><th>agglomerates</th><th>largest: particles</th><th>mass (kg)</th><th>x (m)</th>"
+         "<th>y (m)</th><th>formed (s)</th><th>pressure drop / weight</th></tr>\n";
+    const std::size_t n = t.rows.size(), shown = std::min<std::size_t>(n, 16);
+    for (std::size_t r = 0; r < shown; ++r) {
+        const std::vector<double>& row = t.rows[shown == 1 ? n - 1 : r * (n - 1) / (shown - 1)];
+        h += "<tr>";
+        for (int k = 0; k < 9; ++k) {
+            const double v = row[std::size_t(index[k])];
+            h += fmt::format("<td class=\"num\">{}</td>",
+                             std::isfinite(v) ? format_number(fmt::format("{:.4g}", v)) : "&ndash;");
+        }
+        h += "</tr>\n";
+    }
+    return h + "</table>\n<p class=\"note\">Every agglomerate at each snapshot: "
+               "<code>snapshots/agglomerates_*.csv</code>; pictures coloured by agglomerate: "
+               "<code>pictures/agglomerates_*.png</code>.</p>\n</section>\n";
 }
 
 // --- the page --------------------------------------------------------------------------------------------
@@ -325,6 +366,10 @@ std::string report_html(const fs::path& run_dir, const std::string& case_name) {
                 std::isfinite(peak.last_t) ? format_number(fmt::format("{}", peak.last_t)) : "?"));
     }
     out("</section>\n</div>\n");
+
+    // Lumps: sintering's agglomerates and the defluidization watch
+    const std::string* sintering = toml_value("sintering.enabled");
+    if (sintering && *sintering == "true") out(lumps_section(run_dir, summary));
 
     // Pictures
     RunPictures listed = list_pictures(run_dir);
