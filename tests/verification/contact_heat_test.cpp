@@ -93,6 +93,48 @@ TEST(ContactHeat, TwoSpheresAtAFixedRadiusRelaxWithTheClosedFormTime) {
     EXPECT_NEAR(total_heat(p, cp), before, 1e-13 * before);  // an exchange
 }
 
+TEST(ContactHeat, SinteringNeckConductsWithItsRadius) {
+    // Two PP spheres of r = 0.5 mm pressed together at 450 K, 20 K above the softening point, with a melt of
+    // 0.01 Pa s: the neck reaches its cap x = 0.3 r = 150 um within a few steps. Then held in place, the pair
+    // conducts through the neck, far wider than the soft spring's corrected contact (a few um):
+    // H = 2 k_p x = 6e-5 W/K (k_p = 0.2 W/m/K), and the difference decays as exp(-t/tau), tau = m c / (2 H).
+    const double r = 0.5e-3, kp = 0.2, cp = 1670.0, k = 800.0, hold = 1e-5, dt = 1e-6;
+    Particles p;
+    p.resize(2);
+    p.set_spheres(r, 667.0);
+    p.x = {0.05 - r + 0.5 * hold / k, 0.05 + r - 0.5 * hold / k};
+    p.y = {0.05, 0.05};
+    p.temperature = {460.0, 450.0};
+    DemSolver dem(linear_model(k), Box{0.1, 0.1}, dt, 0.0, 0.2e-3, 1);
+    SinteringModel melt;
+    melt.reference_viscosity = 1e-2;
+    melt.reference_temperature = 450.0;
+    melt.softening_temperature = 430.0;
+    melt.bridge_length = 0.05 * 2.0 * r;
+    melt.enduring_time = contact_duration(0.9, 0.5 * p.mass[0], k);
+    dem.enable_sintering(melt);
+    dem.add_gas_force(true);
+    p.gas_fx = {hold, -hold};
+    dem.initialise(p);
+    for (int s = 0; s < 200; ++s) dem.step(p);
+    ASSERT_EQ(dem.necks().size(), 1u);
+    const double x = std::sqrt(dem.necks()[0]);
+    EXPECT_DOUBLE_EQ(x, 0.3 * r);
+    const double h = contact_conductance(x, kp, kp);
+    EXPECT_NEAR(h, 6e-5, 1e-15);
+    ContactHeat heat(conduction_settings(dem.model(), kp, cp), 1);
+    const double tau = p.mass[0] * cp / (2.0 * h);
+    const double before = total_heat(p, cp), t_end = 5.0, step = 1e-3;
+    for (int s = 0; s < int(t_end / step); ++s) heat.step(p, dem, step);  // held in place
+    EXPECT_NEAR(heat.pair_conductance()[0], h, 1e-15);
+    const double ratio = (p.temperature[index_of(p, 0)] - p.temperature[index_of(p, 1)]) / 10.0;
+    const double tau_measured = -t_end / std::log(ratio);
+    std::printf("[ report ] sintered pair: neck x = %.4g m, H = %.4g W/K, tau %.4f s (closed form %.4f s)\n", x, h,
+                tau_measured, tau);
+    EXPECT_NEAR(tau_measured, tau, 0.01 * tau);
+    EXPECT_NEAR(total_heat(p, cp), before, 1e-13 * before);
+}
+
 // Two PP spheres stacked on the plate under gravity, settled: the conductance of their (enduring) contact.
 double static_pair_conductance(double stiffness) {
     const double r = 0.5e-3;

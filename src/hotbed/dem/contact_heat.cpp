@@ -279,6 +279,21 @@ void pair_heat_lens(std::size_t begin, std::size_t end, const PairHeatConstants&
     }
 }
 
+// Sintering necks (dem/sintering.hpp): a bonded pair conducts through its neck where the neck's radius x
+// exceeds the contact's, H = h_factor x in place of the pair's conductance when larger (the gas lens, if on,
+// included in the comparison), also apart within the bridge length. s = x^2 per pair of the DEM's list.
+void pair_heat_neck(std::size_t begin, std::size_t end, double h_factor, const double* neck,
+                    const std::int32_t* row_of, const std::int32_t* partner, const double* temp, double* q,
+                    double* hp) {
+    for (std::size_t m = begin; m < end; ++m) {
+        if (!(neck[m] > 0.0)) continue;
+        const double h = h_factor * std::sqrt(neck[m]);
+        if (!(h > hp[m])) continue;
+        hp[m] = h;
+        q[m] = h * (temp[partner[m]] - temp[row_of[m]]);
+    }
+}
+
 using PairHeatKernel = decltype(&pair_heat<false, true, false>);
 
 // One SIMD-cloned function per linear composition (target_clones does not apply to templates).
@@ -389,6 +404,8 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
     double* age = pair_age_.data();
     double* q = pair_q_.data();
     double* hp = pair_h_.data();
+    // with sintering and conduction, the bonded pairs' necks (their list is the DEM's, index for index)
+    const double* neck = conduction && dem.sintering() && dem.necks().size() == pairs ? dem.necks().data() : nullptr;
 
     constexpr std::size_t chunk = 1024;
     const std::size_t chunks = (n + chunk - 1) / chunk;
@@ -419,6 +436,7 @@ void ContactHeat::step(Particles& p, const DemSolver& dem, double dt) {
             kernel(begin, end, pc, row_of, partner, x, y, z, vx, vy, vz, rad, mass, temp, age, q, hp);
             if (linear && fixed_radius && conduction) pair_heat_fixed(begin, end, pc, row_of, partner, temp, q, hp);
             if (linear && lens) pair_heat_lens(begin, end, pc, row_of, partner, x, y, z, rad, temp, q, hp);
+            if (neck) pair_heat_neck(begin, end, pc.h_factor, neck, row_of, partner, temp, q, hp);
         }
 #pragma omp barrier
         // Pass 2: each particle its pairs in a fixed order, its walls, then its temperature. Per-wall sums in
