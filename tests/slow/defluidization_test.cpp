@@ -2,8 +2,8 @@
 // above its softening point at 1.5 u_mf agglomerates into a lump that spans the bed's width and is flagged
 // defluidized, while the same bed with sintering off at 1.5 u_mf, and with sintering on at 4 u_mf, keeps
 // fluidizing (Seville, Silomon-Pflug & Knight 1998: the excess gas velocity that keeps a sintering bed
-// fluidized grows as 1/eta; here eta = 1e5 Pa s, x/a = 0.1 after 111 s of contact). Whole runs through
-// run_case, read back from their timeseries.csv and summary.json. Three runs of 1.2 s of 1,000 particles:
+// fluidized grows as 1/eta; here eta = 1e4 Pa s, x/a = 0.1 after 1.1 s of contact). Whole runs through
+// run_case, read back from their timeseries.csv and summary.json. Three runs of 1.5 s of 1,000 particles:
 // about a minute on one core, hence the label `slow`.
 #include <gtest/gtest.h>
 
@@ -38,13 +38,13 @@ Case lump_bed(bool sintering, double u_over_umf) {
     c.reaction.softening_temperature = 330.0;
     c.given["reaction.softening_temperature"] = "test";
     c.time.step = 1.298e-5;
-    c.time.end = 1.2;
+    c.time.end = 1.5;
     c.output.interval = 0.01;
     c.output.vtk = false;
     c.output.pictures = false;
     c.sintering.enabled = sintering;
     c.sintering.reference_temperature = 343.0;
-    c.sintering.reference_viscosity = 1e5;
+    c.sintering.reference_viscosity = 1e4;
     c.sintering.defluidization_time = 0.3;
     return c;
 }
@@ -73,7 +73,7 @@ Outcome run_bed(const std::string& name, bool sintering, double u_over_umf) {
     if (const JsonField* f = find_field(summary, "defluidized_at"); f && f->value != "null")
         out.defluidized_at = std::stod(f->value);
     if (const JsonField* f = find_field(summary, "defluidization_cause")) out.cause = f->value;
-    // the largest agglomerate at the end, and the pressure drop over the buoyant weight over the last 0.5 s
+    // the largest agglomerate at the end, and the pressure drop over the buoyant weight from 0.7 s
     const CsvTable t = read_csv_table(o.out_dir / "timeseries.csv");
     const int time = t.column("t"), ratio = t.column("pressure_drop_over_weight"),
               largest = t.column("largest_agglomerate_particles");
@@ -87,7 +87,7 @@ Outcome run_bed(const std::string& name, bool sintering, double u_over_umf) {
     out.mean_ratio = n ? sum / n : NAN;
     out.largest = t.rows.empty() ? 0 : t.rows.back()[std::size_t(largest)];
     std::printf("[ report ] %s: defluidized %s (at %.3g s, %s), largest agglomerate %g particles, pressure drop "
-                "/ buoyant weight %.3f over 0.7-1.2 s\n", name.c_str(), out.defluidized ? "yes" : "no",
+                "/ buoyant weight %.3f over 0.7-1.5 s\n", name.c_str(), out.defluidized ? "yes" : "no",
                 out.defluidized_at, out.cause.c_str(), out.largest, out.mean_ratio);
     return out;
 }

@@ -164,6 +164,7 @@ void DemSolver::rebuild(Particles& p) {
     old_spring_z_.swap(spring_z_);
     old_neck_.swap(neck_);
     old_touch_time_.swap(touch_time_);
+    old_roll_angle_.swap(roll_angle_);
     const bool sinter = sintering_;
 
     // Sort by cell (counting sort, stable): order_[k] = old index of the particle that goes to k.
@@ -268,8 +269,10 @@ void DemSolver::rebuild(Particles& p) {
     double* __restrict spring = spring_.data();
     const double* __restrict old_neck = old_neck_.data();
     const double* __restrict old_touch = old_touch_time_.data();
+    const double* __restrict old_roll = old_roll_angle_.data();
     double* __restrict neck = neck_.data();
     double* __restrict touch = touch_time_.data();
+    double* __restrict roll = roll_angle_.data();
     std::int32_t* __restrict pair_row = pair_row_.data();
     std::int32_t* __restrict pair_origin = pair_origin_.data();
     double* __restrict x0 = x_built_.data();
@@ -314,7 +317,7 @@ void DemSolver::rebuild(Particles& p) {
                         }
                 }
                 for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
-                    double xi = 0.0, xi_y = 0.0, xi_z = 0.0, s = 0.0, in_touch = 0.0;
+                    double xi = 0.0, xi_y = 0.0, xi_z = 0.0, s = 0.0, in_touch = 0.0, phi = 0.0;
                     std::int32_t origin = -1;
                     if (carry) {
                         std::int32_t a = order[i], b = order[partner[m]];
@@ -323,7 +326,7 @@ void DemSolver::rebuild(Particles& p) {
                             if (old_partner[q] == b) {
                                 xi = old_spring[q];
                                 if (slab) xi_y = old_spring_y[q], xi_z = old_spring_z[q];
-                                if (sinter) s = old_neck[q], in_touch = old_touch[q];
+                                if (sinter) s = old_neck[q], in_touch = old_touch[q], phi = old_roll[q];
                                 origin = q;
                                 break;
                             }
@@ -331,7 +334,7 @@ void DemSolver::rebuild(Particles& p) {
                     pair_origin[m] = origin;
                     spring[m] = xi;
                     if (slab) spring_y[m] = xi_y, spring_z[m] = xi_z;
-                    if (sinter) neck[m] = s, touch[m] = in_touch;
+                    if (sinter) neck[m] = s, touch[m] = in_touch, roll[m] = phi;
                     pair_row[m] = i;
                     span = std::max(span, partner[m] - i);
                 }
@@ -363,7 +366,7 @@ void DemSolver::resize_pair_arrays() {
     pair_fx_.resize(pairs);
     pair_fy_.resize(pairs);
     pair_ft_.resize(pairs);
-    if (model_.rolling) pair_roll_.resize(pairs);
+    if (model_.rolling || sintering_) pair_roll_.resize(pairs);  // sintering: the bonds' bending moments
     if (dimension_ == 3) {
         for (auto* a : {&spring_y_, &spring_z_, &pair_fz_, &pair_tx_, &pair_ty_}) a->resize(pairs);
         if (model_.rolling) pair_roll_x_.resize(pairs), pair_roll_y_.resize(pairs);
@@ -372,7 +375,7 @@ void DemSolver::resize_pair_arrays() {
     pair_origin_.resize(pairs);
     col_pair_.resize(pairs);
     if (sintering_)
-        for (auto* a : {&neck_, &touch_time_, &spring_before_}) a->resize(pairs);
+        for (auto* a : {&neck_, &touch_time_, &roll_angle_, &spring_before_}) a->resize(pairs);
 }
 
 void DemSolver::build_transpose() {
@@ -504,6 +507,7 @@ void DemSolver::save_state(StateWriter& w) const {
     w.tag("SINT");
     w.vec(neck_);
     w.vec(touch_time_);
+    w.vec(roll_angle_);
 }
 
 void DemSolver::load_state(StateReader& r, const Particles& p) {
@@ -539,6 +543,9 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
         r.expect_tag("SINT");
         r.vec_exact(neck_, partner_.size(), "the sintering necks");
         r.vec_exact(touch_time_, partner_.size(), "the sintering contact times");
+        r.vec_exact(roll_angle_, partner_.size(), "the sintering bonds' rotations");
+        touch_dirty_ = true;  // the pass runs when anything is bonded or hot (prepare_bonds)
+        bonds_by_part_.assign(1, bond_count());
     }
     mark_wall_candidates(p);
 }
@@ -913,6 +920,7 @@ void DemSolver::forces_of(Particles& p, bool kick) {
                             spring_.data(), pfx, pfy, pft, proll, z, vz, wx, wy, spring_y_.data(), spring_z_.data(),
                             pfz, ptx, pty, prollx, prolly};
     double max_overlap = 0.0;  // m for uniform sizes, else over the smaller diameter
+    if constexpr (kSinter) prepare_bonds(p);
 
 #pragma omp parallel num_threads(threads_) reduction(max : max_overlap)
     {
@@ -925,9 +933,9 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         // With sintering, the bonds' pass follows the kernel over the same pairs (bond_pass).
         for (int part = me; part < parts; part += team) {
             const std::size_t begin = std::size_t(row[first[part]]), end = std::size_t(row[first[part + 1]]);
-            if constexpr (kSinter) keep_springs(begin, end);
+            if constexpr (kSinter) if (bonds_active_) keep_springs(begin, end);
             max_overlap = std::max(max_overlap, kernel(begin, end, constants, arrays));
-            if constexpr (kSinter) bond_pass(p, begin, end);
+            if constexpr (kSinter) if (bonds_active_) bond_pass(p, begin, end, part);
         }
         const double pass1_end = omp_get_wtime();
 #pragma omp barrier
@@ -998,14 +1006,14 @@ void DemSolver::forces_of(Particles& p, bool kick) {
                 fxi += pfx[m];
                 fyi += pfy[m];
                 tqi += ri * pft[m];
-                if constexpr (kRolling) tqi += proll[m];
+                if constexpr (kRolling || kSinter) tqi += proll[m];  // sintering: the bonds' bending
             }
             for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
                 const std::int32_t m = col_pair[q];
                 fxi -= pfx[m];
                 fyi -= pfy[m];
                 tqi += ri * pft[m];
-                if constexpr (kRolling) tqi -= proll[m];
+                if constexpr (kRolling || kSinter) tqi -= proll[m];
             }
             fyi -= kUniform ? uniform_weight : mass[i] * g;
             if (near_wall[i]) {

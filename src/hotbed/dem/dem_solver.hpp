@@ -92,6 +92,9 @@ public:
     // s = x^2 of every pair of the half list (0 = no bond), m^2; empty without sintering
     std::span<const double> necks() const { return neck_; }
     std::size_t bond_count() const;  // pairs with a neck
+    // the bond's relative rotation phi = integral of (omega_i - omega_j) dt of every pair (0 = no bond), rad;
+    // empty without sintering
+    std::span<const double> bond_rotations() const { return roll_angle_; }
 
     const DemStepStats& stats() const { return stats_; }
     std::int64_t rebuild_count() const { return rebuild_count_; }
@@ -149,7 +152,10 @@ private:
     // sintering: the springs of the pairs [begin, end) before the kernel, and after it the bonds' forces,
     // the necks' growth and the breaking of bonds (dem/sintering.hpp)
     void keep_springs(std::size_t begin, std::size_t end);
-    void bond_pass(const Particles& p, std::size_t begin, std::size_t end);
+    // before the step's pass: whether it has anything to do (a particle above the softening point, or a
+    // bond); a step without either only clears the times in touch, once
+    void prepare_bonds(const Particles& p);
+    void bond_pass(const Particles& p, std::size_t begin, std::size_t end, int part);
     void rebuild(Particles& p);
     void bin(const Particles& p);
     void set_cells(double cutoff);
@@ -206,11 +212,14 @@ private:
     // the previous list during a rebuild (the spring history is carried over from it)
     std::vector<std::int32_t> old_row_start_, old_partner_;
     std::vector<double> old_spring_, old_spring_y_, old_spring_z_;
-    // sintering: per pair the neck s = x^2 and the time in touch (history, carried over and checkpointed),
-    // and the spring before this step's kernel (scratch)
+    // sintering: per pair the neck s = x^2, the time in touch and the bond's relative rotation (history,
+    // carried over and checkpointed), and the spring before this step's kernel (scratch)
     bool sintering_ = false;
     SinteringModel sinter_;
-    std::vector<double> neck_, touch_time_, spring_before_, old_neck_, old_touch_time_;
+    std::vector<double> neck_, touch_time_, roll_angle_, spring_before_, old_neck_, old_touch_time_, old_roll_angle_;
+    bool bonds_active_ = false;  // this step's pass runs (prepare_bonds)
+    bool touch_dirty_ = false;   // some time in touch may be nonzero
+    std::vector<std::size_t> bonds_by_part_;  // bonds after the last pass, per thread share (summed: any bond)
 };
 
 }  // namespace hotbed

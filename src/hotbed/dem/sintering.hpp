@@ -15,8 +15,10 @@
 //
 // The bond (dem_solver.cpp, bond_pass): a pair with s > 0 keeps its normal spring acting in tension (the
 // linear part's k, or for Hertz the flat-punch stiffness 2 E* x of a contact of radius x) and its tangential
-// spring elastic without Coulomb's limit, also apart within the bridge length. It breaks (s = 0) when the
-// tension or the shear force exceeds F_max, or when the gap exceeds the bridge length; it may form again.
+// spring elastic without Coulomb's limit, and a bending spring against the relative rotation (k_r = k_b x^2 / 4,
+// its moment in place of the contact's rolling resistance), also apart within the bridge length. It breaks
+// (s = 0) when the tension or the shear force exceeds F_max, the moment M_max = sigma_b pi x^3 / 4, or the gap
+// the bridge length; it may form again.
 #include <algorithm>
 #include <cmath>
 
@@ -57,6 +59,11 @@ inline double grown_neck(const SinteringModel& s, double neck, double a, double 
 
 // The bridge's strength F_max = sigma_b pi x^2, N.
 inline double bridge_force_limit(const SinteringModel& s, double neck) { return s.bridge_strength * kPi * neck; }
+
+// The bridge's bending strength M_max = sigma_b pi x^3 / 4 (a beam of radius x: sigma = M x / I, I = pi x^4 / 4), N m.
+inline double bridge_moment_limit(const SinteringModel& s, double neck) {
+    return s.bridge_strength * kPi * neck * std::sqrt(neck) / 4.0;
+}
 
 // The Frenkel radius 2 r_i r_j / (r_i + r_j) of a pair (the radius for equal spheres).
 inline double sintering_radius(double ri, double rj) { return 2.0 * ri * rj / (ri + rj); }
