@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hotbed/core/derived.hpp"
@@ -91,7 +92,32 @@ void check_heat(const Case& c, std::vector<std::string>& warnings) {
 
 }  // namespace
 
+// Before any check that draws the particles' sizes (one value per particle): a count whose particles cannot
+// fit the bed even at the smallest diameter the distribution allows is refused at once (a case of 2^31
+// particles would otherwise draw 17 GB of diameters to be refused later). Only where that bound is known
+// without drawing (mono, discrete, normal, a given diameter_min); a necessary condition, never stricter than
+// the placement.
+void check_count_fits(const Case& c) {
+    const ParticleSpec& p = c.particles;
+    double d_lo = 0.0;
+    if (p.size_distribution == "mono") d_lo = p.diameter;
+    else if (p.diameter_min) d_lo = *p.diameter_min;
+    else if (p.size_distribution == "discrete" && !p.diameters.empty())
+        d_lo = *std::min_element(p.diameters.begin(), p.diameters.end());
+    else if (p.size_distribution == "normal") d_lo = p.diameter - 4.0 * p.diameter_std;
+    if (!(d_lo > 0.0) || !(c.bed.width > 0.0) || !(c.bed.height > 0.0)) return;
+    const bool slab = c.bed.dimension == 3 && c.bed.depth > 0.0;
+    const double room = slab ? c.bed.width * c.bed.height * c.bed.depth : c.bed.width * c.bed.height;
+    const double least = slab ? kPi * d_lo * d_lo * d_lo / 6.0 : kPi * d_lo * d_lo / 4.0;  // each particle's
+    if (double(p.count) * least > room)
+        throw Error(fmt::format("{}: particles.count = {} particles of at least {} m do not fit in the bed ({} of {} "
+                                "{} at the least)",
+                                where_set(c, {"particles.count"}), p.count, d_lo, slab ? "volume" : "area",
+                                double(p.count) * least, room));
+}
+
 std::vector<std::string> check_case_physics(const Case& c) {
+    check_count_fits(c);
     std::vector<std::string> warnings;
     check_contact_parts(c, warnings);
     check_heat(c, warnings);
