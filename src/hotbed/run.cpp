@@ -244,7 +244,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         outputs.sample_row(sim, o.bed_height, row);
         if (sim.has_growth())
             row.insert(row.end(), {o.particle_count, o.bed_mass, o.mean_diameter, o.sauter_diameter,
-                                   o.polymer_produced, o.polymer_withdrawn});
+                                   o.polymer_produced, o.polymer_withdrawn, o.mass_fed, o.mass_withdrawn});
         series.append(row);
     };
     const auto steps_per_snapshot = c.output.snapshot_interval > 0

@@ -17,6 +17,7 @@
 #include "hotbed/chem/kinetics.hpp"
 #include "hotbed/coupling/heat_transfer.hpp"
 #include "hotbed/coupling/particle_energy.hpp"
+#include "hotbed/dem/particle_exchange.hpp"
 #include "hotbed/gas/distributor.hpp"
 
 namespace hotbed {
@@ -180,6 +181,175 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     energy_->remember_voidage(gas_.voidage);
     growth_on_ = c.growth.enabled && c.reaction.enabled;
     if (growth_on_) start_growth();
+    exchange_on_ = growth_on_ && (c.feed.enabled || c.withdrawal.enabled);
+    if (exchange_on_) start_exchange(settle);
+}
+
+namespace {
+// Where the case file set a key (file:line:column), or the file.
+std::string where_key(const Case& c, const char* key) {
+    const auto at = c.given.find(key);
+    return at != c.given.end() ? at->second : c.source;
+}
+
+FeedPoint feed_point(const Case& c) {
+    const std::vector<double>& at = c.feed.position;
+    FeedPoint f;
+    f.x = at.empty() ? 0.5 * c.bed.width : at[0];
+    f.y = at.empty() ? 0.1 * c.bed.height : at[1];
+    f.z = at.size() > 2 ? at[2] : 0.5 * slab_depth(c);
+    f.spread = c.feed.spread;
+    return f;
+}
+
+std::array<double, 4> withdrawal_region(const Case& c) {
+    const std::vector<double>& g = c.withdrawal.region;
+    if (g.empty()) return {0.0, 0.0, c.bed.width, 0.2 * c.bed.height};
+    return {g[0], g[1], g[2], g[3]};
+}
+
+constexpr int kFeedTries = 20;  // points drawn for a fresh particle per exchange before it waits
+constexpr std::uint64_t kFeedStream = 0x6665656473747265ull;  // the feed's random stream, apart from the placement's
+}  // namespace
+
+// Continuous operation at t = 0 (dem/particle_exchange.hpp): new ids from one past the largest, the feed's
+// own random stream, the bed-mass controller's reference at the bed's mass. Refused before the run, naming the
+// key: a fed particle that does not fit the slab or a gas cell, a withdrawal region that holds no particle of
+// the settled bed (`fresh`: not for a restart, whose state comes from the checkpoint).
+void Simulation::start_exchange(bool fresh) {
+    const Case& c = case_;
+    const Particles& p = particles_;
+    next_id_ = p.size() ? *std::max_element(p.id.begin(), p.id.end()) + 1 : 0;
+    feed_rng_.set_state(c.random.seed ^ kFeedStream);
+    double bed = 0;
+    for (const double m : p.mass) bed += m;
+    reference_mass_ = bed;
+    target_mass_ = c.withdrawal.target_bed_mass.value_or(bed);
+    if (c.feed.enabled) {
+        const double d = c.feed.diameter, depth = slab_depth(c);
+        if (d > depth)
+            throw Error(fmt::format("{}: feed.diameter = {} m is thicker than the bed's depth {:.4g} m (bed.depth; 0 = "
+                                    "the largest diameter at the start)",
+                                    where_key(c, "feed.diameter"), d, depth));
+        if (d > std::min(grid_.dx, grid_.dy))
+            throw Error(fmt::format("{}: feed.diameter = {} m is larger than a gas cell ({:.4g} x {:.4g} m)",
+                                    where_key(c, "feed.diameter"), d, grid_.dx, grid_.dy));
+    }
+    if (c.withdrawal.enabled && fresh) {
+        const std::array<double, 4> g = withdrawal_region(c);
+        particles_in_region(p, g.data(), outlet_);
+        if (outlet_.empty())
+            throw Error(fmt::format("{}: withdrawal.region = [{}, {}, {}, {}] (m) holds no particle of the bed at t = 0 "
+                                    "(bed height {:.4g} m): put the outlet where the bed is",
+                                    where_key(c, "withdrawal.region"), g[0], g[1], g[2], g[3],
+                                    bed_surface_height(p, c.bed.width, 2.0 * p.max_radius())));
+    }
+}
+
+// The per-particle scratch of the energy step and the gas coupling, for the particles there are now.
+void Simulation::fit_particle_count() {
+    const std::size_t n = particles_.size();
+    for (auto* v : {&conductance_, &reaction_heat_, &heat_to_gas_, &heat_capacity_}) v->resize(n);
+    particle_cell_.resize(n);
+    energy_partials_.resize(4 * ((n + 1023) / 1024));
+    coupling_->resize_particles(n);
+}
+
+// Continuous operation, after the growth stage of an energy update (dem/particle_exchange.hpp): product
+// withdrawn through the outlet region (oldest id first; at withdrawal.rate, or down to the controller's
+// reference, which approaches the target as exp(-t / time_constant)), then fresh particles fed at free places
+// of the feed disc. The DEM rebuilds its list for the new set at once (spring history of the kept pairs carried
+// over); new particles get new ids. Nothing allocates beyond the arrays' amortized growth.
+void Simulation::exchange_particles() {
+    const Case& c = case_;
+    Particles& p = particles_;
+    const double dt_event = double(c.time.energy_interval) * dt_;
+    const std::size_t n0 = p.size();
+    from_.resize(n0);
+    std::iota(from_.begin(), from_.end(), 0);
+    bool changed = false;
+    if (c.withdrawal.enabled) {
+        double allowance = 0;
+        if (c.withdrawal.mode == "rate") {
+            withdraw_owed_ += c.withdrawal.rate * dt_event;
+            allowance = withdraw_owed_;
+        } else {
+            reference_mass_ = target_mass_ + (reference_mass_ - target_mass_) * std::exp(-dt_event / c.withdrawal.time_constant);
+            double bed = 0;
+            for (const double m : p.mass) bed += m;
+            allowance = bed - reference_mass_;
+        }
+        if (allowance > 0) {
+            const std::array<double, 4> g = withdrawal_region(c);
+            particles_in_region(p, g.data(), outlet_);
+            double taken = 0;
+            std::size_t used = 0;
+            for (const std::int32_t k : outlet_) {
+                const double m = p.mass[std::size_t(k)];
+                if (taken + m > allowance) break;
+                taken += m;
+                exchange_.mass_withdrawn += m;
+                exchange_.polymer_withdrawn += p.polymer_mass[std::size_t(k)];
+                exchange_.withdrawn += 1;
+                outlet_[used++] = k;
+            }
+            outlet_.resize(used);
+            if (c.withdrawal.mode == "rate") withdraw_owed_ -= taken;
+            if (used > 0) {
+                std::sort(outlet_.begin(), outlet_.end());
+                keep_.clear();
+                std::size_t q = 0;
+                for (std::int32_t k = 0; k < std::int32_t(n0); ++k) {
+                    if (q < outlet_.size() && outlet_[q] == k) {
+                        ++q;
+                        continue;
+                    }
+                    keep_.push_back(k);
+                }
+                p.keep_only(keep_);
+                from_.assign(keep_.begin(), keep_.end());
+                changed = true;
+            }
+        }
+    }
+    if (c.feed.enabled) {
+        feed_owed_ += c.feed.rate * dt_event;
+        if (feed_owed_ >= 1.0) {
+            const FeedPoint f = feed_point(c);
+            const double r = 0.5 * c.feed.diameter;
+            const double w_c = growth_.catalyst_density * sphere_volume(c.feed.catalyst_diameter);
+            const double polymer = growth_.polymer_density * (sphere_volume(c.feed.diameter) - w_c / growth_.catalyst_density);
+            const double mass = w_c + polymer;
+            const double temperature = c.feed.temperature.value_or(c.gas.inlet_temperature);
+            gather_near_feed(p, f, r, near_);
+            double at[3];
+            while (feed_owed_ >= 1.0 && find_feed_place(p, near_, f, r, dem_.box(), feed_rng_, kFeedTries, at)) {
+                const std::size_t k = p.size();
+                p.resize(k + 1);  // zeros: at rest, no spring history, no force
+                p.x[k] = at[0];
+                p.y[k] = at[1];
+                if (p.dimension == 3) p.z[k] = at[2];
+                p.radius[k] = r;
+                p.mass[k] = mass;
+                p.inertia[k] = 0.4 * mass * r * r;
+                p.temperature[k] = temperature;
+                p.catalyst_mass[k] = w_c;
+                p.polymer_mass[k] = polymer;
+                p.age[k] = 0.0;
+                p.id[k] = next_id_++;
+                near_.push_back(std::int32_t(k));
+                from_.push_back(-1);
+                feed_owed_ -= 1.0;
+                exchange_.mass_fed += mass;
+                exchange_.catalyst_fed += w_c;
+                exchange_.fed += 1;
+                changed = true;
+            }
+        }
+    }
+    if (!changed) return;
+    dem_.particles_replaced(p, from_);
+    fit_particle_count();
 }
 
 // Growing particles at t = 0 (chem/growth.hpp): each placed particle is its catalyst w_c and the polymer
@@ -472,6 +642,7 @@ void read_doubles(StateReader& r, T& t) {
 static_assert(sizeof(EnergyTotals) == 9 * sizeof(double));
 static_assert(sizeof(GasEnergyReport) == 9 * sizeof(double));
 static_assert(sizeof(CouplingTotals) == 4 * sizeof(double));
+static_assert(sizeof(ExchangeTotals) == 6 * sizeof(double));
 }  // namespace
 
 void Simulation::save_state(StateWriter& w) const {
@@ -479,6 +650,7 @@ void Simulation::save_state(StateWriter& w) const {
     w.f64(dt_);
     w.f64(time_);
     w.i64(steps_);
+    if (exchange_on_) w.u64(particles_.size());  // continuous operation: the count changes
     particles_.save_state(w);
     dem_.save_state(w);
     w.boolean(heat_ != nullptr);
@@ -510,6 +682,12 @@ void Simulation::save_state(StateWriter& w) const {
     if (!growth_on_) return;
     w.tag("GROW");
     w.boolean(sizes_pending_);
+    if (!exchange_on_) return;  // the format without feed and withdrawal is the one before them
+    w.tag("FEED");
+    write_doubles(w, exchange_);
+    w.i32(next_id_);
+    for (const double v : {feed_owed_, withdraw_owed_, reference_mass_, target_mass_}) w.f64(v);
+    w.u64(feed_rng_.state());
 }
 
 void Simulation::load_state(StateReader& r) {
@@ -517,7 +695,7 @@ void Simulation::load_state(StateReader& r) {
     if (r.f64() != dt_) r.fail("the time step differs from the case's");
     time_ = r.f64();
     steps_ = r.i64();
-    const std::size_t n = std::size_t(case_.particles.count);
+    const std::size_t n = exchange_on_ ? std::size_t(r.u64()) : std::size_t(case_.particles.count);
     particles_.load_state(r, n);
     dem_.load_state(r, particles_);
     if (r.boolean() != (heat_ != nullptr)) r.fail("contact heat is on in one and off in the other");
@@ -554,6 +732,13 @@ void Simulation::load_state(StateReader& r) {
     if (!growth_on_) return;
     r.expect_tag("GROW");
     sizes_pending_ = r.boolean();
+    if (!exchange_on_) return;
+    r.expect_tag("FEED");
+    read_doubles(r, exchange_);
+    next_id_ = r.i32();
+    for (double* v : {&feed_owed_, &withdraw_owed_, &reference_mass_, &target_mass_}) *v = r.f64();
+    feed_rng_.set_state(r.u64());
+    fit_particle_count();
 }
 
 void Simulation::add_profile(const StageProfile& earlier) {
@@ -608,6 +793,7 @@ void Simulation::step() {
     auto t3 = clock::now();
     if (sizes_pending_) {
         grow_particles();  // sizes from the polymer; the next begin_step sees them
+        if (exchange_on_) exchange_particles();  // feed and withdrawal (off: no call)
         profile_.seconds[kStageGrowth] += std::chrono::duration<double>(clock::now() - t3).count();
     }
     profile_.seconds[kStageDrift] += std::chrono::duration<double>(t1 - t0).count();
@@ -711,7 +897,9 @@ BedObservations Simulation::observe() const {
         o.mean_diameter = p.size() ? d_sum / double(p.size()) : 0.0;
         o.sauter_diameter = d2 > 0 ? d3 / d2 : 0.0;
         o.polymer_produced = energy_totals_.polymer;
-        o.polymer_withdrawn = 0.0;
+        o.polymer_withdrawn = exchange_.polymer_withdrawn;
+        o.mass_fed = exchange_.mass_fed;
+        o.mass_withdrawn = exchange_.mass_withdrawn;
     }
     return o;
 }

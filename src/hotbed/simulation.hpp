@@ -65,7 +65,9 @@ struct BedObservations {
     double mean_diameter = 0;      // m, number mean
     double sauter_diameter = 0;    // m, sum d^3 / sum d^2
     double polymer_produced = 0;   // kg since t = 0, on the growth clock
-    double polymer_withdrawn = 0;  // kg since t = 0 (product withdrawal; none yet)
+    double polymer_withdrawn = 0;  // kg since t = 0: the polymer of the withdrawn particles
+    double mass_fed = 0;           // kg since t = 0: catalyst + polymer of the fed particles
+    double mass_withdrawn = 0;     // kg since t = 0: catalyst + polymer of the withdrawn particles
     // heat through the walls (heat.walls; 0 when adiabatic), W, positive when the bed loses heat: particle-wall
     // conduction of the last step plus the gas's convection of the last energy update
     double heat_to_walls = 0;
@@ -73,8 +75,19 @@ struct BedObservations {
 };
 
 // The time-series columns of the population, written when growth is on (after the other columns).
-inline constexpr std::array<const char*, 6> kPopulationColumns = {
-    "particle_count", "bed_mass", "mean_diameter", "sauter_diameter", "polymer_produced", "polymer_withdrawn"};
+// bed_mass(t) - bed_mass(0) = polymer_produced + mass_fed - mass_withdrawn, to round-off.
+inline constexpr std::array<const char*, 8> kPopulationColumns = {
+    "particle_count", "bed_mass",          "mean_diameter", "sauter_diameter", "polymer_produced",
+    "polymer_withdrawn", "mass_fed", "mass_withdrawn"};
+
+// Continuous operation since t = 0 (feed and withdrawal, docs/growth.md).
+struct ExchangeTotals {
+    double mass_fed = 0;           // kg, catalyst + polymer of the fed particles
+    double mass_withdrawn = 0;     // kg, catalyst + polymer of the withdrawn particles
+    double polymer_withdrawn = 0;  // kg, the polymer of the withdrawn particles
+    double catalyst_fed = 0;       // kg
+    double fed = 0, withdrawn = 0; // particles
+};
 
 // Energy bookkeeping since t = 0, J (Eqs. 1, 7): generated = net carried out + stored in particles and gas.
 struct EnergyTotals {
@@ -140,6 +153,9 @@ public:
     bool has_growth() const { return growth_on_; }
     const GrowthLaw& growth_law() const { return growth_; }
     const std::string& catalyst_mass_source() const { return catalyst_source_; }
+    // Continuous operation (feed.*, withdrawal.*): whether either is on, and what came and went since t = 0.
+    bool has_exchange() const { return exchange_on_; }
+    const ExchangeTotals& exchange_totals() const { return exchange_; }
 
     BedObservations observe() const;
 
@@ -191,6 +207,20 @@ private:
     bool thiele_ = false;
     GrowthLaw growth_;
     bool sizes_pending_ = false;
+    // continuous operation (dem/particle_exchange.hpp): feed and withdrawal after the growth stage of each
+    // energy update; ids never reused; the scratch keeps its capacity
+    bool exchange_on_ = false;
+    ExchangeTotals exchange_;
+    std::int32_t next_id_ = 0;
+    double feed_owed_ = 0;       // particles the feed owes (fraction carried)
+    double withdraw_owed_ = 0;   // kg the rate withdrawal owes
+    double reference_mass_ = 0;  // kg, the bed-mass controller's reference
+    double target_mass_ = 0;     // kg
+    Random feed_rng_{0};
+    std::vector<std::int32_t> near_, keep_, from_, outlet_;
+    void start_exchange(bool fresh);
+    void exchange_particles();
+    void fit_particle_count();  // the per-particle scratch of the energy step and the coupling for size()
     void gas_step();
     void particle_energy_update(double dt_energy);
     void start_growth();

@@ -111,6 +111,19 @@ void expect_same_case(const Case& a, const Case& b) {
     EXPECT_EQ(a.growth.time_scale, b.growth.time_scale);
     EXPECT_EQ(a.growth.effectiveness, b.growth.effectiveness);
     EXPECT_EQ(a.growth.monomer_diffusivity, b.growth.monomer_diffusivity);
+    EXPECT_EQ(a.feed.enabled, b.feed.enabled);
+    EXPECT_EQ(a.feed.rate, b.feed.rate);
+    EXPECT_EQ(a.feed.diameter, b.feed.diameter);
+    EXPECT_EQ(a.feed.catalyst_diameter, b.feed.catalyst_diameter);
+    EXPECT_EQ(a.feed.position, b.feed.position);
+    EXPECT_EQ(a.feed.spread, b.feed.spread);
+    EXPECT_EQ(a.feed.temperature, b.feed.temperature);
+    EXPECT_EQ(a.withdrawal.enabled, b.withdrawal.enabled);
+    EXPECT_EQ(a.withdrawal.mode, b.withdrawal.mode);
+    EXPECT_EQ(a.withdrawal.rate, b.withdrawal.rate);
+    EXPECT_EQ(a.withdrawal.target_bed_mass, b.withdrawal.target_bed_mass);
+    EXPECT_EQ(a.withdrawal.time_constant, b.withdrawal.time_constant);
+    EXPECT_EQ(a.withdrawal.region, b.withdrawal.region);
     EXPECT_EQ(a.initial.settle_time, b.initial.settle_time);
     EXPECT_EQ(a.initial.lattice_spacing, b.initial.lattice_spacing);
     EXPECT_EQ(a.initial.jitter, b.initial.jitter);
@@ -215,6 +228,23 @@ time_scale = 100.0
 effectiveness = "thiele"
 monomer_diffusivity = 2e-10
 
+[feed]
+enabled = false  # needs growth
+rate = 250.0
+diameter = 3e-4
+catalyst_diameter = 6e-5
+position = [0.08, 0.05]
+spread = 0.004
+temperature = 330.0
+
+[withdrawal]
+enabled = false
+mode = "rate"
+rate = 2e-4
+target_bed_mass = 0.05
+time_constant = 30.0
+region = [0.0, 0.0, 0.16, 0.1]
+
 [initial]
 settle_time = 0.2
 lattice_spacing = 1.2
@@ -261,6 +291,8 @@ Case full_case_expected() {
     c.distributor.profile = {0.1, 0.2};
     c.reaction = {true, 9.0e-6, 11000.0, 3.77e6, 4.2e-9, 363.0, 400.0};
     c.growth = {false, 2300.0, 940.0, 2.778e-4, 60.0, 100.0, "thiele", 2e-10};
+    c.feed = {false, 250.0, 3e-4, 6e-5, {0.08, 0.05}, 0.004, 330.0};
+    c.withdrawal = {false, "rate", 2e-4, 0.05, 30.0, {0.0, 0.0, 0.16, 0.1}};
     c.initial = {0.2, 1.2, 0.05};
     c.time = {1.346e-5, 0.5, 6.2};
     c.output = {0.02, 0.1, 5.0};

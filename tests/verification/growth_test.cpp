@@ -18,6 +18,7 @@
 #include "hotbed/coupling/particle_energy.hpp"
 #include "hotbed/io/checkpoint.hpp"
 #include "hotbed/simulation.hpp"
+#include "support/growing_bed.hpp"
 #include "support/test_files.hpp"
 
 namespace hotbed::test {
@@ -117,28 +118,6 @@ TEST(GrowthEnergy, CatalystGrainAtRestSettlesAtTheClosedFormOverheating) {
     EXPECT_NEAR(t - t_gas, closed, 1e-9 * closed);
 }
 
-// A small reacting bed of growing particles (PP, Table 2): 600 particles in a 2 cm slice, the growth clock
-// 200 times faster so that sizes change within the run, the slab 1.2 mm deep for the grown particles.
-Case growing_bed() {
-    Case c;
-    c.name = "growing_bed";
-    c.particles.count = 600;
-    c.bed.width = 0.02;
-    c.bed.height = 0.08;
-    c.bed.depth = 1.2e-3;
-    c.grid.nx = 5;
-    c.grid.ny = 20;
-    c.reaction.enabled = true;
-    c.reaction.catalyst_mass = 7.0e-10;
-    c.growth.enabled = true;
-    c.growth.polymer_density = c.particles.density;
-    c.growth.deactivation_rate = 1e-3;
-    c.growth.time_scale = 2000.0;
-    c.initial.settle_time = 0.03;
-    c.time.step = 1e-5;
-    return c;
-}
-
 double bed_mass(const Particles& p) {
     double m = 0;
     for (const double v : p.mass) m += v;
@@ -166,11 +145,7 @@ TEST(GrowingBed, MassBalanceClosesAndTheParticlesGrow) {
     EXPECT_GT(made, 0.0);
     EXPECT_NEAR(m1 - m0, made, 1e-12 * m1);  // to round-off of the sums
     EXPECT_GT(d1, d0);
-    // the volume follows the polymer: V = w_c / rho_cat + m_pol / rho_pol for every particle
-    const Particles& p = sim.particles();
-    for (std::size_t k = 0; k < p.size(); ++k)
-        ASSERT_NEAR(p.radius[k], radius_of_volume(grown_volume(sim.growth_law(), p.catalyst_mass[k], p.polymer_mass[k])),
-                    1e-15);
+    expect_sizes_follow_the_polymer(sim);
     EXPECT_LT(std::fabs(o.energy_imbalance), 0.005);
     EXPECT_LT(o.max_overlap_ratio, 0.01);
 }
@@ -182,12 +157,7 @@ TEST(GrowingBed, BitIdenticalOnOneAndTwoThreads) {
     Simulation one(c, 1), two(c, 2);
     one.run_until(0.02);
     two.run_until(0.02);
-    const Particles &a = one.particles(), &b = two.particles();
-    ASSERT_EQ(a.size(), b.size());
-    for (std::vector<double> Particles::*f : {&Particles::x, &Particles::y, &Particles::vx, &Particles::radius, &Particles::mass,
-                          &Particles::temperature, &Particles::polymer_mass, &Particles::age})
-        EXPECT_EQ(std::memcmp((a.*f).data(), (b.*f).data(), a.size() * sizeof(double)), 0);
-    EXPECT_EQ(one.energy_totals().polymer, two.energy_totals().polymer);
+    expect_same_particles(one, two);
 }
 
 TEST(GrowingBox, PackedParticlesGrowTenPercentWithoutBeingLaunched) {
@@ -252,14 +222,7 @@ TEST(GrowingBed, RestartIsBitIdenticalAndTheColumnsAreWritten) {
     // Through the binary, as tests/verification/restart_test.cpp: a run of 0.04 s straight and one of 0.02 s
     // restarted to 0.04 s give the same timeseries.csv (with the population's columns) and final state.
     namespace fs = std::filesystem;
-    const std::string run_case =
-        std::string(HOTBED_SOURCE_DIR) +
-        "/cases/demo.toml --threads 1 --quiet --set particles.count=600 --set bed.width=0.02 --set grid.nx=5 "
-        "--set mixing.columns=2 --set mixing.tracer_height=0.015 --set initial.settle_time=0.03 "
-        "--set time.step=1e-5 --set output.interval=0.005 --set output.snapshot_interval=0 "
-        "--set output.checkpoint_interval=0.01 --set bed.depth=0.0012 --set reaction.catalyst_mass=7e-10 "
-        "--set growth.enabled=true --set growth.polymer_density=667 --set growth.time_scale=2000 "
-        "--set growth.deactivation_rate=1e-3";
+    const std::string run_case = growing_bed_run_arguments(667);
     const fs::path straight = fs::temp_directory_path() / "hotbed_growth_straight",
                    split = fs::temp_directory_path() / "hotbed_growth_split";
     fs::remove_all(straight);

@@ -104,6 +104,27 @@ struct GrowthSpec {
     double monomer_diffusivity = 1.0e-10;  // D_e in the particle, m^2/s ("thiele")
 };
 
+// Continuous operation (docs/growth.md; needs growth): fresh prepolymerized particles fed at a position and
+// rate, product withdrawn through an outlet region at a rate or to hold the bed mass.
+struct FeedSpec {
+    bool enabled = false;
+    double rate = 100.0;                 // fresh particles per second
+    double diameter = 2.0e-4;            // m, the fed (prepolymerized) particle
+    double catalyst_diameter = 5.0e-5;   // m, its catalyst grain: w_c = rho_cat pi d_c^3 / 6
+    std::vector<double> position;        // m, [x, y] (a slab: [x, y, z]); empty = the bed's centre line at a tenth of its height
+    double spread = 2.0e-3;              // m, radius of the disc about the position where a fresh particle may go
+    std::optional<double> temperature;   // K; unset = gas.inlet_temperature
+};
+
+struct WithdrawalSpec {
+    bool enabled = false;
+    std::string mode = "bed_mass";       // "rate" (withdrawal.rate kg/s) or "bed_mass" (held at target_bed_mass)
+    double rate = 1.0e-4;                // kg/s ("rate")
+    std::optional<double> target_bed_mass;  // kg ("bed_mass"); unset = the bed's mass at t = 0
+    double time_constant = 1.0;          // s, the bed mass approaches its target as exp(-t / time_constant)
+    std::vector<double> region;          // m, [x0, y0, x1, y1]: the outlet; empty = the bottom fifth of the bed
+};
+
 struct InitialSpec {
     double settle_time = 0.0;     // s of gas-free DEM settling before t = 0
     double lattice_spacing = 1.1;  // placement lattice pitch, in largest particle diameters (>= 1)
@@ -206,6 +227,8 @@ struct Case {
     DistributorSpec distributor;
     ReactionSpec reaction;
     GrowthSpec growth;
+    FeedSpec feed;
+    WithdrawalSpec withdrawal;
     InitialSpec initial;
     TimeSpec time;
     OutputSpec output;

@@ -24,6 +24,14 @@ GasParticleCoupling::GasParticleCoupling(const StaggeredGrid& grid, const Coupli
     chunk_totals_.resize((particles + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk);
 }
 
+void GasParticleCoupling::resize_particles(std::size_t particles) {
+    shares_.resize(particles);
+    coefficient_.resize(particles);
+    const std::size_t chunks = (particles + ChunkedCellSums::kChunk - 1) / ChunkedCellSums::kChunk;
+    if (chunks != sums_.chunks()) sums_ = ChunkedCellSums(particles, grid_);
+    chunk_totals_.resize(chunks);
+}
+
 void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
     const bool equal = deposit_solids(p.x, p.y, p.vx, p.vy, p.radius, grid_, solid_volume_, solid_vx_, solid_vy_,
                                       shares_, sums_, props_.threads);

@@ -47,6 +47,9 @@ struct CouplingTotals {
 class GasParticleCoupling {
 public:
     GasParticleCoupling(const StaggeredGrid& grid, const CouplingProperties& props, std::size_t particles);
+    // The per-particle arrays for another number of particles (continuous operation); the chunked sums are
+    // made again only when the number of chunks changes.
+    void resize_particles(std::size_t particles);
 
     // Step 1: fields.voidage from the particles; keeps the shares for steps 2-3.
     void deposit(const Particles& p, GasFields& fields);

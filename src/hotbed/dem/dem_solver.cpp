@@ -70,6 +70,7 @@ void DemSolver::initialise(Particles& p) {
     x_built_.assign(n, 0.0);
     y_built_.assign(n, 0.0);
     z_built_.assign(dimension_ == 3 ? n : 0, 0.0);
+    replaced_ = false;
     // Room for ~8 half-list partners per particle before the first rebuild grows it.
     partner_.reserve(8 * n);
     pair_row_.reserve(8 * n);
@@ -120,6 +121,27 @@ void DemSolver::sizes_changed(Particles& p, double grown) {
     if (2.0 * r_max + skin_ > cutoff_) set_cells(2.2 * r_max + skin_);
 }
 
+void DemSolver::fit_particle_count(std::size_t n) {
+    cell_of_.resize(n);
+    order_.resize(n);
+    row_count_.resize(n);
+    candidates_.resize(n * kCandidates);
+    x_built_.resize(n);
+    y_built_.resize(n);
+    z_built_.resize(dimension_ == 3 ? n : 0);
+    near_wall_.resize(n);
+    col_start_.resize(n + 1);
+}
+
+void DemSolver::particles_replaced(Particles& p, std::span<const std::int32_t> from) {
+    sizes_changed(p, 0.0);
+    fit_particle_count(p.size());
+    replaced_from_.assign(from.begin(), from.end());
+    replaced_ = true;
+    rebuild(p);
+    replaced_ = false;
+}
+
 int DemSolver::wall_flags(double x, double y, double z, double r) const {
     const double reach = r + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
     const int slab = dimension_ == 3 ? (z < reach ? 1 << kWallFront : 0) | (z > box_.depth - reach ? 1 << kWallBack : 0)
@@ -165,6 +187,9 @@ void DemSolver::rebuild(Particles& p) {
     old_neck_.swap(neck_);
     old_touch_time_.swap(touch_time_);
     const bool sinter = sintering_;
+    row_start_.resize(n + 1);  // the old list may have had another count (particles_replaced)
+    // after particles_replaced, the index each particle had in the old list (-1: new)
+    const std::int32_t* __restrict replaced_from = replaced_ ? replaced_from_.data() : nullptr;
 
     // Sort by cell (counting sort, stable): order_[k] = old index of the particle that goes to k.
     bin(p);
@@ -316,8 +341,9 @@ void DemSolver::rebuild(Particles& p) {
                 for (std::int32_t m = row_start[i]; m < row_start[i + 1]; ++m) {
                     double xi = 0.0, xi_y = 0.0, xi_z = 0.0, s = 0.0, in_touch = 0.0;
                     std::int32_t origin = -1;
-                    if (carry) {
-                        std::int32_t a = order[i], b = order[partner[m]];
+                    std::int32_t a = order[i], b = order[partner[m]];
+                    if (replaced_from) a = replaced_from[a], b = replaced_from[b];
+                    if (carry && a >= 0 && b >= 0) {
                         if (a > b) std::swap(a, b);
                         for (std::int32_t q = old_row[a]; q < old_row[a + 1]; ++q)
                             if (old_partner[q] == b) {
@@ -509,7 +535,7 @@ void DemSolver::save_state(StateWriter& w) const {
 void DemSolver::load_state(StateReader& r, const Particles& p) {
     r.expect_tag("DEML");
     const std::size_t n = p.size();
-    if (row_start_.size() != n + 1) r.fail("the DEM solver was not initialised for these particles");
+    fit_particle_count(n);  // a bed of continuous operation holds another count than the case's
     r.vec_exact(row_start_, n + 1, "the pair list rows");
     r.vec(partner_);
     r.vec_exact(spring_, partner_.size(), "the spring history");

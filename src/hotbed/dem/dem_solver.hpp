@@ -69,6 +69,12 @@ public:
     // of a 3-D slab outgrows its depth.
     void sizes_changed(Particles& p, double grown);
     double growth_since_build() const { return grown_since_build_; }
+    // Particles were withdrawn and fed between steps (continuous operation, dem/particle_exchange.hpp):
+    // from[k] is the index particle k had before the change, ascending over the kept ones, or -1 for a new
+    // particle. The list is rebuilt now (the spring history of every kept pair carried over; new particles
+    // start without any), the kernel chosen again and the cells widened if needed. Throws hotbed::Error
+    // when a particle is thicker than a slab. Allocates only when the bed outgrows its largest size so far.
+    void particles_replaced(Particles& p, std::span<const std::int32_t> from);
 
     // First half of velocity Verlet: half kick with the stored forces, drift; rebuild the list if needed
     // (which may reorder the particles). After this, positions are at the new time.
@@ -151,6 +157,7 @@ private:
     void keep_springs(std::size_t begin, std::size_t end);
     void bond_pass(const Particles& p, std::size_t begin, std::size_t end);
     void rebuild(Particles& p);
+    void fit_particle_count(std::size_t n);  // the per-particle scratch for n particles
     void bin(const Particles& p);
     void set_cells(double cutoff);
 
@@ -203,6 +210,9 @@ private:
     std::vector<std::int32_t> candidates_;
     Particles::Spares spares_;  // for Particles::permute
     std::vector<std::int32_t> row_count_;
+    // particles_replaced: the index before the change of each particle (-1 new), read by the next rebuild
+    std::vector<std::int32_t> replaced_from_;
+    bool replaced_ = false;
     // the previous list during a rebuild (the spring history is carried over from it)
     std::vector<std::int32_t> old_row_start_, old_partner_;
     std::vector<double> old_spring_, old_spring_y_, old_spring_z_;

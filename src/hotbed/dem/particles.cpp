@@ -98,6 +98,15 @@ void Particles::resize(std::size_t n) {
     for (std::size_t i = old; i < n; ++i) id[i] = std::int32_t(i);
 }
 
+void Particles::keep_only(std::span<const std::int32_t> keep) {
+    const std::size_t n = size(), m = keep.size();
+    for_each_array(*this, [&](auto& a, const ParticleField&) {
+        if (a.size() != n) return;  // a 3-D-only array of a 2-D bed
+        for (std::size_t k = 0; k < m; ++k) a[k] = a[std::size_t(keep[k])];  // keep[k] >= k: in place
+        a.resize(m);
+    });
+}
+
 void Particles::set_sphere(std::size_t i, double r, double density) {
     radius[i] = r;
     const double d = 2.0 * r;

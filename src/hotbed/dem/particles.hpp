@@ -58,6 +58,9 @@ struct Particles {
     // n particles; new ones get zeros and the ids 0..n-1 where they are new. The 3-D-only arrays get n
     // values when dimension is 3, none otherwise.
     void resize(std::size_t n);
+    // Keeps the particles keep[0..m) (indices, ascending), in that order, and drops the others (product
+    // withdrawal): every array of the table has m values after it. No allocation.
+    void keep_only(std::span<const std::int32_t> keep);
     // Particle i becomes a sphere of this radius (m) and density (kg/m^3): radius, mass, inertia.
     void set_sphere(std::size_t i, double r, double density);
     // Every particle a sphere of this radius and density.

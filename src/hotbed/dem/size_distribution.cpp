@@ -300,9 +300,11 @@ double largest_diameter(const Case& c) {
 }
 
 double smallest_diameter(const Case& c) {
-    if (c.particles.size_distribution == "mono") return c.particles.diameter;
+    // fed particles (feed.*) are in the bed too: the time step must resolve their collisions
+    const double fed = c.feed.enabled ? c.feed.diameter : c.particles.diameter;
+    if (c.particles.size_distribution == "mono") return std::min(c.particles.diameter, fed);
     const std::vector<double> d = particle_diameters(c);
-    return d.empty() ? c.particles.diameter : *std::min_element(d.begin(), d.end());
+    return std::min(fed, d.empty() ? c.particles.diameter : *std::min_element(d.begin(), d.end()));
 }
 
 }  // namespace hotbed

@@ -173,6 +173,10 @@ constexpr std::array<std::string_view, 3> wall_heat_kinds{"adiabatic", "fixed", 
 constexpr std::array<std::string_view, 4> wall_heat_overrides{"", "adiabatic", "fixed", "cooled"};
 constexpr std::array<std::string_view, 2> fraction_bases{"number", "mass"};
 constexpr std::array<std::string_view, 2> effectiveness_models{"none", "thiele"};
+constexpr std::array<std::string_view, 2> withdrawal_modes{"rate", "bed_mass"};
+
+bool feed_position_is_unset(const Case& c) { return c.feed.position.empty(); }
+bool withdrawal_region_is_unset(const Case& c) { return c.withdrawal.region.empty(); }
 
 bool diameter_file_is_unset(const Case& c) { return c.particles.diameter_file.empty(); }
 
@@ -319,6 +323,41 @@ constexpr auto param_table = std::to_array<Param>({
         "Thiele modulus from monomer_diffusivity)"),
     real(HOTBED_FIELD(growth, monomer_diffusivity), above(0), "m^2/s",
         "effective monomer diffusivity D_e in the particle (effectiveness = \"thiele\")"),
+
+    with_rule(boolean(HOTBED_FIELD(feed, enabled),
+        "catalyst feed: fresh prepolymerized particles inserted at a position and rate during the run "
+        "(docs/growth.md)"),
+        "needs growth.enabled; not with heat.contact_conduction, heat.gas_lens or sintering"),
+    real(HOTBED_FIELD(feed, rate), above(0), "1/s", "fresh particles fed per second"),
+    with_rule(real(HOTBED_FIELD(feed, diameter), above(0), "m", "diameter of a fed (prepolymerized) particle"),
+        "> feed.catalyst_diameter; fits the slab depth and a gas cell"),
+    real(HOTBED_FIELD(feed, catalyst_diameter), above(0), "m",
+        "diameter of a fed particle's catalyst grain: w_c = growth.catalyst_density pi d^3 / 6; the rest is "
+        "polymer"),
+    with_rule(with_unset(real_list(HOTBED_FIELD(feed, position), at_least(0), "m",
+        "feed position [x, y] (a slab: [x, y, z])"), feed_position_is_unset,
+        "the bed's centre line at a tenth of its height (a slab: mid-depth)"),
+        "inside the bed"),
+    real(HOTBED_FIELD(feed, spread), at_least(0), "m",
+        "radius of the disc about the feed position where a fresh particle is placed (a free place is drawn, "
+        "no overlap)"),
+    optional_real(HOTBED_FIELD(feed, temperature), above(0), "K", "temperature of a fed particle",
+        "gas.inlet_temperature"),
+    with_rule(boolean(HOTBED_FIELD(withdrawal, enabled),
+        "product withdrawal: particles removed through an outlet region during the run (docs/growth.md)"),
+        "needs growth.enabled; not with heat.contact_conduction, heat.gas_lens or sintering"),
+    choice(HOTBED_FIELD(withdrawal, mode), withdrawal_modes,
+        "rate: withdrawal.rate kg/s; bed_mass: hold the bed's mass at target_bed_mass, approached as "
+        "exp(-t / time_constant)"),
+    real(HOTBED_FIELD(withdrawal, rate), above(0), "kg/s", "mass withdrawn per second (mode = \"rate\")"),
+    optional_real(HOTBED_FIELD(withdrawal, target_bed_mass), above(0), "kg",
+        "the bed mass the withdrawal holds (mode = \"bed_mass\")", "the bed's mass at t = 0"),
+    real(HOTBED_FIELD(withdrawal, time_constant), above(0), "s",
+        "time constant of the bed-mass controller (mode = \"bed_mass\")"),
+    with_rule(with_unset(real_list(HOTBED_FIELD(withdrawal, region), at_least(0), "m",
+        "outlet region [x0, y0, x1, y1]: particles whose centre lies in it may be withdrawn, oldest first"),
+        withdrawal_region_is_unset, "the bottom fifth of the bed, across its width"),
+        "x0 < x1, y0 < y1, inside the bed; holds particles at t = 0"),
 
     real(HOTBED_FIELD(initial, settle_time), at_least(0), "s", "gas-free DEM settling before t = 0"),
     real(HOTBED_FIELD(particles, neighbour_skin), above(0), "d_max",
@@ -495,6 +534,20 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "temperature (the particle's balance carries dm/dt c_p,g (T_g - T_p)). `time_scale` runs polymer, age "
      "and deactivation faster than the heat release; the time series' polymer_produced counts the growth "
      "clock's polymer."},
+    {"feed", "catalyst feed during the run (issue 13, docs/growth.md)",
+     "Off by default; needs `growth.enabled`. Every energy update (`time.energy_interval` steps) the feed owes "
+     "`rate` x the interval's particles; each is a sphere of `diameter` holding a catalyst grain of "
+     "`catalyst_diameter` and polymer for the rest (prepolymerized catalyst, as industrial reactors are fed), at "
+     "age 0, at rest, at `temperature`, placed at a free point of the disc of radius `spread` about `position` "
+     "(no overlap with any particle or wall; up to 20 tries, else it waits for the next update). Each gets a "
+     "new id (ids are never reused). The time series' `mass_fed` counts their mass."},
+    {"withdrawal", "product withdrawal during the run (issue 13, docs/growth.md)",
+     "Off by default; needs `growth.enabled`. Every energy update, particles whose centre lies in `region` "
+     "are removed, oldest id first: with `mode = \"rate\"` as many as `rate` x the interval's mass owes (the "
+     "rest carried to the next update); with `mode = \"bed_mass\"` as many as bring the bed's mass down to "
+     "a reference that approaches `target_bed_mass` as exp(-t / time_constant) from the bed's mass at t = 0 "
+     "(never more than the region holds; nothing when the bed is below it). The time series' "
+     "`mass_withdrawn` and `polymer_withdrawn` count what left."},
     {"initial", "the initial packed bed", ""},
     {"time", "time stepping",
      "Table 1's steps (1.298e-5 s PP, 1.346e-5 s PE) are 0.494 of Eq. (8); set `step` to pin one."},
@@ -908,6 +961,8 @@ class CaseReader {
         check_initial();
         check_reaction();
         check_growth();
+        check_feed();
+        check_withdrawal();
         check_sintering();
         check_sizes();
         if (!c_.particles.diameter_file.empty()) {  // absolute, so that the resolved case reads it from anywhere
@@ -1169,6 +1224,58 @@ class CaseReader {
         fail(where_given({"growth.enabled", "reaction.enabled", "gas.enabled"}),
              "growth.enabled = true needs reaction.enabled = true and gas.enabled = true (the polymer is made by "
              "Eq. (5) in the energy step)");
+    }
+
+    // Continuous operation needs the per-particle catalyst of growth; the pair histories kept outside the DEM
+    // (contact heat, sintering necks) do not follow particles that come and go (not yet).
+    void check_continuous(std::string_view key) const {
+        const std::string enabled = std::string(key) + ".enabled";
+        if (!c_.growth.enabled)
+            fail(where_given({enabled, "growth.enabled"}),
+                 enabled + " = true needs growth.enabled = true (each particle its own catalyst and polymer)");
+        if (c_.heat.contact_conduction || c_.heat.gas_lens || c_.sintering.enabled)
+            fail(where_given({enabled, "heat.contact_conduction", "heat.gas_lens", "sintering.enabled"}),
+                 enabled + " = true does not go with heat.contact_conduction, heat.gas_lens or sintering.enabled "
+                 "yet (their per-contact histories do not follow particles that arrive and leave)");
+    }
+
+    void check_feed() const {
+        const FeedSpec& f = c_.feed;
+        if (!f.enabled) return;
+        check_continuous("feed");
+        if (!(f.catalyst_diameter < f.diameter))
+            fail(where_given({"feed.catalyst_diameter", "feed.diameter"}),
+                 "feed.catalyst_diameter = " + human(f.catalyst_diameter) + " (m) must be < feed.diameter = " +
+                     human(f.diameter) + " (m): the fed particle is the grain and its polymer");
+        if (f.position.empty()) return;
+        const bool slab = c_.bed.dimension == 3;
+        const std::size_t want = slab ? 3 : 2;
+        const std::string at = where_given({"feed.position"});
+        if (f.position.size() != want)
+            fail(at, "feed.position must have " + std::to_string(want) + " values ([x, y" + (slab ? ", z" : "") +
+                         "], m), got " + std::to_string(f.position.size()));
+        const double r = 0.5 * f.diameter;
+        const bool inside = f.position[0] >= r && f.position[0] <= c_.bed.width - r && f.position[1] >= r &&
+                            f.position[1] <= c_.bed.height - r;
+        if (!inside)
+            fail(at, "feed.position = [" + human(f.position[0]) + ", " + human(f.position[1]) +
+                         "] (m) is outside the bed (" + human(c_.bed.width) + " x " + human(c_.bed.height) +
+                         " m, a fed particle's radius from each wall)");
+    }
+
+    void check_withdrawal() const {
+        const WithdrawalSpec& w = c_.withdrawal;
+        if (!w.enabled) return;
+        check_continuous("withdrawal");
+        if (w.region.empty()) return;
+        const std::string at = where_given({"withdrawal.region"});
+        if (w.region.size() != 4)
+            fail(at, "withdrawal.region must have 4 values ([x0, y0, x1, y1], m), got " + std::to_string(w.region.size()));
+        const auto& g = w.region;
+        if (!(g[0] < g[2] && g[1] < g[3] && g[2] > 0 && g[0] < c_.bed.width && g[3] > 0 && g[1] < c_.bed.height))
+            fail(at, "withdrawal.region = [" + human(g[0]) + ", " + human(g[1]) + ", " + human(g[2]) + ", " +
+                         human(g[3]) + "] (m) must have x0 < x1, y0 < y1 and overlap the bed (" + human(c_.bed.width) +
+                         " x " + human(c_.bed.height) + " m)");
     }
 
     // An impossible size distribution (the per-key ranges refuse negative spreads).

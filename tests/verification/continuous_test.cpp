@@ -1,0 +1,206 @@
+// Continuous operation (issue 13: catalyst feed and product withdrawal during a run; docs/growth.md): the mass
+// balance of a fed and withdrawn bed to round-off, ids never reused, the bed-mass controller against its closed
+// form, 1 and 2 threads bit-identical, a restart bit-identical with particles inserted and removed, and a
+// withdrawal region that holds no particle refused before the run naming the key.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "hotbed/chem/growth.hpp"
+#include "hotbed/core/error.hpp"
+#include "hotbed/io/case_file.hpp"
+#include "hotbed/io/checkpoint.hpp"
+#include "hotbed/simulation.hpp"
+#include "support/growing_bed.hpp"
+#include "support/test_files.hpp"
+
+namespace hotbed::test {
+namespace {
+
+using hotbed::test::CommandResult;
+using hotbed::test::read_file;
+using hotbed::test::run_hotbed;
+
+// The growing bed (support/growing_bed.hpp) with a soft spring, so that the fed 0.5 mm particles' collisions
+// are resolved at 1e-5 s, fed above the bed and withdrawn from the bottom fifth.
+Case continuous_bed() {
+    Case c = growing_bed();
+    c.name = "continuous_bed";
+    c.particles.spring_constant = 80.0;
+    c.initial.settle_time = 0.05;
+    c.feed.enabled = true;
+    c.feed.rate = 2000.0;
+    c.feed.diameter = 0.5e-3;
+    c.feed.catalyst_diameter = 0.1e-3;
+    c.feed.position = {0.01, 0.045};
+    c.feed.spread = 0.006;
+    c.withdrawal.enabled = true;
+    c.withdrawal.mode = "rate";
+    c.withdrawal.rate = 5e-4;
+    return c;
+}
+
+double bed_mass(const Particles& p) {
+    double m = 0;
+    for (const double v : p.mass) m += v;
+    return m;
+}
+
+TEST(ContinuousBed, MassBalanceClosesWithFeedAndWithdrawalAndIdsAreNeverReused) {
+    const Case c = continuous_bed();
+    Simulation sim(c, 1);
+    ASSERT_TRUE(sim.has_exchange());
+    const double m0 = bed_mass(sim.particles());
+    std::set<std::int32_t> seen(sim.particles().id.begin(), sim.particles().id.end());
+    std::int32_t largest = *seen.rbegin();
+    int rows = 0;
+    double worst = 0;
+    for (double t = 0.005; t < 0.0601; t += 0.005) {
+        sim.run_until(t);
+        const BedObservations o = sim.observe();
+        const double balance = (o.bed_mass - m0) - (o.polymer_produced + o.mass_fed - o.mass_withdrawn);
+        worst = std::max(worst, std::fabs(balance));
+        EXPECT_NEAR(o.bed_mass, bed_mass(sim.particles()), 1e-13 * o.bed_mass);
+        // a particle that left never comes back; a new one has an id above every id before it
+        std::int32_t new_largest = largest;
+        for (const std::int32_t id : sim.particles().id)
+            if (!seen.count(id)) {
+                EXPECT_GT(id, largest);
+                new_largest = std::max(new_largest, id);
+            }
+        seen.insert(sim.particles().id.begin(), sim.particles().id.end());
+        largest = new_largest;
+        ++rows;
+    }
+    const BedObservations o = sim.observe();
+    const ExchangeTotals& x = sim.exchange_totals();
+    std::printf("[ report ] fed and withdrawn bed 0.06 s: %.0f fed (%.4e kg), %.0f withdrawn (%.4e kg, polymer %.4e kg), "
+                "polymer made %.4e kg, bed %.4e -> %.4e kg, %zu particles; worst balance residual %.2e kg "
+                "(%.1e of the bed), energy imbalance %.2e, overlap %.2e d\n",
+                x.fed, x.mass_fed, x.withdrawn, x.mass_withdrawn, x.polymer_withdrawn, o.polymer_produced, m0,
+                o.bed_mass, sim.particles().size(), worst, worst / o.bed_mass, o.energy_imbalance, o.max_overlap_ratio);
+    EXPECT_GT(x.fed, 50.0);
+    EXPECT_GT(x.withdrawn, 50.0);
+    EXPECT_EQ(sim.particles().size(), std::size_t(c.particles.count) + std::size_t(x.fed) - std::size_t(x.withdrawn));
+    EXPECT_LT(worst, 1e-12 * o.bed_mass);  // to round-off of the sums
+    // the rate withdrawal takes what it owes, less than one particle carried
+    EXPECT_NEAR(x.mass_withdrawn, c.withdrawal.rate * sim.time(), 2.0 * 3.5e-7);
+    expect_sizes_follow_the_polymer(sim);  // fed ones included
+    EXPECT_LT(std::fabs(o.energy_imbalance), 0.005);
+    EXPECT_LT(o.max_overlap_ratio, 0.02);
+}
+
+TEST(ContinuousBed, ControllerStartedTwentyPercentAboveReachesTheTargetAndHoldsIt) {
+    // The bed-mass controller, the target 1/1.2 of the bed at t = 0, tau = 10 ms, with growth and feed adding
+    // mass: the bed follows M* (1 + 0.2 exp(-t / tau)) within a few particles' mass and holds M* within 2 %
+    // from three time constants to six.
+    Case c = continuous_bed();
+    c.feed.rate = 1000.0;
+    Simulation sim(c, 1);
+    const double m0 = bed_mass(sim.particles()), target = m0 / 1.2, tau = 0.01;
+    c.withdrawal.mode = "bed_mass";
+    c.withdrawal.target_bed_mass = target;
+    c.withdrawal.time_constant = tau;
+    Simulation run(c, 1);
+    ASSERT_EQ(bed_mass(run.particles()), m0);
+    double worst_track = 0, worst_hold = 0;
+    for (double t = 0.001; t < 6 * tau + 1e-9; t += 0.001) {
+        run.run_until(t);
+        const double m = run.observe().bed_mass;
+        const double closed = target * (1.0 + 0.2 * std::exp(-run.time() / tau));
+        worst_track = std::max(worst_track, std::fabs(m - closed) / target);
+        if (run.time() >= 3 * tau - 1e-9) worst_hold = std::max(worst_hold, std::fabs(m - target) / target);
+    }
+    std::printf("[ report ] bed-mass controller (target %.4e kg, start +20 %%, tau %.3g s): largest distance from the "
+                "closed form %.3f %%, from the target over 3-6 tau %.3f %%; %.0f withdrawn, %.0f fed\n",
+                target, tau, 100 * worst_track, 100 * worst_hold, run.exchange_totals().withdrawn,
+                run.exchange_totals().fed);
+    EXPECT_LT(worst_track, 0.01);
+    EXPECT_LT(worst_hold, 0.02);
+}
+
+TEST(ContinuousBed, BitIdenticalOnOneAndTwoThreads) {
+    Case c = continuous_bed();
+    c.withdrawal.mode = "bed_mass";
+    c.withdrawal.time_constant = 0.01;
+    Simulation one(c, 1), two(c, 2);
+    one.run_until(0.02);
+    two.run_until(0.02);
+    EXPECT_GT(one.exchange_totals().fed, 0.0);
+    EXPECT_GT(one.exchange_totals().withdrawn, 0.0);
+    expect_same_particles(one, two);
+    EXPECT_EQ(one.exchange_totals().mass_withdrawn, two.exchange_totals().mass_withdrawn);
+}
+
+TEST(ContinuousBed, WithdrawalRegionThatHoldsNoParticleIsRefusedNamingTheKey) {
+    const std::string text = "[bed]\nwidth = 0.02\nheight = 0.08\ndepth = 1.2e-3\n[particles]\ncount = 600\n"
+                             "spring_constant = 80.0\n[grid]\nnx = 5\nny = 20\n[reaction]\nenabled = true\n"
+                             "catalyst_mass = 7e-10\n[growth]\nenabled = true\n[time]\nstep = 1e-5\n"
+                             "[withdrawal]\nenabled = true\nregion = [0.0, 0.06, 0.02, 0.08]\n";
+    const Case c = parse_case_string(text, "cases/outlet.toml");
+    try {
+        Simulation sim(c, 1);
+        ADD_FAILURE() << "an outlet above the bed was accepted";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("cases/outlet.toml:20:", 0), 0u) << what;
+        EXPECT_NE(what.find("withdrawal.region"), std::string::npos) << what;
+        EXPECT_NE(what.find("holds no particle"), std::string::npos) << what;
+    }
+}
+
+TEST(ContinuousBed, RestartIsBitIdenticalWithParticlesInsertedAndRemoved) {
+    // Through the binary: a run of 0.04 s straight and one of 0.02 s restarted to 0.04 s give the same
+    // timeseries.csv (with mass_fed and mass_withdrawn) and the same final state.
+    namespace fs = std::filesystem;
+    const std::string run_case =
+        growing_bed_run_arguments(717) +
+        " --set output.snapshot_interval=0.02 --set feed.enabled=true --set feed.rate=3000 --set feed.diameter=5e-4 "
+        "--set feed.catalyst_diameter=1e-4 --set feed.position=[0.01,0.05] --set feed.spread=0.006 "
+        "--set withdrawal.enabled=true --set withdrawal.time_constant=0.01";
+    const fs::path straight = fs::temp_directory_path() / "hotbed_continuous_straight",
+                   split = fs::temp_directory_path() / "hotbed_continuous_split";
+    fs::remove_all(straight);
+    fs::remove_all(split);
+    CommandResult r = run_hotbed("run " + run_case + " --set time.end=0.04 --out " + straight.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_hotbed("run " + run_case + " --set time.end=0.02 --out " + split.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = run_hotbed("run " + run_case + " --set time.end=0.04 --out " + split.string() + " --restart");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string ts = read_file(straight / "timeseries.csv");
+    EXPECT_EQ(ts, read_file(split / "timeseries.csv"));
+    const std::string header = ts.substr(0, ts.find('\n'));
+    EXPECT_NE(header.find(",polymer_withdrawn,mass_fed,mass_withdrawn"), std::string::npos) << header;
+    const auto last = [](const fs::path& dir) { return list_checkpoints(dir).front(); };  // newest first
+    const Checkpoint a = read_checkpoint(last(straight)), b = read_checkpoint(last(split));
+    EXPECT_TRUE(a.simulation == b.simulation);
+    EXPECT_TRUE(a.outputs == b.outputs);
+    // particles came and went in both halves: the last row's mass_fed and mass_withdrawn are above the middle's
+    std::vector<std::string> lines;
+    for (std::size_t at = 0, next; (next = ts.find('\n', at)) != std::string::npos; at = next + 1)
+        lines.push_back(ts.substr(at, next - at));
+    ASSERT_GE(lines.size(), 9u);
+    auto column = [&](const std::string& line, const std::string& name) {
+        std::size_t index = 0;
+        for (std::size_t at = 0; at < header.find(name); at = header.find(',', at) + 1) ++index;
+        std::size_t at = 0;
+        for (std::size_t k = 1; k < index; ++k) at = line.find(',', at) + 1;
+        return std::stod(line.substr(at));
+    };
+    const std::string& middle = lines[lines.size() / 2];
+    EXPECT_GT(column(lines.back(), "mass_fed"), column(middle, "mass_fed"));
+    EXPECT_GT(column(middle, "mass_fed"), 0.0);
+    EXPECT_GT(column(lines.back(), "mass_withdrawn"), column(middle, "mass_withdrawn"));
+    EXPECT_TRUE(fs::exists(straight / "particles.pvd"));
+}
+
+}  // namespace
+}  // namespace hotbed::test
