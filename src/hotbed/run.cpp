@@ -1,5 +1,7 @@
 #include "hotbed/run.hpp"
 
+#include "hotbed/dem/population.hpp"
+
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -67,9 +69,31 @@ std::string clock_text(double seconds) {
     return fmt::format("{}s", s);
 }
 
+// The population's cut (dem/population.hpp): what the minimum diameter leaves out.
+std::string population_line(const Case& c) {
+    const PopulationLaw law = population_law(c);
+    const PopulationSample s = draw_population(law, c.particles.count, c.random.seed);
+    // the bed's heat release at the particles' initial temperature, and the inlet gas temperature whose gas
+    // carries it away with the outlet at that temperature (the design of Eq. (6) the other way round)
+    double active = 0;
+    for (std::size_t k = 0; k < s.age.size(); ++k)
+        active += s.catalyst_mass[k] * catalyst_activity(law.growth.deactivation_rate, s.age[k]);
+    const double heat = law.rate_factor * active * c.reaction.heat_of_polymerization;
+    const double gas_flow = c.gas.enabled ? mean_superficial_velocity(c) * c.bed.width * slab_depth(c) : 0.0;
+    const double inlet = c.particles.initial_temperature - heat / (c.gas.density * c.gas.specific_heat * gas_flow);
+    return fmt::format("population         {} of tau {:.5g} s, grains {:.4g} m (gsd {}), cut at {:.4g} m: {} draws for {} "
+                       "particles; the cut leaves out {:.3g} % of the catalyst and {:.3g} % of the heat release; the bed "
+                       "releases {:.4g} W at {} K (active catalyst {:.4g} kg), which an inlet gas at {:.2f} K carries "
+                       "away at that outlet temperature",
+                       c.population.residence, c.population.residence_time, c.population.grain_diameter,
+                       c.population.grain_gsd, c.population.min_diameter, s.drawn, c.particles.count,
+                       100.0 * s.catalyst_cut_fraction, 100.0 * s.heat_cut_fraction, heat,
+                       c.particles.initial_temperature, active, inlet);
+}
+
 std::string describe_case(const Case& c) {
     const SizeSummary sizes = size_summary(c);
-    const bool mono = c.particles.size_distribution == "mono";
+    const bool mono = c.particles.size_distribution == "mono" && !c.population.enabled;
     const double m = smallest_particle_mass(c);  // the smallest pair has the shortest contact
     const double dt = time_step(c);
     const double t_c = collision_time(c);
@@ -97,7 +121,8 @@ std::string describe_case(const Case& c) {
                          c.particles.density, m, sphere_mass(sizes.largest, c.particles.density));
     s += fmt::format("  sizes              {}{}: {} particles, d_min {:.5g} m, d_max {:.5g} m, number mean {:.5g} m, "
                      "Sauter mean {:.5g} m; bed mass {:.5g} kg\n",
-                     c.particles.size_distribution, mono ? "" : " by " + c.particles.fraction_basis, sizes.count,
+                     c.population.enabled ? "population" : c.particles.size_distribution,
+                     mono || c.population.enabled ? "" : " by " + c.particles.fraction_basis, sizes.count,
                      sizes.smallest, sizes.largest, sizes.number_mean, sizes.sauter_mean, sizes.bed_mass);
     s += fmt::format("  time step          {:.5g} s ({}; Eq. (8) gives {:.5g} s)\n", dt,
                      c.time.step ? "time.step" : fmt::format("{} x Eq. (8)", c.time.step_fraction), eq8_time_step(c));
@@ -121,6 +146,7 @@ std::string describe_case(const Case& c) {
                          sizes.bed_mass * (1 - c.gas.density / c.particles.density) * kGravity /
                              (c.bed.width * slab_depth(c)));
     }
+    if (c.population.enabled) s += "  " + population_line(c) + "\n";
     if (c.sintering.enabled) {
         const SinteringModel sm = sintering_model_for(c);
         const double a = 0.5 * c.particles.diameter, t_neck = 0.01 * 2.0 * sm.reference_viscosity * a / (3.0 * sm.surface_tension);
@@ -148,6 +174,7 @@ std::string read_text(const fs::path& p) {
 RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) {
     const std::vector<std::string> warnings = check_case_physics(c);
     for (const auto& w : warnings) log << "warning: " << w << "\n";
+    if (c.population.enabled && !options.quiet) log << population_line(c) << "\n";
 
     Case resolved = c;
     resolved.time.step = time_step(c);
@@ -419,6 +446,8 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add_bool("reaction", c.reaction.enabled)
         .add("catalyst_mass", sim.catalyst_mass())
         .add("catalyst_mass_source", sim.catalyst_mass_source())
+        .add("population_catalyst_cut_fraction", sim.population_cut()[0])
+        .add("population_heat_cut_fraction", sim.population_cut()[1])
         .add("final_mean_particle_temperature", final_obs.mean_particle_temperature)
         .add("final_max_particle_temperature", final_obs.max_particle_temperature)
         .add("final_outlet_gas_temperature", final_obs.outlet_gas_temperature)

@@ -18,6 +18,7 @@
 #include "hotbed/coupling/heat_transfer.hpp"
 #include "hotbed/coupling/particle_energy.hpp"
 #include "hotbed/dem/particle_exchange.hpp"
+#include "hotbed/dem/population.hpp"
 #include "hotbed/gas/distributor.hpp"
 
 namespace hotbed {
@@ -361,6 +362,27 @@ void Simulation::start_growth() {
                         c.growth.time_scale};
     thiele_ = c.growth.effectiveness == "thiele";
     Particles& p = particles_;
+    if (c.population.enabled) {
+        // the population wins (dem/population.hpp): each particle its grain, polymer and age, drawn as the
+        // placement drew its size (particle id = draw index); reaction.catalyst_mass and Eq. (6) are unused
+        const PopulationSample s = draw_population(population_law(c), c.particles.count, c.random.seed);
+        population_cut_ = {s.catalyst_cut_fraction, s.heat_cut_fraction};
+        double catalyst = 0;
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            const std::size_t i = std::size_t(p.id[k]);
+            p.catalyst_mass[k] = s.catalyst_mass[i];
+            p.polymer_mass[k] = s.polymer_mass[i];
+            p.age[k] = s.age[i];
+            p.mass[k] = p.catalyst_mass[k] + p.polymer_mass[k];
+            p.inertia[k] = 0.4 * p.mass[k] * p.radius[k] * p.radius[k];
+            catalyst += p.catalyst_mass[k];
+        }
+        catalyst_mass_ = p.size() ? catalyst / double(p.size()) : 0.0;
+        catalyst_source_ = "population (population.*; the mean per particle)";
+        heat_capacity_.resize(p.size());
+        dem_.sizes_changed(p, 0.0);
+        return;
+    }
     for (std::size_t k = 0; k < p.size(); ++k) {
         const double volume = sphere_volume_of_radius(p.radius[k]);
         const double catalyst_volume = p.catalyst_mass[k] / growth_.catalyst_density;

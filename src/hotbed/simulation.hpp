@@ -153,6 +153,8 @@ public:
     bool has_growth() const { return growth_on_; }
     const GrowthLaw& growth_law() const { return growth_; }
     const std::string& catalyst_mass_source() const { return catalyst_source_; }
+    // [population]: the fractions of the drawn catalyst and heat release that its cut left out (0 without one).
+    std::array<double, 2> population_cut() const { return population_cut_; }
     // Continuous operation (feed.*, withdrawal.*): whether either is on, and what came and went since t = 0.
     bool has_exchange() const { return exchange_on_; }
     const ExchangeTotals& exchange_totals() const { return exchange_; }
@@ -207,6 +209,7 @@ private:
     bool thiele_ = false;
     GrowthLaw growth_;
     bool sizes_pending_ = false;
+    std::array<double, 2> population_cut_{};
     // continuous operation (dem/particle_exchange.hpp): feed and withdrawal after the growth stage of each
     // energy update; ids never reused; the scratch keeps its capacity
     bool exchange_on_ = false;

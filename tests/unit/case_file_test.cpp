@@ -124,6 +124,12 @@ void expect_same_case(const Case& a, const Case& b) {
     EXPECT_EQ(a.withdrawal.target_bed_mass, b.withdrawal.target_bed_mass);
     EXPECT_EQ(a.withdrawal.time_constant, b.withdrawal.time_constant);
     EXPECT_EQ(a.withdrawal.region, b.withdrawal.region);
+    EXPECT_EQ(a.population.enabled, b.population.enabled);
+    EXPECT_EQ(a.population.grain_diameter, b.population.grain_diameter);
+    EXPECT_EQ(a.population.grain_gsd, b.population.grain_gsd);
+    EXPECT_EQ(a.population.residence, b.population.residence);
+    EXPECT_EQ(a.population.residence_time, b.population.residence_time);
+    EXPECT_EQ(a.population.min_diameter, b.population.min_diameter);
     EXPECT_EQ(a.initial.settle_time, b.initial.settle_time);
     EXPECT_EQ(a.initial.lattice_spacing, b.initial.lattice_spacing);
     EXPECT_EQ(a.initial.jitter, b.initial.jitter);
@@ -245,6 +251,14 @@ target_bed_mass = 0.05
 time_constant = 30.0
 region = [0.0, 0.0, 0.16, 0.1]
 
+[population]
+enabled = false
+grain_diameter = 4e-5
+grain_gsd = 1.3
+residence = "fixed"
+residence_time = 1800.0
+min_diameter = 3e-4
+
 [initial]
 settle_time = 0.2
 lattice_spacing = 1.2
@@ -293,6 +307,7 @@ Case full_case_expected() {
     c.growth = {false, 2300.0, 940.0, 2.778e-4, 60.0, 100.0, "thiele", 2e-10};
     c.feed = {false, 250.0, 3e-4, 6e-5, {0.08, 0.05}, 0.004, 330.0};
     c.withdrawal = {false, "rate", 2e-4, 0.05, 30.0, {0.0, 0.0, 0.16, 0.1}};
+    c.population = {false, 4e-5, 1.3, "fixed", 1800.0, 3e-4};
     c.initial = {0.2, 1.2, 0.05};
     c.time = {1.346e-5, 0.5, 6.2};
     c.output = {0.02, 0.1, 5.0};

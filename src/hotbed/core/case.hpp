@@ -125,6 +125,18 @@ struct WithdrawalSpec {
     std::vector<double> region;          // m, [x0, y0, x1, y1]: the outlet; empty = the bottom fifth of the bed
 };
 
+// The population of a continuous reactor as the initial bed (dem/population.hpp; needs growth): each particle a
+// catalyst grain of an age drawn from the residence-time distribution, grown by the growth law at the bed's
+// temperature; its catalyst replaces reaction.catalyst_mass and Eq. (6).
+struct PopulationSpec {
+    bool enabled = false;
+    double grain_diameter = 5.0e-5;    // m, the median catalyst grain
+    double grain_gsd = 1.0;            // geometric standard deviation of the grains (lognormal); 1 = all equal
+    std::string residence = "cstr";    // "cstr" (ages exponential of mean residence_time) or "fixed" (one age)
+    double residence_time = 3600.0;    // tau, s
+    double min_diameter = 0.0;         // m, the cut: smaller particles are left out (drawn again)
+};
+
 struct InitialSpec {
     double settle_time = 0.0;     // s of gas-free DEM settling before t = 0
     double lattice_spacing = 1.1;  // placement lattice pitch, in largest particle diameters (>= 1)
@@ -229,6 +241,7 @@ struct Case {
     GrowthSpec growth;
     FeedSpec feed;
     WithdrawalSpec withdrawal;
+    PopulationSpec population;
     InitialSpec initial;
     TimeSpec time;
     OutputSpec output;

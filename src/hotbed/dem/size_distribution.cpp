@@ -1,4 +1,5 @@
 #include "hotbed/dem/size_distribution.hpp"
+#include "hotbed/dem/population.hpp"
 
 #include <fmt/format.h>
 
@@ -251,9 +252,56 @@ std::string diameter_file_path(const Case& c) {
     return (std::filesystem::path(c.source).parent_path() / file).string();
 }
 
+// The population's sizes (dem/population.hpp), the last draw kept per thread: the case checks ask for the
+// sizes many times (largest, smallest, the lattice, the summary) and a draw of a large bed takes milliseconds.
+namespace {
+constexpr int kMaxDrawnParticles = 10'000'000;
+
+std::vector<double> population_diameters(const Case& c) {
+    struct Last {
+        PopulationLaw law;
+        int count = -1;
+        std::uint64_t seed = 0;
+        std::vector<double> diameters;
+    };
+    thread_local Last last;
+    const PopulationLaw law = population_law(c);
+    const auto same = [](const PopulationLaw& a, const PopulationLaw& b) {
+        return a.growth.catalyst_density == b.growth.catalyst_density &&
+               a.growth.polymer_density == b.growth.polymer_density &&
+               a.growth.deactivation_rate == b.growth.deactivation_rate && a.rate_factor == b.rate_factor &&
+               a.grain_diameter == b.grain_diameter && a.grain_gsd == b.grain_gsd && a.cstr == b.cstr &&
+               a.residence_time == b.residence_time && a.min_diameter == b.min_diameter;
+    };
+    if (last.count == c.particles.count && last.seed == c.random.seed && same(last.law, law)) return last.diameters;
+    try {
+        last.diameters = draw_population(law, c.particles.count, c.random.seed).diameter;
+    } catch (const Error& e) {
+        last.count = -1;
+        const auto at = c.given.find("population.min_diameter");
+        throw Error(fmt::format("{}: {}", at != c.given.end() ? at->second : c.source, e.what()));
+    }
+    last.law = law;
+    last.count = c.particles.count;
+    last.seed = c.random.seed;
+    return last.diameters;
+}
+}  // namespace
+
 std::vector<double> particle_diameters(const Case& c) {
     const ParticleSpec& p = c.particles;
     const int n = std::max(0, p.count);
+    // A drawn bed is a sample in memory: refused beyond kMaxDrawnParticles before drawing (a count such as
+    // 2^31 - 1 would take minutes and gigabytes before the lattice check could say that it does not fit).
+    if (n > kMaxDrawnParticles && (p.size_distribution != "mono" || c.population.enabled)) {
+        const auto at = c.given.find("particles.count");
+        throw Error(fmt::format("{}: particles.count = {} with {} draws a size for every particle: at most {}",
+                                at != c.given.end() ? at->second : c.source, n,
+                                c.population.enabled ? std::string("[population]")
+                                                     : "particles.size_distribution = \"" + p.size_distribution + "\"",
+                                kMaxDrawnParticles));
+    }
+    if (c.population.enabled) return population_diameters(c);  // it wins
     if (p.size_distribution == "mono") return std::vector<double>(std::size_t(n), p.diameter);
     Random rng(c.random.seed ^ kSizeStream);
     if (p.size_distribution == "discrete") return draw_discrete(p, n, rng);
@@ -284,7 +332,8 @@ SizeSummary summarize_sizes(std::span<const double> diameters, double density) {
 
 SizeSummary size_summary(const Case& c) {
     const ParticleSpec& p = c.particles;
-    if (p.size_distribution != "mono") return summarize_sizes(particle_diameters(c), p.density);
+    if (p.size_distribution != "mono" || c.population.enabled)
+        return summarize_sizes(particle_diameters(c), p.density);
     // Equal spheres without a sample (a case may hold more particles than are worth allocating to check it).
     SizeSummary s;
     s.count = std::size_t(std::max(0, p.count));
@@ -294,7 +343,7 @@ SizeSummary size_summary(const Case& c) {
 }
 
 double largest_diameter(const Case& c) {
-    if (c.particles.size_distribution == "mono") return c.particles.diameter;
+    if (c.particles.size_distribution == "mono" && !c.population.enabled) return c.particles.diameter;
     const std::vector<double> d = particle_diameters(c);
     return d.empty() ? c.particles.diameter : *std::max_element(d.begin(), d.end());
 }
@@ -302,7 +351,7 @@ double largest_diameter(const Case& c) {
 double smallest_diameter(const Case& c) {
     // fed particles (feed.*) are in the bed too: the time step must resolve their collisions
     const double fed = c.feed.enabled ? c.feed.diameter : c.particles.diameter;
-    if (c.particles.size_distribution == "mono") return std::min(c.particles.diameter, fed);
+    if (c.particles.size_distribution == "mono" && !c.population.enabled) return std::min(c.particles.diameter, fed);
     const std::vector<double> d = particle_diameters(c);
     return std::min(fed, d.empty() ? c.particles.diameter : *std::min_element(d.begin(), d.end()));
 }

@@ -174,6 +174,7 @@ constexpr std::array<std::string_view, 4> wall_heat_overrides{"", "adiabatic", "
 constexpr std::array<std::string_view, 2> fraction_bases{"number", "mass"};
 constexpr std::array<std::string_view, 2> effectiveness_models{"none", "thiele"};
 constexpr std::array<std::string_view, 2> withdrawal_modes{"rate", "bed_mass"};
+constexpr std::array<std::string_view, 2> residence_models{"cstr", "fixed"};
 
 bool feed_position_is_unset(const Case& c) { return c.feed.position.empty(); }
 bool withdrawal_region_is_unset(const Case& c) { return c.withdrawal.region.empty(); }
@@ -358,6 +359,23 @@ constexpr auto param_table = std::to_array<Param>({
         "outlet region [x0, y0, x1, y1]: particles whose centre lies in it may be withdrawn, oldest first"),
         withdrawal_region_is_unset, "the bottom fifth of the bed, across its width"),
         "x0 < x1, y0 < y1, inside the bed; holds particles at t = 0"),
+
+    with_rule(boolean(HOTBED_FIELD(population, enabled),
+        "the initial bed as the population of a continuous reactor: each particle a catalyst grain of an age "
+        "drawn from the residence-time distribution, grown by the growth law at particles.initial_temperature "
+        "(docs/growth.md)"),
+        "needs growth.enabled; replaces particles.size_distribution and reaction.catalyst_mass"),
+    real(HOTBED_FIELD(population, grain_diameter), above(0), "m", "median diameter of the catalyst grains"),
+    real(HOTBED_FIELD(population, grain_gsd), at_least(1), "",
+        "geometric standard deviation of the grains (lognormal; 1 = all equal)"),
+    choice(HOTBED_FIELD(population, residence), residence_models,
+        "residence-time distribution: cstr (ages exponential of mean residence_time, a well-mixed reactor) or "
+        "fixed (every particle aged residence_time)"),
+    real(HOTBED_FIELD(population, residence_time), above(0), "s",
+        "mean residence time tau (cstr), or the age of every particle (fixed), on the growth clock"),
+    real(HOTBED_FIELD(population, min_diameter), at_least(0), "m",
+        "the cut: particles smaller than this are left out (drawn again); the run reports the catalyst and heat "
+        "release they hold"),
 
     real(HOTBED_FIELD(initial, settle_time), at_least(0), "s", "gas-free DEM settling before t = 0"),
     real(HOTBED_FIELD(particles, neighbour_skin), above(0), "d_max",
@@ -548,6 +566,16 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "a reference that approaches `target_bed_mass` as exp(-t / time_constant) from the bed's mass at t = 0 "
      "(never more than the region holds; nothing when the bed is below it). The time series' "
      "`mass_withdrawn` and `polymer_withdrawn` count what left."},
+    {"population", "the initial bed as the population of a continuous reactor (issue 13, docs/growth.md)",
+     "Off by default; needs `growth.enabled`. `particles.count` particles, each a catalyst grain (lognormal "
+     "about `grain_diameter` with `grain_gsd`; 1 = all equal) of an age drawn from the residence-time "
+     "distribution (`cstr`: exponential of mean `residence_time`; `fixed`: that age), holding the polymer the "
+     "growth law gives at `particles.initial_temperature` (Eq. 5 at full activity times the decay "
+     "exp(-growth.deactivation_rate age), integrated): age, size, polymer and remaining activity follow from "
+     "the draw. Draws smaller than `min_diameter` are drawn again; `validate`, the run's first lines and "
+     "summary.json report the fraction of the catalyst and of the heat release they held. **The population "
+     "wins**: its sizes replace `particles.size_distribution` and its grains replace `reaction.catalyst_mass` "
+     "and Eq. (6) (which the reaction then does not use). The bed's mass follows from `particles.count`."},
     {"initial", "the initial packed bed", ""},
     {"time", "time stepping",
      "Table 1's steps (1.298e-5 s PP, 1.346e-5 s PE) are 0.494 of Eq. (8); set `step` to pin one."},
@@ -962,6 +990,7 @@ class CaseReader {
         check_reaction();
         check_growth();
         check_feed();
+        check_population();
         check_withdrawal();
         check_sintering();
         check_sizes();
@@ -1261,6 +1290,12 @@ class CaseReader {
             fail(at, "feed.position = [" + human(f.position[0]) + ", " + human(f.position[1]) +
                          "] (m) is outside the bed (" + human(c_.bed.width) + " x " + human(c_.bed.height) +
                          " m, a fed particle's radius from each wall)");
+    }
+
+    void check_population() const {
+        if (!c_.population.enabled || c_.growth.enabled) return;
+        fail(where_given({"population.enabled", "growth.enabled"}),
+             "population.enabled = true needs growth.enabled = true (each particle its own grain, polymer and age)");
     }
 
     void check_withdrawal() const {
