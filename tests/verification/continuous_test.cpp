@@ -24,9 +24,6 @@
 namespace hotbed::test {
 namespace {
 
-using hotbed::test::CommandResult;
-using hotbed::test::read_file;
-using hotbed::test::run_hotbed;
 
 // The growing bed (support/growing_bed.hpp) with a soft spring, so that the fed 0.5 mm particles' collisions
 // are resolved at 1e-5 s, fed above the bed and withdrawn from the bottom fifth.
@@ -159,30 +156,15 @@ TEST(ContinuousBed, WithdrawalRegionThatHoldsNoParticleIsRefusedNamingTheKey) {
 TEST(ContinuousBed, RestartIsBitIdenticalWithParticlesInsertedAndRemoved) {
     // Through the binary: a run of 0.04 s straight and one of 0.02 s restarted to 0.04 s give the same
     // timeseries.csv (with mass_fed and mass_withdrawn) and the same final state.
-    namespace fs = std::filesystem;
     const std::string run_case =
         growing_bed_run_arguments(717) +
         " --set output.snapshot_interval=0.02 --set feed.enabled=true --set feed.rate=3000 --set feed.diameter=5e-4 "
         "--set feed.catalyst_diameter=1e-4 --set feed.position=[0.01,0.05] --set feed.spread=0.006 "
         "--set withdrawal.enabled=true --set withdrawal.time_constant=0.01";
-    const fs::path straight = fs::temp_directory_path() / "hotbed_continuous_straight",
-                   split = fs::temp_directory_path() / "hotbed_continuous_split";
-    fs::remove_all(straight);
-    fs::remove_all(split);
-    CommandResult r = run_hotbed("run " + run_case + " --set time.end=0.04 --out " + straight.string());
-    ASSERT_EQ(r.status, 0) << r.output;
-    r = run_hotbed("run " + run_case + " --set time.end=0.02 --out " + split.string());
-    ASSERT_EQ(r.status, 0) << r.output;
-    r = run_hotbed("run " + run_case + " --set time.end=0.04 --out " + split.string() + " --restart");
-    ASSERT_EQ(r.status, 0) << r.output;
-    const std::string ts = read_file(straight / "timeseries.csv");
-    EXPECT_EQ(ts, read_file(split / "timeseries.csv"));
+    std::string ts;
+    expect_restart_matches_straight_run(run_case, "hotbed_continuous", ts);
     const std::string header = ts.substr(0, ts.find('\n'));
     EXPECT_NE(header.find(",polymer_withdrawn,mass_fed,mass_withdrawn"), std::string::npos) << header;
-    const auto last = [](const fs::path& dir) { return list_checkpoints(dir).front(); };  // newest first
-    const Checkpoint a = read_checkpoint(last(straight)), b = read_checkpoint(last(split));
-    EXPECT_TRUE(a.simulation == b.simulation);
-    EXPECT_TRUE(a.outputs == b.outputs);
     // particles came and went in both halves: the last row's mass_fed and mass_withdrawn are above the middle's
     std::vector<std::string> lines;
     for (std::size_t at = 0, next; (next = ts.find('\n', at)) != std::string::npos; at = next + 1)
@@ -199,7 +181,8 @@ TEST(ContinuousBed, RestartIsBitIdenticalWithParticlesInsertedAndRemoved) {
     EXPECT_GT(column(lines.back(), "mass_fed"), column(middle, "mass_fed"));
     EXPECT_GT(column(middle, "mass_fed"), 0.0);
     EXPECT_GT(column(lines.back(), "mass_withdrawn"), column(middle, "mass_withdrawn"));
-    EXPECT_TRUE(fs::exists(straight / "particles.pvd"));
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::temp_directory_path() / "hotbed_continuous_straight" /
+                                        "particles.pvd"));
 }
 
 }  // namespace

@@ -24,9 +24,6 @@
 namespace hotbed::test {
 namespace {
 
-using hotbed::test::CommandResult;
-using hotbed::test::read_file;
-using hotbed::test::run_hotbed;
 
 constexpr double kGrain = 50e-6;                      // m, catalyst grain
 constexpr double kRate = 10.0 / 1e-3 / 3600.0;        // 10 kg polymer per g catalyst per hour, 1/s
@@ -221,28 +218,12 @@ TEST(GrowingBox, PackedParticlesGrowTenPercentWithoutBeingLaunched) {
 TEST(GrowingBed, RestartIsBitIdenticalAndTheColumnsAreWritten) {
     // Through the binary, as tests/verification/restart_test.cpp: a run of 0.04 s straight and one of 0.02 s
     // restarted to 0.04 s give the same timeseries.csv (with the population's columns) and final state.
-    namespace fs = std::filesystem;
-    const std::string run_case = growing_bed_run_arguments(667);
-    const fs::path straight = fs::temp_directory_path() / "hotbed_growth_straight",
-                   split = fs::temp_directory_path() / "hotbed_growth_split";
-    fs::remove_all(straight);
-    fs::remove_all(split);
-    CommandResult r = run_hotbed("run " + run_case + " --set time.end=0.04 --out " + straight.string());
-    ASSERT_EQ(r.status, 0) << r.output;
-    r = run_hotbed("run " + run_case + " --set time.end=0.02 --out " + split.string());
-    ASSERT_EQ(r.status, 0) << r.output;
-    r = run_hotbed("run " + run_case + " --set time.end=0.04 --out " + split.string() + " --restart");
-    ASSERT_EQ(r.status, 0) << r.output;
-    const std::string ts = read_file(straight / "timeseries.csv");
-    EXPECT_EQ(ts, read_file(split / "timeseries.csv"));
+    std::string ts;
+    expect_restart_matches_straight_run(growing_bed_run_arguments(667), "hotbed_growth", ts);
     const std::string header = ts.substr(0, ts.find('\n'));
     EXPECT_NE(header.find(",particle_count,bed_mass,mean_diameter,sauter_diameter,polymer_produced,polymer_withdrawn"),
               std::string::npos)
         << header;
-    const auto last = [](const fs::path& dir) { return list_checkpoints(dir).front(); };  // newest first
-    const Checkpoint a = read_checkpoint(last(straight)), b = read_checkpoint(last(split));
-    EXPECT_TRUE(a.simulation == b.simulation);
-    EXPECT_TRUE(a.outputs == b.outputs);
 }
 
 }  // namespace
