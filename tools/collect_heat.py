@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The table of docs/validation.md section 8 (issue 14, item 5) from scripts/heat-study's runs.
+"""The table of docs/validation.md section 9 (issue 14, item 5) from scripts/heat-study's runs.
 
 For each figure and variant (paper, conduction, cooled, conduction_every_step) from its own timeseries.csv: the bed's mean particle
 temperature at the end, the hottest particle (at the end, and the largest over the last averaging window),
