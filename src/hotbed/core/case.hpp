@@ -225,7 +225,7 @@ struct HeatSpec {
     double gas_wall_coefficient = 0.0;  // h_gw, W/m^2/K, gas to the wall surface (0 = no gas-wall convection)
     double lens_thickness = 0.2;        // the gas lens reaches (1 + this) R from a particle's centre (MFiX's FLPC)
     double min_gap = 1.0e-5;            // m, the smallest gap the lens conducts across (Rong & Horio's cut-off)
-    int step_interval = 1;              // conduction every n-th particle step, over n steps' time (1 = every step)
+    int step_interval = 10;             // conduction every n-th particle step, over n steps' time (1 = every step)
 };
 
 struct RandomSpec {

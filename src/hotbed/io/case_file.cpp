@@ -494,7 +494,8 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(heat, min_gap), above(0), "m", "smallest gap the gas lens conducts across"),
     integer(HOTBED_FIELD(heat, step_interval), at_least(1), "particle steps",
         "conduction through contacts and walls every n-th particle step, each pass over n steps' time (as "
-        "gas.step_interval; docs/physics.md: impacts are sampled, not lost; 1 = every step)"),
+        "gas.step_interval; docs/physics.md: impacts are sampled, not lost; on Fig. 8's bed 10 changes the "
+        "temperatures by under 2e-5 K and costs an eighth of 1; 1 = every step)"),
 
     seed(HOTBED_FIELD(random, seed), "seed of the random generator (initial jitter); same seed, same run"),
 });
