@@ -251,6 +251,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
             throw Error(fmt::format("cannot restart: {} ends at t = {} s, but the checkpoint's last row is at t = {} "
                                     "s (rows would be missing)",
                                     csv.string(), last, outputs.last_row_time()));
+        outputs.resume_size_distribution(sim.time());
     }
     std::vector<double> row;
     // Pressure-correction statistics of this session (not carried over a restart).
@@ -345,6 +346,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     auto write_regular_checkpoint = [&] {
         timed([&] {
             series.flush();  // the rows up to the checkpoint are on disk before it
+            outputs.flush();
             last_checkpoint = write_checkpoint(options.out_dir, checkpoint_now(), c.output.checkpoints_kept).string();
         });
         last_checkpoint_step = sim.steps();

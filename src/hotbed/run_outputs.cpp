@@ -13,6 +13,7 @@
 #include "hotbed/core/state_io.hpp"
 #include "hotbed/io/output_files.hpp"
 #include "hotbed/io/png_writer.hpp"
+#include "hotbed/io/run_directory.hpp"
 
 namespace hotbed {
 
@@ -50,6 +51,19 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
       defluidization_(DefluidizationCriteria{sim.config().sintering.defluidization_fraction,
                                              sim.config().sintering.defluidization_time}) {
     quantile_scratch_.reserve(sim.particles().size());
+    // Sizes vary with growth (and feed, which needs it) or in a polydisperse bed; otherwise nothing of the
+    // size classes runs. On a restart load_state replaces the edges with those of t = 0.
+    const std::vector<double>& r = sim.particles().radius;
+    if (!r.empty()) {
+        const auto [lo, hi] = std::minmax_element(r.begin(), r.end());
+        sizes_vary_ = sim.has_growth() || *hi > *lo;
+        if (sizes_vary_) {
+            size_edges_ = size_class_edges_for_bed(2.0 * *lo, 2.0 * *hi, case_.feed.enabled ? case_.feed.diameter : 0.0);
+            size_file_.emplace(dir_ / "size_distribution.csv",
+                               std::vector<std::string>{"t", "d_lower", "d_upper", "count", "mass_fraction",
+                                                        "mean_temperature", "max_temperature", "hottest_id"});
+        }
+    }
     if (case_.output.snapshot_interval > 0) {
         fs::create_directories(dir_ / "snapshots");
         fs::create_directories(dir_ / "pictures");
@@ -136,6 +150,28 @@ void RunOutputs::sample_row(const Simulation& sim, double bed_height, double pre
     }
     solid_velocity_.sample(t, p.x, p.y, p.vx, p.vy,
                            sim.has_gas() ? std::span<const double>(sim.gas().voidage) : std::span<const double>());
+    if (sizes_vary_) sample_sizes(sim);
+}
+
+// size_distribution.csv: one row per diameter class (empty classes included: NaN temperatures and id).
+void RunOutputs::sample_sizes(const Simulation& sim) {
+    const Particles& p = sim.particles();
+    size_class_statistics(size_edges_, p.radius, p.mass, p.temperature, p.id, size_classes_);
+    for (const SizeClass& s : size_classes_) {
+        size_row_ = {sim.time(), s.lower, s.upper, double(s.count), s.mass_fraction, s.mean_temperature,
+                     s.max_temperature, s.count > 0 ? double(s.hottest_id) : NAN};
+        size_file_->append(size_row_);
+    }
+}
+
+void RunOutputs::resume_size_distribution(double t) {
+    const fs::path csv = dir_ / "size_distribution.csv";
+    if (!size_file_) return;
+    if (const std::optional<std::string> text = read_text_file(csv)) size_file_->resume(*text, t);
+}
+
+void RunOutputs::flush() {
+    if (size_file_) size_file_->flush();
 }
 
 void RunOutputs::snapshot(const Simulation& sim) {
@@ -202,6 +238,18 @@ void RunOutputs::snapshot(const Simulation& sim) {
             o.colour_map = ColourMap::kViridis;
             render_particles_png(dir_ / "pictures" / fmt::format("particles_vy_{:05}.png", k), o, p.x, p.y, radius,
                                  p.vy);
+        }
+        if (sizes_vary_) {  // the bed coloured by diameter, on the classes' fixed span
+            diameter_mm_.resize(p.size());
+            for (std::size_t i = 0; i < p.size(); ++i) diameter_mm_[i] = 2e3 * p.radius[i];
+            BedPictureOptions d = o;
+            d.title = title + "  particle diameter (mm)";
+            d.value_label = "particle diameter (mm)";
+            d.colour_map = ColourMap::kViridis;
+            d.value_min = 1e3 * size_edges_.front();
+            d.value_max = 1e3 * size_edges_.back();
+            render_particles_png(dir_ / "pictures" / fmt::format("particles_d_{:05}.png", k), d, p.x, p.y, radius,
+                                 diameter_mm_);
         }
         if (c.sintering.enabled) {
             // each particle by its agglomerate's rank by mass (1 = the largest; 10 and beyond alike), grey
@@ -297,6 +345,7 @@ void RunOutputs::save_state(StateWriter& w) const {
     agglomerates_.save_state(w);
     w.f64(agglomerates_time_);
     defluidization_.save_state(w);
+    if (sizes_vary_) w.vec(size_edges_);
 }
 
 void RunOutputs::load_state(StateReader& r) {
@@ -321,6 +370,9 @@ void RunOutputs::load_state(StateReader& r) {
     agglomerates_.load_state(r);
     agglomerates_time_ = r.f64();
     defluidization_.load_state(r);
+    if (sizes_vary_) {
+        r.vec_exact(size_edges_, std::size_t(kSizeClasses) + 1, "the size classes' edges");
+    }
 }
 
 namespace {
@@ -355,6 +407,54 @@ std::vector<std::vector<double>> read_columns(const fs::path& csv, const std::ve
 }
 }  // namespace
 
+// The end pictures of the size classes: the mass fraction by class at the first and last rows of
+// size_distribution.csv, and every particle's temperature against its diameter now (dots) with the classes'
+// mean and hottest.
+void RunOutputs::size_pictures(const Simulation& sim) {
+    const CsvTable t = read_csv_table(dir_ / "size_distribution.csv");
+    const int ct = t.column("t"), clo = t.column("d_lower"), chi = t.column("d_upper"), cf = t.column("mass_fraction");
+    if (t.rows.empty() || ct < 0 || clo < 0 || chi < 0 || cf < 0) return;
+    std::vector<double> mid, first, last;
+    const double t0 = t.rows.front()[std::size_t(ct)], t1 = t.rows.back()[std::size_t(ct)];
+    for (const std::vector<double>& row : t.rows) {
+        if (row[std::size_t(ct)] == t0) {
+            mid.push_back(1e3 * std::sqrt(row[std::size_t(clo)] * row[std::size_t(chi)]));
+            first.push_back(row[std::size_t(cf)]);
+        }
+        if (row[std::size_t(ct)] == t1) last.push_back(row[std::size_t(cf)]);
+    }
+    last.resize(mid.size(), NAN);
+    LinePlotOptions o;
+    o.title = fmt::format("{}  size distribution", case_.name);
+    o.x_label = "diameter (mm, class centre)";
+    o.y_label = "mass fraction of the class";
+    const LineSeries dist[] = {{fmt::format("t = {:.3g} s", t0), mid, first}, {fmt::format("t = {:.3g} s", t1), mid, last}};
+    render_line_plot_png(dir_ / "pictures" / "size_distribution.png", o, dist);
+    pictures_.push_back("pictures/size_distribution.png");
+
+    const Particles& p = sim.particles();
+    diameter_mm_.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) diameter_mm_[i] = 2e3 * p.radius[i];
+    size_class_statistics(size_edges_, p.radius, p.mass, p.temperature, p.id, size_classes_);
+    std::vector<double> class_mid, class_mean, class_max;
+    for (const SizeClass& s : size_classes_) {  // the classes holding particles, joined by lines
+        if (s.count == 0) continue;
+        class_mid.push_back(1e3 * std::sqrt(s.lower * s.upper));
+        class_mean.push_back(s.mean_temperature);
+        class_max.push_back(s.max_temperature);
+    }
+    o.title = fmt::format("{}  particle temperature against diameter, t = {:.3g} s", case_.name, sim.time());
+    o.x_label = "particle diameter (mm)";
+    o.y_label = "particle temperature (K)";
+    o.x_min = 0.95e3 * size_edges_.front();  // the classes' span, a margin below the smallest
+    o.x_max = 1e3 * size_edges_.back();
+    LineSeries scatter{"particles", diameter_mm_, p.temperature};
+    scatter.markers = true;
+    const LineSeries temps[] = {scatter, {"class mean", class_mid, class_mean}, {"class hottest", class_mid, class_max}};
+    render_line_plot_png(dir_ / "pictures" / "temperature_by_size.png", o, temps);
+    pictures_.push_back("pictures/temperature_by_size.png");
+}
+
 void RunOutputs::finish(const Simulation& sim, const fs::path& timeseries_csv) {
     const Case& c = case_;
     if (sim.has_gas()) {
@@ -362,8 +462,10 @@ void RunOutputs::finish(const Simulation& sim, const fs::path& timeseries_csv) {
         profiles_.write_csv(dir_ / "profiles.csv");
     }
     solid_velocity_.write_csv(dir_ / "solid_velocity.csv");
+    flush();
     if (!c.output.pictures) return;
     fs::create_directories(dir_ / "pictures");
+    if (sizes_vary_) size_pictures(sim);
     const auto cols = read_columns(timeseries_csv, {"t", "mean_particle_temperature", "max_particle_temperature",
                                                      "mixing_sigma_over_sigma0", "mixing_sigma_over_sigmar"});
     if (sim.has_energy()) {

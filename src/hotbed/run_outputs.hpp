@@ -5,6 +5,7 @@
 // ParaView, PNG pictures), and the files written at the end.
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,7 +17,9 @@
 #include "hotbed/analysis/hot_spots.hpp"
 #include "hotbed/analysis/mixing_index.hpp"
 #include "hotbed/analysis/profiles.hpp"
+#include "hotbed/analysis/size_classes.hpp"
 #include "hotbed/analysis/voidage_histogram.hpp"
+#include "hotbed/io/output_files.hpp"
 #include "hotbed/io/vtk_writer.hpp"
 #include "hotbed/simulation.hpp"
 
@@ -34,6 +37,11 @@ public:
     void snapshot(const Simulation& sim);
     // The averaged fields (CSV), the end pictures and the .pvd collections.
     void finish(const Simulation& sim, const std::filesystem::path& timeseries_csv);
+    // size_distribution.csv (only where sizes vary: growth, or a polydisperse bed; analysis/size_classes.hpp):
+    // on a restart its rows up to t are taken over (from the file, when there is one); flush() writes it now.
+    void resume_size_distribution(double t);
+    void flush();
+    bool sizes_vary() const { return sizes_vary_; }
 
     // Checkpoints: everything accumulated so far (tracers by id, hot-spot times, averages, the .pvd lists,
     // the snapshot index). load_state needs a RunOutputs built for the same case.
@@ -55,6 +63,8 @@ public:
 
 private:
     void write_agglomerates(const Simulation& sim, int k);
+    void sample_sizes(const Simulation& sim);
+    void size_pictures(const Simulation& sim);
 
     std::filesystem::path dir_;
     Case case_;
@@ -81,6 +91,12 @@ private:
     std::vector<double> agglomerate_rank_;  // pictures: per particle its agglomerate's rank, NaN for none
     std::vector<std::string> pictures_;
     std::vector<double> cell_vx_, cell_vy_;
+    // Particles by diameter class: fixed edges (m; checkpointed), the classes of the last row, the file.
+    bool sizes_vary_ = false;
+    std::vector<double> size_edges_;
+    std::vector<SizeClass> size_classes_;
+    std::optional<TimeSeriesFile> size_file_;
+    std::vector<double> size_row_, diameter_mm_;
 };
 
 }  // namespace hotbed

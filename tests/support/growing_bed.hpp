@@ -67,6 +67,9 @@ inline void expect_restart_matches_straight_run(const std::string& run_case, con
     ASSERT_EQ(r.status, 0) << r.output;
     straight_series = read_file(straight / "timeseries.csv");
     EXPECT_EQ(straight_series, read_file(split / "timeseries.csv"));
+    const std::string sizes = read_file(straight / "size_distribution.csv");  // growth: sizes vary
+    EXPECT_FALSE(sizes.empty());
+    EXPECT_EQ(sizes, read_file(split / "size_distribution.csv"));
     const auto last = [](const fs::path& dir) { return list_checkpoints(dir).front(); };  // newest first
     const Checkpoint a = read_checkpoint(last(straight)), b = read_checkpoint(last(split));
     EXPECT_TRUE(a.simulation == b.simulation);

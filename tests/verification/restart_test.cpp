@@ -117,6 +117,8 @@ TEST(Restart, PolydisperseSlabRestartsBitIdentically) {
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(read_file(straight / "timeseries.csv"), read_file(split / "timeseries.csv"));
     EXPECT_EQ(read_file(straight / "snapshots/particles_00002.vtp"), read_file(split / "snapshots/particles_00002.vtp"));
+    EXPECT_FALSE(read_file(straight / "size_distribution.csv").empty());  // two sizes: the classes by size
+    EXPECT_EQ(read_file(straight / "size_distribution.csv"), read_file(split / "size_distribution.csv"));
     const hotbed::Checkpoint a = hotbed::read_checkpoint(straight / "checkpoints" / checkpoint_name(4000));
     const hotbed::Checkpoint b = hotbed::read_checkpoint(split / "checkpoints" / checkpoint_name(4000));
     EXPECT_TRUE(a.simulation == b.simulation);

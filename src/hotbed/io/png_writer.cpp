@@ -692,6 +692,15 @@ void render_line_plot_png(const std::filesystem::path& path, const LinePlotOptio
         fig.set_colour(kPalette[s % kPalette.size()]);
         bool pen_down = false;
         const LineSeries& ls = series[s];
+        if (ls.markers) {
+            for (std::size_t k = 0; k < ls.x.size(); ++k)
+                if (usable(ls.x[k], ls.y[k])) {
+                    cairo_new_sub_path(cr);
+                    cairo_arc(cr, ax.to_px(ls.x[k]), ay.to_px(ls.y[k]), 1.5, 0.0, 2.0 * std::numbers::pi);
+                }
+            cairo_fill(cr);
+            continue;
+        }
         for (std::size_t k = 0; k < ls.x.size(); ++k) {
             if (!usable(ls.x[k], ls.y[k])) {
                 pen_down = false;

@@ -86,6 +86,7 @@ std::vector<double> cell_mean(int nx, int ny, double width, double height, std::
 struct LineSeries {
     std::string name;  // legend entry
     std::span<const double> x, y;
+    bool markers = false;  // a dot per point, no line (a scatter plot)
 };
 
 struct LinePlotOptions {

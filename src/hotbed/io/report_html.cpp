@@ -135,6 +135,8 @@ std::string end_picture_label(const std::string& file) {
     if (file == "mixing.png") return "degree of mixing (Eqs. 9-12)";
     if (file == "solid_velocity.png") return "time-averaged solid velocity (blue up, red down)";
     if (file == "lumps.png") return "the largest agglomerate's particles and the number of agglomerates";
+    if (file == "size_distribution.png") return "mass fraction by diameter class, at the start and the end";
+    if (file == "temperature_by_size.png") return "particle temperature against diameter at the end, by class";
     return "";
 }
 
@@ -176,6 +178,48 @@ std::string lumps_section(const fs::path& run_dir, const std::vector<JsonField>&
     return h + "</table>\n<p class=\"note\">Every agglomerate at each snapshot: "
                "<code>snapshots/agglomerates_*.csv</code>; pictures coloured by agglomerate: "
                "<code>pictures/agglomerates_*.png</code>.</p>\n</section>\n";
+}
+
+// The hot spots by particle size (issue 13): the classes of size_distribution.csv at its last time, those
+// holding particles, with the class of the hottest particle and the class of the hottest mean named.
+std::string size_section(const fs::path& run_dir) {
+    const CsvTable t = read_csv_table(run_dir / "size_distribution.csv");
+    const char* names[] = {"t", "d_lower", "d_upper", "count", "mass_fraction", "mean_temperature",
+                           "max_temperature", "hottest_id"};
+    int index[8];
+    bool complete = !t.rows.empty();
+    for (int k = 0; k < 8; ++k) complete = complete && (index[k] = t.column(names[k])) >= 0;
+    if (!complete) return "";
+    auto at = [&](const std::vector<double>& row, int k) { return row[std::size_t(index[k])]; };
+    const double t_last = at(t.rows.back(), 0);
+    std::vector<const std::vector<double>*> last;
+    for (const std::vector<double>& row : t.rows)
+        if (at(row, 0) == t_last && at(row, 3) > 0) last.push_back(&row);
+    std::string h = "<section>\n<h2>Hot spots by particle size</h2>\n";
+    if (last.empty()) return h + "<p class=\"note\">No particles in size_distribution.csv.</p>\n</section>\n";
+    const std::vector<double>* hottest = last.front();
+    const std::vector<double>* warmest = last.front();
+    for (const std::vector<double>* row : last) {
+        if (at(*row, 6) > at(*hottest, 6)) hottest = row;
+        if (at(*row, 5) > at(*warmest, 5)) warmest = row;
+    }
+    auto mm = [](double d) { return fmt::format("{:.3g}", d * 1e3); };
+    h += fmt::format("<p class=\"headline\">At t = {:.3g} s the hottest particle ({:.2f} K) is in the class "
+                     "<b>{}&ndash;{} mm</b>; the class of the hottest mean ({:.2f} K) is {}&ndash;{} mm.</p>\n",
+                     t_last, at(*hottest, 6), mm(at(*hottest, 1)), mm(at(*hottest, 2)), at(*warmest, 5),
+                     mm(at(*warmest, 1)), mm(at(*warmest, 2)));
+    h += "<table>\n<tr><th>diameter (mm)</th><th>particles</th><th>mass fraction</th><th>mean temperature (K)</th>"
+         "<th>hottest particle (K)</th><th>its id</th></tr>\n";
+    for (const std::vector<double>* row : last)
+        h += fmt::format("<tr><td>{}&ndash;{}</td><td class=\"num\">{:.0f}</td><td class=\"num\">{:.4f}</td>"
+                         "<td class=\"num\">{:.2f}</td><td class=\"num\">{:.2f}</td><td class=\"num\">{:.0f}</td>"
+                         "</tr>\n",
+                         mm(at(*row, 1)), mm(at(*row, 2)), at(*row, 3), at(*row, 4), at(*row, 5), at(*row, 6),
+                         at(*row, 7));
+    return h + "</table>\n<p class=\"note\">The classes holding particles at the last row of "
+               "<code>size_distribution.csv</code> (every class at every output row there); pictures: "
+               "<code>pictures/size_distribution.png</code>, <code>pictures/temperature_by_size.png</code>, "
+               "<code>pictures/particles_d_*.png</code>.</p>\n</section>\n";
 }
 
 // --- the page --------------------------------------------------------------------------------------------
@@ -370,6 +414,9 @@ std::string report_html(const fs::path& run_dir, const std::string& case_name) {
     // Lumps: sintering's agglomerates and the defluidization watch
     const std::string* sintering = toml_value("sintering.enabled");
     if (sintering && *sintering == "true") out(lumps_section(run_dir, summary));
+
+    // Hot spots by particle size (size_distribution.csv: where sizes vary)
+    out(size_section(run_dir));
 
     // Pictures
     RunPictures listed = list_pictures(run_dir);

@@ -293,6 +293,7 @@ std::string snapshot_kind_label(const std::string& kind) {
     if (kind == "particles_vy") return "vertical particle velocity";
     if (kind == "gas_T") return "gas temperature";
     if (kind == "voidage") return "voidage";
+    if (kind == "particles_d") return "particle diameter";
     return kind;
 }
 
