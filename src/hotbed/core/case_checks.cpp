@@ -88,7 +88,7 @@ void check_heat(const Case& c, std::vector<std::string>& warnings) {
                            "walls or no gas phase): it is not used");
     if (h.coolant_coefficient && !cooled)
         warnings.push_back("heat.coolant_coefficient is set but no wall is \"cooled\": it is not used");
-    if (h.step_interval > 1 && !h.contact_conduction && !h.gas_lens)
+    if (c.given.count("heat.step_interval") && !h.contact_conduction && !h.gas_lens)
         warnings.push_back("heat.step_interval is set but neither heat.contact_conduction nor heat.gas_lens is on: "
                            "it is not used");
 }
