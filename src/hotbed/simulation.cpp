@@ -111,7 +111,8 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
         particles_.temperature[i] = c.particles.initial_temperature;
     }
     if (case_has_contact_heat(c)) heat_ = std::make_unique<ContactHeat>(contact_heat_for(c, dem_.model()), dem_.threads());
-    heat_interval_ = c.heat.step_interval;
+    // heat.step_interval spaces conduction; walls that only float against the gas update every step
+    heat_interval_ = c.heat.contact_conduction || c.heat.gas_lens ? c.heat.step_interval : 1;
     gas_on_ = c.gas.enabled;
     umf_ = case_wen_yu_umf(c);
     if (!gas_on_) return;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "hotbed/core/derived.hpp"
@@ -510,6 +511,38 @@ TEST(ContactHeat, ReactingBedWithCooledWallsClosesItsEnergyBalance) {
     EXPECT_GT(sim.energy_totals().to_walls, 0.0);
     EXPECT_GT(o.heat_to_walls, 0.0);
     EXPECT_LT(std::fabs(o.energy_imbalance), 1e-10);
+}
+
+// Walls that only float against the gas (no conduction, no lens) update their surfaces every step:
+// heat.step_interval spaces conduction alone, so a run with it set is the run without it, bit for bit.
+TEST(ContactHeat, CooledWallsWithoutConductionIgnoreTheHeatInterval) {
+    auto run = [](int interval) {
+        Case c;
+        c.particles.count = 300;
+        c.bed.width = 0.03;
+        c.bed.height = 0.08;
+        c.grid.nx = 8;
+        c.grid.ny = 21;
+        c.reaction.enabled = true;
+        c.reaction.catalyst_mass = 7.0e-9;
+        c.initial.settle_time = 0.01;
+        c.time.step = 1.298e-5;
+        c.heat.walls = "cooled";
+        c.heat.coolant_coefficient = 200.0;
+        c.heat.coolant_temperature = 320.0;
+        c.heat.gas_wall_coefficient = 100.0;
+        c.heat.step_interval = interval;
+        c.time.energy_interval = 7;  // the energy updates that set the walls' gas side fall between heat steps
+        Simulation sim(c, 1);
+        sim.run_until(0.01);
+        return std::pair(std::vector<double>(sim.particles().temperature.begin(), sim.particles().temperature.end()),
+                         std::vector<double>(sim.gas_temperature().begin(), sim.gas_temperature().end()));
+    };
+    const auto every = run(1), tenth = run(10);
+    EXPECT_EQ(every.first, tenth.first);
+    EXPECT_EQ(every.second, tenth.second);
+    const auto [coolest, hottest] = std::minmax_element(every.first.begin(), every.first.end());
+    EXPECT_GT(*hottest - *coolest, 1e-6);  // the temperatures moved: the comparison is not of two idle beds
 }
 
 }  // namespace
