@@ -73,6 +73,10 @@ RunOutputs::RunOutputs(const Simulation& sim, fs::path dir)
 std::vector<std::string> RunOutputs::columns() {
     return {"mixing_sigma_over_sigma0", "mixing_sigma_over_sigmar", "particles_above_softening",
             "fraction_above_softening", "longest_time_above_softening", "bubble_count", "mean_bubble_diameter",
+            // the gas of the bubbles (eps > 0.8) and of the emulsion (eps < 0.6), below the surface and in the
+            // lowest kLowBandHeight (analysis/bubbles.hpp; Figs. 5-6)
+            "bubble_gas_temperature", "emulsion_gas_temperature", "bubble_gas_temperature_low",
+            "emulsion_gas_temperature_low",
             // robust hot-spot measures (analysis/hot_spot_measures.hpp)
             "p999_particle_temperature", "hottest_cell_mean_temperature", "hottest_cell_x", "hottest_cell_y",
             "hottest_interior_particle_temperature", "hottest_interior_particle_x", "hottest_interior_particle_y",
@@ -120,6 +124,10 @@ void RunOutputs::sample_row(const Simulation& sim, double bed_height, double pre
     BubbleStatistics b;
     if (sim.has_gas()) b = bubbles_.find(sim.gas().voidage, bed_height);
     row.insert(row.end(), {double(b.count), b.mean_diameter});
+    PhaseGasTemperatures g{NAN, NAN, NAN, NAN};
+    if (sim.has_gas())
+        g = phase_gas_temperatures(sim.grid(), sim.gas().voidage, sim.gas_temperature(), bed_height, kLowBandHeight);
+    row.insert(row.end(), {g.bubble, g.emulsion, g.bubble_low, g.emulsion_low});
     // Robust hot-spot measures: the 99.9th percentile, the hottest sampling cell (time-averaged from
     // output.average_start), the hottest particle touching no wall.
     last_p999_ = quantile(p.temperature, 0.999, quantile_scratch_);

@@ -27,6 +27,9 @@ namespace hotbed {
 
 class RunOutputs {
 public:
+    // The lowest band of the bed whose bubble and emulsion gas temperatures get columns of their own (m): the
+    // gas warms within the lowest few centimetres (Fig. 7), where the two phases differ most.
+    static constexpr double kLowBandHeight = 0.03;
     RunOutputs(const Simulation& sim, std::filesystem::path dir);
 
     // Column names this class adds to timeseries.csv, and their values now (call once per row).

@@ -30,6 +30,32 @@ TEST(Bubbles, FindsTwoBlobsBelowTheSurfaceAndIgnoresTheFreeboard) {
     EXPECT_EQ(finder.find(std::vector<double>(g.cell_count(), 0.5), 0.03).count, 0);
 }
 
+// The bubble cells' and the emulsion cells' gas temperatures: a constructed field whose means are known.
+TEST(Bubbles, PhaseGasTemperaturesAverageTheirOwnCellsBelowTheSurface) {
+    const StaggeredGrid g = StaggeredGrid::over_bed(10, 40, 0.01, 0.04, 0.001);  // 1 mm cells
+    std::vector<double> eps(g.cell_count(), 0.45), temp(g.cell_count(), 0.0);
+    for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+            const int c = g.cell(i, j);
+            temp[c] = 300.0 + j;                                          // warms upward, 1 K per row
+            if (j >= 30) eps[c] = 1.0;                                    // freeboard: neither phase
+            if (i >= 2 && i < 4 && j >= 1 && j < 3) eps[c] = 0.9;          // a low bubble, rows 1-2
+            if (i >= 5 && i < 7 && j >= 10 && j < 14) eps[c] = 0.95;       // a high bubble, rows 10-13
+            if (i == 9 && j < 30) eps[c] = 0.7;                         // between the phases: left out
+        }
+    const PhaseGasTemperatures t = phase_gas_temperatures(g, eps, temp, 0.030, 0.005);
+    // bubbles: 4 cells at rows 1-2 (mean row 1.5) and 8 at rows 10-13 (mean 11.5)
+    EXPECT_NEAR(t.bubble, 300.0 + (4 * 1.5 + 8 * 11.5) / 12.0, 1e-12);
+    EXPECT_NEAR(t.bubble_low, 301.5, 1e-12);
+    // emulsion: 9 columns minus the bubbles' cells, rows 0-29: 270 - 12 cells; row sums 9 each, less the bubbles'
+    const double rows_sum = 9.0 * (29.0 * 30.0 / 2.0) - (2 * 1 + 2 * 2) - 2 * (10 + 11 + 12 + 13);
+    EXPECT_NEAR(t.emulsion, 300.0 + rows_sum / (270 - 12), 1e-12);
+    // the lowest 5 mm: rows 0-4, 45 cells less the low bubble's 4
+    EXPECT_NEAR(t.emulsion_low, 300.0 + (9.0 * 10.0 - 6.0) / 41.0, 1e-12);
+    // no bubble at all: NaN, not a number that looks like a temperature
+    EXPECT_TRUE(std::isnan(phase_gas_temperatures(g, std::vector<double>(g.cell_count(), 0.45), temp, 0.03, 0.005).bubble));
+}
+
 }  // namespace
 }  // namespace hotbed
 

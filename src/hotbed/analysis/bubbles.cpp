@@ -58,4 +58,25 @@ BubbleStatistics BubbleFinder::find(std::span<const double> voidage, double bed_
     return s;
 }
 
+PhaseGasTemperatures phase_gas_temperatures(const StaggeredGrid& grid, std::span<const double> voidage,
+                                            std::span<const double> gas_temperature, double bed_height, double low_band,
+                                            double bubble_voidage, double emulsion_voidage) {
+    auto rows_below = [&](double height) {  // rows whose centres lie below height
+        return std::clamp(int(std::floor(height / grid.dy - 0.5)) + 1, 0, grid.ny);
+    };
+    const int rows = rows_below(bed_height), low_rows = std::min(rows, rows_below(low_band));
+    double sum[4] = {0, 0, 0, 0};  // bubble, emulsion, bubble low, emulsion low
+    int count[4] = {0, 0, 0, 0};
+    for (int j = 0; j < rows; ++j)
+        for (int i = 0; i < grid.nx; ++i) {
+            const int c = grid.cell(i, j);
+            const int kind = voidage[c] > bubble_voidage ? 0 : voidage[c] < emulsion_voidage ? 1 : -1;
+            if (kind < 0) continue;
+            sum[kind] += gas_temperature[c], ++count[kind];
+            if (j < low_rows) sum[kind + 2] += gas_temperature[c], ++count[kind + 2];
+        }
+    auto mean = [&](int k) { return count[k] > 0 ? sum[k] / count[k] : NAN; };
+    return {mean(0), mean(1), mean(2), mean(3)};
+}
+
 }  // namespace hotbed

@@ -30,4 +30,18 @@ private:
     std::vector<int> label_, stack_;
 };
 
+// The gas temperature of the bubble and of the emulsion phase (Figs. 5-6: "the gas temperature in the bubble
+// phase was 2-3 K less than that in the emulsion phase"): the mean over the cells below the bed surface (centre
+// below bed_height) with voidage above bubble_voidage (0.8, the bubbles above) and over those with voidage below
+// emulsion_voidage (0.6), over the whole bed and over the rows whose centres lie below low_band (m: the lowest
+// band, where the gas warms and the difference is largest). The cells are equal, so the means are plain ones;
+// NaN where no cell is of that kind.
+struct PhaseGasTemperatures {
+    double bubble = 0, emulsion = 0;          // K, below the surface
+    double bubble_low = 0, emulsion_low = 0;  // K, below low_band
+};
+PhaseGasTemperatures phase_gas_temperatures(const StaggeredGrid& grid, std::span<const double> voidage,
+                                            std::span<const double> gas_temperature, double bed_height, double low_band,
+                                            double bubble_voidage = 0.8, double emulsion_voidage = 0.6);
+
 }  // namespace hotbed
