@@ -503,6 +503,37 @@ void RunOutputs::finish(const Simulation& sim, const fs::path& timeseries_csv) {
         render_line_plot_png(dir_ / "pictures" / "lumps.png", o, series);
         pictures_.push_back("pictures/lumps.png");
     }
+    if (sim.has_gas() && histogram_.cells_counted() > 0) {  // Fig. 4: the frequency of each voidage bin
+        const std::vector<double> frequency = histogram_.frequencies();
+        std::vector<double> centre(frequency.size());
+        for (std::size_t k = 0; k < centre.size(); ++k) centre[k] = histogram_.bin_centre(int(k));
+        LinePlotOptions o;
+        o.title = fmt::format("{}  voidage of the cells with eps <= 0.9 from t = {:.2f} s", c.name, c.output.average_start);
+        o.x_label = "voidage (-)";
+        o.y_label = "frequency (-)";
+        o.x_min = 0.3;
+        o.x_max = 0.9;
+        const LineSeries series[] = {{"frequency", centre, frequency}};
+        render_line_plot_png(dir_ / "pictures" / "voidage_histogram.png", o, series);
+        pictures_.push_back("pictures/voidage_histogram.png");
+    }
+    if (sim.has_gas() && sim.has_energy()) {  // Fig. 7: the vertical profiles, height up, temperature across
+        const int bands = profiles_.band_count();
+        const auto n_bands = std::size_t(bands);
+        std::vector<double> height(n_bands), particle(n_bands), gas(n_bands);
+        for (int b = 0; b < bands; ++b) {
+            height[std::size_t(b)] = profiles_.band_centre(b);
+            particle[std::size_t(b)] = profiles_.particle_temperature(b);
+            gas[std::size_t(b)] = profiles_.gas_temperature(b);
+        }
+        LinePlotOptions o;
+        o.title = fmt::format("{}  vertical temperature profiles from t = {:.2f} s", c.name, c.output.average_start);
+        o.x_label = "temperature (K)";
+        o.y_label = "height (m)";
+        const LineSeries series[] = {{"particles", particle, height}, {"gas", gas, height}};
+        render_line_plot_png(dir_ / "pictures" / "profiles.png", o, series);
+        pictures_.push_back("pictures/profiles.png");
+    }
     // Time-averaged solid velocity vectors (Fig. 9): blue up, red down.
     if (solid_velocity_.samples() > 0) {
         const StaggeredGrid& g = solid_velocity_.grid();
