@@ -58,6 +58,29 @@ class Run:
         vs = [v for t, v in zip(self.columns["t"], self.columns.get(column, [])) if t0 <= t <= t1 and finite(v)]
         return statistics.fmean(vs) if vs else math.nan
 
+    def mean_difference(self, a, b, t0):
+        """The mean over the rows from t0 of column a less column b, where both are finite."""
+        vs = [x - y for t, x, y in zip(self.columns["t"], self.columns.get(a, []), self.columns.get(b, []))
+              if t >= t0 and finite(x) and finite(y)]
+        return statistics.fmean(vs) if vs else math.nan
+
+    def bubble_gas_cooler(self, low=False):
+        """Emulsion gas less bubble gas (K), mean from output.average_start (low: the lowest 3 cm)."""
+        tail = "_low" if low else ""
+        return self.mean_difference("emulsion_gas_temperature" + tail, "bubble_gas_temperature" + tail,
+                                    self.average_start)
+
+    def voidage_windows(self):
+        """tools/voidage_histogram.py's output (study_voidage): {(t0, t1): [(low, high, frequency)]}."""
+        p = self.path / "voidage_windows.csv"
+        out = {}
+        if p.exists():
+            with open(p, newline="") as f:
+                for r in csv.DictReader(f):
+                    out.setdefault((float(r["window_start"]), float(r["window_end"])), []).append(
+                        (float(r["voidage_low"]), float(r["voidage_high"]), num(r["frequency"])))
+        return out
+
     def histogram(self):
         p = self.path / "voidage_histogram.csv"
         if not p.exists():
@@ -135,6 +158,83 @@ def table(header, rows):
 def where(run):
     x, y = run.at("max_particle_x", run.end), run.at("max_particle_y", run.end)
     return "({:.1f}, {:.1f}) mm".format(1e3 * x, 1e3 * y) if finite(x) else "-"
+
+
+FIG9 = ["fig9a_pe_uniform", "fig9b_pe_centre", "fig9c_pe_centre"]
+FIG9_MEASURES = [
+    ("hottest particle, mean over the last third (K)", lambda r: r.mean_over("max_particle_temperature", r.end * 2 / 3)),
+    ("99.9th percentile, mean over the last third (K)", lambda r: r.mean_over("p999_particle_temperature", r.end * 2 / 3)),
+    ("hottest particle off the walls, mean over the last third (K)",
+     lambda r: r.mean_over("hottest_interior_particle_temperature", r.end * 2 / 3)),
+    ("hottest sampling cell, time-averaged, at the end (K)", lambda r: r.s("hottest_cell_mean_temperature")),
+    ("mean particle temperature at the end (K)", lambda r: r.s("final_mean_particle_temperature")),
+    ("mean bubble diameter from output.average_start (mm)", lambda r: 1e3 * r.mean_over("mean_bubble_diameter", r.average_start)),
+    ("bubbles in the bed, mean count", lambda r: r.mean_over("bubble_count", r.average_start)),
+]
+
+
+def studies(study, runs):
+    """The tables of issue 16 item 3's studies (scripts/reproduce-paper study_*), beside the figures' runs."""
+    md = []
+    mu0 = {c: runs_of(study / "study_mu0", c) for c in FIG9}
+    if any(mu0.values()):
+        rows = []
+        for label, f in FIG9_MEASURES[:5]:
+            rows.append([label] + [spread([f(r) for r in rs]) for c in FIG9 for rs in (runs[c], mu0[c])])
+        md += ["## Study: Fig. 9 with frictionless side walls and plate (particles.wall_friction = 0)\n",
+               table(["", "(a) mu_w 0.3", "(a) mu_w 0", "(b) mu_w 0.3", "(b) mu_w 0", "(c) mu_w 0.3", "(c) mu_w 0"],
+                     rows)]
+    plates = ["fig8_pp_porous", "fig8_pp_perforated"]
+    cat = {c: runs_of(study / "study_catalyst", c) for c in plates}
+    if any(cat.values()):
+        rows = []
+        inlet = lambda r: r.case["gas"]["inlet_temperature"]
+        for t in (2.0, 4.0, 6.2):
+            rows.append(["mean particle rise above the inlet at {:g} s (K)".format(t)] +
+                        [spread([r.at("mean_particle_temperature", t * r.end / 6.2) - inlet(r) for r in rs], 3)
+                         for c in plates for rs in (runs[c], cat[c])])
+        for t in (2.0, 4.0, 6.2):
+            rows.append(["outlet gas rise at {:g} s (K)".format(t)] +
+                        [spread([r.at("outlet_gas_temperature", t * r.end / 6.2) - inlet(r) for r in rs], 3)
+                         for c in plates for rs in (runs[c], cat[c])])
+        rows.append(["emulsion - bubble gas from output.average_start (K)"] +
+                    [spread([r.bubble_gas_cooler() for r in rs], 3) for c in plates for rs in (runs[c], cat[c])])
+        rows.append(["the same in the lowest 3 cm (K)"] +
+                    [spread([r.bubble_gas_cooler(low=True) for r in rs], 3) for c in plates for rs in (runs[c], cat[c])])
+        md += ["## Study: PP's catalyst, Eq. (6)'s 2.52e-10 kg against Table 2's 7.0e-10 kg (Fig. 8's beds)\n",
+               "The paper: outlet gas and particles about 3 K above the inlet after several seconds; bubble gas "
+               "2-3 K cooler than the emulsion's.\n",
+               table(["", "porous, Eq. (6)", "porous, 7.0e-10", "perforated, Eq. (6)", "perforated, 7.0e-10"], rows)]
+    vd = study / "study_voidage"
+    laws = [("fig3_pp_pressure", "gidaspow (default)"), ("fig3_pp_pressure_paper", "paper (printed A.9-A.10)")]
+    vruns = {c: runs_of(vd, c) for c, _ in laws}
+    if any(vruns.values()):
+        rows = []
+        for c, label in laws:
+            for r in vruns[c]:
+                for (t0, t1), hist in sorted(r.voidage_windows().items()):
+                    peak = max(hist, key=lambda h: h[2]) if hist else (math.nan, math.nan, math.nan)
+                    freq = {round(lo, 3): f for lo, _, f in hist}
+                    rows.append([label, r.path.name, "{:g}-{:g} s".format(t0, t1),
+                                 "{:.2f}-{:.2f}".format(peak[0], peak[1])] +
+                                ["{:.3f}".format(freq.get(lo, math.nan)) for lo in (0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75)])
+                rows.append([label, r.path.name, "run's own, from {:g} s".format(r.average_start),
+                             "{:.3f} (lower edge, 0.05 bins)".format(dense_peak(r.histogram(), 0.05))] + [""] * 7)
+        md += ["## Study: the 3.1 MPa dense phase at a resolved step (2.6e-6 s), two drag forms\n",
+               "tools/voidage_histogram.py over the grid snapshots (every 0.05 s), bins of 0.05, cells with eps <= "
+               "0.9 below the surface less its top 3 rows; the paper: peak 0.55-0.6.\n",
+               table(["drag", "seed", "window", "peak bin", "0.45", "0.50", "0.55", "0.60", "0.65", "0.70", "0.75"],
+                     rows)]
+    step_cases = ["fig9c_pe_centre", "fig8_pp_perforated"]
+    step = {c: runs_of(study / "study_step", c) for c in step_cases}
+    if any(step.values()):
+        rows = []
+        for label, f in FIG9_MEASURES:
+            rows.append([label] + [spread([f(r) for r in rs]) for c in step_cases for rs in (runs[c], step[c])])
+        md += ["## Study: Table 1's step (3.6 steps per contact, e = 1.003) against a resolved step (2.6e-6 s)\n",
+               table(["", "Fig. 9 (c), Table 1's step", "Fig. 9 (c), 2.6e-6 s", "Fig. 8 perforated, Table 1's",
+                      "Fig. 8 perforated, 2.6e-6 s"], rows)]
+    return md
 
 
 def main(argv):
@@ -219,10 +319,15 @@ def main(argv):
                          spread([r.s("final_outlet_gas_temperature") for r in rs]),
                          spread([r.s("final_max_particle_temperature") for r in rs]),
                          spread([r.s("final_p999_particle_temperature") for r in rs]),
-                         spread([r.s("hottest_cell_mean_temperature") for r in rs])])
+                         spread([r.s("hottest_cell_mean_temperature") for r in rs]),
+                         spread([r.bubble_gas_cooler() for r in rs], 3),
+                         spread([r.bubble_gas_cooler(low=True) for r in rs], 3)])
         md += ["## Figs. 5-6: temperatures at the end\n",
+               "Bubble gas: the cells below the surface with eps > 0.8; emulsion gas: eps < 0.6; the difference "
+               "averaged over the output rows from output.average_start (the paper: 2-3 K for PP).\n",
                table(["case", "mean particle (K)", "outlet gas (K)", "hottest particle (K)",
-                      "99.9th percentile (K)", "hottest sampling cell (K)"], rows)]
+                      "99.9th percentile (K)", "hottest sampling cell (K)", "emulsion - bubble gas (K)",
+                      "the same, lowest 3 cm (K)"], rows)]
 
     # Fig. 7: vertical profiles
     cases = [("fig8_pp_porous", "(a) PP, porous plate"), ("fig6_pe_porous", "(b) PE, porous plate")]
@@ -258,6 +363,10 @@ def main(argv):
                            ("hottest particle off the walls (K)", "final_hottest_interior_particle_temperature"),
                            ("degree of mixing M", "final_mixing_sigma_over_sigma0")]:
             rows.append([label] + [spread([r.s(key) for r in runs[c]], 3) for c in cases])
+        rows.append(["emulsion - bubble gas from output.average_start (K)"] +
+                    [spread([r.bubble_gas_cooler() for r in runs[c]], 3) for c in cases])
+        rows.append(["the same in the lowest 3 cm (K)"] +
+                    [spread([r.bubble_gas_cooler(low=True) for r in runs[c]], 3) for c in cases])
         rows.append(["hottest sampling cell, where (x, y mm)"] +
                     ["; ".join("({:.0f}, {:.0f})".format(1e3 * r.s("hottest_cell_x"), 1e3 * r.s("hottest_cell_y"))
                                for r in runs[c]) for c in cases])
@@ -312,6 +421,7 @@ def main(argv):
             md += ["Ranking by each measure (of the seed means), and in how many seeds (a) < (b) < (c) holds:\n",
                    table(["measure", "order of the means", "seeds with (a) < (b) < (c)"], rank_rows)]
 
+    md += studies(study, runs)
     out.write_text("\n".join(md))
     print("tables: {}".format(out))
     return 0
