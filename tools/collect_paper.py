@@ -213,7 +213,10 @@ def studies(study, runs):
         for c, label in laws:
             for r in vruns[c]:
                 for (t0, t1), hist in sorted(r.voidage_windows().items()):
-                    peak = max(hist, key=lambda h: h[2]) if hist else (math.nan, math.nan, math.nan)
+                    counted = [h for h in hist if finite(h[2])]
+                    if not counted:
+                        continue
+                    peak = max(counted, key=lambda h: h[2])
                     freq = {round(lo, 3): f for lo, _, f in hist}
                     rows.append([label, r.path.name, "{:g}-{:g} s".format(t0, t1),
                                  "{:.2f}-{:.2f}".format(peak[0], peak[1])] +
@@ -257,6 +260,18 @@ def main(argv):
         else:
             rows.append([case, "-", "-", "0", "-"])
     md += ["## Runs\n", table(["case", "time.end (s)", "length scale", "seeds", "wall s per sim s"], rows)]
+    # Table 3: the paper's CPU time per simulated second, 1999 (FMV-6266T6), against these runs'
+    table3 = [("PP, PE reaction", "about 12 h = 43,200 s",
+               [c for c in PAPER_LENGTH if not c.startswith("fig3_pp_ambient") and not c.startswith("fig3_pp_pressure")]),
+              ("PP, ambient, no reaction", "about 20 h = 72,000 s", ["fig3_pp_ambient"])]
+    rows = []
+    for label, paper, cs in table3:
+        speeds = [r.s("wall_seconds_per_simulated_second") for c in cs for r in runs[c]
+                  if runs[c] and r.case["particles"]["count"] == 14000 and r.case["particles"]["spring_constant"] == 800]
+        rows.append([label, paper, spread(speeds, 1)])
+    md += ["Table 3 (CPU time for 1 s of real time) beside hotbed's wall seconds per simulated second (the "
+           "14,000-particle beds at k = 800 N/m, settling included, on this machine and its thread count):\n",
+           table(["", "paper (Table 3)", "hotbed"], rows)]
 
     def have(*cases):
         return all(runs[c] for c in cases)

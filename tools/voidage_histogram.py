@@ -6,7 +6,7 @@ output.average_start, in bins of 0.025. This tool recounts from the snapshots (a
 output.snapshot_interval, e.g. 0.05 s), so that the histogram's peak can be examined (issue 16): bins of
 --bin width, one histogram per --window T0 T1 (repeatable; default: all snapshots), and the top --skip-top
 rows of the bed left out (the surface rows, where the bed's splash zone holds cells of every voidage). The
-surface is the lowest row whose mean voidage exceeds 0.9 (as tools/bubble_gas_temperature.py). Cells with
+surface lies above the highest row whose mean voidage is at most 0.9. Cells with
 eps <= 0.9 below that are counted; frequency = count in bin / cells counted in the window.
 
 Usage: tools/voidage_histogram.py RUN_DIR [--bin W] [--skip-top ROWS] [--window T0 T1 ...]
@@ -23,10 +23,12 @@ UPPER = 0.9  # Fig. 4: the cells with eps <= 0.9
 
 
 def surface_row(nx, ny, eps):
-    for j in range(ny):
-        if sum(eps[i + nx * j] for i in range(nx)) / nx > UPPER:
-            return j
-    return ny
+    """The row above the highest row whose mean voidage is at most 0.9 (from the top: a bed lifted off the plate
+    as a plug at the start of fluidization, with gas beneath it, still counts)."""
+    for j in reversed(range(ny)):
+        if sum(eps[i + nx * j] for i in range(nx)) / nx <= UPPER:
+            return j + 1
+    return 0
 
 
 def histogram(snapshots, width, skip_top):
