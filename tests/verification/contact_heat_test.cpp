@@ -486,23 +486,29 @@ TEST(ContactHeat, HeatFromAHotterWallIsStoredToRoundOff) {
     EXPECT_NEAR(sim.energy_totals().particle_stored, stored, 1e-9 * entered);
 }
 
-TEST(ContactHeat, ReactingBedWithCooledWallsClosesItsEnergyBalance) {
+// A small reacting bed (3 x 8 cm) whose walls are cooled (coolant at 320 K) and exchange heat with the gas.
+Case reacting_bed_with_cooled_walls(int particles, double settle_time) {
     Case c;
-    c.particles.count = 600;
+    c.particles.count = particles;
     c.bed.width = 0.03;
     c.bed.height = 0.08;
     c.grid.nx = 8;
     c.grid.ny = 21;
     c.reaction.enabled = true;
     c.reaction.catalyst_mass = 7.0e-9;
-    c.initial.settle_time = 0.02;
+    c.initial.settle_time = settle_time;
     c.time.step = 1.298e-5;
-    c.heat.contact_conduction = true;
-    c.heat.gas_lens = true;
     c.heat.walls = "cooled";
     c.heat.coolant_coefficient = 200.0;
     c.heat.coolant_temperature = 320.0;
     c.heat.gas_wall_coefficient = 100.0;
+    return c;
+}
+
+TEST(ContactHeat, ReactingBedWithCooledWallsClosesItsEnergyBalance) {
+    Case c = reacting_bed_with_cooled_walls(600, 0.02);
+    c.heat.contact_conduction = true;
+    c.heat.gas_lens = true;
     Simulation sim(c, 2);
     sim.run_until(0.05);
     const BedObservations o = sim.observe();
@@ -517,20 +523,7 @@ TEST(ContactHeat, ReactingBedWithCooledWallsClosesItsEnergyBalance) {
 // heat.step_interval spaces conduction alone, so a run with it set is the run without it, bit for bit.
 TEST(ContactHeat, CooledWallsWithoutConductionIgnoreTheHeatInterval) {
     auto run = [](int interval) {
-        Case c;
-        c.particles.count = 300;
-        c.bed.width = 0.03;
-        c.bed.height = 0.08;
-        c.grid.nx = 8;
-        c.grid.ny = 21;
-        c.reaction.enabled = true;
-        c.reaction.catalyst_mass = 7.0e-9;
-        c.initial.settle_time = 0.01;
-        c.time.step = 1.298e-5;
-        c.heat.walls = "cooled";
-        c.heat.coolant_coefficient = 200.0;
-        c.heat.coolant_temperature = 320.0;
-        c.heat.gas_wall_coefficient = 100.0;
+        Case c = reacting_bed_with_cooled_walls(300, 0.01);
         c.heat.step_interval = interval;
         c.time.energy_interval = 7;  // the energy updates that set the walls' gas side fall between heat steps
         Simulation sim(c, 1);
