@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <type_traits>
 
@@ -281,19 +282,17 @@ void Simulation::exchange_particles() {
             for (const double m : p.mass) bed += m;
             allowance = bed - reference_mass_;
         }
-        if (allowance > 0) {
+        // an allowance below the bed's lightest particle takes nothing: no pass over the bed for it
+        if (allowance > 0 && allowance >= lightest_) {
             const std::array<double, 4> g = withdrawal_region(c);
             particles_in_region(p, g.data(), outlet_);
             double taken = 0;
-            std::size_t used = 0;
-            for (const std::int32_t k : outlet_) {
-                const double m = p.mass[std::size_t(k)];
-                if (taken + m > allowance) break;
-                taken += m;
-                exchange_.mass_withdrawn += m;
-                exchange_.polymer_withdrawn += p.polymer_mass[std::size_t(k)];
+            const std::size_t used = take_oldest(p, outlet_, allowance, taken);
+            for (std::size_t q = 0; q < used; ++q) {
+                const std::size_t k = std::size_t(outlet_[q]);
+                exchange_.mass_withdrawn += p.mass[k];
+                exchange_.polymer_withdrawn += p.polymer_mass[k];
                 exchange_.withdrawn += 1;
-                outlet_[used++] = k;
             }
             outlet_.resize(used);
             if (c.withdrawal.mode == "rate") withdraw_owed_ -= taken;
@@ -414,16 +413,44 @@ void Simulation::start_growth() {
 void Simulation::grow_particles() {
     Particles& p = particles_;
     const std::size_t n = p.size();
+    const GrowthLaw law = growth_;
+    // The new radii, from the last ones (chem/growth.hpp radius_near: a Halley step, exact to round-off while
+    // the volume moved by less than 1e-5 of itself; a division instead of a cube root, so the loop
+    // vectorizes). Where any particle's volume moved farther (a fast growth clock, a particle just fed), every
+    // radius takes the cube root, as the growth law writes it.
+    grown_radius_.resize(n);
+    double* __restrict r_new = grown_radius_.data();
+    const double* __restrict r_old = p.radius.data();
+    const double* __restrict w_c = p.catalyst_mass.data();
+    const double* __restrict m_pol = p.polymer_mass.data();
     double grown = 0, r_max = 0;
-    std::size_t fastest = 0, largest = 0;
+    int far = 0;
+#pragma omp simd reduction(max : grown, r_max) reduction(+ : far)
     for (std::size_t k = 0; k < n; ++k) {
-        const double r = radius_of_volume(grown_volume(growth_, p.catalyst_mass[k], p.polymer_mass[k]));
-        if (r - p.radius[k] > grown) grown = r - p.radius[k], fastest = k;
-        if (r > r_max) r_max = r, largest = k;
-        p.radius[k] = r;
-        p.mass[k] = p.catalyst_mass[k] + p.polymer_mass[k];
-        p.inertia[k] = 0.4 * p.mass[k] * r * r;
+        const double v = grown_volume(law, w_c[k], m_pol[k]);
+        const double r = radius_near(v, r_old[k]);
+        far += radius_step_exact(v, r_old[k]) ? 0 : 1;
+        r_new[k] = r;
+        grown = std::max(grown, r - r_old[k]);
+        r_max = std::max(r_max, r);
     }
+    if (far > 0) {
+        grown = 0, r_max = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            const double r = radius_of_volume(grown_volume(law, w_c[k], m_pol[k]));
+            r_new[k] = r;
+            grown = std::max(grown, r - r_old[k]);
+            r_max = std::max(r_max, r);
+        }
+    }
+    // which particles the refusals below name (found only when they are due)
+    auto fastest = [&] {
+        std::size_t f = 0;
+        for (std::size_t k = 1; k < n; ++k)
+            if (r_new[k] - r_old[k] > r_new[f] - r_old[f]) f = k;
+        return f;
+    };
+    auto largest = [&] { return std::size_t(std::max_element(r_new, r_new + n) - r_new); };
     sizes_pending_ = false;
     const Case& c = case_;
     const double skin = skin_for(c);
@@ -431,17 +458,30 @@ void Simulation::grow_particles() {
         throw Error(fmt::format("particle {} grew by {:.4g} m in one energy update ({} steps) at t = {:.6g} s, more "
                                 "than a tenth of the neighbour skin ({:.4g} m): growth.time_scale = {} is too fast "
                                 "for the DEM; lower it or time.energy_interval",
-                                p.id[fastest], grown, c.time.energy_interval, time_, skin, c.growth.time_scale));
+                                p.id[fastest()], grown, c.time.energy_interval, time_, skin, c.growth.time_scale));
     const double d_max = 2.0 * r_max, depth = slab_depth(c);
     if (d_max > depth)
         throw Error(fmt::format("particle {} grew to {:.4g} m at t = {:.6g} s, beyond the bed's depth {:.4g} m (bed.depth; "
                                 "0 = the largest diameter at the start): set bed.depth to the largest size the run "
                                 "reaches",
-                                p.id[largest], d_max, time_, depth));
+                                p.id[largest()], d_max, time_, depth));
     if (d_max > std::min(grid_.dx, grid_.dy))
         throw Error(fmt::format("particle {} grew to {:.4g} m at t = {:.6g} s, larger than a gas cell ({:.4g} x {:.4g} m): "
                                 "the voidage needs cells of at least one diameter; lower grid.nx or grid.ny",
-                                p.id[largest], d_max, time_, grid_.dx, grid_.dy));
+                                p.id[largest()], d_max, time_, grid_.dx, grid_.dy));
+    double* __restrict radius = p.radius.data();
+    double* __restrict mass = p.mass.data();
+    double* __restrict inertia = p.inertia.data();
+    double lightest = std::numeric_limits<double>::infinity();
+#pragma omp simd reduction(min : lightest)
+    for (std::size_t k = 0; k < n; ++k) {
+        const double r = r_new[k], m = w_c[k] + m_pol[k];
+        radius[k] = r;
+        mass[k] = m;
+        inertia[k] = 0.4 * m * r * r;
+        lightest = std::min(lightest, m);
+    }
+    lightest_ = lightest;  // for the withdrawal that follows (exchange_particles)
     dem_.sizes_changed(p, grown);
 }
 
@@ -467,7 +507,8 @@ void Simulation::particle_energy_update(double dt_energy) {
     if (!equal) heat_capacity_.resize(n);
     // growth: the growth clock's interval, the law, the monomer's specific heat and concentration
     const GrowthLaw law = growth_;
-    const double dtau = c.growth.time_scale * dt_energy, inv_dh = react ? 1.0 / c.reaction.heat_of_polymerization : 0.0;
+    const double dtau = c.growth.time_scale * dt_energy, phi = decay_average(law.deactivation_rate * dtau);
+    const double inv_dh = react ? 1.0 / c.reaction.heat_of_polymerization : 0.0;
     const double dh_over_dtau = react ? c.reaction.heat_of_polymerization / dtau : 0.0;
     const double monomer_cp_over_dt = c.gas.specific_heat / dt_energy;
     const bool thiele = thiele_;
@@ -511,14 +552,15 @@ void Simulation::particle_energy_update(double dt_energy) {
                     // the polymer of the growth clock's interval integrated exactly (chem/growth.hpp)
                     const double w_c = particles_.catalyst_mass[k], age = particles_.age[k];
                     const double k_rate = arrhenius(particles_.temperature[k], 1.0) * inv_dh;  // kg/s per kg cat
+                    const double activity = catalyst_activity(law.deactivation_rate, age);
                     double eta = 1.0;
                     if (thiele) {
                         const double r = particles_.radius[k];
-                        const double intrinsic = k_rate * w_c * catalyst_activity(law.deactivation_rate, age);
+                        const double intrinsic = k_rate * w_c * activity;
                         eta = sphere_effectiveness(thiele_modulus(r, intrinsic, sphere_volume_of_radius(r),
                                                                   monomer_concentration, diffusivity));
                     }
-                    const double dm = polymer_increment(eta * k_rate, w_c, law.deactivation_rate, age, dtau);
+                    const double dm = polymer_increment_of(eta * k_rate, w_c, activity, dtau, phi);
                     const double qr = dm * dh_over_dtau;  // W, the heat release of the real clock
                     reaction_heat_[k] = qr;
                     generated += qr;

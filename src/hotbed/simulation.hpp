@@ -222,6 +222,8 @@ private:
     double target_mass_ = 0;     // kg
     Random feed_rng_{0};
     std::vector<std::int32_t> near_, keep_, from_, outlet_;
+    std::vector<double> grown_radius_;  // the growth stage's new radii
+    double lightest_ = 0;  // kg, the bed's lightest particle after the growth stage (0: unknown)
     void start_exchange(bool fresh);
     void exchange_particles();
     void fit_particle_count();  // the per-particle scratch of the energy step and the coupling for size()

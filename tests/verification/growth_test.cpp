@@ -95,6 +95,27 @@ TEST(GrowthIntegrator, SphericalEffectivenessFactor) {
     EXPECT_NEAR(thiele_modulus(r, 2e-9, v, 20.0, 1e-10), r * std::sqrt(2e-9 / (v * 20.0 * 1e-10)), 1e-15);
 }
 
+TEST(GrowthIntegrator, HalleyStepFromTheLastRadiusIsTheCubeRootToRoundOff) {
+    // The growth stage's radius from the last one (radius_near): against the cube root in long double for
+    // volumes that moved by e = 1e-14 ... 1e-5 (the step's limit) either way, from 50 um to 2 mm; its error
+    // (2/81) e^3 is then below 3e-17, so what is left is the double arithmetic's: a few ulp. Just beyond the
+    // limit the step is flagged (radius_step_exact), where (2/81) e^3 is still no more than round-off, and
+    // the flag holds where the error would show: e = 1e-3 gives (2/81) 1e-9.
+    for (const double r0 : {25e-6, 0.2e-3, 1e-3}) {
+        const double v0 = 4.0 / 3.0 * kPi * r0 * r0 * r0;
+        for (const double e : {1e-14, 1e-10, 1e-8, 1e-6, 9.9e-6, -1e-8, -9.9e-6}) {
+            const double v = v0 * (1.0 + e);
+            ASSERT_TRUE(radius_step_exact(v, r0)) << r0 << " " << e;
+            const long double exact = std::cbrt((long double)v * 3.0L / (4.0L * 3.14159265358979323846264338327950288L));
+            EXPECT_NEAR(radius_near(v, r0), double(exact), 4e-16 * r0) << r0 << " " << e;
+            EXPECT_NEAR(radius_near(v, r0), radius_of_volume(v), 4e-16 * r0) << r0 << " " << e;
+        }
+        for (const double e : {1.1e-5, -1.1e-5, 1e-3}) EXPECT_FALSE(radius_step_exact(v0 * (1.0 + e), r0)) << e;
+        const double v = v0 * 1.001;  // outside the limit: the step's error is the closed form (2/81) e^3
+        EXPECT_NEAR(radius_of_volume(v) - radius_near(v, r0), 2.0 / 81.0 * 1e-9 * r0, 0.01 * 2.0 / 81.0 * 1e-9 * r0);
+    }
+}
+
 TEST(GrowthEnergy, CatalystGrainAtRestSettlesAtTheClosedFormOverheating) {
     // A 50 um grain of catalyst (growth off, diameter fixed) at rest in gas held at T_g: Nu = 2, the rate
     // 10 kg/g/h held (E = 0): dT = (-dH) R rho_cat d^2 / (12 lambda_g) = 89.3 K. Through the run's functions:

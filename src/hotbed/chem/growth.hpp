@@ -39,6 +39,25 @@ inline double grown_volume(const GrowthLaw& g, double catalyst_mass, double poly
 // The radius of a sphere of volume v, m.
 inline double radius_of_volume(double v) { return std::cbrt(v * (3.0 / (4.0 * kPi))); }
 
+// The same radius from a nearby one r0 (the particle's radius before an energy update added polymer): one
+// Halley step for r^3 = a, a = 3 v / (4 pi),
+//
+//   r = r0 (r0^3 + 2 a) / (2 r0^3 + a),
+//
+// whose relative error is (2/81) e^3 for a = r0^3 (1 + e): below 3e-17, i.e. round-off, for |e| <= 1e-5
+// (radius_step_exact() tells when it is not; then radius_of_volume). A division instead of a cube root, so
+// the growth stage's loop vectorizes.
+inline constexpr double kRadiusStepLimit = 1e-5;
+inline double radius_near(double v, double r0) {
+    const double a = v * (3.0 / (4.0 * kPi)), c = r0 * r0 * r0;
+    return r0 * (c + 2.0 * a) / (2.0 * c + a);
+}
+// Whether the Halley step from r0 is exact to round-off for volume v: |a - r0^3| <= 1e-5 r0^3.
+inline bool radius_step_exact(double v, double r0) {
+    const double a = v * (3.0 / (4.0 * kPi)), c = r0 * r0 * r0;
+    return std::fabs(a - c) <= kRadiusStepLimit * c;
+}
+
 // a = exp(-k_d age), the catalyst's remaining activity.
 inline double catalyst_activity(double deactivation_rate, double age) { return std::exp(-deactivation_rate * age); }
 
@@ -54,10 +73,15 @@ inline double decay_average(double x) {
 // Polymer made (kg) over the growth-clock interval dtau (s) by a particle of age `age` (s) holding w_c kg
 // of catalyst, at the rate factor k = eta k_p0 exp(-E/(R T)) p_r (kg-polymer/s per kg-catalyst at full
 // activity) held over the interval: the exact integral of k w_c exp(-k_d (age + s)) ds over [0, dtau].
+// With the activity a = exp(-k_d age) and phi = phi(k_d dtau) given: k w_c a dtau phi (the energy step
+// takes phi once for all particles).
+inline double polymer_increment_of(double rate_factor, double catalyst_mass, double activity, double dtau, double phi) {
+    return rate_factor * catalyst_mass * activity * dtau * phi;
+}
 inline double polymer_increment(double rate_factor, double catalyst_mass, double deactivation_rate, double age,
                                 double dtau) {
-    return rate_factor * catalyst_mass * catalyst_activity(deactivation_rate, age) * dtau *
-           decay_average(deactivation_rate * dtau);
+    return polymer_increment_of(rate_factor, catalyst_mass, catalyst_activity(deactivation_rate, age), dtau,
+                                decay_average(deactivation_rate * dtau));
 }
 
 // Monomer diffusion into a spherical particle (first order in the monomer, uniform activity): the Thiele

@@ -48,7 +48,22 @@ void particles_in_region(const Particles& p, const double region[4], std::vector
     for (std::size_t k = 0; k < p.size(); ++k)
         if (p.x[k] >= region[0] && p.x[k] <= region[2] && p.y[k] >= region[1] && p.y[k] <= region[3])
             in.push_back(std::int32_t(k));
-    std::sort(in.begin(), in.end(), [&p](std::int32_t a, std::int32_t b) { return p.id[std::size_t(a)] < p.id[std::size_t(b)]; });
+}
+
+std::size_t take_oldest(const Particles& p, std::span<std::int32_t> in, double allowance, double& taken) {
+    constexpr std::size_t kSelected = 16;  // one at a time up to this many, then the rest sorted once
+    const auto older = [&p](std::int32_t a, std::int32_t b) { return p.id[std::size_t(a)] < p.id[std::size_t(b)]; };
+    taken = 0;
+    std::size_t used = 0;
+    for (; used < in.size(); ++used) {
+        if (used == kSelected) std::sort(in.begin() + std::ptrdiff_t(used), in.end(), older);
+        if (used < kSelected) std::iter_swap(in.begin() + std::ptrdiff_t(used),
+                                             std::min_element(in.begin() + std::ptrdiff_t(used), in.end(), older));
+        const double m = p.mass[std::size_t(in[used])];
+        if (taken + m > allowance) break;
+        taken += m;
+    }
+    return used;
 }
 
 }  // namespace hotbed

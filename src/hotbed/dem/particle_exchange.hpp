@@ -35,8 +35,15 @@ void gather_near_feed(const Particles& p, const FeedPoint& f, double r, std::vec
 bool find_feed_place(const Particles& p, std::span<const std::int32_t> near, const FeedPoint& f, double r,
                      const Box& box, Random& rng, int tries, double out[3]);
 
-// The indices of the particles whose centre lies in the rectangle [x0, x1] x [y0, y1] (m), ascending by id:
+// The indices of the particles whose centre lies in the rectangle [x0, x1] x [y0, y1] (m), in index order:
 // `in` receives them (cleared first; capacity kept).
 void particles_in_region(const Particles& p, const double region[4], std::vector<std::int32_t>& in);
+
+// The withdrawal's choice: of the particles `in`, the oldest (lowest id) first, as many whole particles as
+// the allowance (kg) holds, stopping at the first that would exceed it. Moves them, in that order, to the
+// front of `in` and returns how many; `taken` receives their mass (kg). The same as sorting `in` by id and
+// taking the prefix, but a withdrawal takes a few particles of many: they are selected one at a time (the
+// rest sorted once if it goes on).
+std::size_t take_oldest(const Particles& p, std::span<std::int32_t> in, double allowance, double& taken);
 
 }  // namespace hotbed
