@@ -294,8 +294,11 @@ void Simulation::exchange_particles() {
                 exchange_.polymer_withdrawn += p.polymer_mass[k];
                 exchange_.withdrawn += 1;
             }
+            // the rate withdrawal carries what the next particle in line exceeds (less than one particle); what
+            // an outlet that ran out (or held nothing) could not give is dropped, not owed: no burst when
+            // particles come back
+            if (c.withdrawal.mode == "rate") withdraw_owed_ = used < outlet_.size() ? withdraw_owed_ - taken : 0.0;
             outlet_.resize(used);
-            if (c.withdrawal.mode == "rate") withdraw_owed_ -= taken;
             if (used > 0) {
                 std::sort(outlet_.begin(), outlet_.end());
                 keep_.clear();

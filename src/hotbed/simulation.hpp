@@ -158,6 +158,8 @@ public:
     // Continuous operation (feed.*, withdrawal.*): whether either is on, and what came and went since t = 0.
     bool has_exchange() const { return exchange_on_; }
     const ExchangeTotals& exchange_totals() const { return exchange_; }
+    // kg the rate withdrawal carries to the next update (less than the next particle in line's mass)
+    double withdrawal_owed() const { return withdraw_owed_; }
 
     BedObservations observe() const;
 

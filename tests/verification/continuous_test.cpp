@@ -94,6 +94,37 @@ TEST(ContinuousBed, MassBalanceClosesWithFeedAndWithdrawalAndIdsAreNeverReused) 
     EXPECT_LT(o.max_overlap_ratio, 0.02);
 }
 
+TEST(ContinuousBed, RateWithdrawalDropsWhatAnEmptyOutletCannotGive) {
+    // The outlet a small box in the bottom left corner (a few particles), the rate far above what flows into it:
+    // the outlet runs dry again and again. The valve never takes more than its rate (withdrawn <= rate t), never
+    // owes more than one particle (what the emptied outlet could not give is dropped, not carried to a burst),
+    // and the shortfall shows that the outlet did run dry.
+    Case c = continuous_bed();
+    c.feed.enabled = false;
+    c.withdrawal.region = {0.0, 0.0, 1.5e-3, 1.5e-3};
+    c.withdrawal.rate = 2e-3;  // kg/s: ~5 particles of 1 mm per millisecond
+    Simulation sim(c, 1);
+    double heaviest = 0, worst_owed = 0;
+    int samples = 0;
+    const double dt_event = c.time.energy_interval * sim.dt();
+    for (double t = dt_event; t < 0.03 + 1e-12; t += dt_event) {
+        sim.run_until(t);
+        for (const double m : sim.particles().mass) heaviest = std::max(heaviest, m);
+        worst_owed = std::max(worst_owed, sim.withdrawal_owed() / heaviest);
+        ASSERT_GE(sim.withdrawal_owed(), 0.0);
+        ASSERT_LT(sim.withdrawal_owed(), heaviest) << "t = " << sim.time();
+        ASSERT_LE(sim.exchange_totals().mass_withdrawn, c.withdrawal.rate * sim.time() * (1 + 1e-12));
+        ++samples;
+    }
+    const ExchangeTotals& x = sim.exchange_totals();
+    const double shortfall = c.withdrawal.rate * sim.time() - x.mass_withdrawn;
+    std::printf("[ report ] rate withdrawal through a dry outlet, 0.03 s: %.0f withdrawn (%.4e kg of %.4e owed by the "
+                "rate), shortfall %.1f particles dropped, largest carry %.2f of a particle over %d updates\n",
+                x.withdrawn, x.mass_withdrawn, c.withdrawal.rate * sim.time(), shortfall / heaviest, worst_owed, samples);
+    EXPECT_GT(x.withdrawn, 3.0);
+    EXPECT_GT(shortfall, 10 * heaviest);  // the outlet ran dry: this is the case the rule is for
+}
+
 TEST(ContinuousBed, ControllerStartedTwentyPercentAboveReachesTheTargetAndHoldsIt) {
     // The bed-mass controller, the target 1/1.2 of the bed at t = 0, tau = 10 ms, with growth and feed adding
     // mass: the bed follows M* (1 + 0.2 exp(-t / tau)) within a few particles' mass and holds M* within 2 %
