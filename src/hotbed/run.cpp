@@ -301,6 +301,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     const auto total_steps = std::int64_t(std::ceil(c.time.end / dt - 1e-9));
     const auto steps_per_row = std::max<std::int64_t>(1, std::llround(c.output.interval / dt));
     const std::int64_t first_step = sim.steps();
+    const double first_particle_steps = sim.particle_steps();
     const double t_start = sim.time();
     double worst_overlap = before.worst_overlap;
     RunResult result;
@@ -410,8 +411,9 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     // The summary covers the whole run, all sessions together.
     const double wall_total = before.wall_seconds + result.wall_seconds;
     const double stepping_total = before.stepping_seconds + run_seconds;
-    const double particle_steps = double(sim.steps()) * double(c.particles.count);
-    const double session_particle_steps = double(sim.steps() - first_step) * double(c.particles.count);
+    // feed and withdrawal change the count: the particle steps the run made, and the count now
+    const double particle_steps = sim.particle_steps();
+    const double session_particle_steps = particle_steps - first_particle_steps;
     const BedObservations final_obs = sim.observe();
     const HottestCell hottest_cell = outputs.hottest_cell();
     JsonObject summary;
@@ -424,7 +426,10 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("steps", (long long)sim.steps())
         .add("simulated_time", sim.time())
         .add("time_step", sim.dt())
-        .add("particles", c.particles.count)
+        .add("particles", (long long)sim.particles().size())
+        .add("initial_particles", c.particles.count)
+        .add("particles_fed", (long long)sim.exchange_totals().fed)
+        .add("particles_withdrawn", (long long)sim.exchange_totals().withdrawn)
         .add("threads", sim.threads())
         .add("particle_steps_per_second", stepping_total > 0 ? particle_steps / stepping_total : 0.0)
         .add("wall_seconds_per_simulated_second", sim.time() > 0 ? stepping_total / sim.time() : 0.0)

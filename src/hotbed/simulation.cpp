@@ -756,6 +756,7 @@ void Simulation::save_state(StateWriter& w) const {
     w.i32(next_id_);
     for (const double v : {feed_owed_, withdraw_owed_, reference_mass_, target_mass_}) w.f64(v);
     w.u64(feed_rng_.state());
+    w.f64(particle_steps_);  // last: a checkpoint written before the counter ends here (load_state)
 }
 
 void Simulation::load_state(StateReader& r) {
@@ -806,6 +807,8 @@ void Simulation::load_state(StateReader& r) {
     next_id_ = r.i32();
     for (double* v : {&feed_owed_, &withdraw_owed_, &reference_mass_, &target_mass_}) *v = r.f64();
     feed_rng_.set_state(r.u64());
+    // the counter came later: an older checkpoint takes steps x the count at the restart
+    particle_steps_ = r.at_end() ? double(steps_) * double(n) : r.f64();
     fit_particle_count();
 }
 
@@ -852,6 +855,7 @@ void Simulation::gas_step() {
 
 void Simulation::step() {
     using clock = std::chrono::steady_clock;
+    if (exchange_on_) particle_steps_ += double(particles_.size());  // the count this step moves
     auto t0 = clock::now();
     dem_.begin_step(particles_);
     auto t1 = clock::now();

@@ -160,6 +160,8 @@ public:
     const ExchangeTotals& exchange_totals() const { return exchange_; }
     // kg the rate withdrawal carries to the next update (less than the next particle in line's mass)
     double withdrawal_owed() const { return withdraw_owed_; }
+    // Particle steps since t = 0: steps x count, or with feed and withdrawal the sum of each step's count.
+    double particle_steps() const { return exchange_on_ ? particle_steps_ : double(steps_) * double(particles_.size()); }
 
     BedObservations observe() const;
 
@@ -220,6 +222,7 @@ private:
     std::int32_t next_id_ = 0;
     double feed_owed_ = 0;       // particles the feed owes (fraction carried)
     double withdraw_owed_ = 0;   // kg the rate withdrawal owes
+    double particle_steps_ = 0;  // particle steps since t = 0 (the count changes)
     double reference_mass_ = 0;  // kg, the bed-mass controller's reference
     double target_mass_ = 0;     // kg
     Random feed_rng_{0};

@@ -125,6 +125,23 @@ TEST(ContinuousBed, RateWithdrawalDropsWhatAnEmptyOutletCannotGive) {
     EXPECT_GT(shortfall, 10 * heaviest);  // the outlet ran dry: this is the case the rule is for
 }
 
+TEST(ContinuousBed, ParticleStepsCountTheParticlesEachStepMoves) {
+    // With feed and withdrawal the count changes: particle_steps() is the sum over the steps of the count each
+    // step starts with (summary.json's particle_steps_per_second), exactly.
+    Case c = continuous_bed();
+    Simulation sim(c, 1);
+    double sum = 0;
+    std::size_t smallest = sim.particles().size(), largest = smallest;
+    for (int s = 0; s < 3000; ++s) {
+        sum += double(sim.particles().size());
+        sim.step();
+        smallest = std::min(smallest, sim.particles().size());
+        largest = std::max(largest, sim.particles().size());
+    }
+    EXPECT_LT(smallest, largest);  // the count did change
+    EXPECT_EQ(sim.particle_steps(), sum);
+}
+
 TEST(ContinuousBed, ControllerStartedTwentyPercentAboveReachesTheTargetAndHoldsIt) {
     // The bed-mass controller, the target 1/1.2 of the bed at t = 0, tau = 10 ms, with growth and feed adding
     // mass: the bed follows M* (1 + 0.2 exp(-t / tau)) within a few particles' mass and holds M* within 2 %
@@ -205,7 +222,7 @@ TEST(ContinuousBed, RestartIsBitIdenticalWithParticlesInsertedAndRemoved) {
         std::size_t index = 0;
         for (std::size_t at = 0; at < header.find(name); at = header.find(',', at) + 1) ++index;
         std::size_t at = 0;
-        for (std::size_t k = 1; k < index; ++k) at = line.find(',', at) + 1;
+        for (std::size_t k = 1; k <= index; ++k) at = line.find(',', at) + 1;
         return std::stod(line.substr(at));
     };
     const std::string& middle = lines[lines.size() / 2];
@@ -214,6 +231,22 @@ TEST(ContinuousBed, RestartIsBitIdenticalWithParticlesInsertedAndRemoved) {
     EXPECT_GT(column(lines.back(), "mass_withdrawn"), column(middle, "mass_withdrawn"));
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::temp_directory_path() / "hotbed_continuous_straight" /
                                         "particles.pvd"));
+    // summary.json counts the particles there are at the end (the last row's particle_count): those at t = 0,
+    // plus the fed, less the withdrawn, in both runs
+    for (const char* run : {"hotbed_continuous_straight", "hotbed_continuous_split"}) {
+        const std::string summary = read_file(std::filesystem::temp_directory_path() / run / "summary.json");
+        auto number = [&](const std::string& key) {
+            const std::size_t at = summary.find("\"" + key + "\": ");
+            EXPECT_NE(at, std::string::npos) << key;
+            return at == std::string::npos ? -1.0 : std::stod(summary.substr(at + key.size() + 4));
+        };
+        const double fed = number("particles_fed"), withdrawn = number("particles_withdrawn");
+        EXPECT_GT(fed, 0.0);
+        EXPECT_GT(withdrawn, 0.0);
+        EXPECT_EQ(number("initial_particles"), 600.0);
+        EXPECT_EQ(number("particles"), 600.0 + fed - withdrawn) << run;
+        EXPECT_EQ(number("particles"), column(lines.back(), "particle_count")) << run;
+    }
 }
 
 }  // namespace
