@@ -16,6 +16,8 @@
 #include "hotbed/core/derived.hpp"
 #include "hotbed/coupling/heat_transfer.hpp"
 #include "hotbed/coupling/particle_energy.hpp"
+#include "hotbed/core/error.hpp"
+#include "hotbed/io/case_file.hpp"
 #include "hotbed/io/checkpoint.hpp"
 #include "hotbed/simulation.hpp"
 #include "support/growing_bed.hpp"
@@ -166,6 +168,23 @@ TEST(GrowingBed, MassBalanceClosesAndTheParticlesGrow) {
     expect_sizes_follow_the_polymer(sim);
     EXPECT_LT(std::fabs(o.energy_imbalance), 0.005);
     EXPECT_LT(o.max_overlap_ratio, 0.01);
+}
+
+TEST(GrowingBed, TwoDimensionalGrowthWithoutADepthIsRefusedNamingTheKey) {
+    // In 2-D, bed.depth = 0 means the largest diameter at the start: the first growth update outgrows it.
+    // Refused before the run, naming the file, the line of growth.enabled and bed.depth; with a depth it runs.
+    const std::string text = "[bed]\nwidth = 0.02\nheight = 0.08\n[particles]\ncount = 600\n[grid]\nnx = 5\n"
+                             "ny = 20\n[reaction]\nenabled = true\ncatalyst_mass = 7e-10\n[growth]\nenabled = true\n";
+    try {
+        parse_case_string(text, "cases/flat.toml");
+        ADD_FAILURE() << "2-D growth without bed.depth was accepted";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("cases/flat.toml:13:", 0), 0u) << what;
+        EXPECT_NE(what.find("bed.depth"), std::string::npos) << what;
+    }
+    const Case c = parse_case_string(text, "cases/flat.toml", {"bed.depth=1.2e-3"});
+    EXPECT_EQ(c.bed.depth, 1.2e-3);
 }
 
 TEST(GrowingBed, BitIdenticalOnOneAndTwoThreads) {

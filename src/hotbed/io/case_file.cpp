@@ -1007,6 +1007,7 @@ class CaseReader {
         check_feed();
         check_population();
         check_withdrawal();
+        check_growth_depth();
         check_sintering();
         check_sizes();
         if (!c_.particles.diameter_file.empty()) {  // absolute, so that the resolved case reads it from anywhere
@@ -1264,10 +1265,21 @@ class CaseReader {
 
     // Growth runs in the energy step: it needs the reaction (and with it the gas phase).
     void check_growth() const {
-        if (!c_.growth.enabled || (c_.reaction.enabled && c_.gas.enabled)) return;
-        fail(where_given({"growth.enabled", "reaction.enabled", "gas.enabled"}),
-             "growth.enabled = true needs reaction.enabled = true and gas.enabled = true (the polymer is made by "
-             "Eq. (5) in the energy step)");
+        if (!c_.growth.enabled) return;
+        if (!(c_.reaction.enabled && c_.gas.enabled))
+            fail(where_given({"growth.enabled", "reaction.enabled", "gas.enabled"}),
+                 "growth.enabled = true needs reaction.enabled = true and gas.enabled = true (the polymer is made by "
+                 "Eq. (5) in the energy step)");
+    }
+
+    // A 2-D bed's voidage depth defaults to the largest diameter at the start, which the first growth update
+    // outgrows (docs/growth.md): growing particles need a depth of their own (checked after the feed's and the
+    // withdrawal's own rules, which name their keys).
+    void check_growth_depth() const {
+        if (c_.growth.enabled && c_.bed.dimension != 3 && !(c_.bed.depth > 0))
+            fail(where_given({"bed.depth", "growth.enabled"}),
+                 "growth.enabled = true in a 2-D bed needs bed.depth > 0 (m): its default, the largest diameter at the "
+                 "start, is outgrown by the first growth update; give the largest diameter the run reaches");
     }
 
     // Continuous operation needs the per-particle catalyst of growth; the pair histories kept outside the DEM
