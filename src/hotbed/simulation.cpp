@@ -865,7 +865,11 @@ void Simulation::step() {
     auto t3 = clock::now();
     if (sizes_pending_) {
         grow_particles();  // sizes from the polymer; the next begin_step sees them
-        if (exchange_on_) exchange_particles();  // feed and withdrawal (off: no call)
+        if (exchange_on_) {
+            // contact heat sees this step's rebuild before the exchange makes another (one rebuild at a time)
+            if (heat_) heat_->follow_list(particles_, dem_);
+            exchange_particles();  // feed and withdrawal (off: no call)
+        }
         profile_.seconds[kStageGrowth] += std::chrono::duration<double>(clock::now() - t3).count();
     }
     profile_.seconds[kStageDrift] += std::chrono::duration<double>(t1 - t0).count();

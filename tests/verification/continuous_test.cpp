@@ -9,12 +9,15 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <utility>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "hotbed/chem/growth.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/dem/contact_heat.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/checkpoint.hpp"
 #include "hotbed/simulation.hpp"
@@ -140,6 +143,48 @@ TEST(ContinuousBed, ParticleStepsCountTheParticlesEachStepMoves) {
     }
     EXPECT_LT(smallest, largest);  // the count did change
     EXPECT_EQ(sim.particle_steps(), sum);
+}
+
+TEST(ContinuousBed, ContactHeatFollowsParticlesThatComeAndGo) {
+    // Contact conduction in a fed and withdrawn bed (heat every step): at each step that feeds or withdraws, every
+    // pair (by ids) that touched before the step and touches after it has been in touch dt longer (its history
+    // followed the compaction and both rebuilds of the step), and the bed's energy balance still closes.
+    Case c = continuous_bed();
+    c.heat.contact_conduction = true;
+    c.heat.step_interval = 1;
+    Simulation sim(c, 1);
+    ASSERT_NE(sim.contact_heat(), nullptr);
+    auto touching = [&sim] {
+        std::map<std::pair<std::int32_t, std::int32_t>, double> ages;
+        const std::span<const double> age = sim.contact_heat()->pair_ages();
+        const Particles& p = sim.particles();
+        for (std::size_t m = 0; m < age.size(); ++m) {
+            if (!(age[m] > 0)) continue;
+            std::int32_t a = p.id[std::size_t(sim.dem().pair_rows()[m])], b = p.id[std::size_t(sim.dem().pair_partners()[m])];
+            ages[{std::min(a, b), std::max(a, b)}] = age[m];
+        }
+        return ages;
+    };
+    int exchanges = 0, carried = 0;
+    for (int s = 0; s < 20000 && exchanges < 20; ++s) {
+        const auto before = touching();
+        const double came_and_went = sim.exchange_totals().fed + sim.exchange_totals().withdrawn;
+        sim.step();
+        if (sim.exchange_totals().fed + sim.exchange_totals().withdrawn == came_and_went) continue;
+        ++exchanges;
+        for (const auto& [pair, age] : touching()) {
+            const auto was = before.find(pair);
+            if (was == before.end()) continue;
+            ASSERT_NEAR(age, was->second + sim.dt(), 1e-9 * sim.dt()) << pair.first << "-" << pair.second;
+            ++carried;
+        }
+    }
+    const BedObservations o = sim.observe();
+    std::printf("[ report ] contact heat in a fed and withdrawn bed: %d exchanging steps, %d touching pairs carried "
+                "through them, energy imbalance %.2e\n", exchanges, carried, o.energy_imbalance);
+    EXPECT_EQ(exchanges, 20);
+    EXPECT_GT(carried, 20 * 100);
+    EXPECT_LT(std::fabs(o.energy_imbalance), 0.005);
 }
 
 TEST(ContinuousBed, ControllerStartedTwentyPercentAboveReachesTheTargetAndHoldsIt) {

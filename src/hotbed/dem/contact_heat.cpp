@@ -79,8 +79,12 @@ void ContactHeat::follow_list(const Particles& p, const DemSolver& dem) {
 
 void ContactHeat::carry_history(const Particles& p, const DemSolver& dem) {
     const std::size_t n = p.size(), pairs = dem.pair_partners().size();
+    // feed and withdrawal (DemSolver::particles_replaced): the kept particles' wall history through the index
+    // each had before the change; a new particle starts without one (the pairs follow pair_origins() as ever)
+    const std::span<const std::int32_t> from = dem.replaced_from();
+    const std::size_t old_n = wall_age_.size() / kHeatWalls;
     const bool carry = seen_rebuilds_ >= 0 && dem.rebuild_count() == seen_rebuilds_ + 1 &&
-                       wall_age_.size() == n * kHeatWalls;
+                       wall_age_.size() == old_n * kHeatWalls && (from.empty() ? old_n == n : from.size() == n);
     pair_age_next_.resize(pairs);
     if (carry) {
         const std::int32_t* origin = dem.pair_origins().data();
@@ -99,9 +103,12 @@ void ContactHeat::carry_history(const Particles& p, const DemSolver& dem) {
                 age[m] = q >= 0 && q < old_pairs ? old_age[q] : 0.0;
             }
 #pragma omp for schedule(static)
-            for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t i = 0; i < n; ++i) {
+                const std::int32_t q = from.empty() ? order[i] : from[std::size_t(order[i])];
                 for (int w = 0; w < kHeatWalls; ++w)
-                    wall[i * kHeatWalls + std::size_t(w)] = old_wall[std::size_t(order[i]) * kHeatWalls + std::size_t(w)];
+                    wall[i * kHeatWalls + std::size_t(w)] =
+                        q >= 0 && std::size_t(q) < old_n ? old_wall[std::size_t(q) * kHeatWalls + std::size_t(w)] : 0.0;
+            }
         }
         wall_age_.swap(wall_age_next_);
     } else {

@@ -250,6 +250,8 @@ public:
     std::span<const double> heat_flow() const { return heat_flow_; }
     // Per pair of the DEM list: the conductance in the last step, W/K.
     std::span<const double> pair_conductance() const { return pair_h_; }
+    // Per pair of the DEM list: how long it has been in touch, s (0: apart).
+    std::span<const double> pair_ages() const { return pair_age_; }
     // The surface temperature of each wall (fixed: its temperature; cooled: from the last step's balance).
     double surface_temperature(int wall) const { return surface_t_[std::size_t(wall)]; }
     const ContactHeatSettings& settings() const { return s_; }

@@ -140,6 +140,7 @@ void DemSolver::particles_replaced(Particles& p, std::span<const std::int32_t> f
     replaced_ = true;
     rebuild(p);
     replaced_ = false;
+    replaced_rebuild_ = rebuild_count_;
 }
 
 int DemSolver::wall_flags(double x, double y, double z, double r) const {

@@ -122,6 +122,13 @@ public:
     std::span<const std::int32_t> partner_pair_starts() const { return col_start_; }
     std::span<const std::int32_t> partner_pairs() const { return col_pair_; }
     std::span<const std::int32_t> last_order() const { return order_; }
+    // After particles_replaced (feed and withdrawal), for the rebuild it made: the index each particle had
+    // before the change, indexed as last_order()'s values (-1: new); so the particle at new index k had index
+    // replaced_from()[last_order()[k]] before it. Empty when the last rebuild was an ordinary one.
+    std::span<const std::int32_t> replaced_from() const {
+        return replaced_rebuild_ == rebuild_count_ ? std::span<const std::int32_t>(replaced_from_)
+                                                   : std::span<const std::int32_t>();
+    }
     // pair_rows()[m]: the row particle i of pair m; pair_origins()[m]: the index pair m had in the list
     // before the last rebuild, or -1 (new pair, or a list restored from a checkpoint): per-pair histories
     // outside the DEM follow their pairs with it, as the spring history does. near_walls()[i]: bit w set if
@@ -219,6 +226,7 @@ private:
     // particles_replaced: the index before the change of each particle (-1 new), read by the next rebuild
     std::vector<std::int32_t> replaced_from_;
     bool replaced_ = false;
+    std::int64_t replaced_rebuild_ = -1;  // the rebuild count of particles_replaced's rebuild
     // the previous list during a rebuild (the spring history is carried over from it)
     std::vector<std::int32_t> old_row_start_, old_partner_;
     std::vector<double> old_spring_, old_spring_y_, old_spring_z_;
