@@ -81,18 +81,29 @@ std::string population_line(const Case& c) {
     const double heat = law.rate_factor * active * c.reaction.heat_of_polymerization;
     const double gas_flow = c.gas.enabled ? mean_superficial_velocity(c) * c.bed.width * slab_depth(c) : 0.0;
     const double inlet = c.particles.initial_temperature - heat / (c.gas.density * c.gas.specific_heat * gas_flow);
+    // the catalyst feed that holds this bed at steady state, and the bed's mass (dem/population.hpp)
+    const PopulationFeed f = population_feed(law, s);
+    const std::string fed = c.feed.enabled ? fmt::format(" (feed.rate = {} per second: {:.3g} % of it)", c.feed.rate,
+                                                         100.0 * c.feed.rate / f.particles_per_second)
+                                           : std::string();
     return fmt::format("population         {} of tau {:.5g} s, grains {:.4g} m (gsd {}), cut at {:.4g} m: {} draws for {} "
                        "particles; the cut leaves out {:.3g} % of the catalyst and {:.3g} % of the heat release; the bed "
                        "releases {:.4g} W at {} K (active catalyst {:.4g} kg), which an inlet gas at {:.2f} K carries "
-                       "away at that outlet temperature",
+                       "away at that outlet temperature; bed mass {:.5g} kg (catalyst + polymer), held at steady state by "
+                       "a feed of {:.4g} grains per second (draws / tau; {:.4g} kg/s of catalyst){}",
                        c.population.residence, c.population.residence_time, c.population.grain_diameter,
                        c.population.grain_gsd, c.population.min_diameter, s.drawn, c.particles.count,
                        100.0 * s.catalyst_cut_fraction, 100.0 * s.heat_cut_fraction, heat,
-                       c.particles.initial_temperature, active, inlet);
+                       c.particles.initial_temperature, active, inlet, f.bed_mass, f.particles_per_second,
+                       f.catalyst_per_second, fed);
 }
 
 std::string describe_case(const Case& c) {
-    const SizeSummary sizes = size_summary(c);
+    SizeSummary sizes = size_summary(c);
+    if (c.population.enabled) {  // the population's particles hold their catalyst (growth.catalyst_density) too
+        const PopulationLaw law = population_law(c);
+        sizes.bed_mass = population_feed(law, draw_population(law, c.particles.count, c.random.seed)).bed_mass;
+    }
     const bool mono = c.particles.size_distribution == "mono" && !c.population.enabled;
     const double m = smallest_particle_mass(c);  // the smallest pair has the shortest contact
     const double dt = time_step(c);
@@ -455,6 +466,10 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("catalyst_mass_source", sim.catalyst_mass_source())
         .add("population_catalyst_cut_fraction", sim.population_cut()[0])
         .add("population_heat_cut_fraction", sim.population_cut()[1])
+        .add("population_feed_rate", c.population.enabled ? population_feed(population_law(c), draw_population(
+                                                                population_law(c), c.particles.count, c.random.seed))
+                                                                .particles_per_second
+                                                          : 0.0)
         .add("final_mean_particle_temperature", final_obs.mean_particle_temperature)
         .add("final_max_particle_temperature", final_obs.max_particle_temperature)
         .add("final_outlet_gas_temperature", final_obs.outlet_gas_temperature)

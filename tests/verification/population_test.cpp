@@ -7,10 +7,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/dem/population.hpp"
+#include "hotbed/io/case_file.hpp"
 #include "hotbed/simulation.hpp"
 
 namespace hotbed::test {
@@ -79,6 +81,45 @@ TEST(Population, CstrCutLeavesOutTheClosedFormsCatalystAndHeat) {
     EXPECT_NEAR(s.heat_cut_fraction, heat, 5 * 2 * sigma);  // a ratio of two sums: a wider spread
     EXPECT_NEAR(mean_age, a_min + tau, 5 * tau / std::sqrt(double(n)));
     EXPECT_GT(s.heat_cut_fraction, s.catalyst_cut_fraction);  // the young particles are the active ones
+}
+
+TEST(Population, BedMassFollowsFromTheCatalystFeedAndTau) {
+    // A CSTR fed F grains per second holds F tau particles, p = exp(-a_min / tau) of them above the cut, whose
+    // mean polymer is k w_c / k_d (1 - exp(-k_d a_min) / (1 + k_d tau)): the bed's mass is
+    // M = F tau p (w_c + that mean). population_feed's F (draws / tau), its catalyst F w_c and its bed mass
+    // against these, within 5 sampling spreads (the draws for n kept: sqrt(n (1 - p)) / p; the kept polymer:
+    // k w_c / k_d exp(-k_d a_min) times the spread of exp(-k_d X), X exponential of mean tau).
+    const double d_min = 0.6e-3;
+    const PopulationLaw law = issue_population(true, d_min);
+    const double a_min = population_age_at(law, law.grain_diameter, d_min);
+    const int n = 40000;
+    const PopulationSample s = draw_population(law, n, 13);
+    const PopulationFeed f = population_feed(law, s);
+    const double tau = law.residence_time, k_d = law.growth.deactivation_rate;
+    const double w_c = law.growth.catalyst_density * sphere_volume(law.grain_diameter);
+    const double p = std::exp(-a_min / tau);
+    const double feed = n / (p * tau), feed_sigma = std::sqrt(n * (1 - p)) / p / tau;
+    const double scale = kRate * w_c / k_d * std::exp(-k_d * a_min);
+    const double mean_polymer = kRate * w_c / k_d * (1.0 - std::exp(-k_d * a_min) / (1.0 + k_d * tau));
+    const double spread = scale * std::sqrt(1.0 / (1.0 + 2 * k_d * tau) - 1.0 / ((1.0 + k_d * tau) * (1.0 + k_d * tau)));
+    const double mass_from_feed = f.particles_per_second * tau * p * (w_c + mean_polymer);
+    const double mass_sigma = std::hypot(std::sqrt(double(n)) * spread, mass_from_feed * feed_sigma / feed);
+    std::printf("[ report ] CSTR bed from its feed (tau 1 h, k_d 1/h, cut at %.2f mm): feed %.5g grains/s (closed "
+                "form n / (p tau) = %.5g), bed mass %.5g kg, F tau p (w_c + mean polymer) = %.5g kg (%.2f sigma)\n",
+                d_min * 1e3, f.particles_per_second, feed, f.bed_mass, mass_from_feed,
+                (f.bed_mass - mass_from_feed) / mass_sigma);
+    EXPECT_NEAR(f.particles_per_second, feed, 5 * feed_sigma);
+    EXPECT_NEAR(f.catalyst_per_second, w_c * f.particles_per_second, 1e-12 * w_c * f.particles_per_second);
+    EXPECT_NEAR(f.bed_mass, mass_from_feed, 5 * mass_sigma);
+    EXPECT_NEAR(f.bed_mass, n * (w_c + mean_polymer), 5 * std::sqrt(double(n)) * spread);
+}
+
+TEST(Population, CaseFeedHoldsItsPopulation) {
+    // cases/pe_population.toml is fed at the rate that holds its bed (draws / tau), within 1 %
+    const Case c = load_case(std::string(HOTBED_SOURCE_DIR) + "/cases/pe_population.toml");
+    const PopulationLaw law = population_law(c);
+    const PopulationFeed f = population_feed(law, draw_population(law, c.particles.count, c.random.seed));
+    EXPECT_NEAR(c.feed.rate, f.particles_per_second, 0.01 * f.particles_per_second);
 }
 
 TEST(Population, ACutNoParticleReachesIsRefused) {

@@ -52,6 +52,20 @@ double population_age_at(const PopulationLaw& law, double grain_diameter, double
     return -std::log1p(-k_d * x) / k_d;
 }
 
+PopulationFeed population_feed(const PopulationLaw& law, const PopulationSample& s) {
+    PopulationFeed f;
+    double catalyst = 0, mass = 0;
+    for (std::size_t k = 0; k < s.age.size(); ++k) {
+        catalyst += s.catalyst_mass[k];
+        mass += s.catalyst_mass[k] + s.polymer_mass[k];
+    }
+    f.bed_mass = mass;
+    f.particles_per_second = double(s.drawn) / law.residence_time;
+    // the catalyst of every draw, kept and cut: the kept catalyst over the fraction kept
+    f.catalyst_per_second = s.catalyst_cut_fraction < 1.0 ? catalyst / (1.0 - s.catalyst_cut_fraction) / law.residence_time : 0.0;
+    return f;
+}
+
 PopulationSample draw_population(const PopulationLaw& law, int n, std::uint64_t seed) {
     PopulationSample s;
     const std::size_t count = std::size_t(std::max(0, n));

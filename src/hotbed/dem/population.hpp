@@ -54,6 +54,23 @@ double population_diameter(const PopulationLaw& law, double grain_diameter, doub
 // does: with deactivation a grain's growth stops at k w_c / k_d of polymer).
 double population_age_at(const PopulationLaw& law, double grain_diameter, double diameter);
 
+// The catalyst feed and the bed mass that belong together (a reactor at steady state): the reactor fed F
+// grains per second holds F tau particles (any residence-time distribution of mean tau; the draws, kept and
+// cut, are a sample of them), so the bed of the kept n particles, out of `drawn` draws, is held by
+//
+//   F = drawn / tau  (particles per second),   catalyst F <w_c> (kg/s, <w_c> over all draws),
+//   bed mass M = sum over the kept particles of w_c + m_pol(a)  (kg).
+//
+// For equal grains in a CSTR cut at the age a_min (tests/verification/population_test.cpp), drawn = n
+// exp(a_min / tau) on average and the kept mean polymer is k w_c / k_d (1 - exp(-k_d a_min) / (1 + k_d tau))
+// (k w_c (a_min + tau) for k_d = 0), so that M = F tau exp(-a_min / tau) (w_c + that mean).
+struct PopulationFeed {
+    double particles_per_second = 0;  // F, the grains fed per second
+    double catalyst_per_second = 0;   // kg/s of catalyst
+    double bed_mass = 0;              // kg, catalyst + polymer of the kept particles
+};
+PopulationFeed population_feed(const PopulationLaw& law, const PopulationSample& s);
+
 // n particles of the population, reproducibly for the seed. Throws hotbed::Error when the cut leaves
 // (almost) nothing: a minimum diameter that no particle, or fewer than one draw in 100, reaches.
 PopulationSample draw_population(const PopulationLaw& law, int n, std::uint64_t seed);
