@@ -158,6 +158,10 @@ public:
     // Continuous operation (feed.*, withdrawal.*): whether either is on, and what came and went since t = 0.
     bool has_exchange() const { return exchange_on_; }
     const ExchangeTotals& exchange_totals() const { return exchange_; }
+    // kg the rate withdrawal carries to the next update (less than the next particle in line's mass)
+    double withdrawal_owed() const { return withdraw_owed_; }
+    // Particle steps since t = 0: steps x count, or with feed and withdrawal the sum of each step's count.
+    double particle_steps() const { return exchange_on_ ? particle_steps_ : double(steps_) * double(particles_.size()); }
 
     BedObservations observe() const;
 
@@ -218,10 +222,13 @@ private:
     std::int32_t next_id_ = 0;
     double feed_owed_ = 0;       // particles the feed owes (fraction carried)
     double withdraw_owed_ = 0;   // kg the rate withdrawal owes
+    double particle_steps_ = 0;  // particle steps since t = 0 (the count changes)
     double reference_mass_ = 0;  // kg, the bed-mass controller's reference
     double target_mass_ = 0;     // kg
     Random feed_rng_{0};
     std::vector<std::int32_t> near_, keep_, from_, outlet_;
+    std::vector<double> grown_radius_;  // the growth stage's new radii
+    double lightest_ = 0;  // kg, the bed's lightest particle after the growth stage (0: unknown)
     void start_exchange(bool fresh);
     void exchange_particles();
     void fit_particle_count();  // the per-particle scratch of the energy step and the coupling for size()

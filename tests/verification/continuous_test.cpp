@@ -9,12 +9,15 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <utility>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "hotbed/chem/growth.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/dem/contact_heat.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/checkpoint.hpp"
 #include "hotbed/simulation.hpp"
@@ -92,6 +95,96 @@ TEST(ContinuousBed, MassBalanceClosesWithFeedAndWithdrawalAndIdsAreNeverReused) 
     expect_sizes_follow_the_polymer(sim);  // fed ones included
     EXPECT_LT(std::fabs(o.energy_imbalance), 0.005);
     EXPECT_LT(o.max_overlap_ratio, 0.02);
+}
+
+TEST(ContinuousBed, RateWithdrawalDropsWhatAnEmptyOutletCannotGive) {
+    // The outlet a small box in the bottom left corner (a few particles), the rate far above what flows into it:
+    // the outlet runs dry again and again. The valve never takes more than its rate (withdrawn <= rate t), never
+    // owes more than one particle (what the emptied outlet could not give is dropped, not carried to a burst),
+    // and the shortfall shows that the outlet did run dry.
+    Case c = continuous_bed();
+    c.feed.enabled = false;
+    c.withdrawal.region = {0.0, 0.0, 1.5e-3, 1.5e-3};
+    c.withdrawal.rate = 2e-3;  // kg/s: ~5 particles of 1 mm per millisecond
+    Simulation sim(c, 1);
+    double heaviest = 0, worst_owed = 0;
+    int samples = 0;
+    const double dt_event = c.time.energy_interval * sim.dt();
+    for (double t = dt_event; t < 0.03 + 1e-12; t += dt_event) {
+        sim.run_until(t);
+        for (const double m : sim.particles().mass) heaviest = std::max(heaviest, m);
+        worst_owed = std::max(worst_owed, sim.withdrawal_owed() / heaviest);
+        ASSERT_GE(sim.withdrawal_owed(), 0.0);
+        ASSERT_LT(sim.withdrawal_owed(), heaviest) << "t = " << sim.time();
+        ASSERT_LE(sim.exchange_totals().mass_withdrawn, c.withdrawal.rate * sim.time() * (1 + 1e-12));
+        ++samples;
+    }
+    const ExchangeTotals& x = sim.exchange_totals();
+    const double shortfall = c.withdrawal.rate * sim.time() - x.mass_withdrawn;
+    std::printf("[ report ] rate withdrawal through a dry outlet, 0.03 s: %.0f withdrawn (%.4e kg of %.4e owed by the "
+                "rate), shortfall %.1f particles dropped, largest carry %.2f of a particle over %d updates\n",
+                x.withdrawn, x.mass_withdrawn, c.withdrawal.rate * sim.time(), shortfall / heaviest, worst_owed, samples);
+    EXPECT_GT(x.withdrawn, 3.0);
+    EXPECT_GT(shortfall, 10 * heaviest);  // the outlet ran dry: this is the case the rule is for
+}
+
+TEST(ContinuousBed, ParticleStepsCountTheParticlesEachStepMoves) {
+    // With feed and withdrawal the count changes: particle_steps() is the sum over the steps of the count each
+    // step starts with (summary.json's particle_steps_per_second), exactly.
+    Case c = continuous_bed();
+    Simulation sim(c, 1);
+    double sum = 0;
+    std::size_t smallest = sim.particles().size(), largest = smallest;
+    for (int s = 0; s < 3000; ++s) {
+        sum += double(sim.particles().size());
+        sim.step();
+        smallest = std::min(smallest, sim.particles().size());
+        largest = std::max(largest, sim.particles().size());
+    }
+    EXPECT_LT(smallest, largest);  // the count did change
+    EXPECT_EQ(sim.particle_steps(), sum);
+}
+
+TEST(ContinuousBed, ContactHeatFollowsParticlesThatComeAndGo) {
+    // Contact conduction in a fed and withdrawn bed (heat every step): at each step that feeds or withdraws, every
+    // pair (by ids) that touched before the step and touches after it has been in touch dt longer (its history
+    // followed the compaction and both rebuilds of the step), and the bed's energy balance still closes.
+    Case c = continuous_bed();
+    c.heat.contact_conduction = true;
+    c.heat.step_interval = 1;
+    Simulation sim(c, 1);
+    ASSERT_NE(sim.contact_heat(), nullptr);
+    auto touching = [&sim] {
+        std::map<std::pair<std::int32_t, std::int32_t>, double> ages;
+        const std::span<const double> age = sim.contact_heat()->pair_ages();
+        const Particles& p = sim.particles();
+        for (std::size_t m = 0; m < age.size(); ++m) {
+            if (!(age[m] > 0)) continue;
+            std::int32_t a = p.id[std::size_t(sim.dem().pair_rows()[m])], b = p.id[std::size_t(sim.dem().pair_partners()[m])];
+            ages[{std::min(a, b), std::max(a, b)}] = age[m];
+        }
+        return ages;
+    };
+    int exchanges = 0, carried = 0;
+    for (int s = 0; s < 20000 && exchanges < 20; ++s) {
+        const auto before = touching();
+        const double came_and_went = sim.exchange_totals().fed + sim.exchange_totals().withdrawn;
+        sim.step();
+        if (sim.exchange_totals().fed + sim.exchange_totals().withdrawn == came_and_went) continue;
+        ++exchanges;
+        for (const auto& [pair, age] : touching()) {
+            const auto was = before.find(pair);
+            if (was == before.end()) continue;
+            ASSERT_NEAR(age, was->second + sim.dt(), 1e-9 * sim.dt()) << pair.first << "-" << pair.second;
+            ++carried;
+        }
+    }
+    const BedObservations o = sim.observe();
+    std::printf("[ report ] contact heat in a fed and withdrawn bed: %d exchanging steps, %d touching pairs carried "
+                "through them, energy imbalance %.2e\n", exchanges, carried, o.energy_imbalance);
+    EXPECT_EQ(exchanges, 20);
+    EXPECT_GT(carried, 20 * 100);
+    EXPECT_LT(std::fabs(o.energy_imbalance), 0.005);
 }
 
 TEST(ContinuousBed, ControllerStartedTwentyPercentAboveReachesTheTargetAndHoldsIt) {
@@ -174,7 +267,7 @@ TEST(ContinuousBed, RestartIsBitIdenticalWithParticlesInsertedAndRemoved) {
         std::size_t index = 0;
         for (std::size_t at = 0; at < header.find(name); at = header.find(',', at) + 1) ++index;
         std::size_t at = 0;
-        for (std::size_t k = 1; k < index; ++k) at = line.find(',', at) + 1;
+        for (std::size_t k = 1; k <= index; ++k) at = line.find(',', at) + 1;
         return std::stod(line.substr(at));
     };
     const std::string& middle = lines[lines.size() / 2];
@@ -183,6 +276,22 @@ TEST(ContinuousBed, RestartIsBitIdenticalWithParticlesInsertedAndRemoved) {
     EXPECT_GT(column(lines.back(), "mass_withdrawn"), column(middle, "mass_withdrawn"));
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::temp_directory_path() / "hotbed_continuous_straight" /
                                         "particles.pvd"));
+    // summary.json counts the particles there are at the end (the last row's particle_count): those at t = 0,
+    // plus the fed, less the withdrawn, in both runs
+    for (const char* run : {"hotbed_continuous_straight", "hotbed_continuous_split"}) {
+        const std::string summary = read_file(std::filesystem::temp_directory_path() / run / "summary.json");
+        auto number = [&](const std::string& key) {
+            const std::size_t at = summary.find("\"" + key + "\": ");
+            EXPECT_NE(at, std::string::npos) << key;
+            return at == std::string::npos ? -1.0 : std::stod(summary.substr(at + key.size() + 4));
+        };
+        const double fed = number("particles_fed"), withdrawn = number("particles_withdrawn");
+        EXPECT_GT(fed, 0.0);
+        EXPECT_GT(withdrawn, 0.0);
+        EXPECT_EQ(number("initial_particles"), 600.0);
+        EXPECT_EQ(number("particles"), 600.0 + fed - withdrawn) << run;
+        EXPECT_EQ(number("particles"), column(lines.back(), "particle_count")) << run;
+    }
 }
 
 }  // namespace

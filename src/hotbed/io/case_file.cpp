@@ -328,7 +328,7 @@ constexpr auto param_table = std::to_array<Param>({
     with_rule(boolean(HOTBED_FIELD(feed, enabled),
         "catalyst feed: fresh prepolymerized particles inserted at a position and rate during the run "
         "(docs/growth.md)"),
-        "needs growth.enabled; not with heat.contact_conduction, heat.gas_lens or sintering"),
+        "needs growth.enabled; not with sintering"),
     real(HOTBED_FIELD(feed, rate), above(0), "1/s", "fresh particles fed per second"),
     with_rule(real(HOTBED_FIELD(feed, diameter), above(0), "m", "diameter of a fed (prepolymerized) particle"),
         "> feed.catalyst_diameter; fits the slab depth and a gas cell"),
@@ -346,7 +346,7 @@ constexpr auto param_table = std::to_array<Param>({
         "gas.inlet_temperature"),
     with_rule(boolean(HOTBED_FIELD(withdrawal, enabled),
         "product withdrawal: particles removed through an outlet region during the run (docs/growth.md)"),
-        "needs growth.enabled; not with heat.contact_conduction, heat.gas_lens or sintering"),
+        "needs growth.enabled; not with sintering"),
     choice(HOTBED_FIELD(withdrawal, mode), withdrawal_modes,
         "rate: withdrawal.rate kg/s; bed_mass: hold the bed's mass at target_bed_mass, approached as "
         "exp(-t / time_constant)"),
@@ -1007,6 +1007,7 @@ class CaseReader {
         check_feed();
         check_population();
         check_withdrawal();
+        check_growth_depth();
         check_sintering();
         check_sizes();
         if (!c_.particles.diameter_file.empty()) {  // absolute, so that the resolved case reads it from anywhere
@@ -1264,23 +1265,34 @@ class CaseReader {
 
     // Growth runs in the energy step: it needs the reaction (and with it the gas phase).
     void check_growth() const {
-        if (!c_.growth.enabled || (c_.reaction.enabled && c_.gas.enabled)) return;
-        fail(where_given({"growth.enabled", "reaction.enabled", "gas.enabled"}),
-             "growth.enabled = true needs reaction.enabled = true and gas.enabled = true (the polymer is made by "
-             "Eq. (5) in the energy step)");
+        if (!c_.growth.enabled) return;
+        if (!(c_.reaction.enabled && c_.gas.enabled))
+            fail(where_given({"growth.enabled", "reaction.enabled", "gas.enabled"}),
+                 "growth.enabled = true needs reaction.enabled = true and gas.enabled = true (the polymer is made by "
+                 "Eq. (5) in the energy step)");
     }
 
-    // Continuous operation needs the per-particle catalyst of growth; the pair histories kept outside the DEM
-    // (contact heat, sintering necks) do not follow particles that come and go (not yet).
+    // A 2-D bed's voidage depth defaults to the largest diameter at the start, which the first growth update
+    // outgrows (docs/growth.md): growing particles need a depth of their own (checked after the feed's and the
+    // withdrawal's own rules, which name their keys).
+    void check_growth_depth() const {
+        if (c_.growth.enabled && c_.bed.dimension != 3 && !(c_.bed.depth > 0))
+            fail(where_given({"bed.depth", "growth.enabled"}),
+                 "growth.enabled = true in a 2-D bed needs bed.depth > 0 (m): its default, the largest diameter at the "
+                 "start, is outgrown by the first growth update; give the largest diameter the run reaches");
+    }
+
+    // Continuous operation needs the per-particle catalyst of growth; sintering's bonds and agglomerates do not
+    // follow particles that come and go (not yet; contact heat's pair and wall histories do).
     void check_continuous(std::string_view key) const {
         const std::string enabled = std::string(key) + ".enabled";
         if (!c_.growth.enabled)
             fail(where_given({enabled, "growth.enabled"}),
                  enabled + " = true needs growth.enabled = true (each particle its own catalyst and polymer)");
-        if (c_.heat.contact_conduction || c_.heat.gas_lens || c_.sintering.enabled)
-            fail(where_given({enabled, "heat.contact_conduction", "heat.gas_lens", "sintering.enabled"}),
-                 enabled + " = true does not go with heat.contact_conduction, heat.gas_lens or sintering.enabled "
-                 "yet (their per-contact histories do not follow particles that arrive and leave)");
+        if (c_.sintering.enabled)
+            fail(where_given({enabled, "sintering.enabled"}),
+                 enabled + " = true does not go with sintering.enabled yet (its bonds and agglomerates do not follow "
+                 "particles that arrive and leave)");
     }
 
     void check_feed() const {
