@@ -400,8 +400,12 @@ void DemSolver::resize_pair_arrays() {
     pair_row_.resize(pairs);
     pair_origin_.resize(pairs);
     col_pair_.resize(pairs);
-    if (sintering_)
-        for (auto* a : {&neck_, &touch_time_, &roll_angle_, &spring_before_}) a->resize(pairs);
+    if (sintering_) {
+        for (auto* a : {&neck_, &touch_time_, &roll_angle_, &spring_before_, &bond_fx_, &bond_fy_, &bond_ft_, &bond_xi_,
+                        &bond_phi_, &bond_moment_, &bond_holds_})
+            a->resize(pairs);
+        bonded_.resize(pairs);
+    }
 }
 
 void DemSolver::build_transpose() {

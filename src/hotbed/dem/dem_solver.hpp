@@ -227,6 +227,10 @@ private:
     bool sintering_ = false;
     SinteringModel sinter_;
     std::vector<double> neck_, touch_time_, roll_angle_, spring_before_, old_neck_, old_touch_time_, old_roll_angle_;
+    // bond_pass's scratch, per pair of the list (a thread writes the slots of its own pairs): the bonded
+    // pairs, and bond_forces' outputs for each
+    std::vector<std::int32_t> bonded_;
+    std::vector<double> bond_fx_, bond_fy_, bond_ft_, bond_xi_, bond_phi_, bond_moment_, bond_holds_;
     bool bonds_active_ = false;  // this step's pass runs (prepare_bonds)
     bool touch_dirty_ = false;   // some time in touch may be nonzero
     std::vector<std::size_t> bonds_by_part_;  // bonds after the last pass, per thread share (summed: any bond)

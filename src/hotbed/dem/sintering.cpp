@@ -3,9 +3,133 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hotbed/core/simd.hpp"
 #include "hotbed/dem/dem_solver.hpp"
 
 namespace hotbed {
+
+namespace {
+
+// The bonds' forces (dem/sintering.hpp) of the bonded pairs list[0, count) (pair indices m): for each, into
+// slot k of the outputs, whether it holds (1) or breaks (0: torn beyond the bridge length or loaded beyond
+// its strength), and if it holds its force on the row particle, F_t, tangential spring, relative rotation
+// and bending moment. Branch-free over contiguous outputs, so that the loop vectorizes (gathers, no
+// scatters: AVX2 has none); the same operations in the same order as the scalar pass it replaces, so with
+// -ffp-contract=off the same bits. The arrays come as separate restrict parameters (pair_forces_2d).
+struct BondConstants {
+    ContactCoefficients k;
+    double dt, shear_limit, bridge_length, bridge_strength;
+};
+
+template <bool kHertz>
+[[gnu::always_inline]] inline void bond_forces_body(
+    const BondConstants& c, std::size_t count, const std::int32_t* __restrict list,
+    const std::int32_t* __restrict row_of, const std::int32_t* __restrict partner, const double* __restrict x,
+    const double* __restrict y, const double* __restrict vx, const double* __restrict vy,
+    const double* __restrict w, const double* __restrict radius, const double* __restrict mass,
+    const double* __restrict inertia, const double* __restrict neck, const double* __restrict roll_angle,
+    const double* __restrict spring_before, const double* __restrict kernel_fx, const double* __restrict kernel_fy,
+    double* __restrict out_fx, double* __restrict out_fy, double* __restrict out_ft, double* __restrict out_xi,
+    double* __restrict out_phi, double* __restrict out_moment, double* __restrict out_holds) {
+    const ContactCoefficients k = c.k;
+    constexpr bool hertz = kHertz;
+    const double dt = c.dt, shear_limit = c.shear_limit, bridge_length = c.bridge_length;
+    const double strength = c.bridge_strength;
+#pragma omp simd
+    for (std::size_t q = 0; q < count; ++q) {
+        const std::int32_t m = list[q];
+        const std::int32_t i = row_of[m], j = partner[m];
+        const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
+        const double ri = radius[i], rj = radius[j], contact = ri + rj;
+        const bool touching = d2 < contact * contact;
+        const double s = neck[m];
+        const double d = std::sqrt(d2), gap = d - contact;
+        const double nx = dx / d, ny = dy / d;
+        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+        const double v_n = dvx * nx + dvy * ny;
+        const double v_t = -dvx * ny + dvy * nx + w[i] * ri + w[j] * rj;
+        const double m_eff = effective(mass[i], mass[j]), r_eff = effective(ri, rj);
+        const double x_neck = std::sqrt(s);
+        // the normal stiffness of the bond: the linear part's k, or for Hertz the flat punch 2 E* x
+        const double k_b = hertz ? 1.5 * k.stiffness * x_neck : k.stiffness;
+        // > 0 compression: in touch the kernel's contact force, apart the bond's spring in tension
+        const double f_touching = -(kernel_fx[m] * nx + kernel_fy[m] * ny);
+        const double f_apart = -k_b * gap + k.damping * std::sqrt(m_eff * k_b) * v_n;
+        const double f_n = touching ? f_touching : f_apart;
+        // the bond's shear spring, no stiffer than the step resolves in a bonded cluster (bond_pass)
+        const double k_hertz = k.tangential_stiffness * std::max(std::sqrt(r_eff * std::max(-gap, 0.0)), x_neck);
+        const double k_t = std::min(hertz ? k_hertz : k.stiffness,
+                                    shear_limit * std::min(inertia[i] / (ri * ri), inertia[j] / (rj * rj)));
+        const double c_t = k.damping * std::sqrt(m_eff * k_t);
+        const double xi = spring_before[m] + v_t * dt;
+        const double f_t = -k_t * xi - c_t * v_t;
+        // bending: the relative rotation phi and the moment on i (on j the opposite)
+        const double ii = inertia[i], ij = inertia[j];
+        const double k_r = std::min(0.25 * k_b * s, shear_limit * std::min(ii, ij));
+        const double dw = w[i] - w[j];
+        const double phi = roll_angle[m] + dw * dt;
+        const double m_r = -k_r * phi - k.damping * std::sqrt(effective(ii, ij) * k_r) * dw;
+        const double limit = strength * kPi * s;                          // F_max (bridge_force_limit)
+        const double moment_limit = strength * kPi * s * x_neck / 4.0;    // M_max (bridge_moment_limit)
+        const bool holds = !(gap > bridge_length) & !(-f_n > limit) &
+                           !(std::fabs(f_t) > limit + k.friction * std::max(f_n, 0.0)) &
+                           !(std::fabs(m_r) > moment_limit);
+        out_fx[q] = -f_n * nx - f_t * ny;
+        out_fy[q] = -f_n * ny + f_t * nx;
+        out_ft[q] = f_t;
+        out_xi[q] = xi;
+        out_phi[q] = phi;
+        out_moment[q] = m_r;
+        out_holds[q] = holds ? 1.0 : 0.0;  // (a narrower flag, or a count here too, kept the loop scalar)
+    }
+}
+
+// The time in touch of each pair m in [begin, end): counted while the pair touches above the softening
+// point (its mean temperature), reset to zero otherwise; and whether its neck grows this step (grows[m] = 1:
+// a contact that has lasted longer than the run's longest collision, so above the softening point).
+// Branch-free, so that the loop vectorizes.
+HOTBED_SIMD_CLONES void touch_times(std::size_t begin, std::size_t end, double soft, double dt, double enduring,
+                                    const std::int32_t* __restrict row_of, const std::int32_t* __restrict partner,
+                                    const double* __restrict x, const double* __restrict y,
+                                    const double* __restrict radius, const double* __restrict temperature,
+                                    double* __restrict touch, double* __restrict grows) {
+#pragma omp simd
+    for (std::size_t m = begin; m < end; ++m) {
+        const std::int32_t i = row_of[m], j = partner[m];
+        const double t_pair = 0.5 * (temperature[i] + temperature[j]);
+        const bool hot = t_pair > soft;
+        const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
+        const double contact = radius[i] + radius[j];
+        const bool touching = d2 < contact * contact;
+        const double in_touch = touching & hot ? touch[m] + dt : 0.0;
+        touch[m] = in_touch;
+        grows[m] = touching & (in_touch > enduring) ? 1.0 : 0.0;
+    }
+}
+
+// One SIMD-cloned function per normal model (target_clones does not apply to templates; a run-time flag in
+// the loop kept it from vectorizing).
+#define HOTBED_BOND_FORCES(name, hertz)                                                                         \
+    HOTBED_SIMD_CLONES void name(const BondConstants& c, std::size_t count, const std::int32_t* __restrict list,                      \
+                                  const std::int32_t* __restrict row_of, const std::int32_t* __restrict partner,           \
+                                  const double* __restrict x, const double* __restrict y, const double* __restrict vx,    \
+                                  const double* __restrict vy, const double* __restrict w,                                \
+                                  const double* __restrict radius, const double* __restrict mass,                         \
+                                  const double* __restrict inertia, const double* __restrict neck,                        \
+                                  const double* __restrict roll_angle, const double* __restrict spring_before,            \
+                                  const double* __restrict kernel_fx, const double* __restrict kernel_fy,                 \
+                                  double* __restrict out_fx, double* __restrict out_fy, double* __restrict out_ft,        \
+                                  double* __restrict out_xi, double* __restrict out_phi, double* __restrict out_moment,   \
+                                  double* __restrict out_holds) {                                   \
+        bond_forces_body<hertz>(c, count, list, row_of, partner, x, y, vx, vy, w, radius, mass, inertia,  \
+                                       neck, roll_angle, spring_before, kernel_fx, kernel_fy, out_fx, out_fy,     \
+                                       out_ft, out_xi, out_phi, out_moment, out_holds);                           \
+    }
+HOTBED_BOND_FORCES(bond_forces_linear, false)
+HOTBED_BOND_FORCES(bond_forces_hertz, true)
+#undef HOTBED_BOND_FORCES
+
+}  // namespace
 
 std::size_t DemSolver::bond_count() const {
     std::size_t count = 0;
@@ -37,112 +161,88 @@ void DemSolver::prepare_bonds(const Particles& p) {
     }
 }
 
-// After the kernel, over the pairs [begin, end) (a thread's own rows): the time in touch, the neck's growth
-// (Frenkel, in contacts that have lasted longer than the run's longest collision, above the softening
-// point), and for bonded pairs the bond's force in place of the kernel's (dem/sintering.hpp): the normal
-// spring acts in tension too, apart within the bridge length; the tangential spring is elastic, up to
-// Coulomb's limit plus the bridge's strength. A bond breaks (s = 0) beyond F_max in tension, beyond that
-// limit in shear, beyond M_max in bending, or beyond the bridge length; the kernel's contact force then
-// stands. A pair counts its time in touch only while touching above the softening point (its mean
-// temperature); a cold pair without a bond is skipped after resetting it.
+// After the kernel, over the pairs [begin, end) (a thread's own rows), in three loops. Every pair's time in
+// touch (touch_times, vectorized); a scalar loop over every pair: the neck's growth (Frenkel, in contacts
+// that have lasted longer than the run's longest collision, above the softening point) and the list of
+// bonded pairs; and, vectorized (bond_forces), the bonds' forces over the
+// list, in place of the kernel's (dem/sintering.hpp): the normal spring acts in tension too, apart within
+// the bridge length; the tangential spring is elastic, up to Coulomb's limit plus the bridge's strength. A
+// bond breaks (s = 0) beyond F_max in tension, beyond that limit in shear, beyond M_max in bending, or
+// beyond the bridge length; the kernel's contact force then stands.
 void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end, int part) {
     const SinteringModel& s = sinter_;
-    const ContactCoefficients& k = model_.pair;
-    const bool hertz = model_.normal == NormalModel::hertz;
     const double dt = dt_;
-    const double* x = p.x.data();
-    const double* y = p.y.data();
-    const double* vx = p.vx.data();
-    const double* vy = p.vy.data();
-    const double* w = p.omega.data();
-    const double* radius = p.radius.data();
-    const double* mass = p.mass.data();
-    const double* temperature = p.temperature.data();
-    const double* inertia = p.inertia.data();
+    const double soft = s.softening_temperature, enduring = s.enduring_time;
+    const std::int32_t* __restrict row_of = pair_row_.data();
+    const std::int32_t* __restrict partner = partner_.data();
+    const double* __restrict x = p.x.data();
+    const double* __restrict y = p.y.data();
+    const double* __restrict radius = p.radius.data();
+    const double* __restrict temperature = p.temperature.data();
+    double* __restrict neck = neck_.data();
+    double* __restrict touch = touch_time_.data();
+    double* __restrict roll = roll_angle_.data();
+    std::int32_t* __restrict list = bonded_.data() + begin;  // the thread's own slots
+    // Its moment replaces the contact's rolling resistance of a bonded pair; without rolling resistance the
+    // kernel writes no moments, so this pass writes every pair's.
+    const bool rolling = model_.rolling;
+    double* __restrict moment = pair_roll_.data();
+    if (!rolling) std::fill(moment + begin, moment + end, 0.0);
+    // whether each pair's neck grows this step (1) or not (0), in bond_holds_'s slots (free until bond_forces)
+    double* __restrict grows = bond_holds_.data();
+    touch_times(begin, end, soft, dt, enduring, row_of, partner, x, y, radius, temperature, touch, grows);
+    std::size_t count = 0;
+    for (std::size_t m = begin; m < end; ++m) {
+        double sm = neck[m];
+        if (grows[m] != 0.0) {
+            const std::int32_t i = row_of[m], j = partner[m];
+            const double t_pair = 0.5 * (temperature[i] + temperature[j]);
+            sm = grown_neck(s, sm, sintering_radius(radius[i], radius[j]), t_pair, dt);
+        }
+        if (sm == 0.0) continue;  // no bond (its rotation is zero: it was reset when the bond broke)
+        neck[m] = sm;
+        list[count++] = std::int32_t(m);
+    }
     // A bonded cluster's particles turning together like meshed gears (the tangential springs of all their
     // bonds wound the same way) oscillate at omega^2 = 2 z k_t r^2 / I, z bonds per particle: up to 6 in a
     // 2-D packing. Unlike a contact's spring, capped by Coulomb's limit, a bond's is elastic up to F_max, so
     // the explicit step must resolve that mode: omega dt <= 1.6 (the leapfrog's limit 2, less a margin for
     // the dashpot), that is k_t <= (1.6 / dt)^2 I / (12 r^2). At the paper's step (3.6 steps per
     // collision) the linear k is about 4.5 times that, and the mode grew until the bonds broke.
-    const double shear_limit = (1.6 / dt) * (1.6 / dt) / 12.0;
     // The bond's bending spring (the bridge a beam of radius x: k_r = k_b x^2 / 4, k_b its normal stiffness,
     // Potyondy & Cundall's parallel bond) has the same kind of mode, neighbours turning against each other:
     // omega^2 = 2 z k_r / I, so k_r <= (1.6 / dt)^2 I / 12 as well (far above k_b x^2 / 4 at the paper's step).
-    // Its moment replaces the contact's rolling resistance of a bonded pair; without rolling resistance the
-    // kernel writes no moments, so this pass writes every pair's.
-    const bool rolling = model_.rolling;
-    double* moment = pair_roll_.data();
+    const BondConstants c{model_.pair, dt, (1.6 / dt) * (1.6 / dt) / 12.0, s.bridge_length, s.bridge_strength};
+    const auto bond_forces = model_.normal == NormalModel::hertz ? bond_forces_hertz : bond_forces_linear;
+    double* __restrict ofx = bond_fx_.data() + begin;
+    double* __restrict ofy = bond_fy_.data() + begin;
+    double* __restrict oft = bond_ft_.data() + begin;
+    double* __restrict oxi = bond_xi_.data() + begin;
+    double* __restrict ophi = bond_phi_.data() + begin;
+    double* __restrict omom = bond_moment_.data() + begin;
+    double* __restrict holds = bond_holds_.data() + begin;
+    bond_forces(c, count, list, row_of, partner, x, y, p.vx.data(), p.vy.data(), p.omega.data(), radius,
+                    p.mass.data(), p.inertia.data(), neck, roll, spring_before_.data(), pair_fx_.data(),
+                    pair_fy_.data(), ofx, ofy, oft, oxi, ophi, omom, holds);
+    double* __restrict spring = spring_.data();
+    double* __restrict pfx = pair_fx_.data();
+    double* __restrict pfy = pair_fy_.data();
+    double* __restrict pft = pair_ft_.data();
     std::size_t bonds = 0;
-    for (std::size_t m = begin; m < end; ++m) {
-        const std::int32_t i = pair_row_[m], j = partner_[m];
-        if (!rolling) moment[m] = 0.0;
-        const double t_pair = 0.5 * (temperature[i] + temperature[j]);
-        const bool hot = t_pair > s.softening_temperature;
-        if (!hot && neck_[m] == 0.0) {  // cold and unbonded: nothing to grow or hold
-            touch_time_[m] = 0.0;
+    for (std::size_t q = 0; q < count; ++q) {
+        const std::int32_t m = list[q];
+        if (holds[q] == 0.0) {  // broken: the kernel's contact force, spring and rolling moment stand
+            neck[m] = 0.0;
+            roll[m] = 0.0;
             continue;
         }
-        const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
-        const double ri = radius[i], rj = radius[j], contact = ri + rj;
-        const bool touching = d2 < contact * contact;
-        const double in_touch = touching && hot ? touch_time_[m] + dt : 0.0;
-        touch_time_[m] = in_touch;
-        double neck = neck_[m];
-        if (touching && in_touch > s.enduring_time) neck = grown_neck(s, neck, sintering_radius(ri, rj), t_pair, dt);
-        if (neck == 0.0) {
-            roll_angle_[m] = 0.0;
-            continue;
-        }
-        const double d = std::sqrt(d2), gap = d - contact;
-        if (gap > s.bridge_length) {  // torn apart beyond the bridge (the kernel's force is zero)
-            neck_[m] = 0.0;
-            roll_angle_[m] = 0.0;
-            continue;
-        }
-        const double nx = dx / d, ny = dy / d;
-        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
-        const double v_n = dvx * nx + dvy * ny;
-        const double v_t = -dvx * ny + dvy * nx + w[i] * ri + w[j] * rj;
-        const double m_eff = effective(mass[i], mass[j]), r_eff = effective(ri, rj);
-        const double x_neck = std::sqrt(neck);
-        double f_n;  // > 0 compression
-        if (touching) {
-            f_n = -(pair_fx_[m] * nx + pair_fy_[m] * ny);
-        } else {
-            const double k_b = hertz ? 1.5 * k.stiffness * x_neck : k.stiffness;
-            f_n = -k_b * gap + k.damping * std::sqrt(m_eff * k_b) * v_n;
-        }
-        // The bond's shear spring, no stiffer than the step resolves in a bonded cluster (below)
-        const double k_t = std::min(hertz ? k.tangential_stiffness *
-                                                std::max(std::sqrt(r_eff * std::max(-gap, 0.0)), x_neck)
-                                          : k.stiffness,
-                                    shear_limit * std::min(inertia[i] / (ri * ri), inertia[j] / (rj * rj)));
-        const double c_t = k.damping * std::sqrt(m_eff * k_t);
-        const double xi = spring_before_[m] + v_t * dt;
-        const double f_t = -k_t * xi - c_t * v_t;
-        // bending: the relative rotation phi and the moment on i (on j the opposite)
-        const double k_b = hertz ? 1.5 * k.stiffness * x_neck : k.stiffness;
-        const double ii = inertia[i], ij = inertia[j];
-        const double k_r = std::min(0.25 * k_b * neck, shear_limit * std::min(ii, ij));
-        const double dw = w[i] - w[j];
-        const double phi = roll_angle_[m] + dw * dt;
-        const double m_r = -k_r * phi - k.damping * std::sqrt(effective(ii, ij) * k_r) * dw;
-        const double limit = bridge_force_limit(s, neck);
-        if (-f_n > limit || std::fabs(f_t) > limit + k.friction * std::max(f_n, 0.0) ||
-            std::fabs(m_r) > bridge_moment_limit(s, neck)) {
-            neck_[m] = 0.0;  // broken: the kernel's contact force, spring and rolling moment stand
-            roll_angle_[m] = 0.0;
-            continue;
-        }
-        roll_angle_[m] = phi;
-        moment[m] = m_r;
+        roll[m] = ophi[q];
+        moment[m] = omom[q];
+        spring[m] = oxi[q];
+        pfx[m] = ofx[q];
+        pfy[m] = ofy[q];
+        pft[m] = oft[q];
         ++bonds;
-        neck_[m] = neck;
-        spring_[m] = xi;
-        pair_fx_[m] = -f_n * nx - f_t * ny;
-        pair_fy_[m] = -f_n * ny + f_t * nx;
-        pair_ft_[m] = f_t;
     }
     bonds_by_part_[std::size_t(part)] = bonds;
 }
