@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "hotbed/core/error.hpp"
@@ -402,9 +403,11 @@ void DemSolver::resize_pair_arrays() {
     col_pair_.resize(pairs);
     if (sintering_) {
         for (auto* a : {&neck_, &touch_time_, &roll_angle_, &spring_before_, &bond_fx_, &bond_fy_, &bond_ft_, &bond_xi_,
-                        &bond_phi_, &bond_moment_, &bond_holds_})
+                        &bond_phi_, &bond_moment_, &bond_holds_, &eta_})
             a->resize(pairs);
         bonded_.resize(pairs);
+        // the pairs are new: no cached viscosity (bond_pass)
+        eta_temperature_.assign(pairs, std::numeric_limits<double>::quiet_NaN());
     }
 }
 

@@ -231,6 +231,10 @@ private:
     // pairs, and bond_forces' outputs for each
     std::vector<std::int32_t> bonded_;
     std::vector<double> bond_fx_, bond_fy_, bond_ft_, bond_xi_, bond_phi_, bond_moment_, bond_holds_;
+    // eta(T) of each growing pair at the mean temperature it was last taken at (eta_temperature_, NaN: none
+    // since the list was built): the particles' temperatures change only in the steps that advance the
+    // energy balances (time.energy_interval), so most steps reuse it, bit for bit, instead of an exp()
+    std::vector<double> eta_temperature_, eta_;
     bool bonds_active_ = false;  // this step's pass runs (prepare_bonds)
     bool touch_dirty_ = false;   // some time in touch may be nonzero
     std::vector<std::size_t> bonds_by_part_;  // bonds after the last pass, per thread share (summed: any bond)

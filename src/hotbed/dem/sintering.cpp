@@ -191,13 +191,20 @@ void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end
     // whether each pair's neck grows this step (1) or not (0), in bond_holds_'s slots (free until bond_forces)
     double* __restrict grows = bond_holds_.data();
     touch_times(begin, end, soft, dt, enduring, row_of, partner, x, y, radius, temperature, touch, grows);
+    double* __restrict eta_temperature = eta_temperature_.data();
+    double* __restrict eta = eta_.data();
     std::size_t count = 0;
     for (std::size_t m = begin; m < end; ++m) {
         double sm = neck[m];
-        if (grows[m] != 0.0) {
+        if (grows[m] != 0.0) {  // (so above the softening point)
             const std::int32_t i = row_of[m], j = partner[m];
             const double t_pair = 0.5 * (temperature[i] + temperature[j]);
-            sm = grown_neck(s, sm, sintering_radius(radius[i], radius[j]), t_pair, dt);
+            if (!(eta_temperature[m] == t_pair)) {
+                eta_temperature[m] = t_pair;
+                eta[m] = melt_viscosity(s, t_pair);
+            }
+            const double a = sintering_radius(radius[i], radius[j]);
+            sm = capped_neck(s, sm, a, neck_growth_rate_at(s, a, eta[m]), dt);
         }
         if (sm == 0.0) continue;  // no bond (its rotation is zero: it was reset when the bond broke)
         neck[m] = sm;

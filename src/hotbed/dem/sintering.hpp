@@ -51,10 +51,20 @@ inline double neck_growth_rate(const SinteringModel& s, double a, double tempera
     return 1.5 * s.surface_tension * a / melt_viscosity(s, temperature);
 }
 
+// The neck s = x^2 after dt of growth at the rate ds/dt, capped at (cap a)^2.
+inline double capped_neck(const SinteringModel& s, double neck, double a, double rate, double dt) {
+    const double cap = s.neck_cap * a;
+    return std::min(neck + rate * dt, std::max(neck, cap * cap));
+}
+
 // The neck s = x^2 after dt of growth at the temperature, capped at (cap a)^2.
 inline double grown_neck(const SinteringModel& s, double neck, double a, double temperature, double dt) {
-    const double cap = s.neck_cap * a;
-    return std::min(neck + neck_growth_rate(s, a, temperature) * dt, std::max(neck, cap * cap));
+    return capped_neck(s, neck, a, neck_growth_rate(s, a, temperature), dt);
+}
+
+// Frenkel's rate above the softening point with eta(T) given (the same operations as neck_growth_rate).
+inline double neck_growth_rate_at(const SinteringModel& s, double a, double viscosity) {
+    return 1.5 * s.surface_tension * a / viscosity;
 }
 
 // The bridge's strength F_max = sigma_b pi x^2, N.
