@@ -55,7 +55,10 @@ if(HOTBED_BUILD_TESTS)
       target_compile_definitions(hotbed_${label}_tests PRIVATE
         HOTBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOTBED_BINARY="$<TARGET_FILE:hotbed>")
       add_dependencies(hotbed_${label}_tests hotbed)
-      gtest_discover_tests(hotbed_${label}_tests PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+      # Threads that wait sleep instead of spinning: under ctest -j2 on two cores a test's second thread
+      # would otherwise spin against the other test's (results do not depend on it)
+      gtest_discover_tests(hotbed_${label}_tests PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
+                           DISCOVERY_TIMEOUT 60)
     endif()
   endforeach()
 endif()

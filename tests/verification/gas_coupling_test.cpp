@@ -252,9 +252,10 @@ std::pair<double, double> fluidized_pressure_drop(const Case& c, int threads) {
     return {sum / samples, weight};
 }
 
-// Each fluidized at 3 u_mf carries its weight less buoyancy (one test each: each takes minutes).
+// Each fluidized at 3 u_mf carries its weight less buoyancy (one test each). One thread: two of these at once
+// under `ctest -j2`, two threads each on two cores, ran 50 times slower than alone (600 s against 13 s).
 void expect_buoyant_weight_carried(const char* name, const Case& c) {
-    const auto [drop, weight] = fluidized_pressure_drop(c, 2);
+    const auto [drop, weight] = fluidized_pressure_drop(c, 1);
     std::printf("[ report ] %s bed: mean pressure drop %.1f Pa over 0.1-0.4 s, buoyant weight %.1f Pa\n", name, drop,
                 weight);
     EXPECT_NEAR(drop, weight, 0.03 * weight) << name;
