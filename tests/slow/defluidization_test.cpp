@@ -15,6 +15,7 @@
 
 #include "hotbed/io/run_directory.hpp"
 #include "hotbed/run.hpp"
+#include "support/defluidization_run.hpp"
 #include "support/test_files.hpp"
 
 namespace hotbed::test {
@@ -56,25 +57,14 @@ struct Outcome {
 };
 
 Outcome run_bed(const std::string& name, bool sintering, double u_over_umf) {
-    RunOptions o;
-    o.out_dir = fs::temp_directory_path() / ("hotbed_defluidization_" + name);
-    o.quiet = true;
-    o.force = true;
-    o.threads = 1;
-    std::ostringstream log;
-    const RunResult r = run_case(lump_bed(sintering, u_over_umf), o, log);
-    EXPECT_TRUE(r.ok) << r.failure;
+    const fs::path run = run_case_in_temp(lump_bed(sintering, u_over_umf), "hotbed_defluidization_" + name);
+    const DefluidizationVerdict v = read_defluidization(run);
     Outcome out;
-    bool complete = false;
-    const std::vector<JsonField> summary = read_flat_json(read_file(o.out_dir / "summary.json"), complete);
-    EXPECT_TRUE(complete);
-    const JsonField* d = find_field(summary, "defluidized");
-    out.defluidized = d && d->value == "true";
-    if (const JsonField* f = find_field(summary, "defluidized_at"); f && f->value != "null")
-        out.defluidized_at = std::stod(f->value);
-    if (const JsonField* f = find_field(summary, "defluidization_cause")) out.cause = f->value;
+    out.defluidized = v.defluidized;
+    out.defluidized_at = v.at;
+    out.cause = v.cause;
     // the largest agglomerate at the end, and the pressure drop over the buoyant weight from 0.7 s
-    const CsvTable t = read_csv_table(o.out_dir / "timeseries.csv");
+    const CsvTable t = read_csv_table(run / "timeseries.csv");
     const int time = t.column("t"), ratio = t.column("pressure_drop_over_weight"),
               largest = t.column("largest_agglomerate_particles");
     EXPECT_GE(time, 0);

@@ -16,6 +16,7 @@
 
 #include "hotbed/io/run_directory.hpp"
 #include "hotbed/run.hpp"
+#include "support/defluidization_run.hpp"
 #include "support/test_files.hpp"
 
 namespace hotbed::test {
@@ -54,24 +55,13 @@ struct BedRun {
 };
 
 BedRun run_bed(const std::string& name, double defluidization_time) {
-    RunOptions o;
-    o.out_dir = fs::temp_directory_path() / ("hotbed_defluidization_pressure_" + name);
-    o.quiet = true;
-    o.force = true;
-    o.threads = 1;
-    std::ostringstream log;
-    const RunResult r = run_case(packed_bed(defluidization_time), o, log);
-    EXPECT_TRUE(r.ok) << r.failure;
+    const fs::path run = run_case_in_temp(packed_bed(defluidization_time), "hotbed_defluidization_pressure_" + name);
+    const DefluidizationVerdict v = read_defluidization(run);
     BedRun out;
-    bool complete = false;
-    const std::vector<JsonField> summary = read_flat_json(read_file(o.out_dir / "summary.json"), complete);
-    EXPECT_TRUE(complete);
-    const JsonField* d = find_field(summary, "defluidized");
-    out.defluidized = d && d->value == "true";
-    if (const JsonField* f = find_field(summary, "defluidized_at"); f && f->value != "null")
-        out.defluidized_at = std::stod(f->value);
-    if (const JsonField* f = find_field(summary, "defluidization_cause")) out.cause = f->value;
-    out.series = read_csv_table(o.out_dir / "timeseries.csv");
+    out.defluidized = v.defluidized;
+    out.defluidized_at = v.at;
+    out.cause = v.cause;
+    out.series = read_csv_table(run / "timeseries.csv");
     return out;
 }
 
