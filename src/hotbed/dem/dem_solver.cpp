@@ -819,36 +819,135 @@ template <class Normal, bool kRolling, int kAxis, int kSign, int kFirstSign>
                                                      const Vec3& w, double r, double m, double inertia, double dt,
                                                      double& s1, double& s2, Vec3& f, Vec3& t) {
     constexpr int b = kAxis == 0 ? 1 : 0, c = kAxis == 2 ? 1 : 2;
-    auto at = [](const Vec3& u, int axis) { return axis == 0 ? u.x : axis == 1 ? u.y : u.z; };
-    auto set = [](Vec3& u, int axis, double value) { (axis == 0 ? u.x : axis == 1 ? u.y : u.z) = value; };
+    // the components by a constant axis (no run-time choice of member: the structs stay in registers, and
+    // the front and back walls' loop, slab_walls_3d, vectorizes)
+    auto at = []<int kA>(const Vec3& u, std::integral_constant<int, kA>) __attribute__((always_inline)) {
+        if constexpr (kA == 0) return u.x;
+        else if constexpr (kA == 1) return u.y;
+        else return u.z;
+    };
+    auto set = []<int kA>(Vec3& u, std::integral_constant<int, kA>, double value) __attribute__((always_inline)) {
+        if constexpr (kA == 0) u.x = value;
+        else if constexpr (kA == 1) u.y = value;
+        else u.z = value;
+    };
+    constexpr std::integral_constant<int, kAxis> a_{};
+    constexpr std::integral_constant<int, b> b_{};
+    constexpr std::integral_constant<int, c> c_{};
     // (omega x n) along b and c: n = kSign e_a
     const double s = kSign;
     double wn_b, wn_c;
     if constexpr (kAxis == 0) wn_b = w.z * s, wn_c = -(w.y * s);       // (0, w_z, -w_y) s
     else if constexpr (kAxis == 1) wn_b = -(w.z * s), wn_c = w.x * s;  // (-w_z, 0, w_x) s
     else wn_b = w.y * s, wn_c = -(w.x * s);                            // (w_y, -w_x, 0) s
-    const double v_n = at(v, kAxis) * s;
+    const double v_n = at(v, a_) * s;
     Vec3 v_t{0.0, 0.0, 0.0}, xi{0.0, 0.0, 0.0};
-    set(v_t, b, at(v, b) + r * wn_b);
-    set(v_t, c, at(v, c) + r * wn_c);
-    set(xi, b, kFirstSign * s1);
-    set(xi, c, s2);
-    const ContactForce3 cf = contact_force<Normal>(k, overlap, v_n, v_t, xi, m, r, dt);
-    s1 = kFirstSign * at(xi, b);
-    s2 = at(xi, c);
+    set(v_t, b_, at(v, b_) + r * wn_b);
+    set(v_t, c_, at(v, c_) + r * wn_c);
+    set(xi, b_, kFirstSign * s1);
+    set(xi, c_, s2);
+    // contact_force<Normal>'s two parts, without its aggregate result (which kept the loop of slab_walls_3d
+    // from vectorizing)
+    const NormalForce normal = Normal::evaluate(k, overlap, v_n, m, r);
+    const Vec3 f_t = tangential_force(xi, v_t, normal.f_n, normal.k_t, normal.c_t, k.friction, dt);
+    s1 = kFirstSign * at(xi, b_);
+    s2 = at(xi, c_);
     // force -F_n n + F_t; torque r n x F_t
-    set(f, kAxis, at(f, kAxis) - cf.f_n * s);
-    set(f, b, at(f, b) + at(cf.f_t, b));
-    set(f, c, at(f, c) + at(cf.f_t, c));
-    if constexpr (kAxis == 0) t.y += r * -(s * cf.f_t.z), t.z += r * (s * cf.f_t.y);
-    else if constexpr (kAxis == 1) t.x += r * (s * cf.f_t.z), t.z += r * -(s * cf.f_t.x);
-    else t.x += r * -(s * cf.f_t.y), t.y += r * (s * cf.f_t.x);
+    set(f, a_, at(f, a_) - normal.f_n * s);
+    set(f, b_, at(f, b_) + at(f_t, b_));
+    set(f, c_, at(f, c_) + at(f_t, c_));
+    if constexpr (kAxis == 0) t.y += r * -(s * f_t.z), t.z += r * (s * f_t.y);
+    else if constexpr (kAxis == 1) t.x += r * (s * f_t.z), t.z += r * -(s * f_t.x);
+    else t.x += r * -(s * f_t.y), t.y += r * (s * f_t.x);
     if constexpr (kRolling) {
         Vec3 n{0.0, 0.0, 0.0};
-        set(n, kAxis, s);
-        const Vec3 roll = rolling_torque(w, n, cf.f_n, r, k.rolling_friction, inertia, dt);
+        set(n, a_, s);
+        const Vec3 roll = rolling_torque(w, n, normal.f_n, r, k.rolling_friction, inertia, dt);
         t = {t.x + roll.x, t.y + roll.y, t.z + roll.z};
     }
+}
+
+// The front and back walls of a 3-D slab for the particles [begin, end), then the gas force and the second
+// half kick: the end of pass 2, after each particle's pair sums, gravity and side walls (left in fx.. and
+// tqx..). Branch-free over every particle, so that the loop vectorizes: a particle away from both walls
+// gets nothing added and its springs stay zero, as when only the particles flagged near a wall ran the law
+// (an unflagged particle's springs are zero: it left contact, and its springs were cleared, before it could
+// be more than r_i + skin from the wall at a rebuild). The same operations in the same order as the
+// flagged scalar code, so the results are the same to the bit. Returns the largest overlap (m for uniform
+// sizes, else over the particle's diameter).
+struct SlabConstants {
+    ContactCoefficients k;  // the front and back walls'
+    double dt, depth;
+    double radius, mass, inertia;  // of every particle, when the sizes are uniform
+};
+struct SlabArrays {
+    const double *__restrict z, *__restrict radius, *__restrict mass, *__restrict inertia;
+    const double *__restrict gfx, *__restrict gfy, *__restrict gfz;
+    double *__restrict vx, *__restrict vy, *__restrict vz, *__restrict wx, *__restrict wy, *__restrict w;
+    double *__restrict fx, *__restrict fy, *__restrict fz, *__restrict tqx, *__restrict tqy, *__restrict tq;
+    double *__restrict front_x, *__restrict front_y, *__restrict back_x, *__restrict back_y;
+};
+// One wall (z = 0: kSign = -1; z = depth: +1) of one particle, applied where it touches (overlap > 0).
+template <class Normal, bool kRolling, int kSign>
+[[gnu::always_inline]] inline double slab_wall_where_touching(const ContactCoefficients& k, double overlap,
+                                                              const Vec3& v, const Vec3& w, double r, double m,
+                                                              double inertia, double dt, double& s1, double& s2,
+                                                              Vec3& f, Vec3& t) {
+    const bool touching = overlap > 0.0;
+    double a = s1, b = s2;
+    Vec3 f2 = f, t2 = t;
+    slab_wall_contact<Normal, kRolling, 2, kSign, 1>(k, overlap, v, w, r, m, inertia, dt, a, b, f2, t2);
+    s1 = touching ? a : 0.0;
+    s2 = touching ? b : 0.0;
+    f = {touching ? f2.x : f.x, touching ? f2.y : f.y, touching ? f2.z : f.z};
+    t = {touching ? t2.x : t.x, touching ? t2.y : t.y, touching ? t2.z : t.z};
+    return touching ? overlap : 0.0;
+}
+template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
+[[gnu::always_inline]] inline double slab_walls_3d(
+    std::size_t begin, std::size_t end, const SlabConstants& c, const double* __restrict z,
+    const double* __restrict radius, const double* __restrict mass, const double* __restrict inertia,
+    const double* __restrict gfx, const double* __restrict gfy, const double* __restrict gfz, double* __restrict vx,
+    double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy, double* __restrict w,
+    double* __restrict fx, double* __restrict fy, double* __restrict fz, double* __restrict tqx,
+    double* __restrict tqy, double* __restrict tq, double* __restrict front_x, double* __restrict front_y,
+    double* __restrict back_x, double* __restrict back_y) {
+    const double h = 0.5 * c.dt, inv_m = 1.0 / c.mass, inv_i = 1.0 / c.inertia;
+    double max_overlap = 0.0;
+#pragma omp simd reduction(max : max_overlap)
+    for (std::size_t i = begin; i < end; ++i) {
+        const double ri = kUniform ? c.radius : radius[i];
+        const double mi = kUniform ? c.mass : mass[i], ii = kUniform ? c.inertia : inertia[i];
+        Vec3 f{fx[i], fy[i], fz[i]}, t{tqx[i], tqy[i], tq[i]};
+        const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
+        const double front = slab_wall_where_touching<Normal, kRolling, -1>(c.k, ri - z[i], v, wi, ri, mi, ii, c.dt,
+                                                                             front_x[i], front_y[i], f, t);
+        const double back = slab_wall_where_touching<Normal, kRolling, 1>(c.k, z[i] + ri - c.depth, v, wi, ri, mi, ii,
+                                                                           c.dt, back_x[i], back_y[i], f, t);
+        const double o = front > back ? front : back;
+        const double ratio = kUniform ? o : o / (2.0 * ri);
+        max_overlap = ratio > max_overlap ? ratio : max_overlap;
+        if constexpr (kGas) f = {f.x + gfx[i], f.y + gfy[i], f.z + gfz[i]};
+        fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+        tqx[i] = t.x, tqy[i] = t.y, tq[i] = t.z;
+        if constexpr (kKick) {
+            const double inv_mi = kUniform ? inv_m : 1.0 / mi, inv_ii = kUniform ? inv_i : 1.0 / ii;
+            vx[i] += h * f.x * inv_mi, vy[i] += h * f.y * inv_mi, vz[i] += h * f.z * inv_mi;
+            wx[i] += h * t.x * inv_ii, wy[i] += h * t.y * inv_ii, w[i] += h * t.z * inv_ii;
+        }
+    }
+    return max_overlap;
+}
+template <class Normal, bool kUniform, bool kRolling>
+[[gnu::always_inline]] inline double slab_walls_body(std::size_t begin, std::size_t end, const SlabConstants& c,
+                                                     const SlabArrays& a, bool gas, bool kick) {
+    auto run = [&]<bool kGas, bool kKick>() __attribute__((always_inline)) {
+        return slab_walls_3d<Normal, kUniform, kRolling, kGas, kKick>(
+            begin, end, c, a.z, a.radius, a.mass, a.inertia, a.gfx, a.gfy, a.gfz, a.vx, a.vy, a.vz, a.wx, a.wy, a.w,
+            a.fx, a.fy, a.fz, a.tqx, a.tqy, a.tq, a.front_x, a.front_y, a.back_x, a.back_y);
+    };
+    return gas ? (kick ? run.template operator()<true, true>() : run.template operator()<true, false>())
+               : (kick ? run.template operator()<false, true>() : run.template operator()<false, false>());
 }
 
 // The kernels' arrays unpacked into restrict parameters.
@@ -887,6 +986,30 @@ HOTBED_PAIR_KERNELS(pairs2, pair_forces_body)
 HOTBED_PAIR_KERNELS(pairs3, pair_forces_body_3d)
 #undef HOTBED_PAIR_KERNELS
 #undef HOTBED_PAIR_KERNEL
+
+using SlabWallKernel = double (*)(std::size_t, std::size_t, const SlabConstants&, const SlabArrays&, bool, bool);
+#define HOTBED_SLAB_KERNEL(name, Normal, uniform, rolling)                                                        \
+    HOTBED_SIMD_CLONES double name(std::size_t begin, std::size_t end, const SlabConstants& c, const SlabArrays& a, \
+                                   bool gas, bool kick) {                                                        \
+        return slab_walls_body<Normal, uniform, rolling>(begin, end, c, a, gas, kick);                           \
+    }
+HOTBED_SLAB_KERNEL(slab_linear_uniform, LinearNormal, true, false)
+HOTBED_SLAB_KERNEL(slab_linear_sized, LinearNormal, false, false)
+HOTBED_SLAB_KERNEL(slab_linear_uniform_rolling, LinearNormal, true, true)
+HOTBED_SLAB_KERNEL(slab_linear_sized_rolling, LinearNormal, false, true)
+HOTBED_SLAB_KERNEL(slab_hertz_uniform, HertzNormal, true, false)
+HOTBED_SLAB_KERNEL(slab_hertz_sized, HertzNormal, false, false)
+HOTBED_SLAB_KERNEL(slab_hertz_uniform_rolling, HertzNormal, true, true)
+HOTBED_SLAB_KERNEL(slab_hertz_sized_rolling, HertzNormal, false, true)
+#undef HOTBED_SLAB_KERNEL
+
+template <class Normal, bool kUniform, bool kRolling>
+constexpr SlabWallKernel slab_wall_kernel() {
+    constexpr SlabWallKernel table[2][2][2] = {
+        {{slab_linear_sized, slab_linear_sized_rolling}, {slab_linear_uniform, slab_linear_uniform_rolling}},
+        {{slab_hertz_sized, slab_hertz_sized_rolling}, {slab_hertz_uniform, slab_hertz_uniform_rolling}}};
+    return table[std::is_same_v<Normal, HertzNormal>][kUniform][kRolling];
+}
 
 template <class Normal, bool kUniform, bool kRolling, int kDim>
 constexpr PairKernel pair_kernel() {
@@ -948,8 +1071,14 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     double* pty = pair_ty_.data();
     double* prollx = pair_roll_x_.data();
     double* prolly = pair_roll_y_.data();
-    const double depth = box_.depth;
-    const ContactCoefficients slab_k = model_.front_back;
+    constexpr SlabWallKernel slab_kernel = slab_wall_kernel<Normal, kUniform, kRolling>();
+    constexpr std::size_t kSlabChunk = 256;  // particles, ~12 KiB of each of the 18 arrays slab_walls_3d reads
+    constexpr int kSideWalls = (1 << kWallLeft) | (1 << kWallRight) | (1 << kWallBottom) | (1 << kWallTop);
+    const SlabConstants slab_constants{model_.front_back, dt, box_.depth, uniform_radius_, uniform_mass_,
+                                       uniform_inertia_};
+    const SlabArrays slab_arrays{z,  radius, mass, inertia, gfx, gfy, gfz, vx, vy, vz, wx, wy, w, fx, fy, fz, tqx, tqy, tq,
+                                 p.front_spring_x.data(), p.front_spring_y.data(), p.back_spring_x.data(),
+                                 p.back_spring_y.data()};
     const PairArrays arrays{pair_row_.data(), partner_.data(), x, y, vx, vy, w, radius, mass, inertia,
                             spring_.data(), pfx, pfy, pft, proll, z, vz, wx, wy, spring_y_.data(), spring_z_.data(),
                             pfz, ptx, pty, prollx, prolly};
@@ -963,6 +1092,63 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         // result does not depend on the split.
         const int team = omp_get_num_threads(), me = omp_get_thread_num();
         const double start = omp_get_wtime();
+        // 3-D: one particle's pair sums (its row of the half list, then the pairs where it is the partner),
+        // gravity and the side walls (the same model, a wall of infinite radius and mass), into fx.. and
+        // tqx..; slab_walls_3d then adds the front and back walls, the gas force and the kick
+        auto gather_3d = [&](std::size_t i) __attribute__((always_inline)) {
+            const double ri = kUniform ? uniform_radius_ : radius[i];
+            double f_x = 0.0, f_y = 0.0, f_z = 0.0, t_x = 0.0, t_y = 0.0, t_z = 0.0;  // force, torque / r_i
+            double r_x = 0.0, r_y = 0.0, r_z = 0.0;  // rolling torque
+            for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
+                f_x += pfx[m], f_y += pfy[m], f_z += pfz[m];
+                t_x += ptx[m], t_y += pty[m], t_z += pft[m];
+                if constexpr (kRolling) r_x += prollx[m], r_y += prolly[m], r_z += proll[m];
+            }
+            for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
+                const std::int32_t m = col_pair[q];
+                f_x -= pfx[m], f_y -= pfy[m], f_z -= pfz[m];
+                t_x += ptx[m], t_y += pty[m], t_z += pft[m];
+                if constexpr (kRolling) r_x -= prollx[m], r_y -= prolly[m], r_z -= proll[m];
+            }
+            Vec3 f{f_x, f_y, f_z}, t{ri * t_x + r_x, ri * t_y + r_y, ri * t_z + r_z};  // t: the torque, N m
+            const double mi = kUniform ? uniform_mass_ : mass[i], ii = kUniform ? uniform_inertia_ : inertia[i];
+            f.y -= mi * g;
+            if (near_wall[i] & kSideWalls) {
+                const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
+                // walls 0-3: the spring along the 2-D tangent t = (-n_y, n_x, 0) and along z
+                auto wall = [&]<int kAxis, int kSign, int kFirstSign>(int which, double overlap, double* s1, double* s2,
+                                                                     const ContactCoefficients& k)
+                                __attribute__((always_inline)) {
+                    if (!(near_wall[i] & (1 << which))) return;
+                    if (overlap <= 0.0) {
+                        s1[i] = s2[i] = 0.0;
+                        return;
+                    }
+                    max_overlap = std::max(max_overlap, kUniform ? overlap : overlap / (2.0 * ri));
+                    slab_wall_contact<Normal, kRolling, kAxis, kSign, kFirstSign>(k, overlap, v, wi, ri, mi, ii, dt,
+                                                                                s1[i], s2[i], f, t);
+                };
+                wall.template operator()<0, -1, -1>(kWallLeft, ri - x[i], p.wall_spring[kWallLeft].data(),
+                                                    p.wall_spring_z[kWallLeft].data(), wall_k);
+                wall.template operator()<0, 1, 1>(kWallRight, x[i] + ri - width, p.wall_spring[kWallRight].data(),
+                                                  p.wall_spring_z[kWallRight].data(), wall_k);
+                wall.template operator()<1, -1, 1>(kWallBottom, ri - y[i], p.wall_spring[kWallBottom].data(),
+                                                   p.wall_spring_z[kWallBottom].data(), wall_k);
+                wall.template operator()<1, 1, -1>(kWallTop, y[i] + ri - height, p.wall_spring[kWallTop].data(),
+                                                   p.wall_spring_z[kWallTop].data(), wall_k);
+            }
+            fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+            tqx[i] = t.x, tqy[i] = t.y, tq[i] = t.z;
+        };
+        // 3-D: the particles [lo, hi) finished, in chunks: the sums per particle (scalar), then the front and
+        // back walls, the gas force and the kick over the chunk (vectorized)
+        auto finish_3d = [&](std::size_t lo, std::size_t hi) {
+            for (std::size_t c0 = lo; c0 < hi; c0 += kSlabChunk) {
+                const std::size_t c1 = std::min(c0 + kSlabChunk, hi);
+                for (std::size_t i = c0; i < c1; ++i) gather_3d(i);
+                max_overlap = std::max(max_overlap, slab_kernel(c0, c1, slab_constants, slab_arrays, gas, kick));
+            }
+        };
         // Pass 1: the pairs of the thread's rows.
         // With sintering, the bonds' pass follows the kernel over the same pairs (bond_pass).
         for (int part = me; part < parts; part += team) {
@@ -976,65 +1162,13 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         const double pass2_start = omp_get_wtime();
         // Pass 2: each particle sums its pairs in a fixed order, then walls (the same model, a wall of
         // infinite radius and mass), gravity, the gas force, and the second half kick.
+        if constexpr (kDim == 3)
+            for (int part = me; part < parts; part += team)
+                finish_3d(std::size_t(first[part]), std::size_t(first[part + 1]));
+        else
         for (int part = me; part < parts; part += team)
         for (std::size_t i = std::size_t(first[part]); i < std::size_t(first[part + 1]); ++i) {
             const double ri = kUniform ? uniform_radius_ : radius[i];
-            if constexpr (kDim == 3) {
-                double f_x = 0.0, f_y = 0.0, f_z = 0.0, t_x = 0.0, t_y = 0.0, t_z = 0.0;  // force, torque / r_i
-                double r_x = 0.0, r_y = 0.0, r_z = 0.0;  // rolling torque
-                for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
-                    f_x += pfx[m], f_y += pfy[m], f_z += pfz[m];
-                    t_x += ptx[m], t_y += pty[m], t_z += pft[m];
-                    if constexpr (kRolling) r_x += prollx[m], r_y += prolly[m], r_z += proll[m];
-                }
-                for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
-                    const std::int32_t m = col_pair[q];
-                    f_x -= pfx[m], f_y -= pfy[m], f_z -= pfz[m];
-                    t_x += ptx[m], t_y += pty[m], t_z += pft[m];
-                    if constexpr (kRolling) r_x -= prollx[m], r_y -= prolly[m], r_z -= proll[m];
-                }
-                Vec3 f{f_x, f_y, f_z}, t{ri * t_x + r_x, ri * t_y + r_y, ri * t_z + r_z};  // t: the torque, N m
-                const double mi = kUniform ? uniform_mass_ : mass[i], ii = kUniform ? uniform_inertia_ : inertia[i];
-                f.y -= mi * g;
-                if (near_wall[i]) {
-                    const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
-                    // walls 0-3: the spring along the 2-D tangent t = (-n_y, n_x, 0) and along z; the front
-                    // and back walls: along x and y
-                    auto wall = [&]<int kAxis, int kSign, int kFirstSign>(int which, double overlap, double* s1, double* s2,
-                                                                         const ContactCoefficients& k)
-                                    __attribute__((always_inline)) {
-                        if (!(near_wall[i] & (1 << which))) return;
-                        if (overlap <= 0.0) {
-                            s1[i] = s2[i] = 0.0;
-                            return;
-                        }
-                        max_overlap = std::max(max_overlap, kUniform ? overlap : overlap / (2.0 * ri));
-                        slab_wall_contact<Normal, kRolling, kAxis, kSign, kFirstSign>(k, overlap, v, wi, ri, mi, ii, dt,
-                                                                                    s1[i], s2[i], f, t);
-                    };
-                    wall.template operator()<0, -1, -1>(kWallLeft, ri - x[i], p.wall_spring[kWallLeft].data(),
-                                                        p.wall_spring_z[kWallLeft].data(), wall_k);
-                    wall.template operator()<0, 1, 1>(kWallRight, x[i] + ri - width, p.wall_spring[kWallRight].data(),
-                                                      p.wall_spring_z[kWallRight].data(), wall_k);
-                    wall.template operator()<1, -1, 1>(kWallBottom, ri - y[i], p.wall_spring[kWallBottom].data(),
-                                                       p.wall_spring_z[kWallBottom].data(), wall_k);
-                    wall.template operator()<1, 1, -1>(kWallTop, y[i] + ri - height, p.wall_spring[kWallTop].data(),
-                                                       p.wall_spring_z[kWallTop].data(), wall_k);
-                    wall.template operator()<2, -1, 1>(kWallFront, ri - z[i], p.front_spring_x.data(),
-                                                       p.front_spring_y.data(), slab_k);
-                    wall.template operator()<2, 1, 1>(kWallBack, z[i] + ri - depth, p.back_spring_x.data(),
-                                                      p.back_spring_y.data(), slab_k);
-                }
-                if (gas) f = {f.x + gfx[i], f.y + gfy[i], f.z + gfz[i]};
-                fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
-                tqx[i] = t.x, tqy[i] = t.y, tq[i] = t.z;
-                if (kick) {
-                    const double inv_mi = kUniform ? inv_m : 1.0 / mi, inv_ii = kUniform ? inv_i : 1.0 / ii;
-                    vx[i] += h * f.x * inv_mi, vy[i] += h * f.y * inv_mi, vz[i] += h * f.z * inv_mi;
-                    wx[i] += h * t.x * inv_ii, wy[i] += h * t.y * inv_ii, w[i] += h * t.z * inv_ii;
-                }
-                continue;
-            }
             double fxi = 0.0, fyi = 0.0, tqi = 0.0;
             for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
                 fxi += pfx[m];
