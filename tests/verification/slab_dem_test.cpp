@@ -1,10 +1,11 @@
 // Verification of the 3-D slab DEM (particles moving in x, y and z, spinning about every axis) against the
 // closed forms of the 2-D tests, in directions that no 2-D bed has: oblique impacts whose tangential
-// velocity is tilted out of the x-y plane (gross sliding and sticking), on the plate and on the front wall,
-// a head-on collision along a tilted line of centres, and 1 vs 2 threads.
+// velocity is tilted out of the x-y plane (gross sliding and sticking), on the plate and the front and
+// back walls, a head-on collision along a tilted line of centres, and 1 vs 2 threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "hotbed/dem/packing.hpp"
 #include "support/dem_fixtures.hpp"
@@ -67,7 +68,9 @@ TEST(SlabDem, ObliqueImpactGrossSlidingOnATiltedAxis) {
         Vec3 n, t;
     };
     const double c30 = std::cos(kPi / 6), s30 = std::sin(kPi / 6);
-    for (const Case& k : {Case{{0, -1, 0}, {c30, 0, s30}}, Case{{0, 0, -1}, {c30, s30, 0}}}) {
+    // the plate, the front wall and the back wall (the last two in their own vectorized loop, slab_walls_3d)
+    for (const Case& k :
+         {Case{{0, -1, 0}, {c30, 0, s30}}, Case{{0, 0, -1}, {c30, s30, 0}}, Case{{0, 0, 1}, {-s30, c30, 0}}}) {
         const Impact3 out = wall_impact(slab_law(mu), k.n, k.t, vn, vt, 200);
         EXPECT_NEAR(-dot(out.v, k.n), kRestitution * vn, 0.01 * kRestitution * vn);
         EXPECT_NEAR(dot(out.v, k.t), vt - dvt, 0.01 * dvt);
@@ -86,12 +89,15 @@ TEST(SlabDem, ObliqueImpactStickingOnATiltedAxis) {
     const double m = law.mass;
     const auto [m_t, u_end] = sticking_impact(law, vt);
     const double c30 = std::cos(kPi / 6), s30 = std::sin(kPi / 6);
-    const Vec3 n{0, -1, 0}, t{c30, 0, s30};
-    const Impact3 out = wall_impact(law, n, t, vn, vt, 400);
     const double impulse = m_t * (u_end - vt);
-    EXPECT_NEAR(dot(out.v, t), vt + impulse / m, 0.01 * vt);
-    const Vec3 wxn = cross(out.w, n);
-    EXPECT_NEAR((dot(out.v, t) + r * dot(wxn, t)) / vt, u_end / vt, 0.02);
+    // on the plate and on the back wall
+    using Wall = std::pair<Vec3, Vec3>;  // outward normal, tangential direction
+    for (const auto& [n, t] : {Wall{{0, -1, 0}, {c30, 0, s30}}, Wall{{0, 0, 1}, {c30, s30, 0}}}) {
+        const Impact3 out = wall_impact(law, n, t, vn, vt, 400);
+        EXPECT_NEAR(dot(out.v, t), vt + impulse / m, 0.01 * vt);
+        const Vec3 wxn = cross(out.w, n);
+        EXPECT_NEAR((dot(out.v, t) + r * dot(wxn, t)) / vt, u_end / vt, 0.02);
+    }
 }
 
 TEST(SlabDem, HeadOnAlongATiltedLineOfCentres) {
