@@ -33,6 +33,13 @@ endif()
 # The library: every .cpp under src/hotbed (one file per concept, see docs/architecture.md).
 file(GLOB_RECURSE HOTBED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/hotbed/*.cpp)
 add_library(hotbed_lib STATIC ${HOTBED_SOURCES})
+# The particle phase's branch-free loops select between results (touching or not, sliding or not). With
+# the default -ftrapping-math GCC keeps a division or a product under such a select in a branch, which it
+# will not if-convert where there is no masked arithmetic: the SSE2 and AVX2 versions of the 3-D wall loop
+# (slab_walls_3d) stayed scalar. Nothing in hotbed reads floating-point exception flags; the results are
+# the same bits.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/hotbed/dem/dem_solver.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-trapping-math)
 target_include_directories(hotbed_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(hotbed_lib PUBLIC HOTBED_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hotbed_lib PUBLIC fmt::fmt tomlplusplus::tomlplusplus Eigen3::Eigen
