@@ -27,7 +27,8 @@
 //
 // One step touches every particle array three times: begin_step (half kick, drift and the displacement
 // check in one pass), the pair loop, and finish_step (gather, walls, gravity, the gas force if set, and the
-// second half kick in one pass).
+// second half kick in one pass; in 3-D in chunks, the front and back walls, the gas force and the kick as
+// one vectorized loop over each chunk).
 #include <cstdint>
 #include <span>
 #include <vector>
