@@ -1076,8 +1076,8 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     constexpr int kSideWalls = (1 << kWallLeft) | (1 << kWallRight) | (1 << kWallBottom) | (1 << kWallTop);
     const SlabConstants slab_constants{model_.front_back, dt, box_.depth, uniform_radius_, uniform_mass_,
                                        uniform_inertia_};
-    const SlabArrays slab_arrays{z,  radius, mass, inertia, gfx, gfy, gfz, vx, vy, vz, wx, wy, w, fx, fy, fz, tqx, tqy, tq,
-                                 p.front_spring_x.data(), p.front_spring_y.data(), p.back_spring_x.data(),
+    const SlabArrays slab_arrays{z, radius, mass, inertia, gfx, gfy, gfz, vx, vy, vz, wx, wy, w, fx, fy, fz, tqx, tqy,
+                                 tq, p.front_spring_x.data(), p.front_spring_y.data(), p.back_spring_x.data(),
                                  p.back_spring_y.data()};
     const PairArrays arrays{pair_row_.data(), partner_.data(), x, y, vx, vy, w, radius, mass, inertia,
                             spring_.data(), pfx, pfy, pft, proll, z, vz, wx, wy, spring_y_.data(), spring_z_.data(),
