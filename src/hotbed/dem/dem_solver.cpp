@@ -875,11 +875,6 @@ template <class Normal, bool kRolling, int kAxis, int kSign, int kFirstSign>
 // be more than r_i + skin from the wall at a rebuild). The same operations in the same order as the
 // flagged scalar code, so the results are the same to the bit. Returns the largest overlap (m for uniform
 // sizes, else over the particle's diameter).
-struct SlabConstants {
-    ContactCoefficients k;  // the front and back walls'
-    double dt, depth;
-    double radius, mass, inertia;  // of every particle, when the sizes are uniform
-};
 struct SlabArrays {
     const double *__restrict z, *__restrict radius, *__restrict mass, *__restrict inertia;
     const double *__restrict gfx, *__restrict gfy, *__restrict gfz;
@@ -905,7 +900,7 @@ template <class Normal, bool kRolling, int kSign>
 }
 template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
 [[gnu::always_inline]] inline double slab_walls_3d(
-    std::size_t begin, std::size_t end, const SlabConstants& c, const double* __restrict z,
+    std::size_t begin, std::size_t end, const PairConstants& c, double depth, const double* __restrict z,
     const double* __restrict radius, const double* __restrict mass, const double* __restrict inertia,
     const double* __restrict gfx, const double* __restrict gfy, const double* __restrict gfz, double* __restrict vx,
     double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy, double* __restrict w,
@@ -922,7 +917,7 @@ template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
         const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
         const double front = slab_wall_where_touching<Normal, kRolling, -1>(c.k, ri - z[i], v, wi, ri, mi, ii, c.dt,
                                                                              front_x[i], front_y[i], f, t);
-        const double back = slab_wall_where_touching<Normal, kRolling, 1>(c.k, z[i] + ri - c.depth, v, wi, ri, mi, ii,
+        const double back = slab_wall_where_touching<Normal, kRolling, 1>(c.k, z[i] + ri - depth, v, wi, ri, mi, ii,
                                                                            c.dt, back_x[i], back_y[i], f, t);
         const double o = front > back ? front : back;
         const double ratio = kUniform ? o : o / (2.0 * ri);
@@ -939,12 +934,12 @@ template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
     return max_overlap;
 }
 template <class Normal, bool kUniform, bool kRolling>
-[[gnu::always_inline]] inline double slab_walls_body(std::size_t begin, std::size_t end, const SlabConstants& c,
-                                                     const SlabArrays& a, bool gas, bool kick) {
+[[gnu::always_inline]] inline double slab_walls_body(std::size_t begin, std::size_t end, const PairConstants& c,
+                                                     double depth, const SlabArrays& a, bool gas, bool kick) {
     auto run = [&]<bool kGas, bool kKick>() __attribute__((always_inline)) {
         return slab_walls_3d<Normal, kUniform, kRolling, kGas, kKick>(
-            begin, end, c, a.z, a.radius, a.mass, a.inertia, a.gfx, a.gfy, a.gfz, a.vx, a.vy, a.vz, a.wx, a.wy, a.w,
-            a.fx, a.fy, a.fz, a.tqx, a.tqy, a.tq, a.front_x, a.front_y, a.back_x, a.back_y);
+            begin, end, c, depth, a.z, a.radius, a.mass, a.inertia, a.gfx, a.gfy, a.gfz, a.vx, a.vy, a.vz, a.wx, a.wy,
+            a.w, a.fx, a.fy, a.fz, a.tqx, a.tqy, a.tq, a.front_x, a.front_y, a.back_x, a.back_y);
     };
     return gas ? (kick ? run.template operator()<true, true>() : run.template operator()<true, false>())
                : (kick ? run.template operator()<false, true>() : run.template operator()<false, false>());
@@ -987,11 +982,13 @@ HOTBED_PAIR_KERNELS(pairs3, pair_forces_body_3d)
 #undef HOTBED_PAIR_KERNELS
 #undef HOTBED_PAIR_KERNEL
 
-using SlabWallKernel = double (*)(std::size_t, std::size_t, const SlabConstants&, const SlabArrays&, bool, bool);
+// c: the front and back walls' coefficients (c.k), the step and the uniform sizes; depth: the slab's, m
+using SlabWallKernel = double (*)(std::size_t, std::size_t, const PairConstants&, double, const SlabArrays&, bool,
+                                  bool);
 #define HOTBED_SLAB_KERNEL(name, Normal, uniform, rolling)                                                        \
-    HOTBED_SIMD_CLONES double name(std::size_t begin, std::size_t end, const SlabConstants& c, const SlabArrays& a, \
-                                   bool gas, bool kick) {                                                        \
-        return slab_walls_body<Normal, uniform, rolling>(begin, end, c, a, gas, kick);                           \
+    HOTBED_SIMD_CLONES double name(std::size_t begin, std::size_t end, const PairConstants& c, double depth,       \
+                                   const SlabArrays& a, bool gas, bool kick) {                                   \
+        return slab_walls_body<Normal, uniform, rolling>(begin, end, c, depth, a, gas, kick);                    \
     }
 HOTBED_SLAB_KERNEL(slab_linear_uniform, LinearNormal, true, false)
 HOTBED_SLAB_KERNEL(slab_linear_sized, LinearNormal, false, false)
@@ -1072,10 +1069,10 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     double* prollx = pair_roll_x_.data();
     double* prolly = pair_roll_y_.data();
     constexpr SlabWallKernel slab_kernel = slab_wall_kernel<Normal, kUniform, kRolling>();
-    constexpr std::size_t kSlabChunk = 256;  // particles, ~12 KiB of each of the 18 arrays slab_walls_3d reads
+    constexpr std::size_t kSlabChunk = 256;  // particles: 2 KiB of each of the 24 arrays slab_walls_3d touches
     constexpr int kSideWalls = (1 << kWallLeft) | (1 << kWallRight) | (1 << kWallBottom) | (1 << kWallTop);
-    const SlabConstants slab_constants{model_.front_back, dt, box_.depth, uniform_radius_, uniform_mass_,
-                                       uniform_inertia_};
+    const PairConstants slab_constants{model_.front_back, dt, uniform_radius_, uniform_mass_, uniform_inertia_};
+    const double depth = box_.depth;
     const SlabArrays slab_arrays{z, radius, mass, inertia, gfx, gfy, gfz, vx, vy, vz, wx, wy, w, fx, fy, fz, tqx, tqy,
                                  tq, p.front_spring_x.data(), p.front_spring_y.data(), p.back_spring_x.data(),
                                  p.back_spring_y.data()};
@@ -1146,7 +1143,8 @@ void DemSolver::forces_of(Particles& p, bool kick) {
             for (std::size_t c0 = lo; c0 < hi; c0 += kSlabChunk) {
                 const std::size_t c1 = std::min(c0 + kSlabChunk, hi);
                 for (std::size_t i = c0; i < c1; ++i) gather_3d(i);
-                max_overlap = std::max(max_overlap, slab_kernel(c0, c1, slab_constants, slab_arrays, gas, kick));
+                max_overlap =
+                    std::max(max_overlap, slab_kernel(c0, c1, slab_constants, depth, slab_arrays, gas, kick));
             }
         };
         // Pass 1: the pairs of the thread's rows.
