@@ -279,18 +279,25 @@ def main(argv):
     # Fig. 1: the spring constant
     cases = ["fig1_k8", "fig5_pp_perforated", "fig1_k80000"]
     if any(runs[c] for c in cases):
+        # one window for the three springs: the second half of the k = 8 and 80,000 runs (shorter than
+        # k = 800's 6 s at --fig1-length below 6), k = 800's run over the same times
+        t1 = min((r.end for c in ("fig1_k8", "fig1_k80000") for r in runs[c]), default=None)
+        if t1 is None:
+            t1 = min(r.end for r in runs["fig5_pp_perforated"])
+        t0 = 0.5 * t1
         rows = []
         for c, k in zip(cases, ["8", "800", "80,000"]):
             rs = runs[c]
-            rows.append([k, spread([r.mean_over("bed_height", r.average_start) * 1e3 for r in rs], 1),
-                         spread([r.mean_over("pressure_drop", r.average_start) for r in rs], 1),
-                         spread([r.mean_over("bubble_count", r.average_start) for r in rs], 1),
-                         spread([r.mean_over("mean_bubble_diameter", r.average_start) * 1e3 for r in rs], 1),
-                         spread([r.s("final_mean_particle_temperature") for r in rs])])
+            rows.append([k, spread([r.mean_over("bed_height", t0, t1) * 1e3 for r in rs], 1),
+                         spread([r.mean_over("pressure_drop", t0, t1) for r in rs], 1),
+                         spread([r.mean_over("bubble_count", t0, t1) for r in rs], 1),
+                         spread([r.mean_over("mean_bubble_diameter", t0, t1) * 1e3 for r in rs], 1),
+                         spread([r.at("mean_particle_temperature", t1) for r in rs], 2)])
         md += ["## Fig. 1: spring constant (PP, perforated plate, Fig. 5 (a)'s conditions)\n",
-               "Means from output.average_start. The paper: the macroscopic behaviour does not change.\n",
+               "Means over {:g}-{:g} s, the second half of the k = 8 and 80,000 runs, k = 800's run (6 s) over the "
+               "same times. The paper: the macroscopic behaviour does not change.\n".format(t0, t1),
                table(["k (N/m)", "bed height (mm)", "pressure drop (Pa)", "bubbles", "bubble diameter (mm)",
-                      "mean particle T at the end (K)"], rows)]
+                      "mean particle T at {:g} s (K)".format(t1)], rows)]
 
     # Figs. 3-4: pressure
     cases = ["fig3_pp_pressure", "fig3_pp_ambient"]
