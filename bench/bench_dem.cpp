@@ -24,12 +24,15 @@ struct SettledBed {
     hotbed::Particles particles;
 };
 
-// HOTBED_BENCH_CACHE=DIR keeps each settled bed in DIR (a file per case and overrides), so that repeated
-// benchmark runs skip the settling (the 3-D slab's takes minutes); the file is the particles' checkpoint.
+// HOTBED_BENCH_CACHE=DIR keeps each settled bed in DIR (a file per case file's path and contents and
+// overrides: an edited case settles again), so that repeated benchmark runs skip the settling (the 3-D
+// slab's takes minutes); the file is the particles' checkpoint.
 std::string cache_file(const char* case_file, const std::vector<std::string>& overrides) {
     const char* dir = std::getenv("HOTBED_BENCH_CACHE");
     if (!dir || !*dir) return {};
-    std::string key = case_file;
+    std::stringstream contents;
+    contents << std::ifstream(case_file, std::ios::binary).rdbuf();
+    std::string key = std::string(case_file) + "|" + contents.str();
     for (const auto& o : overrides) key += "|" + o;
     return std::string(dir) + "/settled-" + std::to_string(std::hash<std::string>{}(key)) + ".bin";
 }
