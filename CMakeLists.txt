@@ -68,6 +68,10 @@ if(HOTBED_BUILD_TESTS)
                            DISCOVERY_TIMEOUT 60)
     endif()
   endforeach()
+  # the analysis tools' formulas against hand values (standard-library Python)
+  add_test(NAME Tools.HotSpotBalanceSelfTest
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/hot_spot_balance.py --self-test)
+  set_tests_properties(Tools.HotSpotBalanceSelfTest PROPERTIES LABELS unit)
 endif()
 
 if(HOTBED_BUILD_BENCH)

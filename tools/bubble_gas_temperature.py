@@ -13,19 +13,29 @@ import sys
 from pathlib import Path
 
 
-def read_vtr(path):
+def read_appended(path):
+    """Every DataArray of a VTK XML file in the appended raw format hotbed writes (UInt64 block headers):
+    (its XML header, {name: tuple of values}), components interleaved; an unnamed array (a .vtp's points)
+    as "points"."""
     data = path.read_bytes()
     head_end = data.index(b'<AppendedData encoding="raw">')
     header = data[:head_end].decode()
     start = data.index(b"_", head_end) + 1
-    extent = [int(v) for v in re.search(r'WholeExtent="([^"]+)"', header).group(1).split()]
-    nx, ny = extent[1], extent[3]
     arrays = {}
-    for m in re.finditer(r'<DataArray type="Float64" Name="(\w+)"(?: NumberOfComponents="(\d)")? format="appended" offset="(\d+)"', header):
-        name, comps, off = m.group(1), int(m.group(2) or 1), int(m.group(3))
+    for m in re.finditer(r'<DataArray type="(\w+)"(?: Name="(\w+)")?(?: NumberOfComponents="\d+")? '
+                         r'format="appended" offset="(\d+)"', header):
+        kind, name, off = m.group(1), m.group(2) or "points", int(m.group(3))
+        code, size = {"Float64": ("d", 8), "Int32": ("i", 4), "UInt8": ("B", 1)}[kind]
         (nbytes,) = struct.unpack_from("<Q", data, start + off)
-        arrays[name] = struct.unpack_from("<%dd" % (nbytes // 8), data, start + off + 8)
-    return nx, ny, arrays
+        arrays[name] = struct.unpack_from("<%d%s" % (nbytes // size, code), data, start + off + 8)
+    return header, arrays
+
+
+def read_vtr(path):
+    """A grid snapshot: its cell counts nx, ny and its arrays (read_appended)."""
+    header, arrays = read_appended(path)
+    extent = [int(v) for v in re.search(r'WholeExtent="([^"]+)"', header).group(1).split()]
+    return extent[1], extent[3], arrays
 
 
 def main():

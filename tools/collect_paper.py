@@ -294,8 +294,8 @@ def main(argv):
                          spread([r.mean_over("mean_bubble_diameter", t0, t1) * 1e3 for r in rs], 1),
                          spread([r.at("mean_particle_temperature", t1) for r in rs], 2)])
         md += ["## Fig. 1: spring constant (PP, perforated plate, Fig. 5 (a)'s conditions)\n",
-               "Means over {:g}-{:g} s, the second half of the k = 8 and 80,000 runs, k = 800's run (6 s) over the "
-               "same times. The paper: the macroscopic behaviour does not change.\n".format(t0, t1),
+               "Means over {:g}-{:g} s, the second half of the k = 8 and 80,000 runs, k = 800's (Fig. 5 (a)'s) "
+               "longer run over the same times. The paper: the macroscopic behaviour does not change.\n".format(t0, t1),
                table(["k (N/m)", "bed height (mm)", "pressure drop (Pa)", "bubbles", "bubble diameter (mm)",
                       "mean particle T at {:g} s (K)".format(t1)], rows)]
 

@@ -2,6 +2,7 @@
 """The hottest particles of a snapshot against their own heat balance (docs/validation.md, Fig. 9 (c)).
 
 Usage: tools/hot_spot_balance.py RUN [SNAPSHOT] [--top N] [--target T]
+       tools/hot_spot_balance.py --self-test   (its Eqs. 3-5 against hand values; a unit test runs it)
 
 RUN is a run directory (case.resolved.toml, summary.json, snapshots/particles_K.vtp and grid_K.vtr);
 SNAPSHOT the index K (default: the last). For each of the N hottest particles (default 6): its temperature,
@@ -13,38 +14,45 @@ hottest particle's gas would settle at --target K (default: the case's reaction.
 and how many particles of the snapshot are below it. 2-D equal spheres (the paper's beds); standard
 library only.
 """
+import json
 import math
-import re
-import struct
 import sys
 import tomllib
-from array import array
 from pathlib import Path
+
+from bubble_gas_temperature import read_appended, read_vtr
 
 GAS_CONSTANT = 8.314462618  # J/mol/K
 
 
-def read_vtk(path):
-    """The appended raw arrays of a VTK XML file (UInt64 headers): {name: array}; points as 'points'."""
-    b = path.read_bytes()
-    head = b[:b.index(b"<AppendedData")]
-    start = b.index(b"_", b.index(b"<AppendedData")) + 1
-    arrays = {}
-    for m in re.finditer(rb'<DataArray type="(\w+)"(?: Name="(\w+)")?(?: NumberOfComponents="\d+")? '
-                         rb'format="appended" offset="(\d+)"', head):
-        kind, name, offset = m.group(1).decode(), (m.group(2) or b"points").decode(), int(m.group(3))
-        size = struct.unpack("<Q", b[start + offset:start + offset + 8])[0]
-        a = array({"Float64": "d", "Int32": "i", "UInt8": "B"}[kind])
-        a.frombytes(b[start + offset + 8:start + offset + 8 + size])
-        arrays[name] = a
-    return arrays
+def ranz_marshall_h(slip, d, rho_g, mu, lam, cp_g):
+    """Eqs. (3)-(4): h_p (W/m2/K) at slip |u - v| (Re_p without voidage, as the run has it)."""
+    return (2.0 + 0.6 * (cp_g * mu / lam) ** (1 / 3) * math.sqrt(rho_g * d * slip / mu)) * lam / d
+
+
+def reaction_heat(t, k_p0, activation_energy, pressure, catalyst, heat_of_polymerization):
+    """Eq. (5) times -dH_r: the heat released by one particle at temperature t (K), W."""
+    return k_p0 * math.exp(-activation_energy / (GAS_CONSTANT * t)) * pressure * catalyst * heat_of_polymerization
+
+
+def self_test():
+    """Against hand values: REFERENCE.md's PE h_p (Re_p 622 at 3 u_mf: 429 W/m2/K), and Eq. (5) for a PE
+    particle at 380 K (8.948e-6 exp(-10585 / (8.314462618 x 380)) x 2.1e6 x 4.06e-9 x 3.77e6 = 1.0088e-2 W)."""
+    slip = 622 * 1e-5 / (20.44 * 1e-3)  # m/s
+    h = ranz_marshall_h(slip, 1e-3, 20.44, 1e-5, 0.0291, 1800.0)
+    q = reaction_heat(380.0, 8.948e-6, 10585.0, 2.1e6, 4.06e-9, 3.77e6)
+    ok = abs(h - 429.0) < 0.5 and abs(q - 1.0088e-2) < 1e-6
+    print(f"h_p at Re_p 622: {h:.2f} W/m2/K (429); Q at 380 K: {q:.5e} W (1.0088e-2): {'ok' if ok else 'FAILED'}")
+    return 0 if ok else 1
 
 
 def main(argv):
-    args = [a for a in argv[1:]]
+    args = list(argv[1:])
     if not args or args[0] in ("-h", "--help"):
         print(__doc__)
         return 2
+    if args[0] == "--self-test":
+        return self_test()
     top, target = 6, None
     if "--top" in args:
         k = args.index("--top"); top = int(args[k + 1]); del args[k:k + 2]
@@ -57,24 +65,23 @@ def main(argv):
         return 1
     index = args[1] if len(args) > 1 else snaps[-1].stem.split("_")[1]
     case = tomllib.loads((run / "case.resolved.toml").read_text())
-    catalyst = float(__import__("json").loads((run / "summary.json").read_text())["catalyst_mass"])
+    catalyst = float(json.loads((run / "summary.json").read_text())["catalyst_mass"])
     bed, gas, par, rx = case["bed"], case["gas"], case["particles"], case["reaction"]
-    nx, ny = case["grid"]["nx"], case["grid"]["ny"]
     d, rho_p, cp_p = par["diameter"], par["density"], par["specific_heat"]
     rho_g, mu, lam, cp_g = gas["density"], gas["viscosity"], gas["thermal_conductivity"], gas["specific_heat"]
     target = rx["softening_temperature"] if target is None else target
-    re_factor = 0.6 * (cp_g * mu / lam) ** (1 / 3)  # Eq. (3)'s 0.6 Pr^(1/3)
+    re_factor = 0.6 * (cp_g * mu / lam) ** (1 / 3)  # Eq. (3)'s 0.6 Pr^(1/3), to invert h_p for the slip
     surface, heat_capacity = math.pi * d * d, rho_p * math.pi / 6 * d ** 3 * cp_p
 
-    def heat(t):  # Eq. (5) times -dH_r, W
-        return (rx["rate_constant"] * math.exp(-rx["activation_energy"] / (GAS_CONSTANT * t)) * gas["pressure"]
-                * catalyst * rx["heat_of_polymerization"])
+    def heat(t):
+        return reaction_heat(t, rx["rate_constant"], rx["activation_energy"], gas["pressure"], catalyst,
+                             rx["heat_of_polymerization"])
 
-    def h_of_slip(slip):  # Eqs. (3)-(4)
-        return (2.0 + re_factor * math.sqrt(rho_g * d * slip / mu)) * lam / d
+    def h_of_slip(slip):
+        return ranz_marshall_h(slip, d, rho_g, mu, lam, cp_g)
 
-    p = read_vtk(run / "snapshots" / f"particles_{index}.vtp")
-    g = read_vtk(run / "snapshots" / f"grid_{index}.vtr")
+    _, p = read_appended(run / "snapshots" / f"particles_{index}.vtp")
+    nx, ny, g = read_vtr(run / "snapshots" / f"grid_{index}.vtr")
     temp, pos, vel = p["temperature"], p["points"], p["velocity"]
     t_gas, u_gas = g["gas_temperature"], g["gas_velocity"]
     rows = []
