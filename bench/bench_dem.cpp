@@ -105,6 +105,7 @@ void step_settled(benchmark::State& state, const SettledBed& bed) {
     for (auto _ : state) dem.step(p);
     state.SetItemsProcessed(state.iterations() * std::int64_t(p.size()));
     state.counters["contacts"] = double(dem.contact_count());
+    state.counters["list_pairs"] = double(dem.pair_count());  // pairs of the half list (within r_i + r_j + skin)
     state.counters["rebuilds"] = double(dem.rebuild_count());
 }
 // The same bed of lognormal sizes, median 1 mm, gsd 1.3, truncated to d_max / d_min = 3 (0.577-1.732 mm),
