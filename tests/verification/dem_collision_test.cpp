@@ -177,6 +177,40 @@ TEST(NeighbourList, HoldsExactlyThePairsWithinTheCutoff) {
     EXPECT_EQ(dem.pair_count(), expected);
 }
 
+// In a 3-D slab: columns through the depth when it is a few cells deep, cells through the depth too when it
+// is deeper (kMinDepthCells); either way exactly the pairs within the cutoff in 3-D.
+std::size_t brute_force_pairs_3d(const Particles& p, double cutoff) {
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+            pairs += dx * dx + dy * dy + dz * dz < cutoff * cutoff ? 1 : 0;
+        }
+    return pairs;
+}
+
+TEST(NeighbourList, HoldsExactlyThePairsWithinTheCutoffInShallowAndDeepSlabs) {
+    const double width = 0.012, height = 0.015, skin = 0.25 * kDiameter;
+    // 3 and 12 diameters deep: 2 and 9 cells of 2 r + skin through the depth
+    for (const double depth : {3.0 * kDiameter, 12.0 * kDiameter}) {
+        for (const int threads : {1, 2}) {
+            Particles p = scattered(1500, width, height, 5);
+            p.dimension = 3;
+            p.resize(p.size());
+            std::uint64_t s = 99;
+            for (std::size_t i = 0; i < p.size(); ++i) {  // z: a Weyl sequence over the depth
+                s += 0x9E3779B97F4A7C15ULL;
+                p.z[i] = 0.5 * kDiameter + double(s >> 11) * 0x1.0p-53 * (depth - kDiameter);
+            }
+            DemSolver dem(pp_law(), Box{width, height, depth}, 1e-6, 0.0, skin, threads);
+            dem.initialise(p);
+            const std::size_t expected = brute_force_pairs_3d(p, kDiameter + skin);
+            EXPECT_GT(expected, 500u) << depth;
+            EXPECT_EQ(dem.pair_count(), expected) << "depth " << depth << ", threads " << threads;
+        }
+    }
+}
+
 TEST(NeighbourList, ClusterBeyondTheSlotsFallsBackToCounting) {
     const double width = 0.02, height = 0.03, skin = 0.25 * kDiameter;
     Particles p = scattered(200, width, height, 11);

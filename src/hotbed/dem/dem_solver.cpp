@@ -108,8 +108,15 @@ void DemSolver::set_cells(double cutoff) {
     ncy_ = std::max(1, int(std::floor(box_.height / cutoff_)));
     cell_w_ = box_.width / ncx_;
     cell_h_ = box_.height / ncy_;
-    cell_start_.assign(std::size_t(ncx_) * ncy_ + 1, 0);
-    cell_cursor_.assign(std::size_t(ncx_) * ncy_, 0);
+    // Columns through a slab a few cells deep scan ~4.5 columns of candidates per particle; cells through
+    // the depth scan 13.5 cells (the own column's two, three in the right column, nine in the row above),
+    // fewer from 4 cells deep on, by the loop's overhead from about 5.
+    const int depth_cells = dimension_ == 3 ? int(std::floor(box_.depth / cutoff_)) : 1;
+    ncz_ = depth_cells >= kMinDepthCells ? depth_cells : 1;
+    cell_d_ = dimension_ == 3 ? box_.depth / ncz_ : 1.0;
+    const std::size_t cells = std::size_t(ncx_) * std::size_t(ncy_) * std::size_t(ncz_);
+    cell_start_.assign(cells + 1, 0);
+    cell_cursor_.assign(cells, 0);
 }
 
 void DemSolver::sizes_changed(Particles& p, double grown) {
@@ -164,12 +171,24 @@ void DemSolver::bin(const Particles& p) {
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     std::int32_t* __restrict cell_of = cell_of_.data();
-    const int ncx = ncx_, ncy = ncy_;
+    const int ncx = ncx_, ncy = ncy_, ncz = ncz_;
+    if (ncz > 1) {  // cells through the slab's depth: cz + ncz (cx + ncx cy)
+        const double* __restrict z = p.z.data();
+        const double inv_d = 1.0 / cell_d_;
 #pragma omp parallel for simd num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        const int cx = std::clamp(int(x[i] * inv_w), 0, ncx - 1);
-        const int cy = std::clamp(int(y[i] * inv_h), 0, ncy - 1);
-        cell_of[i] = cx + ncx * cy;
+        for (std::size_t i = 0; i < n; ++i) {
+            const int cx = std::clamp(int(x[i] * inv_w), 0, ncx - 1);
+            const int cy = std::clamp(int(y[i] * inv_h), 0, ncy - 1);
+            const int cz = std::clamp(int(z[i] * inv_d), 0, ncz - 1);
+            cell_of[i] = cz + ncz * (cx + ncx * cy);
+        }
+    } else {
+#pragma omp parallel for simd num_threads(threads_) schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            const int cx = std::clamp(int(x[i] * inv_w), 0, ncx - 1);
+            const int cy = std::clamp(int(y[i] * inv_h), 0, ncy - 1);
+            cell_of[i] = cx + ncx * cy;
+        }
     }
     std::fill(cell_start_.begin(), cell_start_.end(), 0);
     for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of[i] + 1];
@@ -219,19 +238,40 @@ void DemSolver::rebuild(Particles& p) {
     };
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
-    // in a 3-D slab the cells are columns through the depth (the slab is a few diameters deep): the same
-    // ranges, and z in the distance
+    // in a 3-D slab a few cells deep the cells are columns through the depth: the same ranges, and z in the
+    // distance; in a deeper one (ncz_ > 1) each column's ranges run over the cells cz - 1 to cz + 1
     const double* __restrict zp = dimension_ == 3 ? p.z.data() : nullptr;
     auto dz2 = [zp](std::size_t i, std::int32_t j) {
         const double dz = zp ? zp[j] - zp[i] : 0.0;
         return dz * dz;
     };
     const std::int32_t* cell_start = cell_start_.data();
-    const int ncx = ncx_, ncy = ncy_;
-    const double inv_w = 1.0 / cell_w_, inv_h = 1.0 / cell_h_;
-    auto ranges = [&](std::size_t i, std::int32_t range[4]) {
+    const int ncx = ncx_, ncy = ncy_, ncz = ncz_;
+    const double inv_w = 1.0 / cell_w_, inv_h = 1.0 / cell_h_, inv_d = 1.0 / cell_d_;
+    // The candidate ranges [range[r], range[r + 1]) of particle i; returns the number of bounds.
+    auto ranges = [&](std::size_t i, std::int32_t range[kMaxRanges]) -> int {
         // the cell's column and row as bin() computed them (cell_of_ is in the order before the sort)
         const int cx = std::clamp(int(x[i] * inv_w), 0, ncx - 1), cy = std::clamp(int(y[i] * inv_h), 0, ncy - 1);
+        if (ncz > 1) {
+            // the own column's cells cz and cz + 1 after i; cz - 1 to cz + 1 of the right column and of the
+            // three columns of the row above (the other neighbours list i in their rows)
+            const int cz = std::clamp(int(zp[i] * inv_d), 0, ncz - 1);
+            const int z_lo = std::max(cz - 1, 0), z_hi = std::min(cz + 1, ncz - 1);
+            auto column = [&](int ux, int uy) { return ncz * (ux + ncx * uy); };
+            int k = 0;
+            range[k++] = std::int32_t(i) + 1;
+            range[k++] = cell_start[column(cx, cy) + z_hi + 1];
+            if (cx + 1 < ncx) {
+                range[k++] = cell_start[column(cx + 1, cy) + z_lo];
+                range[k++] = cell_start[column(cx + 1, cy) + z_hi + 1];
+            }
+            if (cy + 1 < ncy)
+                for (int ux = std::max(cx - 1, 0); ux <= std::min(cx + 1, ncx - 1); ++ux) {
+                    range[k++] = cell_start[column(ux, cy + 1) + z_lo];
+                    range[k++] = cell_start[column(ux, cy + 1) + z_hi + 1];
+                }
+            return k;
+        }
         const int c = cx + ncx * cy;
         range[0] = std::int32_t(i) + 1;
         range[1] = cell_start[c + (cx + 1 < ncx ? 2 : 1)];
@@ -239,21 +279,21 @@ void DemSolver::rebuild(Particles& p) {
             const int up = c + ncx;
             range[2] = cell_start[up - (cx > 0 ? 1 : 0)];
             range[3] = cell_start[up + (cx + 1 < ncx ? 2 : 1)];
-        } else {
-            range[2] = range[3] = 0;
+            return 4;
         }
+        return 2;
     };
     std::int32_t* __restrict slots = candidates_.data();
     int overflow = 0;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow)
     for (std::size_t i = 0; i < n; ++i) {
-        std::int32_t range[4];
-        ranges(i, range);
+        std::int32_t range[kMaxRanges];
+        const int bounds = ranges(i, range);
         const double xi = x[i], yi = y[i];
         std::int32_t* out = slots + i * kCandidates;
         std::int32_t count = 0;
         bool full = false;
-        for (int r = 0; r < 4 && !full; r += 2)
+        for (int r = 0; r < bounds && !full; r += 2)
             for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                 const double dx = x[j] - xi, dy = y[j] - yi;
                 out[count] = j;
@@ -269,9 +309,9 @@ void DemSolver::rebuild(Particles& p) {
     if (overflow) {  // count exactly, then fill (two passes, no slot limit)
 #pragma omp parallel for num_threads(threads_) schedule(static)
         for (std::size_t i = 0; i < n; ++i) {
-            std::int32_t range[4], count = 0;
-            ranges(i, range);
-            for (int r = 0; r < 4; r += 2)
+            std::int32_t range[kMaxRanges], count = 0;
+            const int bounds = ranges(i, range);
+            for (int r = 0; r < bounds; r += 2)
                 for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                     const double dx = x[j] - x[i], dy = y[j] - y[i];
                     count += dx * dx + dy * dy + dz2(i, j) < reach2(i, j) ? 1 : 0;
@@ -335,9 +375,9 @@ void DemSolver::rebuild(Particles& p) {
                     const std::int32_t* in = slots + std::size_t(i) * kCandidates;
                     for (std::int32_t q = 0; q < row_count_[i]; ++q) partner[k + q] = in[q];
                 } else {
-                    std::int32_t range[4];
-                    ranges(std::size_t(i), range);
-                    for (int r = 0; r < 4; r += 2)
+                    std::int32_t range[kMaxRanges];
+                    const int bounds = ranges(std::size_t(i), range);
+                    for (int r = 0; r < bounds; r += 2)
                         for (std::int32_t j = range[r]; j < range[r + 1]; ++j) {
                             const double dx = x[j] - x[i], dy = y[j] - y[i];
                             if (dx * dx + dy * dy + dz2(std::size_t(i), j) < reach2(std::size_t(i), j)) partner[k++] = j;

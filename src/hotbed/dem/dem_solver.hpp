@@ -189,9 +189,11 @@ private:
     DemStepStats stats_;
     std::int64_t rebuild_count_ = 0;
 
-    // cell grid of the neighbour search
-    int ncx_ = 0, ncy_ = 0;
-    double cell_w_ = 0, cell_h_ = 0;
+    // cell grid of the neighbour search; a 3-D slab at least kMinDepthCells cells deep is binned through its
+    // depth too (ncz_ cells, z the fastest index), a thinner one in columns through the depth (ncz_ = 1)
+    static constexpr int kMinDepthCells = 5;
+    int ncx_ = 0, ncy_ = 0, ncz_ = 1;
+    double cell_w_ = 0, cell_h_ = 0, cell_d_ = 0;
     // cell_of_: each particle's cell as bin() found it, in the order before the sort (order_)
     std::vector<std::int32_t> cell_start_, cell_cursor_, cell_of_, order_;
     // half list, CSR by particle; spring_ is the tangential history of each pair
@@ -221,6 +223,7 @@ private:
     std::vector<double> share_;
     // scratch (preallocated); candidates_: kCandidates partner slots per particle for the list build
     static constexpr std::int32_t kCandidates = 8;  // 2-D half list: 3 in a packed bed
+    static constexpr int kMaxRanges = 10;  // bounds of a particle's candidate ranges: 4 in columns, 10 in z cells
     std::vector<std::int32_t> candidates_;
     Particles::Spares spares_;  // for Particles::permute
     std::vector<std::int32_t> row_count_;
