@@ -227,9 +227,27 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     const CheckpointRun& before = restart.run;  // zeros without a restart
 
     const auto wall0 = std::chrono::steady_clock::now();
+    const bool tty = ::isatty(STDERR_FILENO) == 1;
+    const double progress_every = tty ? c.output.progress_interval : std::max(10.0, c.output.progress_interval);
+    // a progress line while the bed settles before t = 0 (a large slab takes minutes)
+    double next_settling_line = progress_every;
+    bool settling_shown = false;
+    auto settling = [&](double t, double total) {
+        if (options.quiet) return;
+        const double wall = seconds_since(wall0);
+        if (wall < next_settling_line) return;
+        next_settling_line += progress_every;
+        settling_shown = true;
+        const std::string line = fmt::format("settling (no gas) {:.4f} / {:.4g} s before t = 0 | wall {} | {} left", t,
+                                             total, clock_text(wall), clock_text(wall * std::max(0.0, total - t) / t));
+        if (tty) std::fprintf(stderr, "\r%-100s", line.c_str());
+        else std::fprintf(stderr, "%s\n", line.c_str());
+        std::fflush(stderr);
+    };
     std::unique_ptr<Simulation> sim_owner =
         options.restart ? Simulation::from_state(c, options.threads, restart.simulation, restart_path)
-                        : std::make_unique<Simulation>(c, options.threads);
+                        : std::make_unique<Simulation>(c, options.threads, settling);
+    if (settling_shown && tty) std::fprintf(stderr, "\n");
     Simulation& sim = *sim_owner;
     if (options.restart && before.stage_seconds.size() == std::size_t(kStageCount)) {
         StageProfile earlier;
@@ -304,8 +322,6 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         if (steps_per_snapshot) timed([&] { outputs.snapshot(sim); });
     }
 
-    const bool tty = ::isatty(STDERR_FILENO) == 1;
-    const double progress_every = tty ? c.output.progress_interval : std::max(10.0, c.output.progress_interval);
     const auto run0 = std::chrono::steady_clock::now();
     double next_progress = progress_every;
     const double dt = sim.dt();

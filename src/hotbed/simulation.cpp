@@ -98,7 +98,10 @@ Particles placed(const Case& c) {
 
 Simulation::Simulation(const Case& c, int threads) : Simulation(c, threads, true) {}
 
-Simulation::Simulation(const Case& c, int threads, bool settle)
+Simulation::Simulation(const Case& c, int threads, const SettlingProgress& settling)
+    : Simulation(c, threads, true, settling) {}
+
+Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingProgress& settling)
     : case_(c),
       dt_(time_step(c)),
       particles_(placed(c)),
@@ -107,7 +110,10 @@ Simulation::Simulation(const Case& c, int threads, bool settle)
     dem_.initialise(particles_);
     // Settle the placed particles under gravity (no gas); t = 0 is the end of settling.
     const auto n_settle = settle ? std::int64_t(std::ceil(c.initial.settle_time / dt_ - 1e-9)) : 0;
-    for (std::int64_t s = 0; s < n_settle; ++s) dem_.step(particles_);
+    for (std::int64_t s = 0; s < n_settle; ++s) {
+        dem_.step(particles_);
+        if (settling && (s + 1) % 100 == 0) settling(double(s + 1) * dt_, c.initial.settle_time);
+    }
     for (std::size_t i = 0; i < particles_.size(); ++i) {
         particles_.temperature[i] = c.particles.initial_temperature;
     }

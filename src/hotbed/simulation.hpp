@@ -3,6 +3,7 @@
 // step (DESIGN.md); nothing else knows that order. Each stage is timed into a StageProfile.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -107,6 +108,10 @@ public:
     // Builds the initial state: particles placed on a jittered lattice (reproducible for the seed), then
     // settled under gravity for initial.settle_time. Throws hotbed::Error on impossible input.
     explicit Simulation(const Case& c, int threads = 0);
+    // The same, calling settling(t, settle_time) every 100 settling steps (t: the settled time so far, s),
+    // for a progress line while a large bed settles.
+    using SettlingProgress = std::function<void(double, double)>;
+    Simulation(const Case& c, int threads, const SettlingProgress& settling);
     // A simulation continued from a checkpoint: the case's set-up without the settling, then the state
     // written by save_state() (which must come from the same physical case). Throws hotbed::Error on a state
     // that does not fit the case.
@@ -170,7 +175,7 @@ public:
     std::string health_problem(double max_overlap_ratio) const;
 
 private:
-    Simulation(const Case& c, int threads, bool settle);
+    Simulation(const Case& c, int threads, bool settle, const SettlingProgress& settling = {});
     Case case_;
     double dt_;
     Particles particles_;

@@ -114,5 +114,23 @@ TEST(SettledBed, ReproducibleForSeedAndThreadCount) {
     EXPECT_EQ(a, one);  // and bit-identical for 1 and 2 threads: the force sums have a fixed order
 }
 
+// The settling before t = 0 reports its progress every 100 steps, up to the settle time, and a report
+// changes nothing: the settled state is the one settled without it.
+TEST(SettledBed, SettlingReportsItsProgress) {
+    Case c = small_bed();
+    c.particles.count = 300;
+    c.bed.width = 0.02;
+    c.initial.settle_time = 0.01;  // 771 steps of 1.298e-5 s: reports at 100, 200, ..., 700 steps
+    std::vector<double> reported;
+    Simulation with(c, 1, [&](double t, double total) {
+        EXPECT_EQ(total, 0.01);
+        reported.push_back(t);
+    });
+    ASSERT_EQ(reported.size(), 7u);
+    for (std::size_t k = 0; k < reported.size(); ++k) EXPECT_DOUBLE_EQ(reported[k], double(100 * (k + 1)) * 1.298e-5);
+    Simulation without(c, 1);
+    EXPECT_EQ(with.particles().y, without.particles().y);
+}
+
 }  // namespace
 }  // namespace hotbed::test
