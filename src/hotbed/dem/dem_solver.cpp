@@ -108,9 +108,10 @@ void DemSolver::set_cells(double cutoff) {
     ncy_ = std::max(1, int(std::floor(box_.height / cutoff_)));
     cell_w_ = box_.width / ncx_;
     cell_h_ = box_.height / ncy_;
-    // Columns through a slab a few cells deep scan ~4.5 columns of candidates per particle; cells through
-    // the depth scan 13.5 cells (the own column's two, three in the right column, nine in the row above),
-    // fewer from 4 cells deep on, by the loop's overhead from about 5.
+    // Columns through the depth make each particle scan about 4.5 columns of ncz cells; cells through the
+    // depth make it scan about 13.5 cells (half of its own and the next in its column, three in the right
+    // column, nine in the row above) in five ranges instead of two: fewer candidates from 4 cells deep,
+    // worth the ranges' overhead from about 5 (kMinDepthCells).
     const int depth_cells = dimension_ == 3 ? int(std::floor(box_.depth / cutoff_)) : 1;
     ncz_ = depth_cells >= kMinDepthCells ? depth_cells : 1;
     cell_d_ = dimension_ == 3 ? box_.depth / ncz_ : 1.0;
