@@ -186,6 +186,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     const std::vector<std::string> warnings = check_case_physics(c);
     for (const auto& w : warnings) log << "warning: " << w << "\n";
     if (c.population.enabled && !options.quiet) log << population_line(c) << "\n";
+    log.flush();  // before the settling's progress lines on stderr, also when stdout is a pipe
 
     Case resolved = c;
     resolved.time.step = time_step(c);
