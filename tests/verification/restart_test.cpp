@@ -100,29 +100,37 @@ TEST(Restart, RestartedRunIsBitIdenticalToAStraightRun) {
 
 TEST(Restart, PolydisperseSlabRestartsBitIdentically) {
     // The same in a 3-D slab of two sizes with Hertz contacts and rolling resistance, on 2 threads: every
-    // slab field, the vector spring history and the size arrays go through the checkpoint.
-    std::string slab = kCase;
-    slab.replace(slab.find("--threads 1"), 11, "--threads 2");
-    slab += " --set bed.dimension=3 --set bed.depth=0.004 --set particles.count=500"
-                             " --set particles.size_distribution=discrete --set particles.diameters=[0.0008,0.0012]"
-                             " --set particles.fractions=[0.5,0.5] --set contact.normal=hertz"
-                             " --set contact.youngs_modulus=5e6 --set contact.rolling_friction=0.02"
-                             " --set particles.front_back_friction=0.1";
-    const fs::path straight = fresh_dir("slab_straight"), split = fresh_dir("slab_split");
-    CommandResult r = run_hotbed("run " + slab + " --set time.end=0.04 --out " + straight.string());
-    ASSERT_EQ(r.status, 0) << r.output;
-    r = run_hotbed("run " + slab + " --set time.end=0.02 --out " + split.string());
-    ASSERT_EQ(r.status, 0) << r.output;
-    r = run_hotbed("run " + slab + " --set time.end=0.04 --out " + split.string() + " --restart");
-    ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_EQ(read_file(straight / "timeseries.csv"), read_file(split / "timeseries.csv"));
-    EXPECT_EQ(read_file(straight / "snapshots/particles_00002.vtp"), read_file(split / "snapshots/particles_00002.vtp"));
-    EXPECT_FALSE(read_file(straight / "size_distribution.csv").empty());  // two sizes: the classes by size
-    EXPECT_EQ(read_file(straight / "size_distribution.csv"), read_file(split / "size_distribution.csv"));
-    const hotbed::Checkpoint a = hotbed::read_checkpoint(straight / "checkpoints" / checkpoint_name(4000));
-    const hotbed::Checkpoint b = hotbed::read_checkpoint(split / "checkpoints" / checkpoint_name(4000));
-    EXPECT_TRUE(a.simulation == b.simulation);
-    EXPECT_TRUE(a.outputs == b.outputs);
+    // slab field, the vector spring history and the size arrays go through the checkpoint. 4 mm deep, the
+    // list's cells are columns through the depth; 14 mm deep (nine cells of 2 r_max + skin), cells through
+    // the depth too.
+    for (const char* depth : {"0.004", "0.014"}) {
+        SCOPED_TRACE(depth);
+        std::string slab = kCase;
+        slab.replace(slab.find("--threads 1"), 11, "--threads 2");
+        slab += std::string(" --set bed.dimension=3 --set bed.depth=") + depth +
+                " --set particles.count=500"
+                " --set particles.size_distribution=discrete --set particles.diameters=[0.0008,0.0012]"
+                " --set particles.fractions=[0.5,0.5] --set contact.normal=hertz"
+                " --set contact.youngs_modulus=5e6 --set contact.rolling_friction=0.02"
+                " --set particles.front_back_friction=0.1";
+        const fs::path straight = fresh_dir(std::string("slab_straight_") + depth),
+                       split = fresh_dir(std::string("slab_split_") + depth);
+        CommandResult r = run_hotbed("run " + slab + " --set time.end=0.04 --out " + straight.string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        r = run_hotbed("run " + slab + " --set time.end=0.02 --out " + split.string());
+        ASSERT_EQ(r.status, 0) << r.output;
+        r = run_hotbed("run " + slab + " --set time.end=0.04 --out " + split.string() + " --restart");
+        ASSERT_EQ(r.status, 0) << r.output;
+        EXPECT_EQ(read_file(straight / "timeseries.csv"), read_file(split / "timeseries.csv"));
+        EXPECT_EQ(read_file(straight / "snapshots/particles_00002.vtp"),
+                  read_file(split / "snapshots/particles_00002.vtp"));
+        EXPECT_FALSE(read_file(straight / "size_distribution.csv").empty());  // two sizes: the classes by size
+        EXPECT_EQ(read_file(straight / "size_distribution.csv"), read_file(split / "size_distribution.csv"));
+        const hotbed::Checkpoint a = hotbed::read_checkpoint(straight / "checkpoints" / checkpoint_name(4000));
+        const hotbed::Checkpoint b = hotbed::read_checkpoint(split / "checkpoints" / checkpoint_name(4000));
+        EXPECT_TRUE(a.simulation == b.simulation);
+        EXPECT_TRUE(a.outputs == b.outputs);
+    }
 }
 
 TEST(Restart, HeatThroughContactsAndWallsRestartsBitIdentically) {
