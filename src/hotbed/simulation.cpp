@@ -1031,7 +1031,8 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
     const double ratio = dem_.stats().max_overlap_ratio;
     if (ratio > max_overlap_ratio)
         return fmt::format("overlap of {:.3g} particle diameters (limit {:.3g}) at t = {:.6g} s (step {}): the "
-                           "time step {:.4g} s is too large for the contact stiffness",
+                           "time step {:.4g} s is too large for the contact stiffness, or the spring too soft for "
+                           "the load",
                            ratio, max_overlap_ratio, time_, steps_, dt_);
     return {};
 }

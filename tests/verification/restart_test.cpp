@@ -246,4 +246,31 @@ TEST(Restart, ABlowUpLeavesARescueCheckpoint) {
     EXPECT_TRUE(hotbed::list_checkpoints(dir).empty());  // never a regular checkpoint to restart from
 }
 
+TEST(Restart, ASettlingThatBlowsUpStopsAtTimeZero) {
+    // A spring far too soft for the bed's impact on the plate: the settling before t = 0 ends with overlaps
+    // beyond a particle radius, and the run stops there, saying so, with the t = 0 row and a rescue
+    // checkpoint of that state.
+    const fs::path dir = fresh_dir("settling_blow_up");
+    const hotbed::Case c = hotbed::load_case(
+        std::string(HOTBED_SOURCE_DIR) + "/cases/demo.toml",
+        {"particles.count=300", "bed.width=0.02", "grid.nx=5", "mixing.columns=2", "initial.settle_time=0.05",
+         "time.end=0.01", "output.snapshot_interval=0", "particles.spring_constant=0.1"});
+    hotbed::RunOptions o;
+    o.out_dir = dir;
+    o.quiet = true;
+    o.threads = 1;
+    std::ostringstream log;
+    const hotbed::RunResult r = hotbed::run_case(c, o, log);
+    ASSERT_FALSE(r.ok);
+    EXPECT_EQ(r.failure.rfind("after the gas-free settling before t = 0 (initial.settle_time = 0.05 s): overlap of ", 0),
+              0u)
+        << r.failure;
+    EXPECT_EQ(r.steps, 0);
+    const fs::path rescue = dir / "checkpoints" / "rescue_0000000000.bin";
+    ASSERT_TRUE(fs::exists(rescue)) << r.failure;
+    EXPECT_EQ(hotbed::read_checkpoint(rescue).run.step, 0);
+    const std::string series = read_file(dir / "timeseries.csv");
+    EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 2) << series;  // the header and the t = 0 row
+}
+
 }  // namespace
