@@ -3,6 +3,7 @@
 // (the simulation and observer sections of their last checkpoints are equal byte for byte). A corrupted or
 // wrong-version checkpoint is refused (the next older one is used), a changed physical key is refused by
 // name, a changed time.end is accepted.
+#include "support/restart_runs.hpp"
 #include "support/test_files.hpp"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -15,6 +16,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "hotbed/core/error.hpp"
 #include "hotbed/io/case_file.hpp"
@@ -103,33 +105,23 @@ TEST(Restart, PolydisperseSlabRestartsBitIdentically) {
     // slab field, the vector spring history and the size arrays go through the checkpoint. 4 mm deep, the
     // list's cells are columns through the depth; 14 mm deep (nine cells of 2 r_max + skin), cells through
     // the depth too.
-    for (const char* depth : {"0.004", "0.014"}) {
+    for (const std::string depth : {"0.004", "0.014"}) {
         SCOPED_TRACE(depth);
         std::string slab = kCase;
         slab.replace(slab.find("--threads 1"), 11, "--threads 2");
-        slab += std::string(" --set bed.dimension=3 --set bed.depth=") + depth +
+        slab += " --set bed.dimension=3 --set bed.depth=" + depth +
                 " --set particles.count=500"
                 " --set particles.size_distribution=discrete --set particles.diameters=[0.0008,0.0012]"
                 " --set particles.fractions=[0.5,0.5] --set contact.normal=hertz"
                 " --set contact.youngs_modulus=5e6 --set contact.rolling_friction=0.02"
                 " --set particles.front_back_friction=0.1";
-        const fs::path straight = fresh_dir(std::string("slab_straight_") + depth),
-                       split = fresh_dir(std::string("slab_split_") + depth);
-        CommandResult r = run_hotbed("run " + slab + " --set time.end=0.04 --out " + straight.string());
-        ASSERT_EQ(r.status, 0) << r.output;
-        r = run_hotbed("run " + slab + " --set time.end=0.02 --out " + split.string());
-        ASSERT_EQ(r.status, 0) << r.output;
-        r = run_hotbed("run " + slab + " --set time.end=0.04 --out " + split.string() + " --restart");
-        ASSERT_EQ(r.status, 0) << r.output;
-        EXPECT_EQ(read_file(straight / "timeseries.csv"), read_file(split / "timeseries.csv"));
+        const std::string name = "hotbed_restart_test_slab_" + depth;
+        std::string series;  // the same timeseries, size_distribution.csv (two sizes) and last checkpoint
+        hotbed::test::expect_restart_matches_straight_run(slab, name, series);
+        const fs::path straight = fs::temp_directory_path() / (name + "_straight"),
+                       split = fs::temp_directory_path() / (name + "_split");
         EXPECT_EQ(read_file(straight / "snapshots/particles_00002.vtp"),
                   read_file(split / "snapshots/particles_00002.vtp"));
-        EXPECT_FALSE(read_file(straight / "size_distribution.csv").empty());  // two sizes: the classes by size
-        EXPECT_EQ(read_file(straight / "size_distribution.csv"), read_file(split / "size_distribution.csv"));
-        const hotbed::Checkpoint a = hotbed::read_checkpoint(straight / "checkpoints" / checkpoint_name(4000));
-        const hotbed::Checkpoint b = hotbed::read_checkpoint(split / "checkpoints" / checkpoint_name(4000));
-        EXPECT_TRUE(a.simulation == b.simulation);
-        EXPECT_TRUE(a.outputs == b.outputs);
     }
 }
 
@@ -224,20 +216,28 @@ TEST(Restart, RefusesBadCheckpointsAndChangedPhysics) {
     EXPECT_NE(r.output.find("no usable checkpoint"), std::string::npos) << r.output;
 }
 
-TEST(Restart, ABlowUpLeavesARescueCheckpoint) {
-    // An overlap limit no contact can meet stops the run after its first step.
-    const fs::path dir = fresh_dir("rescue");
-    const hotbed::Case c = hotbed::load_case(
-        std::string(HOTBED_SOURCE_DIR) + "/cases/demo.toml",
-        {"particles.count=300", "bed.width=0.02", "grid.nx=5", "mixing.columns=2", "initial.settle_time=0.01",
-         "time.end=0.01", "output.snapshot_interval=0", "output.checkpoint_interval=0.005"});
+// A small demo bed (300 particles in a 2 cm slice, 0.01 s, no snapshots) run in `dir` on one thread, with
+// `overrides` on top and the run's overlap limit.
+hotbed::RunResult run_small_demo(const fs::path& dir, std::vector<std::string> overrides,
+                                 double max_overlap_ratio = hotbed::RunOptions{}.max_overlap_ratio) {
+    std::vector<std::string> keys = {"particles.count=300", "bed.width=0.02", "grid.nx=5", "mixing.columns=2",
+                                     "time.end=0.01", "output.snapshot_interval=0"};
+    keys.insert(keys.end(), overrides.begin(), overrides.end());
+    const hotbed::Case c = hotbed::load_case(std::string(HOTBED_SOURCE_DIR) + "/cases/demo.toml", keys);
     hotbed::RunOptions o;
     o.out_dir = dir;
     o.quiet = true;
     o.threads = 1;
-    o.max_overlap_ratio = 1e-12;
+    o.max_overlap_ratio = max_overlap_ratio;
     std::ostringstream log;
-    const hotbed::RunResult r = hotbed::run_case(c, o, log);
+    return hotbed::run_case(c, o, log);
+}
+
+TEST(Restart, ABlowUpLeavesARescueCheckpoint) {
+    // An overlap limit no contact can meet stops the run after its first step.
+    const fs::path dir = fresh_dir("rescue");
+    const hotbed::RunResult r =
+        run_small_demo(dir, {"initial.settle_time=0.01", "output.checkpoint_interval=0.005"}, 1e-12);
     ASSERT_FALSE(r.ok);
     EXPECT_NE(r.failure.find("rescue checkpoint"), std::string::npos) << r.failure;
     const fs::path rescue = dir / "checkpoints" / "rescue_0000000001.bin";
@@ -251,16 +251,7 @@ TEST(Restart, ASettlingThatBlowsUpStopsAtTimeZero) {
     // beyond a particle radius, and the run stops there, saying so, with the t = 0 row and a rescue
     // checkpoint of that state.
     const fs::path dir = fresh_dir("settling_blow_up");
-    const hotbed::Case c = hotbed::load_case(
-        std::string(HOTBED_SOURCE_DIR) + "/cases/demo.toml",
-        {"particles.count=300", "bed.width=0.02", "grid.nx=5", "mixing.columns=2", "initial.settle_time=0.05",
-         "time.end=0.01", "output.snapshot_interval=0", "particles.spring_constant=0.1"});
-    hotbed::RunOptions o;
-    o.out_dir = dir;
-    o.quiet = true;
-    o.threads = 1;
-    std::ostringstream log;
-    const hotbed::RunResult r = hotbed::run_case(c, o, log);
+    const hotbed::RunResult r = run_small_demo(dir, {"initial.settle_time=0.05", "particles.spring_constant=0.1"});
     ASSERT_FALSE(r.ok);
     EXPECT_EQ(r.failure.rfind("after the gas-free settling before t = 0 (initial.settle_time = 0.05 s): overlap of ", 0),
               0u)
