@@ -2,15 +2,18 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <iostream>
 
 #include "hotbed/core/case_checks.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/threads.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/compare.hpp"
 #include "hotbed/run.hpp"
+#include "hotbed/simulation.hpp"
 #include "hotbed/sweep.hpp"
 
 namespace {
@@ -18,8 +21,19 @@ namespace {
 // Exit statuses: 0 success, 1 bad input (case file, options, output directory), 2 usage error,
 // 3 the run went unstable and stopped, 4 an unexpected internal error.
 constexpr int kExitBadInput = 1;
+constexpr int kExitUsage = 2;
 constexpr int kExitRunFailed = 3;
 constexpr int kExitInternal = 4;
+
+// More threads than cores: each run is as correct, but its threads wait for each other at every barrier
+// of the step (64 threads on 2 cores ran 35x slower). Said once, on the error stream.
+void warn_oversubscribed(int threads) {
+    const int cores = hotbed::available_cores();
+    if (threads > cores)
+        std::cerr << fmt::format("warning: {} threads on {} core(s): the threads take turns on the cores and "
+                                 "the run is slower, not faster (give --threads {} or fewer)\n",
+                                 threads, cores, cores);
+}
 
 int run_main(int argc, char** argv) {
     CLI::App app{"hotbed: CFD-DEM of gas-phase polyolefin fluidized-bed reactors (Kaneko, Shiojima & Horio 1999)"};
@@ -38,7 +52,9 @@ int run_main(int argc, char** argv) {
     run->add_flag("--quiet,-q", options.quiet, "No progress line");
     run->add_flag("--force", options.force, "Overwrite a directory that holds another run");
     run->add_flag("--profile", options.profile, "Print the time spent in each stage of the step");
-    run->add_option("--threads", options.threads, "Threads (default: OpenMP's, OMP_NUM_THREADS)");
+    const CLI::Range thread_range(1, hotbed::kMaxThreads, "a thread count");
+    run->add_option("--threads", options.threads, "Threads (default: OpenMP's, OMP_NUM_THREADS)")
+        ->check(thread_range);
     std::string restart_from;
     run->add_option("--restart", restart_from,
                     "Continue the run in --out from its newest valid checkpoint, or from the checkpoint file given; "
@@ -63,7 +79,7 @@ int run_main(int argc, char** argv) {
         ->capture_default_str();
     umf->add_flag("--quiet,-q", options.quiet, "No line per level");
     umf->add_flag("--force", options.force, "Overwrite an existing umf.csv");
-    umf->add_option("--threads", options.threads, "Threads");
+    umf->add_option("--threads", options.threads, "Threads")->check(thread_range);
 
     hotbed::SweepOptions sweep_options;
     CLI::App* sweep = app.add_subcommand(
@@ -74,9 +90,13 @@ int run_main(int argc, char** argv) {
     sweep->add_option("--vary", sweep_options.vary, "A key and its values: section.key=v1,v2,... (repeatable; every "
                                                     "combination is run)")
         ->allow_extra_args(false);
-    sweep->add_option("--seeds", sweep_options.seeds, "Run each combination with random.seed = 1..N");
-    sweep->add_option("--jobs,-j", sweep_options.jobs, "Runs at once (they share the cores)")->capture_default_str();
-    sweep->add_option("--threads", sweep_options.threads, "Threads per run (default: max(1, cores / jobs))");
+    sweep->add_option("--seeds", sweep_options.seeds, "Run each combination with random.seed = 1..N")
+        ->check(CLI::Range(1, 1000000, "at least 1"));
+    sweep->add_option("--jobs,-j", sweep_options.jobs, "Runs at once (they share the cores)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, hotbed::kMaxThreads, "a job count"));
+    sweep->add_option("--threads", sweep_options.threads, "Threads per run (default: max(1, cores / jobs))")
+        ->check(thread_range);
     sweep->add_option("--set", overrides, "Override a case key in every run: section.key=value (repeatable)");
     sweep->add_flag("--quiet,-q", sweep_options.quiet, "No progress line");
 
@@ -89,8 +109,11 @@ int run_main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        // CLI11 prints the message (or the help); its own codes (104, 106, ...) are all usage errors here
+        const int printed = app.exit(e);
+        return printed == 0 ? 0 : kExitUsage;
     }
+    warn_oversubscribed(sweep->parsed() ? std::max(1, sweep_options.threads) * sweep_options.jobs : options.threads);
 
     if (*compare) {
         std::vector<std::filesystem::path> dirs(compare_dirs.begin(), compare_dirs.end());
@@ -106,7 +129,7 @@ int run_main(int argc, char** argv) {
     }
     const hotbed::Case c = hotbed::load_case(case_path, overrides);
     if (*validate) {
-        const auto warnings = hotbed::check_case_physics(c);
+        const auto warnings = hotbed::Simulation::check_before_run(c);  // what run checks before t = 0
         std::cout << hotbed::describe_case(c);
         for (const auto& w : warnings) std::cout << "warning: " << w << "\n";
         std::cout << "ok: " << case_path << " is a valid case\n";

@@ -250,6 +250,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
                         : std::make_unique<Simulation>(c, options.threads, settling);
     if (settling_shown && tty) std::fprintf(stderr, "\n");
     Simulation& sim = *sim_owner;
+    for (const auto& w : sim.setup_warnings()) log << "warning: " << w << "\n";
     if (options.restart && before.stage_seconds.size() == std::size_t(kStageCount)) {
         StageProfile earlier;
         std::copy(before.stage_seconds.begin(), before.stage_seconds.end(), earlier.seconds.begin());
@@ -268,6 +269,10 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
     for (const auto& col : RunOutputs::columns()) columns.push_back(col);
     if (sim.has_growth())
         for (const char* col : kPopulationColumns) columns.push_back(col);
+    // particles the feed could not place yet (with a feed only: the paper's columns are unchanged)
+    const bool feed_on = sim.has_growth() && c.feed.enabled;
+    if (feed_on) columns.push_back("feed_backlog");
+    bool feed_warned = false;
     TimeSeriesFile series(options.out_dir / "timeseries.csv", columns);
     if (options.restart) {
         StateReader r(restart.outputs, restart_path);
@@ -284,10 +289,10 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         outputs.resume_size_distribution(sim.time());
     }
     std::vector<double> row;
-    // Pressure-correction statistics of this session (not carried over a restart).
-    long long linear_iterations = 0, gas_solves = 0;
+    // Pressure-correction statistics since t = 0 (carried over a restart by the checkpoint).
+    long long linear_iterations = before.linear_iterations, gas_solves = before.gas_solves;
     std::int64_t gas_steps_seen = sim.gas_steps();
-    double max_residual = 0;
+    double max_residual = before.max_residual;
     double max_imbalance = before.max_imbalance, peak_temperature = before.peak_temperature;
     double peak_time = before.peak_time;
     auto record = [&] {
@@ -303,6 +308,20 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         if (sim.has_growth())
             row.insert(row.end(), {o.particle_count, o.bed_mass, o.mean_diameter, o.sauter_diameter,
                                    o.polymer_produced, o.polymer_withdrawn, o.mass_fed, o.mass_withdrawn});
+        if (feed_on) {
+            const double backlog = sim.feed_backlog();
+            row.push_back(backlog);
+            // a feed that falls behind: said once, when it owes more than 10 particles and a tenth of what it gave
+            if (!feed_warned && backlog > std::max(10.0, 0.1 * sim.exchange_totals().fed)) {
+                feed_warned = true;
+                log << fmt::format("warning: at t = {:.6g} s the feed owes {:.0f} particles it found no free place "
+                                   "for ({:.0f} fed so far, feed.rate = {} per second): the feed disc (feed.position, "
+                                   "feed.spread = {} m) is full or outside the bed; the time series' feed_backlog "
+                                   "column follows it\n",
+                                   sim.time(), backlog, sim.exchange_totals().fed, c.feed.rate, c.feed.spread);
+                log.flush();
+            }
+        }
         series.append(row);
     };
     const auto steps_per_snapshot = c.output.snapshot_interval > 0
@@ -362,6 +381,9 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         r.output_seconds = before.output_seconds + output_seconds;
         r.stage_seconds.assign(sim.profile().seconds.begin(), sim.profile().seconds.end());
         r.restarts = before.restarts + (options.restart ? 1 : 0);
+        r.linear_iterations = linear_iterations;
+        r.gas_solves = gas_solves;
+        r.max_residual = max_residual;
         StateWriter ws;
         sim.save_state(ws);
         k.simulation = ws.take();

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <type_traits>
 
+#include "hotbed/core/case_checks.hpp"
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
@@ -98,6 +99,13 @@ Particles placed(const Case& c) {
 
 Simulation::Simulation(const Case& c, int threads) : Simulation(c, threads, true) {}
 
+std::vector<std::string> Simulation::check_before_run(const Case& c) {
+    std::vector<std::string> warnings = check_case_physics(c);
+    const Simulation built(c, 1, false);
+    warnings.insert(warnings.end(), built.setup_warnings_.begin(), built.setup_warnings_.end());
+    return warnings;
+}
+
 Simulation::Simulation(const Case& c, int threads, const SettlingProgress& settling)
     : Simulation(c, threads, true, settling) {}
 
@@ -176,6 +184,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
             particles_.catalyst_mass[k] = catalyst_mass_by_volume(catalyst_mass_, double(particles_.size()),
                                                                   sphere_volume_of_radius(particles_.radius[k]), total_volume);
     }
+    if (c.reaction.enabled && !c.growth.enabled) check_catalyst_fits();  // growth: start_growth checks the volume
     const std::size_t cells = grid_.cell_count(), n = particles_.size();
     const double t_gas0 = c.gas.initial_temperature > 0 ? c.gas.initial_temperature : c.gas.inlet_temperature;
     gas_temperature_.assign(cells, t_gas0);
@@ -245,14 +254,38 @@ void Simulation::start_exchange(bool fresh) {
             throw Error(fmt::format("{}: feed.diameter = {} m is larger than a gas cell ({:.4g} x {:.4g} m)",
                                     where_key(c, "feed.diameter"), d, grid_.dx, grid_.dy));
     }
+    // (a region that no placed particle reaches is refused by check_case_physics; one that the settled bed
+    // has sunk below takes nothing until the bed rises to it: said, not refused, since only the settling shows it)
     if (c.withdrawal.enabled && fresh) {
         const std::array<double, 4> g = withdrawal_region(c);
         particles_in_region(p, g.data(), outlet_);
         if (outlet_.empty())
-            throw Error(fmt::format("{}: withdrawal.region = [{}, {}, {}, {}] (m) holds no particle of the bed at t = 0 "
-                                    "(bed height {:.4g} m): put the outlet where the bed is",
-                                    where_key(c, "withdrawal.region"), g[0], g[1], g[2], g[3],
-                                    bed_surface_height(p, c.bed.width, 2.0 * p.max_radius())));
+            setup_warnings_.push_back(fmt::format(
+                "{}: withdrawal.region = [{}, {}, {}, {}] (m) holds no particle of the settled bed at t = 0 (bed "
+                "height {:.4g} m): nothing is withdrawn until the bed reaches it; lower the region to where the bed is",
+                where_key(c, "withdrawal.region"), g[0], g[1], g[2], g[3],
+                bed_surface_height(p, c.bed.width, 2.0 * p.max_radius())));
+    }
+}
+
+// A particle's catalyst is part of its mass (Eq. 6 spreads the bed's design heat over n_t particles: with one
+// particle, all of it lands there, and Eq. 5 heats it to thousands of kelvin). Refused, in every mode: with
+// growth the catalyst's volume is checked against the particle's in start_growth (the polymer fills the rest).
+void Simulation::check_catalyst_fits() const {
+    const Case& c = case_;
+    const Particles& p = particles_;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (p.catalyst_mass[k] <= p.mass[k]) continue;
+        const bool given = c.reaction.catalyst_mass.has_value();
+        throw Error(fmt::format(
+            "{}: particle {} would hold {:.4g} kg of catalyst ({}), more than its own mass {:.4g} kg (d = {:.4g} m, "
+            "particles.density = {} kg/m^3): {}",
+            given ? where_key(c, "reaction.catalyst_mass") : where_key(c, "particles.count"), p.id[k],
+            p.catalyst_mass[k], catalyst_source_, p.mass[k], 2.0 * p.radius[k], c.particles.density,
+            given ? "lower reaction.catalyst_mass"
+                  : fmt::format("Eq. (6) gives each of the {} particles a share of the bed's design heat "
+                                "(reaction.design_outlet_temperature); raise particles.count or give "
+                                "reaction.catalyst_mass", p.size())));
     }
 }
 
@@ -466,9 +499,12 @@ void Simulation::grow_particles() {
     const double skin = skin_for(c);
     if (grown > 0.1 * skin)
         throw Error(fmt::format("particle {} grew by {:.4g} m in one energy update ({} steps) at t = {:.6g} s, more "
-                                "than a tenth of the neighbour skin ({:.4g} m): growth.time_scale = {} is too fast "
-                                "for the DEM; lower it or time.energy_interval",
-                                p.id[fastest()], grown, c.time.energy_interval, time_, skin, c.growth.time_scale));
+                                "than a tenth of the neighbour skin ({:.4g} m): the growth is too fast for the DEM. "
+                                "The volume grows as growth.time_scale ({}) times the polymer made (Eq. 5) over "
+                                "growth.polymer_density ({} kg/m^3): lower the time scale or time.energy_interval, "
+                                "or check the polymer density",
+                                p.id[fastest()], grown, c.time.energy_interval, time_, skin, c.growth.time_scale,
+                                c.growth.polymer_density));
     const double d_max = 2.0 * r_max, depth = slab_depth(c);
     if (d_max > depth)
         throw Error(fmt::format("particle {} grew to {:.4g} m at t = {:.6g} s, beyond the bed's depth {:.4g} m (bed.depth; "

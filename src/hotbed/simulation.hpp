@@ -2,6 +2,7 @@
 // The Simulation owns the state (particles; the gas grid comes with the gas phase) and the order of the
 // step (DESIGN.md); nothing else knows that order. Each stage is timed into a StageProfile.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -117,6 +118,15 @@ public:
     // that does not fit the case.
     static std::unique_ptr<Simulation> from_state(const Case& c, int threads, std::string_view state,
                                                   const std::string& what);
+    // Every check that `hotbed run` makes before t = 0, without running: check_case_physics (the case's
+    // numbers) and the set-up itself (placement, grid, distributor, contact parts, growth, feed and
+    // withdrawal), built once on one thread without the settling and dropped. `hotbed validate` and
+    // `hotbed sweep` call this, so that neither can say "ok" where the run then refuses. Returns the
+    // warnings; throws hotbed::Error as the run would.
+    static std::vector<std::string> check_before_run(const Case& c);
+    // Warnings of the set-up that only the built bed shows (e.g. a withdrawal region that the settled bed
+    // does not reach): the run prints them before t = 0.
+    const std::vector<std::string>& setup_warnings() const { return setup_warnings_; }
 
     // Checkpoints: everything the step reads (particles in their order, the pair list, time and counters,
     // gas fields and temperature, the solvers' warm starts, the energy bookkeeping). The stage profile is not
@@ -163,6 +173,8 @@ public:
     // Continuous operation (feed.*, withdrawal.*): whether either is on, and what came and went since t = 0.
     bool has_exchange() const { return exchange_on_; }
     const ExchangeTotals& exchange_totals() const { return exchange_; }
+    // Whole particles the feed owes and could not place yet (no free place in its disc): 0 while it keeps up.
+    double feed_backlog() const { return std::floor(feed_owed_); }
     // kg the rate withdrawal carries to the next update (less than the next particle in line's mass)
     double withdrawal_owed() const { return withdraw_owed_; }
     // Particle steps since t = 0: steps x count, or with feed and withdrawal the sum of each step's count.
@@ -176,6 +188,8 @@ public:
 
 private:
     Simulation(const Case& c, int threads, bool settle, const SettlingProgress& settling = {});
+    std::vector<std::string> setup_warnings_;
+    void check_catalyst_fits() const;
     Case case_;
     double dt_;
     Particles particles_;

@@ -32,11 +32,13 @@
 #include "hotbed/core/case_checks.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/threads.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/checkpoint.hpp"
 #include "hotbed/io/output_files.hpp"
 #include "hotbed/io/run_directory.hpp"
 #include "hotbed/run.hpp"
+#include "hotbed/simulation.hpp"
 
 extern char** environ;
 
@@ -105,12 +107,6 @@ double last_row_time(const fs::path& csv) {
     const std::size_t begin = tail.rfind('\n', end - 1);
     const std::string line = tail.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin + 1));
     return parse_number(line.substr(0, line.find(','))).value_or(0);
-}
-
-int available_cores() {
-    cpu_set_t set;
-    if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
-    return std::max(1u, std::thread::hardware_concurrency());
 }
 
 std::string now_text() {
@@ -363,7 +359,7 @@ SweepResult run_sweep(const SweepOptions& o, std::ostream& log) {
             c = load_point(o, extra);
         }
         try {
-            check_case_physics(c);
+            Simulation::check_before_run(c);
         } catch (const Error& e) {
             throw Error(fmt::format("hotbed sweep: the run {} is impossible: {}", p.name, e.what()));
         }

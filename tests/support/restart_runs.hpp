@@ -36,6 +36,18 @@ inline void expect_restart_matches_straight_run(const std::string& run_case, con
     const Checkpoint a = read_checkpoint(last(straight)), b = read_checkpoint(last(split));
     EXPECT_TRUE(a.simulation == b.simulation);
     EXPECT_TRUE(a.outputs == b.outputs);
+    // summary.json covers the whole run, the pressure solves before the restart included (they once covered
+    // only the resumed part)
+    const std::string sa = read_file(straight / "summary.json"), sb = read_file(split / "summary.json");
+    for (const std::string key : {"\"gas_linear_iterations_per_solve\"", "\"gas_continuity_residual_max\""}) {
+        const auto value = [&](const std::string& json) {
+            const std::size_t at = json.find(key);
+            return at == std::string::npos ? std::string("(missing)")
+                                           : json.substr(at, json.find_first_of(",\n}", at) - at);
+        };
+        EXPECT_NE(value(sa), "(missing)") << key;
+        EXPECT_EQ(value(sa), value(sb));
+    }
 }
 
 }  // namespace hotbed::test

@@ -1,6 +1,7 @@
 // The case-file reader: defaults, a full file, the resolved case's round trip, overrides, the malformed-case
 // corpus under tests/cases/bad, and docs/case-reference.md.
 #include "hotbed/io/case_file.hpp"
+#include "hotbed/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -415,7 +416,7 @@ TEST(CaseFile, HeatKeysRefuseBadInputNamingFileLineAndKey) {
               "cases/test.toml:2:21: heat.wall_conductivity must be > 0 (W/m/K), got -1.0");
     EXPECT_EQ(parse_error("[heat]\nyoungs_modulus = 0\n"), "cases/test.toml:2:18: heat.youngs_modulus must be > 0 (Pa), got 0.0");
     EXPECT_EQ(parse_error("[heat]\nwall_temperature = -5\n"),
-              "cases/test.toml:2:20: heat.wall_temperature must be > 0 (K), got -5.0");
+              "cases/test.toml:2:20: heat.wall_temperature must be in [100, 1000] (K), got -5.0");
     EXPECT_NE(parse_error("[heat]\nwalls = \"cold\"\n").find("heat.walls"), std::string::npos);
     // a coolant without its heat transfer coefficient: refused by the physics checks, naming where the wall was set
     const Case c = parse("[heat]\nplate = \"cooled\"\n");
@@ -563,7 +564,8 @@ TEST(Overrides, ErrorsNameTheSetText) {
         << bad_type;
 }
 
-// tests/cases/bad/NAME.toml: each file's first line is "# expect: <part of the error message>".
+// tests/cases/bad/NAME.toml: each file's first line is "# expect: <part of the error message>"; the files are
+// refused by the case reader or by the physics and set-up checks of validate and run.
 TEST(MalformedCases, EachFailsWithItsMessageFileAndLine) {
     const std::filesystem::path dir = source_dir / "tests" / "cases" / "bad";
     std::vector<std::filesystem::path> files;
@@ -580,7 +582,14 @@ TEST(MalformedCases, EachFailsWithItsMessageFileAndLine) {
         const std::string marker = "# expect: ";
         ASSERT_EQ(first_line.rfind(marker, 0), 0u) << "the first line must be '" << marker << "...'";
         const std::string expected = first_line.substr(marker.size());
-        const std::string message = error_of([&] { hotbed::load_case(file.string()); });
+        // the case file's own checks, then every check a run makes before t = 0 (what validate calls)
+        std::string message;
+        try {
+            hotbed::Simulation::check_before_run(hotbed::load_case(file.string()));
+            ADD_FAILURE() << "accepted";
+        } catch (const hotbed::Error& e) {  // CaseError from the reader, Error from the physics checks
+            message = e.what();
+        }
         EXPECT_NE(message.find(expected), std::string::npos) << "message: " << message;
         const std::string name = file.filename().string();
         const std::regex located(std::regex_replace(name, std::regex(R"([.])"), R"(\.)") + ":[0-9]+:");

@@ -1,7 +1,8 @@
 // Continuous operation (issue 13: catalyst feed and product withdrawal during a run; docs/growth.md): the mass
 // balance of a fed and withdrawn bed to round-off, ids never reused, the bed-mass controller against its closed
 // form, 1 and 2 threads bit-identical, a restart bit-identical with particles inserted and removed, and a
-// withdrawal region that holds no particle refused before the run naming the key.
+// withdrawal region that no placed particle reaches refused before the run naming the key (one the settled
+// bed sank below: a warning).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -230,20 +231,33 @@ TEST(ContinuousBed, BitIdenticalOnOneAndTwoThreads) {
 }
 
 TEST(ContinuousBed, WithdrawalRegionThatHoldsNoParticleIsRefusedNamingTheKey) {
-    const std::string text = "[bed]\nwidth = 0.02\nheight = 0.08\ndepth = 1.2e-3\n[particles]\ncount = 600\n"
-                             "spring_constant = 80.0\n[grid]\nnx = 5\nny = 20\n[reaction]\nenabled = true\n"
-                             "catalyst_mass = 7e-10\n[growth]\nenabled = true\n[time]\nstep = 1e-5\n"
-                             "[withdrawal]\nenabled = true\nregion = [0.0, 0.06, 0.02, 0.08]\n";
-    const Case c = parse_case_string(text, "cases/outlet.toml");
+    // 600 particles of 1 mm in a bed 2 cm wide: placed up to about 3.7 cm, settled lower.
+    auto outlet_case = [](const char* region, const char* settle = "0") {
+        const std::string text = "[bed]\nwidth = 0.02\nheight = 0.08\ndepth = 1.2e-3\n[particles]\ncount = 600\n"
+                                 "spring_constant = 80.0\n[grid]\nnx = 5\nny = 20\n[reaction]\nenabled = true\n"
+                                 "catalyst_mass = 7e-10\n[growth]\nenabled = true\n[time]\nstep = 1e-5\n"
+                                 "[withdrawal]\nenabled = true\nregion = " + std::string(region) +
+                                 "\n[initial]\nsettle_time = " + settle + "\n";
+        return parse_case_string(text, "cases/outlet.toml");
+    };
+    // above every placed particle: refused by the checks that validate and run share, naming the key's line
     try {
-        Simulation sim(c, 1);
+        Simulation::check_before_run(outlet_case("[0.0, 0.06, 0.02, 0.08]"));
         ADD_FAILURE() << "an outlet above the bed was accepted";
     } catch (const Error& e) {
         const std::string what = e.what();
         EXPECT_EQ(what.rfind("cases/outlet.toml:20:", 0), 0u) << what;
         EXPECT_NE(what.find("withdrawal.region"), std::string::npos) << what;
-        EXPECT_NE(what.find("holds no particle"), std::string::npos) << what;
+        EXPECT_NE(what.find("can hold no particle"), std::string::npos) << what;
     }
+    // within the placed lattice but above the settled bed: only the settling shows it, so the run says it
+    // (nothing is withdrawn until the bed rises there), and validate, which does not settle, passes it
+    const Case settled_below = outlet_case("[0.0, 0.034, 0.02, 0.037]", "0.1");
+    EXPECT_NO_THROW(Simulation::check_before_run(settled_below));
+    const Simulation sim(settled_below, 1);
+    ASSERT_EQ(sim.setup_warnings().size(), 1u);
+    EXPECT_NE(sim.setup_warnings()[0].find("holds no particle of the settled bed"), std::string::npos)
+        << sim.setup_warnings()[0];
 }
 
 TEST(ContinuousBed, RestartIsBitIdenticalWithParticlesInsertedAndRemoved) {

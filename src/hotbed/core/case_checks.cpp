@@ -14,6 +14,8 @@
 namespace hotbed {
 
 namespace {
+constexpr double kManySteps = 1e9;  // a run of more time steps is warned about
+
 // The contact model's parts: a coefficient of a part that is not chosen is named (never silently ignored),
 // and the chosen part must have its own.
 void check_contact_parts(const Case& c, std::vector<std::string>& warnings) {
@@ -93,6 +95,43 @@ void check_heat(const Case& c, std::vector<std::string>& warnings) {
                            "it is not used");
 }
 
+// The feed disc (feed.position, feed.spread): each fed particle tries a few places drawn uniformly in the disc
+// and waits when none is free and inside the bed. A disc mostly outside the bed delivers a fraction of
+// feed.rate (a 10 m spread over a 15 cm bed: 2e-4 of it), so the share of the disc inside the bed (the
+// centres' box [r, W - r] x [r, H - r]) is integrated over x, chord by chord: none inside is refused, under
+// a tenth is said.
+void check_feed_disc(const Case& c, std::vector<std::string>& warnings) {
+    if (!c.feed.enabled || !c.growth.enabled) return;
+    const double r = 0.5 * c.feed.diameter, s = c.feed.spread;
+    const double x0 = c.feed.position.empty() ? 0.5 * c.bed.width : c.feed.position[0];
+    const double y0 = c.feed.position.size() < 2 ? 0.1 * c.bed.height : c.feed.position[1];
+    const double x_lo = r, x_hi = c.bed.width - r, y_lo = r, y_hi = c.bed.height - r;
+    double share = 0.0;
+    if (s > 0.0) {
+        const double a = std::max(x_lo, x0 - s), b = std::min(x_hi, x0 + s);
+        constexpr int kChords = 512;
+        double inside = 0.0;
+        for (int i = 0; i < kChords && a < b; ++i) {
+            const double x = a + (i + 0.5) * (b - a) / kChords;
+            const double half = std::sqrt(std::max(0.0, s * s - (x - x0) * (x - x0)));
+            inside += std::max(0.0, std::min(y_hi, y0 + half) - std::max(y_lo, y0 - half));
+        }
+        share = a < b ? inside * (b - a) / kChords / (kPi * s * s) : 0.0;
+    } else {
+        share = x0 >= x_lo && x0 <= x_hi && y0 >= y_lo && y0 <= y_hi ? 1.0 : 0.0;
+    }
+    const std::string where = where_set(c, {"feed.spread", "feed.position"});
+    if (!(share > 0.0))
+        throw Error(fmt::format("{}: the feed disc (centre ({:.4g}, {:.4g}) m, feed.spread = {} m) has no place inside "
+                                "the bed ({} x {} m) for a particle of feed.diameter = {} m: nothing would be fed",
+                                where, x0, y0, s, c.bed.width, c.bed.height, c.feed.diameter));
+    if (share < 0.1)
+        warnings.push_back(fmt::format("{}: only {:.3g} % of the feed disc (feed.spread = {} m) lies inside the bed: "
+                                       "most places it draws are outside, and the feed delivers far less than "
+                                       "feed.rate; lower feed.spread",
+                                       where, 100.0 * share, s));
+}
+
 }  // namespace
 
 // Before any check that draws the particles' sizes (one value per particle): a count whose particles cannot
@@ -113,10 +152,10 @@ void check_count_fits(const Case& c) {
     const double room = slab ? c.bed.width * c.bed.height * c.bed.depth : c.bed.width * c.bed.height;
     const double least = slab ? kPi * d_lo * d_lo * d_lo / 6.0 : kPi * d_lo * d_lo / 4.0;  // each particle's
     if (double(p.count) * least > room)
-        throw Error(fmt::format("{}: particles.count = {} particles of at least {} m do not fit in the bed ({} of {} "
-                                "{} at the least)",
+        throw Error(fmt::format("{}: particles.count = {} particles of at least {} m do not fit in the bed: their "
+                                "own {} is at least {:.4g} {}, the bed's is {:.4g} {}",
                                 where_set(c, {"particles.count"}), p.count, d_lo, slab ? "volume" : "area",
-                                double(p.count) * least, room));
+                                double(p.count) * least, slab ? "m^3" : "m^2", room, slab ? "m^3" : "m^2"));
 }
 
 std::vector<std::string> check_case_physics(const Case& c) {
@@ -124,6 +163,7 @@ std::vector<std::string> check_case_physics(const Case& c) {
     std::vector<std::string> warnings;
     check_contact_parts(c, warnings);
     check_heat(c, warnings);
+    check_feed_disc(c, warnings);
     if (c.bed.dimension != 3) {
         const ParticleSpec defaults;
         for (auto [given, key] : {std::pair{c.particles.front_back_friction != defaults.front_back_friction,
@@ -145,7 +185,25 @@ std::vector<std::string> check_case_physics(const Case& c) {
         throw Error(fmt::format("{}: the bed ({} x {} m) must be larger than {} ({} m)", c.source, c.bed.width,
                                 c.bed.height, sizes, d));
     check_coupling_physics(c);
-    fit_lattice(c);  // throws if the particles do not fit
+    const LatticeFit lattice = fit_lattice(c);  // throws if the particles do not fit
+    // The degree of mixing (Eqs. 9-12) needs tracers and others: with every placed particle below the tracer
+    // height, all are tracers, sigma_0 = 0 and its columns are NaN for the whole run.
+    if (c.mixing.enabled && c.mixing.tracer_height >= lattice.fill_height)
+        warnings.push_back(fmt::format(
+            "{}: mixing.tracer_height = {} m is above the placed bed (particles up to {:.4g} m, lower once settled): "
+            "every particle is a tracer, and the degree of mixing (mixing_sigma_* columns) is NaN; set "
+            "mixing.tracer_height within the bed (e.g. half its height) or mixing.enabled = false",
+            where_set(c, {"mixing.tracer_height", "mixing.enabled"}), c.mixing.tracer_height, lattice.fill_height));
+    // An outlet that no placed particle reaches: the settling only lowers the bed, so it holds none at t = 0.
+    if (c.withdrawal.enabled && c.withdrawal.region.size() == 4) {
+        const std::vector<double>& g = c.withdrawal.region;
+        if (g[1] > lattice.fill_height || g[0] > c.bed.width || g[2] < 0.0 || g[3] < 0.0)
+            throw Error(fmt::format("{}: withdrawal.region = [{}, {}, {}, {}] (m) lies outside the placed bed (0 to {} m "
+                                    "wide, particles up to {:.4g} m, lower once settled): it can hold no particle; put "
+                                    "the outlet where the bed is",
+                                    where_set(c, {"withdrawal.region"}), g[0], g[1], g[2], g[3], c.bed.width,
+                                    lattice.fill_height));
+    }
 
     const double dt = time_step(c);
     const double m = smallest_particle_mass(c);
@@ -178,6 +236,14 @@ std::vector<std::string> check_case_physics(const Case& c) {
     if (!(c.time.end / dt < 9.0e18))  // the step count must fit the run's 64-bit counter
         throw Error(fmt::format("{}: time.end = {} s takes {:.4g} time steps of {:.4g} s, more than a run can count",
                                 c.source, c.time.end, c.time.end / dt, dt));
+    // More than 1e9 steps is weeks of wall time even for a small bed (the demo makes ~1e8 particle-steps/s):
+    // most likely a time.step typo, said before the run starts rather than found out when it is killed.
+    if (c.time.end / dt > kManySteps)
+        warnings.push_back(fmt::format("time.end = {} s takes {:.4g} time steps of {:.4g} s (more than {:.0e}): at "
+                                       "1e8 particle-steps/s that is {:.3g} days for {} particles; check time.step",
+                                       c.time.end, c.time.end / dt, dt, kManySteps,
+                                       c.time.end / dt * double(c.particles.count) / 1e8 / 86400.0,
+                                       c.particles.count));
     return warnings;
 }
 

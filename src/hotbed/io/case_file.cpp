@@ -57,6 +57,12 @@ constexpr Range at_least(double v) {
 constexpr Range above(double v) {
     return {Bound{v, false}, std::nullopt};
 }
+// Temperatures, K: where the material data hold (constant specific heats, Eq. 5's Arrhenius constants, an
+// ideal gas): polyolefins decompose well below 1,000 K and their monomers condense above 100 K at the
+// reactor's pressures; a 1e6 K wall or feed is a typo, not a reactor.
+constexpr Range temperature_range() {
+    return {Bound{100.0, true}, Bound{1000.0, true}};
+}
 constexpr Range zero_to_one_open_closed() {
     return {Bound{0.0, false}, Bound{1.0, true}};
 }
@@ -244,7 +250,7 @@ constexpr auto param_table = std::to_array<Param>({
         "friction coefficient mu against the front and back walls (bed.dimension = 3; the paper's are "
         "frictionless, assumption 3)"),
     real(HOTBED_FIELD(particles, specific_heat), above(0), "J/kg/K", "particle specific heat c_p,p, Table 2"),
-    real(HOTBED_FIELD(particles, initial_temperature), above(0), "K",
+    real(HOTBED_FIELD(particles, initial_temperature), temperature_range(), "K",
         "initial particle temperature T_p,0, Table 2"),
 
     boolean(HOTBED_FIELD(gas, enabled), "false = particles only: no gas phase, no drag, no buoyancy"),
@@ -254,8 +260,8 @@ constexpr auto param_table = std::to_array<Param>({
         "gas thermal conductivity lambda_g, Table 2"),
     real(HOTBED_FIELD(gas, specific_heat), above(0), "J/kg/K", "gas specific heat c_p,g, Table 2"),
     real(HOTBED_FIELD(gas, pressure), above(0), "Pa", "system pressure p (= p_r of Eq. 5), Table 2"),
-    real(HOTBED_FIELD(gas, inlet_temperature), above(0), "K", "inlet gas temperature T_g,i, Table 2"),
-    real(HOTBED_FIELD(gas, initial_temperature), at_least(0), "K",
+    real(HOTBED_FIELD(gas, inlet_temperature), temperature_range(), "K", "inlet gas temperature T_g,i, Table 2"),
+    real(HOTBED_FIELD(gas, initial_temperature), Range{Bound{0.0, true}, Bound{1000.0, true}}, "K",
         "initial gas temperature in the bed; 0 = the inlet temperature"),
     choice(HOTBED_FIELD(gas, drag_law), drag_laws,
         "\"gidaspow\" (Ergun-consistent), \"paper\" (Eqs. A.9-A.10 as printed) or \"beetstra\" (Beetstra et al. "
@@ -301,10 +307,10 @@ constexpr auto param_table = std::to_array<Param>({
         "heat of polymerization -dH_r (Table 2 prints 2.51e3: read as kJ/kg)"),
     optional_real(HOTBED_FIELD(reaction, catalyst_mass), above(0), "kg",
         "catalyst mass per particle w_c (Table 2: 7.0e-10 PP, 4.2e-9 PE)", "w_c from Eq. (6)"),
-    with_rule(real(HOTBED_FIELD(reaction, design_outlet_temperature), above(0), "K",
+    with_rule(real(HOTBED_FIELD(reaction, design_outlet_temperature), temperature_range(), "K",
         "design outlet gas temperature T_g,o of Eq. (6), Table 2"),
         "> gas.inlet_temperature when the reaction is on and catalyst_mass is unset"),
-    real(HOTBED_FIELD(reaction, softening_temperature), above(0), "K",
+    real(HOTBED_FIELD(reaction, softening_temperature), temperature_range(), "K",
         "softening temperature, for hot-spot reports (PP 430 K; HDPE 400 K)"),
 
     with_rule(boolean(HOTBED_FIELD(growth, enabled),
@@ -312,7 +318,8 @@ constexpr auto param_table = std::to_array<Param>({
         "the size follows the polymer made (docs/growth.md)"),
         "needs reaction.enabled"),
     real(HOTBED_FIELD(growth, catalyst_density), above(0), "kg/m^3", "catalyst density rho_cat"),
-    real(HOTBED_FIELD(growth, polymer_density), above(0), "kg/m^3", "polymer density rho_pol"),
+    real(HOTBED_FIELD(growth, polymer_density), Range{Bound{100.0, true}, Bound{3000.0, true}}, "kg/m^3",
+        "polymer density rho_pol (polyolefins 850-970; the range admits porous prepolymer and filled grades)"),
     real(HOTBED_FIELD(growth, deactivation_rate), at_least(0), "1/s",
         "first-order deactivation rate k_d: activity exp(-k_d age) (1/h = 2.778e-4)"),
     real(HOTBED_FIELD(growth, initial_age), at_least(0), "s", "age of every particle at t = 0"),
@@ -342,7 +349,7 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(feed, spread), at_least(0), "m",
         "radius of the disc about the feed position where a fresh particle is placed (a free place is drawn, "
         "no overlap)"),
-    optional_real(HOTBED_FIELD(feed, temperature), above(0), "K", "temperature of a fed particle",
+    optional_real(HOTBED_FIELD(feed, temperature), temperature_range(), "K", "temperature of a fed particle",
         "gas.inlet_temperature"),
     with_rule(boolean(HOTBED_FIELD(withdrawal, enabled),
         "product withdrawal: particles removed through an outlet region during the run (docs/growth.md)"),
@@ -436,7 +443,7 @@ constexpr auto param_table = std::to_array<Param>({
         "and bond the pairs (2-D; needs reaction.softening_temperature given)"),
     real(HOTBED_FIELD(sintering, reference_viscosity), above(0), "Pa s",
         "melt viscosity eta_ref at reference_temperature"),
-    with_rule(real(HOTBED_FIELD(sintering, reference_temperature), above(0), "K",
+    with_rule(real(HOTBED_FIELD(sintering, reference_temperature), temperature_range(), "K",
         "reference temperature T_ref of the melt viscosity"), ">= reaction.softening_temperature"),
     real(HOTBED_FIELD(sintering, activation_energy), at_least(0), "J/mol",
         "activation energy E of the melt's flow: eta(T) = eta_ref exp(E/R (1/T - 1/T_ref))"),
@@ -480,9 +487,9 @@ constexpr auto param_table = std::to_array<Param>({
         "Poisson ratio of the wall material"),
     optional_real(HOTBED_FIELD(heat, contact_radius), above(0), "m",
         "every contact's radius held at this value (closed-form tests)", "the contact radius of each contact"),
-    optional_real(HOTBED_FIELD(heat, wall_temperature), above(0), "K", "temperature of fixed walls",
+    optional_real(HOTBED_FIELD(heat, wall_temperature), temperature_range(), "K", "temperature of fixed walls",
         "the inlet gas temperature"),
-    optional_real(HOTBED_FIELD(heat, coolant_temperature), above(0), "K", "coolant temperature of cooled walls",
+    optional_real(HOTBED_FIELD(heat, coolant_temperature), temperature_range(), "K", "coolant temperature of cooled walls",
         "the inlet gas temperature"),
     optional_real(HOTBED_FIELD(heat, coolant_coefficient), above(0), "W/m^2/K",
         "heat transfer coefficient from a cooled wall's surface to its coolant (required by cooled walls)",

@@ -78,6 +78,9 @@ std::string encode_checkpoint(const Checkpoint& c) {
         w.f64(v);
     w.vec(r.stage_seconds);
     w.i64(r.restarts);
+    w.i64(r.linear_iterations);
+    w.i64(r.gas_solves);
+    w.f64(r.max_residual);
     w.text(c.simulation);
     w.text(c.outputs);
     w.tag("END_");
@@ -121,6 +124,9 @@ Checkpoint decode_checkpoint(std::string_view file, const std::string& name) {
         *v = r.f64();
     r.vec(run.stage_seconds);
     run.restarts = r.i64();
+    run.linear_iterations = r.i64();
+    run.gas_solves = r.i64();
+    run.max_residual = r.f64();
     c.simulation = r.text();
     c.outputs = r.text();
     r.expect_tag("END_");

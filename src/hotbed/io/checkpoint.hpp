@@ -20,7 +20,7 @@
 
 namespace hotbed {
 
-inline constexpr std::uint32_t kCheckpointVersion = 10;  // 7: ids by slot, voidage sums, slab fields; 8: particle age, growth (DEM cells, GROW), robust hot-spot measures; 9: contact heat and wall heat; 10: agglomerates and defluidization (the output state), the sintering bonds' rotations
+inline constexpr std::uint32_t kCheckpointVersion = 11;  // 11: the pressure solves' statistics (summary.json over the whole run); 7: ids by slot, voidage sums, slab fields; 8: particle age, growth (DEM cells, GROW), robust hot-spot measures; 9: contact heat and wall heat; 10: agglomerates and defluidization (the output state), the sintering bonds' rotations
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 
 // The run loop's own state (run.cpp) at the checkpoint.
@@ -34,6 +34,9 @@ struct CheckpointRun {
     double wall_seconds = 0, setup_seconds = 0, stepping_seconds = 0, output_seconds = 0;
     std::vector<double> stage_seconds;  // per Stage
     std::int64_t restarts = 0;          // how many times the run was restarted before
+    // the pressure correction's statistics since t = 0 (summary.json's gas_* figures cover the whole run)
+    std::int64_t linear_iterations = 0, gas_solves = 0;
+    double max_residual = 0;
 };
 
 struct Checkpoint {
