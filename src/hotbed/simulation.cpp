@@ -19,6 +19,7 @@
 #include "hotbed/chem/kinetics.hpp"
 #include "hotbed/coupling/heat_transfer.hpp"
 #include "hotbed/coupling/particle_energy.hpp"
+#include "hotbed/dem/packing.hpp"
 #include "hotbed/dem/particle_exchange.hpp"
 #include "hotbed/dem/population.hpp"
 #include "hotbed/gas/distributor.hpp"

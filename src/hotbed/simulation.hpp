@@ -14,7 +14,7 @@
 #include "hotbed/core/case.hpp"
 #include "hotbed/dem/contact_heat.hpp"
 #include "hotbed/dem/dem_solver.hpp"
-#include "hotbed/dem/packing.hpp"
+#include "hotbed/core/random.hpp"
 #include "hotbed/dem/particles.hpp"
 #include "hotbed/coupling/gas_particle_coupling.hpp"
 #include "hotbed/gas/gas_energy.hpp"

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "hotbed/core/derived.hpp"
+#include "hotbed/dem/packing.hpp"
 #include "hotbed/simulation.hpp"
 #include "support/dem_fixtures.hpp"
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "hotbed/dem/dem_solver.hpp"
-#include "hotbed/dem/packing.hpp"
+#include "hotbed/core/random.hpp"
 #include "hotbed/dem/particles.hpp"
 
 namespace hotbed {

@@ -8,7 +8,7 @@
 #include "hotbed/chem/kinetics.hpp"
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
-#include "hotbed/dem/packing.hpp"
+#include "hotbed/core/random.hpp"
 
 namespace hotbed {
 namespace {

@@ -14,7 +14,7 @@
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
-#include "hotbed/dem/packing.hpp"
+#include "hotbed/core/random.hpp"
 
 namespace hotbed {
 
