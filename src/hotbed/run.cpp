@@ -22,6 +22,7 @@
 #include "hotbed/dem/contact_model.hpp"
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/dem/size_distribution.hpp"
+#include "hotbed/coupling/umf.hpp"
 #include "hotbed/gas/distributor.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/checkpoint.hpp"
@@ -79,7 +80,7 @@ std::string population_line(const Case& c) {
     for (std::size_t k = 0; k < s.age.size(); ++k)
         active += s.catalyst_mass[k] * catalyst_activity(law.growth.deactivation_rate, s.age[k]);
     const double heat = law.rate_factor * active * c.reaction.heat_of_polymerization;
-    const double gas_flow = c.gas.enabled ? mean_superficial_velocity(c) * c.bed.width * slab_depth(c) : 0.0;
+    const double gas_flow = c.gas.enabled ? mean_superficial_velocity(c, case_wen_yu_umf(c)) * c.bed.width * slab_depth(c) : 0.0;
     const double inlet = c.particles.initial_temperature - heat / (c.gas.density * c.gas.specific_heat * gas_flow);
     // the catalyst feed that holds this bed at steady state, and the bed's mass (dem/population.hpp)
     const PopulationFeed f = population_feed(law, s);
@@ -151,7 +152,7 @@ std::string describe_case(const Case& c) {
         s += fmt::format("  gas grid           {} x {} cells of {:.4g} x {:.4g} m, gas every {} particle step(s)\n",
                          c.grid.nx, c.grid.ny, grid.dx, grid.dy, c.gas.step_interval);
         s += fmt::format("  u_mf (Wen-Yu)      {:.4g} m/s\n", case_wen_yu_umf(c));
-        s += fmt::format("  distributor        {}\n", describe_distributor(c, grid));
+        s += fmt::format("  distributor        {}\n", describe_distributor(c, grid, case_wen_yu_umf(c)));
         s += fmt::format("  bed weight         {:.4g} Pa per distributor area, {:.4g} Pa less buoyancy\n",
                          sizes.bed_mass * kGravity / (c.bed.width * slab_depth(c)),
                          sizes.bed_mass * (1 - c.gas.density / c.particles.density) * kGravity /
@@ -505,7 +506,7 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         .add("max_overlap_ratio", worst_overlap)
         .add_bool("gas", sim.has_gas())
         .add("u_mf_wen_yu", sim.wen_yu_umf())
-        .add("superficial_velocity", c.gas.enabled ? mean_superficial_velocity(c) : 0.0)
+        .add("superficial_velocity", c.gas.enabled ? mean_superficial_velocity(c, case_wen_yu_umf(c)) : 0.0)
         .add("gas_steps", (long long)sim.gas_steps())
         .add("max_mass_imbalance", max_imbalance)
         .add("gas_linear_iterations_per_solve", gas_solves ? double(linear_iterations) / double(gas_solves) : 0.0)

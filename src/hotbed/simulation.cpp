@@ -22,6 +22,7 @@
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/dem/particle_exchange.hpp"
 #include "hotbed/dem/population.hpp"
+#include "hotbed/coupling/umf.hpp"
 #include "hotbed/gas/distributor.hpp"
 
 namespace hotbed {
@@ -150,7 +151,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
                                                     : DragLaw::gidaspow;
     props.threads = dem_.threads();
     coupling_ = std::make_unique<GasParticleCoupling>(grid_, props, particles_.size());
-    inlet_ = inlet_superficial_velocities(c, grid_);
+    inlet_ = inlet_superficial_velocities(c, grid_, umf_);
     coupling_->deposit(particles_, gas_);
     solver_->initialise_hydrostatic(gas_, inlet_, c.particles.density);
 
@@ -166,7 +167,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
             catalyst_mass_ = *c.reaction.catalyst_mass;
             catalyst_source_ = "case file (reaction.catalyst_mass)";
         } else {
-            const double gas_flow = mean_superficial_velocity(c) * c.bed.width * slab_depth(c);  // V_g, m^3/s
+            const double gas_flow = mean_superficial_velocity(c, umf_) * c.bed.width * slab_depth(c);  // V_g, m^3/s
             catalyst_mass_ = design_catalyst_mass(c.particles.count, gas_flow, c.gas.density, c.gas.specific_heat,
                                                   c.reaction.design_outlet_temperature, c.gas.inlet_temperature,
                                                   c.reaction.rate_constant, c.reaction.activation_energy,

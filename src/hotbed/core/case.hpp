@@ -78,6 +78,9 @@ struct DistributorSpec {
     // profile: superficial velocity per bottom cell, m/s, or multiples of u_mf (exactly nx values).
     std::vector<double> profile;
     std::vector<double> profile_umf;
+    // Blocked plate (a fouled distributor, any type): x ranges [x0, x1, x2, x3, ...], m, that pass no gas;
+    // the flow they would have passed goes through the open part, each open cell in proportion to its own.
+    std::vector<double> blocked;
 };
 
 struct ReactionSpec {

@@ -164,6 +164,9 @@ std::vector<std::string> check_case_physics(const Case& c) {
     check_contact_parts(c, warnings);
     check_heat(c, warnings);
     check_feed_disc(c, warnings);
+    if (!c.distributor.blocked.empty() && (c.distributor.type == "none" || !c.gas.enabled))
+        warnings.push_back("distributor.blocked is set but no gas enters the bed (distributor.type = \"none\" or "
+                           "gas.enabled = false): there is nothing to block");
     if (c.bed.dimension != 3) {
         const ParticleSpec defaults;
         for (auto [given, key] : {std::pair{c.particles.front_back_friction != defaults.front_back_friction,

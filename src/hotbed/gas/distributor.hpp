@@ -8,6 +8,9 @@
 //               pitch to each side wall, centred on the nearest cell (REFERENCE.md's reading of "5 holes");
 //   profile     a superficial velocity per bottom cell (Fig. 9), in m/s or in multiples of u_mf;
 //   none        no gas flow.
+// Any of them with `blocked` x ranges (a fouled plate): the flow through a blocked range goes through the
+// open part, in proportion to each open cell's own.
+// u_mf comes in as a number (the coupling's Wen-Yu, coupling/umf.hpp): the gas does not depend on the drag.
 #include <string>
 #include <vector>
 
@@ -16,16 +19,15 @@
 
 namespace hotbed {
 
-// u_mf by Wen-Yu for the case's particles and gas, m/s.
-double case_wen_yu_umf(const Case& c);
+// The mean superficial velocity over the bottom, m/s (superficial_velocity, or the multiple of u_mf, m/s).
+double mean_superficial_velocity(const Case& c, double u_mf);
 
-// The mean superficial velocity over the bottom, m/s (superficial_velocity, or the u_mf multiple).
-double mean_superficial_velocity(const Case& c);
-
-// The superficial velocity per bottom cell (grid.nx values), m/s, >= 0.
-std::vector<double> inlet_superficial_velocities(const Case& c, const StaggeredGrid& grid);
+// The superficial velocity per bottom cell (grid.nx values), m/s, >= 0, blocked ranges closed; their sum
+// times dx is the plate's whole flow per unit depth. Throws hotbed::Error naming the key for holes outside
+// the bed or a blocked range that leaves no gas through the plate.
+std::vector<double> inlet_superficial_velocities(const Case& c, const StaggeredGrid& grid, double u_mf);
 
 // One line describing the distributor, for `hotbed validate`.
-std::string describe_distributor(const Case& c, const StaggeredGrid& grid);
+std::string describe_distributor(const Case& c, const StaggeredGrid& grid, double u_mf);
 
 }  // namespace hotbed

@@ -297,6 +297,10 @@ constexpr auto param_table = std::to_array<Param>({
     with_rule(real_list(HOTBED_FIELD(distributor, profile_umf), at_least(0), "u_mf",
         "profile: superficial velocity of each bottom cell as multiples of u_mf (Wen-Yu)"),
         "grid.nx values when type = \"profile\"; not with profile"),
+    with_rule(real_list(HOTBED_FIELD(distributor, blocked), at_least(0), "m",
+        "blocked plate (a fouled distributor, any type): x ranges [x0, x1, x2, x3, ...] that pass no gas; "
+        "the open part carries the plate's whole flow"),
+        "pairs x0 < x1 inside [0, bed.width], increasing, not overlapping, leaving some of the plate open"),
 
     boolean(HOTBED_FIELD(reaction, enabled), "polymerization heat release in the particles (Eq. 5)"),
     real(HOTBED_FIELD(reaction, rate_constant), at_least(0), "kg-polymer/s/Pa/kg-cat",
@@ -556,6 +560,11 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "each wall; "
      "with positions, `holes` is their number. Each hole is `hole_width` wide (0 = one bottom cell). "
      "The holes must lie inside the bed and must not overlap.\n\n"
+     "`blocked` closes parts of any plate, the way fouling or a sheet of fused polymer does: each pair of "
+     "values is an x range that passes no gas. The flow the plate would pass there goes through the open "
+     "part, each open cell's velocity raised in proportion to its own (a hole partly covered loses that "
+     "part), so the mean superficial velocity, the bed's gas flow and Eq. (6) are unchanged. A range outside "
+     "the plate, or blocking all of its gas, is refused.\n\n"
      "The keys of the other types are kept but ignored, so `--set distributor.type=...` can switch types."},
     {"reaction", "polymerization heat release (Eqs. 5-6, Table 2)",
      "Table 2's catalyst masses do not agree with Eq. (6) for PP (factor 2.8, see REFERENCE.md): leave "
@@ -1007,6 +1016,7 @@ class CaseReader {
             d.superficial_velocity = DistributorSpec{}.superficial_velocity;
         }
         check_holes();
+        check_blocked();
         check_profile();
         check_initial();
         check_reaction();
@@ -1207,6 +1217,32 @@ class CaseReader {
                              "holes not overlapping)");
             }
         }
+    }
+
+    // distributor.blocked: pairs of x, each range inside the plate, in order, leaving some of it open (whether
+    // the open part passes gas, e.g. holds a hole, is the distributor's own check when it is built)
+    void check_blocked() const {
+        const std::vector<double>& b = c_.distributor.blocked;
+        if (b.empty()) return;
+        const std::string at = where_given({"distributor.blocked"});
+        if (b.size() % 2 != 0)
+            fail(at, "distributor.blocked has " + std::to_string(b.size()) +
+                         " values: give pairs [x0, x1, ...] of the blocked x ranges, m");
+        const double width = c_.bed.width;
+        double closed = 0.0;
+        for (std::size_t k = 0; k + 1 < b.size(); k += 2) {
+            const std::string range = "[" + human(b[k]) + ", " + human(b[k + 1]) + "]";
+            if (!(b[k] < b[k + 1]) || b[k + 1] > width * (1.0 + 1e-12))
+                fail(at, "distributor.blocked range " + range + " m must have x0 < x1 and lie on the plate, "
+                             "[0, bed.width = " + human(width) + "] m");
+            if (k > 0 && b[k] < b[k - 1])
+                fail(at, "distributor.blocked range " + range + " m overlaps or precedes the one before it: give "
+                             "the ranges in increasing x, not overlapping");
+            closed += b[k + 1] - b[k];
+        }
+        if (closed >= width * (1.0 - 1e-12))
+            fail(at, "distributor.blocked closes the whole plate (" + human(closed) + " of " + human(width) +
+                         " m): no gas could enter the bed; leave part of it open");
     }
 
     void check_profile() const {
