@@ -235,6 +235,7 @@ void Simulation::start_exchange(bool fresh) {
     for (const double m : p.mass) bed += m;
     reference_mass_ = bed;
     target_mass_ = c.withdrawal.target_bed_mass.value_or(bed);
+    exchange_solid_.assign(grid_.cell_count(), 0.0);
     if (c.feed.enabled) {
         const double d = c.feed.diameter, depth = slab_depth(c);
         if (d > depth)
@@ -300,6 +301,7 @@ void Simulation::exchange_particles() {
                 exchange_.mass_withdrawn += p.mass[k];
                 exchange_.polymer_withdrawn += p.polymer_mass[k];
                 exchange_.withdrawn += 1;
+                add_sphere_volume(p.x[k], p.y[k], p.radius[k], -1.0, grid_, exchange_solid_);
             }
             // the rate withdrawal carries what the next particle in line exceeds (less than one particle); what
             // an outlet that ran out (or held nothing) could not give is dropped, not owed: no burst when
@@ -348,6 +350,7 @@ void Simulation::exchange_particles() {
                 p.polymer_mass[k] = polymer;
                 p.age[k] = 0.0;
                 p.id[k] = next_id_++;
+                add_sphere_volume(at[0], at[1], r, 1.0, grid_, exchange_solid_);
                 near_.push_back(std::int32_t(k));
                 from_.push_back(-1);
                 feed_owed_ -= 1.0;
@@ -361,6 +364,12 @@ void Simulation::exchange_particles() {
     if (!changed) return;
     dem_.particles_replaced(p, from_);
     fit_particle_count();
+    // The gas takes the exchange's own voidage change at once, in eps^n as in the next eps^{n+1} (a fed
+    // particle's place is gas no more, a withdrawn one's gas at once): continuity (A.1) sees only the motion
+    // and growth since the last deposit, not a volume source V_p / dt_gas that the gas would have to push
+    // through the bed in one gas step (docs/physics.md). The gas energy's eps^n is the same field.
+    coupling_->add_exchanged_voidage(exchange_solid_, gas_.voidage_old);
+    energy_->remember_voidage(gas_.voidage_old);
 }
 
 // Growing particles at t = 0 (chem/growth.hpp): each placed particle is its catalyst w_c and the polymer

@@ -3,9 +3,11 @@
 // fluidized bed equal to its buoyant weight, gas mass conservation, and momentum exchange.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
+#include <vector>
 
 #include "hotbed/core/derived.hpp"
 #include "hotbed/coupling/drag.hpp"
@@ -124,6 +126,53 @@ TEST(GasCoupling, BidisperseFixedPackedBedGivesErgunWithTheSauterMeanDiameter) {
     const double ergun_force = expected * PackedBed::kRows * bed.g.dy * bed.g.width() * bed.g.depth;
     EXPECT_LT(t.drag_y + t.pressure_y - buoyancy, ergun_force);
     EXPECT_GT(t.drag_y + t.pressure_y - buoyancy, (1.0 - 0.5 / PackedBed::kRows) * ergun_force);
+}
+
+TEST(GasCoupling, ExchangedVoidageIsTheDepositOfTheNewSet) {
+    // Issue 30: the voidage of a deposit, moved by the volumes of particles withdrawn (every 37th of the
+    // bidisperse bed) and fed (20 of 1 mm into one packed cell, beyond the clamp at 0.2, and 5 into the empty
+    // gas above), is the deposit of the particles there are now, to round-off, clamp included.
+    const double d1 = 1e-3, d2 = 0.6e-3;
+    const PackedBed bed([&](int a, int b) { return (a + b) % 2 == 0 ? 0.5 * d1 : 0.5 * d2; });
+    const StaggeredGrid& g = bed.g;
+    CouplingProperties props{PackedBed::kRho, PackedBed::kMu, d1, DragLaw::gidaspow, 0.2};
+    GasParticleCoupling before(g, props, bed.p.size());
+    GasFields moved = GasFields::for_grid(g, 1.0);
+    before.deposit(bed.p, moved);
+    std::vector<double> change(g.cell_count(), 0.0);
+    std::vector<std::int32_t> keep;
+    for (std::size_t k = 0; k < bed.p.size(); ++k) {
+        if (k % 37 == 0) add_sphere_volume(bed.p.x[k], bed.p.y[k], bed.p.radius[k], -1.0, g, change);
+        else keep.push_back(std::int32_t(k));
+    }
+    Particles now = bed.p;
+    now.keep_only(keep);
+    const double packed_x = 3.3 * g.dx, packed_y = 4.6 * g.dy, gas_x = 6.5 * g.dx, gas_y = 15.5 * g.dy;
+    for (int k = 0; k < 25; ++k) {
+        const std::size_t n = now.size();
+        now.resize(n + 1);
+        now.x[n] = k < 20 ? packed_x : gas_x;
+        now.y[n] = k < 20 ? packed_y : gas_y;
+        now.set_sphere(n, 0.5 * d1, 667.0);
+        add_sphere_volume(now.x[n], now.y[n], now.radius[n], 1.0, g, change);
+    }
+    before.add_exchanged_voidage(change, moved.voidage);
+    GasParticleCoupling after(g, props, now.size());
+    GasFields deposited = GasFields::for_grid(g, 1.0);
+    after.deposit(now, deposited);
+    double worst = 0;
+    for (std::size_t c = 0; c < g.cell_count(); ++c) {
+        worst = std::max(worst, std::fabs(moved.voidage[c] - deposited.voidage[c]));
+        EXPECT_EQ(change[c], 0.0);  // handed over
+    }
+    const int packed = g.cell(3, 4), gas = g.cell(6, 15);
+    std::printf("[ report ] exchanged voidage against the deposit of the new set: largest difference %.2e; the "
+                "packed cell fed 20 %.3f (clamped), the gas cell fed 5 %.4f\n",
+                worst, moved.voidage[packed], moved.voidage[gas]);
+    EXPECT_LT(worst, 1e-14);
+    EXPECT_EQ(moved.voidage[packed], props.min_voidage);
+    EXPECT_EQ(deposited.voidage[packed], props.min_voidage);
+    EXPECT_NEAR(moved.voidage[gas], 1.0 - 5.0 * kPi * d1 * d1 * d1 / 6.0 / g.cell_volume(), 1e-14);
 }
 
 TEST(GasCoupling, FixedPackedBedGivesBeetstraPressureDrop) {

@@ -45,6 +45,17 @@ void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
     voidage_from_solids(solid_volume_, grid_, fields.voidage, props_.min_voidage);
 }
 
+void GasParticleCoupling::add_exchanged_voidage(std::span<double> solid_change, std::span<double> voidage) const {
+    const double inv_cell_volume = 1.0 / grid_.cell_volume(), lowest = props_.min_voidage;
+    for (std::size_t c = 0; c < solid_change.size(); ++c) {
+        if (solid_change[c] == 0.0) continue;
+        const double s = solid_volume_[c];
+        voidage[c] += voidage_of_solid(s + solid_change[c], inv_cell_volume, lowest) -
+                      voidage_of_solid(s, inv_cell_volume, lowest);
+        solid_change[c] = 0.0;
+    }
+}
+
 // Per particle and share, in blocks: the branch-free part first (the coefficient 0), then the per-particle
 // law's shares from a list (their sqrt and pow are the cost), each added to its chunk's cell arrays. Chunks
 // of sums_ in parallel, added per cell in chunk order: the result does not depend on the number of threads.

@@ -142,6 +142,12 @@ CellShare sphere_cell_shares(double x, double y, double r, const StaggeredGrid& 
     return make_share(ax.lo + g.nx * ay.lo, ax.hi - ax.lo, g.nx * (ay.hi - ay.lo), lu, lw, c, sphere_volume_of_radius(r));
 }
 
+void add_sphere_volume(double x, double y, double r, double sign, const StaggeredGrid& g,
+                       std::span<double> solid_volume) {
+    const CellShare s = sphere_cell_shares(x, y, r, g);
+    for (int q = 0; q < 4; ++q) solid_volume[std::size_t(s.cell[q])] += sign * s.volume[q];
+}
+
 namespace {
 
 // The particles [begin, end) in blocks, in three passes per block, so that no pass has an unpredictable
@@ -400,7 +406,7 @@ void voidage_from_solids(std::span<const double> solid_volume, const StaggeredGr
     assert(solid_volume.size() == voidage.size());
     const double inv_cell_volume = 1.0 / g.cell_volume();
     for (std::size_t c = 0; c < voidage.size(); ++c) {
-        voidage[c] = std::max(min_voidage, 1.0 - solid_volume[c] * inv_cell_volume);
+        voidage[c] = voidage_of_solid(solid_volume[c], inv_cell_volume, min_voidage);
     }
 }
 

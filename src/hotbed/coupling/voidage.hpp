@@ -14,6 +14,7 @@
 // part into the nearest cell, so the total volume is always conserved.
 //
 // The per-step functions take plain spans owned by the caller and allocate nothing.
+#include <algorithm>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -62,6 +63,11 @@ double sphere_quadrant_fraction(double u, double w);
 
 // The split of the sphere (centre (x, y) m, radius r m) over the grid's cells. Requires g.dx, g.dy >= 2 r.
 CellShare sphere_cell_shares(double x, double y, double r, const StaggeredGrid& g);
+
+// sign x the sphere's volume, split as sphere_cell_shares (the deposit's split) splits it, added to the cells'
+// solid_volume (m^3, g.cell_count() values): the volume of a particle fed (+1) or withdrawn (-1).
+void add_sphere_volume(double x, double y, double r, double sign, const StaggeredGrid& g,
+                       std::span<double> solid_volume);
 
 // The solid volume of every cell over the cell's volume, (0, 1] for a voidage in [0, 1): the first cell
 // (lowest index) where 1 - V_s / V_cell is not in (0, 1] (more solid than the cell holds, or not a number),
@@ -140,6 +146,10 @@ void deposit_volume_over_diameter(std::span<const CellShare> shares, std::span<c
 // eps = 1 - pi / (3 sqrt 3) = 0.395, so a clamp such as 0.2 only guards against unphysical states.
 void voidage_from_solids(std::span<const double> solid_volume, const StaggeredGrid& g,
                          std::span<double> voidage, double min_voidage = 0.2);
+// One cell of voidage_from_solids: max(min_voidage, 1 - V_s / V_cell).
+inline double voidage_of_solid(double solid_volume, double inv_cell_volume, double min_voidage) {
+    return std::max(min_voidage, 1.0 - solid_volume * inv_cell_volume);
+}
 
 // A cell field interpolated to a particle with its volume shares as weights: sum_k V_k f(cell_k) / sum_k V_k.
 inline double gather_from_cells(const CellShare& s, std::span<const double> cell_field) {
