@@ -232,7 +232,7 @@ private:
     double target_mass_ = 0;     // kg
     Random feed_rng_{0};
     std::vector<std::int32_t> near_, keep_, from_, outlet_;
-    std::vector<double> exchange_solid_;  // per cell, m^3: the exchanged particles' volumes (0 between exchanges)
+    std::vector<double> exchange_solid_;  // per cell, m^3: the exchanged particles' volumes (0 in between)
     std::vector<double> grown_radius_;  // the growth stage's new radii
     double lightest_ = 0;  // kg, the bed's lightest particle after the growth stage (0: unknown)
     void start_exchange(bool fresh);

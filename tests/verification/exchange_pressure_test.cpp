@@ -30,9 +30,12 @@ constexpr int kRowsPerWindow = 20;       // 0.01 s
 // The issue's command: `hotbed run cases/pe_population.toml --set ...` (withdrawal down to 2.5e-4 kg
 // within 0.05 s: ~330 particles leave in 0.03 s), with `overrides` on top.
 Case issue_bed(const std::vector<std::string>& overrides) {
-    std::vector<std::string> set = {"particles.count=3000",          "time.end=0.03",
-                                    "initial.settle_time=0.03",      "output.interval=0.0005",
-                                    "withdrawal.target_bed_mass=2.5e-4", "withdrawal.time_constant=0.05"};
+    std::vector<std::string> set = {"particles.count=3000",
+                                    "time.end=0.03",
+                                    "initial.settle_time=0.03",
+                                    "output.interval=0.0005",
+                                    "withdrawal.target_bed_mass=2.5e-4",
+                                    "withdrawal.time_constant=0.05"};
     set.insert(set.end(), overrides.begin(), overrides.end());
     return load_case(std::string(HOTBED_SOURCE_DIR) + "/cases/pe_population.toml", set);
 }
@@ -42,13 +45,15 @@ double buoyant_weight(const Simulation& sim) {
     const Case& c = sim.config();
     const Particles& p = sim.particles();
     double w = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) w += p.mass[i] - c.gas.density * sphere_volume_of_radius(p.radius[i]);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        w += p.mass[i] - c.gas.density * sphere_volume_of_radius(p.radius[i]);
     return w * kGravity / (c.bed.width * slab_depth(c));
 }
 
 struct PressureRows {
-    std::vector<double> drop, over_weight;  // Pa, and over the buoyant weight, at k kRowInterval, k = 1..kRows
-    double largest_source = 0;              // m^3/s, the largest |sum V (eps^{n+1} - eps^n) / dt| of a gas step
+    std::vector<double> drop,
+        over_weight;            // Pa, and over the buoyant weight, at k kRowInterval, k = 1..kRows
+    double largest_source = 0;  // m^3/s, the largest |sum V (eps^{n+1} - eps^n) / dt| of a gas step
     double fed = 0, withdrawn = 0;
 };
 
@@ -62,7 +67,8 @@ PressureRows pressure_rows(const Case& c) {
             sim.step();
             if (sim.gas_steps() == gas_steps) continue;
             gas_steps = sim.gas_steps();
-            rows.largest_source = std::max(rows.largest_source, std::fabs(sim.last_gas_report().mass_accumulation));
+            rows.largest_source =
+                std::max(rows.largest_source, std::fabs(sim.last_gas_report().mass_accumulation));
         }
         const double dp = sim.observe().pressure_drop;
         rows.drop.push_back(dp);
@@ -81,7 +87,8 @@ double largest_magnitude(const std::vector<double>& v) {
     return m;
 }
 
-void expect_pressure_of_the_bed_without_exchange(const char* what, const PressureRows& x, const PressureRows& still) {
+void expect_pressure_of_the_bed_without_exchange(const char* what, const PressureRows& x,
+                                                 const PressureRows& still) {
     for (int w = 0; w < kRows / kRowsPerWindow; ++w) {
         const auto begin = std::size_t(w * kRowsPerWindow), end = begin + kRowsPerWindow;
         double mean_x = 0, mean_still = 0, low = still.over_weight[begin], high = low;
@@ -91,14 +98,16 @@ void expect_pressure_of_the_bed_without_exchange(const char* what, const Pressur
             low = std::min(low, still.over_weight[k]);
             high = std::max(high, still.over_weight[k]);
         }
-        std::printf("[ report ] %s, %.2f-%.2f s: dp / weight %.3f, without exchange %.3f (rows %.3f to %.3f)\n", what,
-                    0.01 * w, 0.01 * (w + 1), mean_x, mean_still, low, high);
+        std::printf(
+            "[ report ] %s, %.2f-%.2f s: dp / weight %.3f, without exchange %.3f (rows %.3f to %.3f)\n", what,
+            0.01 * w, 0.01 * (w + 1), mean_x, mean_still, low, high);
         EXPECT_LE(std::fabs(mean_x - mean_still), high - low) << what << ", window " << w;
     }
-    std::printf("[ report ] %s: largest |dp| %.4g Pa (without exchange %.4g Pa), largest volume source of a gas step "
-                "%.3e m^3/s (without %.3e); %.0f fed, %.0f withdrawn\n",
-                what, largest_magnitude(x.drop), largest_magnitude(still.drop), x.largest_source, still.largest_source,
-                x.fed, x.withdrawn);
+    std::printf(
+        "[ report ] %s: largest |dp| %.4g Pa (without exchange %.4g Pa), largest volume source of a gas step "
+        "%.3e m^3/s (without %.3e); %.0f fed, %.0f withdrawn\n",
+        what, largest_magnitude(x.drop), largest_magnitude(still.drop), x.largest_source,
+        still.largest_source, x.fed, x.withdrawn);
     EXPECT_LE(largest_magnitude(x.drop), 2.0 * largest_magnitude(still.drop)) << what;
     EXPECT_LE(x.largest_source, 2.0 * still.largest_source) << what;
 }

@@ -166,8 +166,8 @@ TEST(GasCoupling, ExchangedVoidageIsTheDepositOfTheNewSet) {
         EXPECT_EQ(change[c], 0.0);  // handed over
     }
     const int packed = g.cell(3, 4), gas = g.cell(6, 15);
-    std::printf("[ report ] exchanged voidage against the deposit of the new set: largest difference %.2e; the "
-                "packed cell fed 20 %.3f (clamped), the gas cell fed 5 %.4f\n",
+    std::printf("[ report ] exchanged voidage against the deposit of the new set: largest difference %.2e; "
+                "the packed cell fed 20 %.3f (clamped), the gas cell fed 5 %.4f\n",
                 worst, moved.voidage[packed], moved.voidage[gas]);
     EXPECT_LT(worst, 1e-14);
     EXPECT_EQ(moved.voidage[packed], props.min_voidage);

@@ -45,7 +45,8 @@ void GasParticleCoupling::deposit(const Particles& p, GasFields& fields) {
     voidage_from_solids(solid_volume_, grid_, fields.voidage, props_.min_voidage);
 }
 
-void GasParticleCoupling::add_exchanged_voidage(std::span<double> solid_change, std::span<double> voidage) const {
+void GasParticleCoupling::add_exchanged_voidage(std::span<double> solid_change,
+                                                std::span<double> voidage) const {
     const double inv_cell_volume = 1.0 / grid_.cell_volume(), lowest = props_.min_voidage;
     for (std::size_t c = 0; c < solid_change.size(); ++c) {
         if (solid_change[c] == 0.0) continue;

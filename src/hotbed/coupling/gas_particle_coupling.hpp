@@ -54,9 +54,10 @@ public:
     // Step 1: fields.voidage from the particles; keeps the shares for steps 2-3.
     void deposit(const Particles& p, GasFields& fields);
     // Particles fed or withdrawn after the last deposit (Simulation::exchange_particles): solid_change holds
-    // their volumes as add_sphere_volume splits them (m^3 per cell, + fed, - withdrawn). Each cell's voidage
-    // moves by eps(S + dS) - eps(S), S the last deposit's solid volume and eps its clamp (voidage_from_solids):
-    // the change the last deposit would have shown had the exchange come before it. solid_change is zeroed.
+    // their volumes as add_sphere_volume splits them (m^3 per cell, + fed, - withdrawn). Each cell's
+    // voidage moves by eps(S + dS) - eps(S), S the last deposit's solid volume and eps its clamp
+    // (voidage_from_solids): the change the last deposit would have shown had the exchange come before it.
+    // solid_change is zeroed.
     void add_exchanged_voidage(std::span<double> solid_change, std::span<double> voidage) const;
     // Step 2: beta and v_s per cell from the gas velocity in `fields` (call after deposit).
     void exchange_coefficients(const Particles& p, const GasFields& fields);

@@ -64,8 +64,8 @@ double sphere_quadrant_fraction(double u, double w);
 // The split of the sphere (centre (x, y) m, radius r m) over the grid's cells. Requires g.dx, g.dy >= 2 r.
 CellShare sphere_cell_shares(double x, double y, double r, const StaggeredGrid& g);
 
-// sign x the sphere's volume, split as sphere_cell_shares (the deposit's split) splits it, added to the cells'
-// solid_volume (m^3, g.cell_count() values): the volume of a particle fed (+1) or withdrawn (-1).
+// sign x the sphere's volume, split as sphere_cell_shares (the deposit's split) splits it, added to the
+// cells' solid_volume (m^3, g.cell_count() values): the volume of a particle fed (+1) or withdrawn (-1).
 void add_sphere_volume(double x, double y, double r, double sign, const StaggeredGrid& g,
                        std::span<double> solid_volume);
 
