@@ -10,6 +10,7 @@
 #include <numeric>
 #include <type_traits>
 
+#include "hotbed/core/case_checks.hpp"
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
@@ -967,8 +968,13 @@ BedObservations Simulation::observe() const {
         // The gas step's stored change includes its continuity term T r_c (defect), which is not a heat source.
         const double residual = e.generated - (e.carried_out - e.carried_in) - e.particle_stored - e.gas_stored +
                                 e.continuity_defect - e.in_transit - e.to_walls;
+        // The scale: the largest of the heat generated, stored and sent to the walls, and never below the heat
+        // that warms the gas that entered the bed by kImbalanceFloorKelvin (carried_in / T_in = rho c of the
+        // volume that came in): in an isothermal bed without reaction the first three vanish and the residual,
+        // the round-off of the carried enthalpies, would be divided by almost nothing (docs/physics.md).
+        const double throughput = e.carried_in / case_.gas.inlet_temperature * kImbalanceFloorKelvin;
         const double scale = std::max({e.generated, std::fabs(e.particle_stored), std::fabs(e.gas_stored),
-                                       std::fabs(e.to_walls), 1e-300});
+                                       std::fabs(e.to_walls), throughput, 1e-300});
         o.energy_imbalance = residual / scale;
     }
     if (growth_on_) {
@@ -1010,6 +1016,21 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
             return fmt::format("particle {} left the bed: at ({:.6g}, {:.6g}) m at t = {:.6g} s (step {})", p.id[i],
                                p.x[i], p.y[i], time_, steps_);
     }
+    // A temperature at or below 0 K or above any a polymer bed reaches (kMaxTemperature, which the case's own
+    // temperatures are held below) is a heat step that blew up: stopped before its row is written.
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (!(p.temperature[i] > 0.0 && p.temperature[i] <= kMaxTemperature))
+            return fmt::format("particle {} at ({:.6g}, {:.6g}) m has a temperature of {:.6g} K, outside (0, {:g}] K, at "
+                               "t = {:.6g} s (step {}): the heat steps are unstable",
+                               p.id[i], p.x[i], p.y[i], p.temperature[i], kMaxTemperature, time_, steps_);
+    for (std::size_t cidx = 0; cidx < gas_temperature_.size(); ++cidx)
+        if (!(gas_temperature_[cidx] > 0.0 && gas_temperature_[cidx] <= kMaxTemperature)) {
+            const int i = int(cidx) % grid_.nx, j = int(cidx) / grid_.nx;
+            return fmt::format("the gas of cell ({}, {}) at ({:.6g}, {:.6g}) m has a temperature of {:.6g} K, outside "
+                               "(0, {:g}] K, at t = {:.6g} s (step {}): the heat steps are unstable",
+                               i, j, (i + 0.5) * grid_.dx, (j + 0.5) * grid_.dy, gas_temperature_[cidx],
+                               kMaxTemperature, time_, steps_);
+        }
     if (gas_on_ && gas_steps_ > 0) {
         // The voidage 1 - V_s / V_cell of the last deposit, before its clamp at the case's minimum: more solid
         // than a cell holds (soft spheres pressed together, particles clamped into an edge cell) or not a

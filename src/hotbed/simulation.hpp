@@ -44,6 +44,11 @@ struct StageProfile {
     std::array<double, kStageCount> seconds{};
 };
 
+// energy_imbalance's smallest scale: the heat that warms the gas that entered the bed since t = 0 by this
+// much (K). Below the gas's rise of every paper's case (Eq. 6's design: 2 K and more), so their figures keep
+// the heat generated as the scale; an isothermal bed without reaction gets this one.
+inline constexpr double kImbalanceFloorKelvin = 0.1;
+
 struct BedObservations {
     double bed_height = 0;        // m, see bed_surface_height()
     double kinetic_energy = 0;    // J, translational + rotational
@@ -59,7 +64,9 @@ struct BedObservations {
     double outlet_gas_temperature = 0;  // K, flux-weighted over the top faces
     double heat_generated = 0;          // W, polymerization heat of all particles (Eq. 5 x -dH_r)
     double heat_removed = 0;            // W, rho c_p,g Q_out (T_out - T_in): heat the gas carries away
-    double energy_imbalance = 0;        // relative: (generated - carried out - stored) / generated since t = 0
+    double energy_imbalance = 0;        // relative: (generated - carried out - stored) since t = 0 over the
+                                        // largest of generated, stored, to the walls and the gas's throughput
+                                        // warmed by kImbalanceFloorKelvin
     // the population (growth on; docs/growth.md)
     double particle_count = 0;     // particles in the bed
     double bed_mass = 0;           // kg, sum of m_p (catalyst + polymer)

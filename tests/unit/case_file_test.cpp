@@ -580,7 +580,14 @@ TEST(MalformedCases, EachFailsWithItsMessageFileAndLine) {
         const std::string marker = "# expect: ";
         ASSERT_EQ(first_line.rfind(marker, 0), 0u) << "the first line must be '" << marker << "...'";
         const std::string expected = first_line.substr(marker.size());
-        const std::string message = error_of([&] { hotbed::load_case(file.string()); });
+        // read, then the physics checks (`hotbed validate` and `hotbed run` do both; theirs are hotbed::Error)
+        std::string message;
+        try {
+            hotbed::check_case_physics(hotbed::load_case(file.string()));
+            ADD_FAILURE() << "accepted";
+        } catch (const hotbed::Error& e) {
+            message = e.what();
+        }
         EXPECT_NE(message.find(expected), std::string::npos) << "message: " << message;
         const std::string name = file.filename().string();
         const std::regex located(std::regex_replace(name, std::regex(R"([.])"), R"(\.)") + ":[0-9]+:");

@@ -7,6 +7,7 @@
 
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/coupling/gas_particle_coupling.hpp"
 #include "hotbed/dem/contact_model.hpp"
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/dem/size_distribution.hpp"
@@ -93,6 +94,187 @@ void check_heat(const Case& c, std::vector<std::string>& warnings) {
                            "it is not used");
 }
 
+// A fixed or cooled wall that nothing reaches does nothing (issue 30): the particles reach the side walls and
+// the plate through contact conduction or the gas lens (the front and back walls too in a 3-D slab: a 2-D
+// bed's particles have no z), the gas reaches every wall through heat.gas_wall_coefficient. Refused when no
+// such wall is reached (the setting would change nothing), a warning when only some are.
+void check_wall_paths(const Case& c, std::vector<std::string>& warnings) {
+    const HeatSpec& h = c.heat;
+    const bool by_particles = h.contact_conduction || h.gas_lens;
+    const bool by_gas = c.gas.enabled && h.gas_wall_coefficient > 0;
+    const bool slab = c.bed.dimension == 3;
+    struct Group {
+        const char* name;
+        const std::string* own;
+        const char* key;
+        bool reached;
+    };
+    const Group groups[] = {{"the side walls", &h.side_walls, "heat.side_walls", by_particles || by_gas},
+                            {"the plate", &h.plate, "heat.plate", by_particles || by_gas},
+                            {"the front and back walls", &h.front_back, "heat.front_back",
+                             (by_particles && slab) || by_gas}};
+    std::string idle, where;
+    int exchanging = 0, unreached = 0;
+    bool front_back_2d = false;
+    for (const Group& g : groups) {
+        const std::string& kind = g.own->empty() ? h.walls : *g.own;
+        if (kind == "adiabatic") continue;
+        ++exchanging;
+        if (g.reached) continue;
+        idle += fmt::format("{}{} (\"{}\")", unreached++ ? ", " : "", g.name, kind);
+        if (where.empty()) where = where_set(c, {g.key, "heat.walls"});
+        front_back_2d = front_back_2d || (g.own == &h.front_back && by_particles);
+    }
+    if (!unreached) return;
+    std::string fix = fmt::format("turn on heat.contact_conduction or heat.gas_lens (the particles' heat to the side "
+                                  "walls and the plate{}), or set heat.gas_wall_coefficient > 0 (W/m^2/K, the gas's "
+                                  "to every wall{})",
+                                  slab ? " and, in this 3-D slab, the front and back walls" : "",
+                                  c.gas.enabled ? "" : "; needs gas.enabled = true");
+    if (front_back_2d)
+        fix = "in a 2-D bed the particles never touch the front and back walls: only heat.gas_wall_coefficient > 0 "
+              "(W/m^2/K, with the gas phase) reaches them";
+    if (unreached == exchanging)
+        throw Error(fmt::format("{}: nothing carries heat to {} (the run would be the same as with adiabatic "
+                                "walls): {}",
+                                where, idle, fix));
+    warnings.push_back(fmt::format("{}: {} exchange heat with nothing and stay adiabatic: {}", where, idle, fix));
+}
+
+// The largest x' <= x (up) or >= x (!up) with three significant digits: a printed limit that is itself within it.
+double three_digits(double x, bool down) {
+    if (!(x > 0) || !std::isfinite(x)) return x;
+    const double unit = std::pow(10.0, std::floor(std::log10(x)) - 2.0);
+    return (down ? std::floor(x / unit * (1 + 1e-12)) : std::ceil(x / unit * (1 - 1e-12))) * unit;
+}
+
+// The most neighbours a rigid sphere (a disc in 2-D) of radius r can have within a surface gap g, each of
+// radius r or more (a larger one holds a sphere of radius r on the same side, nearer): their centres (of the
+// radius-r spheres) lie 2r to b = 2r + g from its centre and 2r from each other, and two centres at angle theta
+// are at most sqrt(g^2 + 4 b^2 sin^2(theta/2)) apart, so any two are at least 2 alpha apart, sin alpha =
+// sqrt(4r^2 - g^2) / (2b): 2-D pi / alpha, 3-D (caps of half-angle alpha on the sphere) 2 / (1 - cos alpha);
+// and never more than the spheres of radius r that fit beside it in one of radius 3r + g. Touching (g = 0):
+// 6 and 14 (the kissing numbers are 6 and 12).
+int most_neighbours(int dimension, double gap_over_radius) {
+    const double g = gap_over_radius;
+    double bound = dimension == 3 ? (3 + g) * (3 + g) * (3 + g) - 1 : (3 + g) * (3 + g) - 1;
+    if (g < 2.0) {
+        const double alpha = std::asin(std::sqrt(4.0 - g * g) / (2.0 * (2.0 + g)));
+        bound = std::min(bound, dimension == 3 ? 2.0 / (1.0 - std::cos(alpha)) : kPi / alpha);
+    }
+    return int(std::floor(bound + 1e-9));
+}
+
+// The explicit heat steps' limits (issue 30). Contact conduction and the gas lens advance each particle by
+// T += dt_heat sum H (T_o - T) / (m c_p,p) (dem/contact_heat.cpp), the gas-wall exchange each gas cell by
+// T += dt_energy h A (T_s - T) / (rho c eps V), held over the energy interval (Simulation::gas_wall_convection).
+// Forward Euler keeps a temperature between those it exchanges with (no overshoot, no growing oscillation)
+// while dt sum H / C <= 1 for every body; beyond 2 the error grows each step. So each is refused above 1, for
+// the worst body the case allows (docs/physics.md, "Stability of the explicit heat steps").
+void check_heat_stability(const Case& c, double dt) {
+    const HeatSpec& h = c.heat;
+    auto kind = [&](const std::string& own) { return own.empty() ? h.walls : own; };
+    const bool side = kind(h.side_walls) != "adiabatic", plate = kind(h.plate) != "adiabatic",
+               front_back = kind(h.front_back) != "adiabatic";
+    const int dim = c.bed.dimension == 3 ? 3 : 2;
+    if (h.contact_conduction || h.gas_lens) {
+        // The smallest particle is the worst: its heat capacity falls as r^3, its conductances as r or r^2.
+        // A contact's radius is at most the smaller sphere's (or heat.contact_radius), H <= 4 a k1 k2 / (k1 + k2);
+        // the lens never conducts across less than heat.min_gap S over r_out <= R*, H <= pi k_g R*^2 / S, and
+        // reaches pairs 2 (1 + f) R* - r_i - r_j apart (R* = 2 r_i r_j / (r_i + r_j)), walls f R away.
+        const double r = 0.5 * smallest_diameter(c), r_max = 0.5 * largest_diameter(c);
+        const double capacity = smallest_particle_mass(c) * c.particles.specific_heat;  // J/K
+        const double dt_heat = dt * h.step_interval;
+        const double a = h.contact_radius.value_or(r);
+        const double f = h.lens_thickness, s = h.min_gap, kg = c.gas.thermal_conductivity;
+        const int side_walls = c.bed.width < 2.0 * (1.0 + f) * 2.0 * r ? 2 : 1;
+        const int walls = (side ? side_walls : 0) + (plate ? 1 : 0) + (dim == 3 && front_back ? 1 : 0);
+        const int contacts = most_neighbours(dim, 0.0);
+        // the lens's widest gap: at r_j = r (2 sqrt(1 + f) - 1), where d/dr_j of 2 (1 + f) R* - r - r_j is 0
+        const double r_j = std::clamp(r * (2.0 * std::sqrt(1.0 + f) - 1.0), r, r_max);
+        const double lens_gap = 4.0 * (1.0 + f) * r * r_j / (r + r_j) - r - r_j;
+        const int lens_pairs = most_neighbours(dim, std::max(lens_gap, 0.0) / r);
+        const double r_lens = 2.0 * r * r_max / (r + r_max);
+        auto conduction_rate = [&](double kp) {  // 1/s: sum H / C over the contacts and walls
+            if (!h.contact_conduction) return 0.0;
+            return (contacts * 4.0 * a * kp * kp / (kp + kp) + walls * 4.0 * a * kp * h.wall_conductivity /
+                                                                   (kp + h.wall_conductivity)) / capacity;
+        };
+        const double lens_rate = h.gas_lens ? kPi * kg * (lens_pairs * r_lens * r_lens + walls * r * r) / s / capacity
+                                            : 0.0;
+        const double n_cond = dt_heat * conduction_rate(h.conductivity), n_lens = dt_heat * lens_rate;
+        const double number = n_cond + n_lens;
+        if (!(number <= 1.0)) {
+            std::string largest;
+            if (h.contact_conduction && n_cond >= n_lens && n_lens < 1.0) {
+                double lo = 0.0, hi = h.conductivity;  // the conduction part grows with k_p: bisect
+                for (int k = 0; k < 200; ++k) {
+                    const double mid = 0.5 * (lo + hi);
+                    (dt_heat * conduction_rate(mid) + n_lens <= 1.0 ? lo : hi) = mid;
+                }
+                largest = fmt::format("the largest stable heat.conductivity is {:.3g} W/m/K", three_digits(lo, true));
+            } else if (h.gas_lens && n_cond < 1.0) {
+                const double room = 1.0 - n_cond;  // the lens part is k_g / S times a constant
+                largest = fmt::format("the largest stable gas.thermal_conductivity is {:.3g} W/m/K, or the smallest "
+                                      "stable heat.min_gap {:.3g} m",
+                                      three_digits(kg * room / n_lens, true), three_digits(s * n_lens / room, false));
+            } else {
+                largest = "no value of heat.conductivity alone makes it stable";
+            }
+            const int interval = int(std::floor(h.step_interval / number));
+            throw Error(fmt::format(
+                "{}: the explicit conduction step is unstable: a particle of {:.4g} m ({:.4g} J/K) may have {} "
+                "contacts{} and {} conducting walls, up to dt sum H / (m c_p,p) = {:.4g} > 1 over the conduction "
+                "step {:.4g} s (heat.step_interval = {}); {}, {}",
+                where_set(c, {"heat.conductivity", "heat.contact_conduction", "heat.gas_lens", "heat.min_gap",
+                              "gas.thermal_conductivity", "heat.step_interval"}),
+                2.0 * r, capacity, h.contact_conduction ? contacts : 0,
+                h.gas_lens ? fmt::format(", {} gas-lens neighbours", lens_pairs) : "", walls, number, dt_heat,
+                h.step_interval, largest,
+                interval >= 1 ? fmt::format("or heat.step_interval = {} or less", interval)
+                              : std::string("and even heat.step_interval = 1 is unstable: lower time.step")));
+        }
+    }
+    if (c.gas.enabled && h.gas_wall_coefficient > 0) {
+        // The corner cell of the bottom row is the worst: its side wall (both when the grid is one column wide),
+        // the plate, and in a 2-D bed the front and back at every cell; its gas at the voidage's floor.
+        const double dx = c.bed.width / c.grid.nx, dy = c.bed.height / c.grid.ny, depth = slab_depth(c);
+        const double area = (side ? (c.grid.nx == 1 ? 2.0 : 1.0) * dy * depth : 0.0) + (plate ? dx * depth : 0.0) +
+                            (front_back ? 2.0 * dx * dy : 0.0);  // m^2
+        const double eps_min = CouplingProperties{}.min_voidage;
+        const double capacity = c.gas.density * c.gas.specific_heat * eps_min * dx * dy * depth;  // J/K
+        const double dt_energy = dt * c.time.energy_interval;
+        const double number = dt_energy * h.gas_wall_coefficient * area / capacity;
+        if (area > 0 && !(number <= 1.0))
+            throw Error(fmt::format(
+                "{}: heat.gas_wall_coefficient = {} W/m^2/K makes the explicit gas-wall exchange unstable: the gas "
+                "of a corner cell ({:.4g} J/K at the voidage floor {}) exchanges h A = {:.4g} W/K with its walls over "
+                "the energy step {:.4g} s (time.energy_interval = {}), dt h A / (rho c eps V) = {:.4g} > 1; the "
+                "largest stable heat.gas_wall_coefficient is {:.3g} W/m^2/K",
+                where_set(c, {"heat.gas_wall_coefficient"}), h.gas_wall_coefficient, capacity, eps_min,
+                h.gas_wall_coefficient * area, dt_energy, c.time.energy_interval, number,
+                three_digits(capacity / (dt_energy * area), true)));
+    }
+}
+
+// Temperatures the case gives: above zero (the case file's rules) and below kMaxTemperature, the bound of the
+// run's guard, so that a temperature beyond it in a run can only be a blow-up.
+void check_temperatures(const Case& c) {
+    const std::pair<const char*, double> given[] = {
+        {"particles.initial_temperature", c.particles.initial_temperature},
+        {"gas.inlet_temperature", c.gas.inlet_temperature},
+        {"gas.initial_temperature", c.gas.initial_temperature},
+        {"reaction.design_outlet_temperature", c.reaction.design_outlet_temperature},
+        {"heat.wall_temperature", c.heat.wall_temperature.value_or(0.0)},
+        {"heat.coolant_temperature", c.heat.coolant_temperature.value_or(0.0)},
+        {"feed.temperature", c.feed.temperature.value_or(0.0)}};
+    for (const auto& [key, value] : given)
+        if (value > kMaxTemperature)
+            throw Error(fmt::format("{}: {} = {} K is above {} K, the bound beyond which a run's temperature is "
+                                    "taken for a blow-up (no polymer bed is near it)",
+                                    where_set(c, {key}), key, value, kMaxTemperature));
+}
+
 }  // namespace
 
 // Before any check that draws the particles' sizes (one value per particle): a count whose particles cannot
@@ -124,6 +306,8 @@ std::vector<std::string> check_case_physics(const Case& c) {
     std::vector<std::string> warnings;
     check_contact_parts(c, warnings);
     check_heat(c, warnings);
+    check_wall_paths(c, warnings);
+    check_temperatures(c);
     if (c.bed.dimension != 3) {
         const ParticleSpec defaults;
         for (auto [given, key] : {std::pair{c.particles.front_back_friction != defaults.front_back_friction,
@@ -173,6 +357,7 @@ std::vector<std::string> check_case_physics(const Case& c) {
                                     "than {} ({} m); the voidage needs cells of at least one diameter",
                                     c.source, dx, dy, c.grid.nx, c.grid.ny, sizes, d));
     }
+    check_heat_stability(c, dt);
     if (c.time.end < dt)
         throw Error(fmt::format("{}: time.end = {} s is shorter than one time step ({:.4g} s)", c.source, c.time.end, dt));
     if (!(c.time.end / dt < 9.0e18))  // the step count must fit the run's 64-bit counter
