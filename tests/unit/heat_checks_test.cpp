@@ -18,7 +18,9 @@ namespace {
 
 using hotbed::Case;
 
-Case parse(const std::string& text) { return hotbed::parse_case_string(text, "cases/test.toml"); }
+Case parse(const std::string& text) {
+    return hotbed::parse_case_string(text, "cases/test.toml");
+}
 
 std::string refusal(const std::string& text) {
     try {
@@ -29,7 +31,9 @@ std::string refusal(const std::string& text) {
     return "";
 }
 
-std::vector<std::string> warnings(const std::string& text) { return hotbed::check_case_physics(parse(text)); }
+std::vector<std::string> warnings(const std::string& text) {
+    return hotbed::check_case_physics(parse(text));
+}
 
 // The number after `key` in `message`.
 double value_after(const std::string& message, const std::string& key) {
@@ -61,22 +65,28 @@ TEST(HeatChecks, WallsThatNothingReachesAreRefused) {
                   .find("needs gas.enabled = true"),
               std::string::npos);
     // each path on its own is enough for the side walls and the plate
-    for (const char* path : {"contact_conduction = true\n", "gas_lens = true\n", "gas_wall_coefficient = 10\n"})
-        EXPECT_EQ(refusal(std::string("[heat]\nside_walls = \"fixed\"\nplate = \"fixed\"\n") + path), "") << path;
+    for (const char* path :
+         {"contact_conduction = true\n", "gas_lens = true\n", "gas_wall_coefficient = 10\n"})
+        EXPECT_EQ(refusal(std::string("[heat]\nside_walls = \"fixed\"\nplate = \"fixed\"\n") + path), "")
+            << path;
 }
 
 TEST(HeatChecks, FrontAndBackOfATwoDimensionalBedReachedOnlyByTheGasAreNamed) {
-    // 2-D: the particles have no z, so conduction reaches the side walls and the plate, not the front and back
+    // 2-D: the particles have no z, so conduction reaches the side walls and the plate, not the front and
+    // back
     auto named = [](const std::vector<std::string>& w) {
         for (const std::string& s : w)
-            if (s.find("the front and back walls (\"cooled\") exchange heat with nothing") != std::string::npos &&
+            if (s.find("the front and back walls (\"cooled\") exchange heat with nothing") !=
+                    std::string::npos &&
                 s.find("heat.gas_wall_coefficient") != std::string::npos)
                 return true;
         return false;
     };
-    EXPECT_TRUE(named(warnings("[heat]\nwalls = \"cooled\"\ncoolant_coefficient = 100\ncontact_conduction = true\n")));
-    EXPECT_FALSE(named(warnings("[heat]\nwalls = \"cooled\"\ncoolant_coefficient = 100\ncontact_conduction = true\n"
-                                "gas_wall_coefficient = 10\n")));
+    EXPECT_TRUE(named(
+        warnings("[heat]\nwalls = \"cooled\"\ncoolant_coefficient = 100\ncontact_conduction = true\n")));
+    EXPECT_FALSE(
+        named(warnings("[heat]\nwalls = \"cooled\"\ncoolant_coefficient = 100\ncontact_conduction = true\n"
+                       "gas_wall_coefficient = 10\n")));
     // front and back alone, conduction on: nothing of the setting acts, refused
     EXPECT_NE(refusal("[heat]\nfront_back = \"fixed\"\ncontact_conduction = true\n")
                   .find("in a 2-D bed the particles never touch the front and back walls"),
@@ -85,7 +95,8 @@ TEST(HeatChecks, FrontAndBackOfATwoDimensionalBedReachedOnlyByTheGasAreNamed) {
 
 TEST(HeatChecks, ContactConductionLimitIsItsClosedFormAndItsLargestValueIsAccepted) {
     // The default bed (2-D, 1 mm, equal sizes, adiabatic walls): a particle has at most 6 contacts of radius
-    // at most r, H = 2 a k_p each, so dt_heat 12 r k_p / (m c_p,p) <= 1 gives k_max = m c_p,p / (12 r dt_heat).
+    // at most r, H = 2 a k_p each, so dt_heat 12 r k_p / (m c_p,p) <= 1 gives k_max = m c_p,p / (12 r
+    // dt_heat).
     const Case c = parse("");
     const double r = 0.5 * c.particles.diameter, dt_heat = hotbed::time_step(c) * c.heat.step_interval;
     const double k_max = hotbed::particle_mass(c) * c.particles.specific_heat / (12.0 * r * dt_heat);
@@ -106,8 +117,8 @@ TEST(HeatChecks, ContactConductionLimitIsItsClosedFormAndItsLargestValueIsAccept
 
 TEST(HeatChecks, GasLensLimitIsItsClosedForm) {
     // The lens never conducts across less than S over r_out <= R: H <= pi k_g R^2 / S per neighbour; in 2-D a
-    // disc has at most 7 neighbours within the lens's reach 2 (1 + f) R, f = 0.2 (sin alpha = sqrt(4 - 0.4^2) /
-    // 4.8, pi / alpha = 7.3).
+    // disc has at most 7 neighbours within the lens's reach 2 (1 + f) R, f = 0.2 (sin alpha = sqrt(4 - 0.4^2)
+    // / 4.8, pi / alpha = 7.3).
     const Case c = parse("");
     const double r = 0.5 * c.particles.diameter, dt_heat = hotbed::time_step(c) * c.heat.step_interval;
     const double capacity = hotbed::particle_mass(c) * c.particles.specific_heat;

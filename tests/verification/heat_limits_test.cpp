@@ -18,7 +18,9 @@
 namespace hotbed::test {
 namespace {
 
-bool absurd(double t) { return !(t > 0.0 && t <= kMaxTemperature); }
+bool absurd(double t) {
+    return !(t > 0.0 && t <= kMaxTemperature);
+}
 
 TEST(EnergyImbalance, IsothermalBedWithoutReactionReadsRoundOff) {
     // Gas and particles at 343 K, no reaction, adiabatic walls: nothing is generated, stored or sent to the
@@ -42,9 +44,10 @@ TEST(EnergyImbalance, IsothermalBedWithoutReactionReadsRoundOff) {
         drift = std::max(drift, std::fabs(o.mean_particle_temperature - 343.0));
     }
     const EnergyTotals& e = sim.energy_totals();
-    std::printf("[ report ] isothermal bed: %.4g J carried in, generated %.3g J, particles stored %.3g J, gas %.3g "
-                "J; largest |energy_imbalance| %.3g, largest particle drift %.3g K\n",
-                e.carried_in, e.generated, e.particle_stored, e.gas_stored, worst, drift);
+    std::printf(
+        "[ report ] isothermal bed: %.4g J carried in, generated %.3g J, particles stored %.3g J, gas %.3g "
+        "J; largest |energy_imbalance| %.3g, largest particle drift %.3g K\n",
+        e.carried_in, e.generated, e.particle_stored, e.gas_stored, worst, drift);
     EXPECT_LT(drift, 1e-9);  // isothermal indeed
     EXPECT_EQ(e.generated, 0.0);
     ASSERT_GT(e.carried_in, 0.0);
@@ -79,7 +82,8 @@ double largest_stable_conductivity(Case c) {
     } catch (const Error& e) {
         std::smatch m;
         const std::string message = e.what();
-        if (std::regex_search(message, m, std::regex(R"(the largest stable heat\.conductivity is ([0-9.eE+-]+))")))
+        if (std::regex_search(message, m,
+                              std::regex(R"(the largest stable heat\.conductivity is ([0-9.eE+-]+))")))
             return std::stod(m[1]);
         ADD_FAILURE() << message;
     }
@@ -106,7 +110,8 @@ TEST(HeatLimits, ConductionAtTheLargestStableConductivityKeepsTheMaximumPrincipl
 
 TEST(HeatGuard, ConductionBlowUpIsStoppedBeforeAnyAbsurdTemperatureIsSeen) {
     // The checks would refuse heat.conductivity = 1e9; built directly, the run's guard must stop it: after
-    // every step, a temperature outside (0, kMaxTemperature] K is never there without health_problem saying so.
+    // every step, a temperature outside (0, kMaxTemperature] K is never there without health_problem saying
+    // so.
     Case c = resting_bed_against_hot_walls();
     c.heat.conductivity = 1e9;
     c.heat.step_interval = 1;
@@ -114,9 +119,11 @@ TEST(HeatGuard, ConductionBlowUpIsStoppedBeforeAnyAbsurdTemperatureIsSeen) {
     std::string problem;
     for (int s = 0; s < 2000 && problem.empty(); ++s) {
         sim.step();
-        const bool bad = std::any_of(sim.particles().temperature.begin(), sim.particles().temperature.end(), absurd);
+        const bool bad =
+            std::any_of(sim.particles().temperature.begin(), sim.particles().temperature.end(), absurd);
         problem = sim.health_problem(0.5);
-        if (bad) ASSERT_FALSE(problem.empty()) << "absurd temperatures at step " << sim.steps() << " unflagged";
+        if (bad)
+            ASSERT_FALSE(problem.empty()) << "absurd temperatures at step " << sim.steps() << " unflagged";
     }
     std::printf("[ report ] conduction blow-up: %s\n", problem.c_str());
     ASSERT_FALSE(problem.empty()) << "no blow-up within 2000 steps";
@@ -147,7 +154,9 @@ TEST(HeatGuard, GasWallBlowUpIsStoppedBeforeAnyAbsurdGasTemperatureIsSeen) {
             sim.step();
             const bool bad = std::any_of(sim.gas_temperature().begin(), sim.gas_temperature().end(), absurd);
             problem = sim.health_problem(0.5);
-            if (bad) ASSERT_FALSE(problem.empty()) << "absurd gas temperatures at step " << sim.steps() << " unflagged";
+            if (bad)
+                ASSERT_FALSE(problem.empty())
+                    << "absurd gas temperatures at step " << sim.steps() << " unflagged";
         }
     } catch (const Error& e) {
         problem = e.what();  // the gas energy solver's own refusal stops the run just as well

@@ -126,22 +126,23 @@ void check_wall_paths(const Case& c, std::vector<std::string>& warnings) {
         front_back_2d = front_back_2d || (g.own == &h.front_back && by_particles);
     }
     if (!unreached) return;
-    std::string fix = fmt::format("turn on heat.contact_conduction or heat.gas_lens (the particles' heat to the side "
-                                  "walls and the plate{}), or set heat.gas_wall_coefficient > 0 (W/m^2/K, the gas's "
-                                  "to every wall{})",
+    std::string fix = fmt::format("turn on heat.contact_conduction or heat.gas_lens (the particles' heat to the "
+                                  "side walls and the plate{}), or set heat.gas_wall_coefficient > 0 (W/m^2/K, "
+                                  "the gas's to every wall{})",
                                   slab ? " and, in this 3-D slab, the front and back walls" : "",
                                   c.gas.enabled ? "" : "; needs gas.enabled = true");
     if (front_back_2d)
-        fix = "in a 2-D bed the particles never touch the front and back walls: only heat.gas_wall_coefficient > 0 "
-              "(W/m^2/K, with the gas phase) reaches them";
+        fix = "in a 2-D bed the particles never touch the front and back walls: only "
+              "heat.gas_wall_coefficient > 0 (W/m^2/K, with the gas phase) reaches them";
     if (unreached == exchanging)
         throw Error(fmt::format("{}: nothing carries heat to {} (the run would be the same as with adiabatic "
                                 "walls): {}",
                                 where, idle, fix));
-    warnings.push_back(fmt::format("{}: {} exchange heat with nothing and stay adiabatic: {}", where, idle, fix));
+    warnings.push_back(
+        fmt::format("{}: {} exchange heat with nothing and stay adiabatic: {}", where, idle, fix));
 }
 
-// The largest x' <= x (up) or >= x (!up) with three significant digits: a printed limit that is itself within it.
+// x to three significant digits, rounded down (or up): a printed limit that is itself within the limit.
 double three_digits(double x, bool down) {
     if (!(x > 0) || !std::isfinite(x)) return x;
     const double unit = std::pow(10.0, std::floor(std::log10(x)) - 2.0);
@@ -149,8 +150,8 @@ double three_digits(double x, bool down) {
 }
 
 // The most neighbours a rigid sphere (a disc in 2-D) of radius r can have within a surface gap g, each of
-// radius r or more (a larger one holds a sphere of radius r on the same side, nearer): their centres (of the
-// radius-r spheres) lie 2r to b = 2r + g from its centre and 2r from each other, and two centres at angle theta
+// radius r or more (a larger one holds a sphere of radius r on the same side, nearer): their centres (of
+// the radius-r spheres) lie 2r to b = 2r + g from its centre and 2r from each other; two centres at angle theta
 // are at most sqrt(g^2 + 4 b^2 sin^2(theta/2)) apart, so any two are at least 2 alpha apart, sin alpha =
 // sqrt(4r^2 - g^2) / (2b): 2-D pi / alpha, 3-D (caps of half-angle alpha on the sphere) 2 / (1 - cos alpha);
 // and never more than the spheres of radius r that fit beside it in one of radius 3r + g. Touching (g = 0):
@@ -167,7 +168,8 @@ int most_neighbours(int dimension, double gap_over_radius) {
 
 // The explicit heat steps' limits (issue 30). Contact conduction and the gas lens advance each particle by
 // T += dt_heat sum H (T_o - T) / (m c_p,p) (dem/contact_heat.cpp), the gas-wall exchange each gas cell by
-// T += dt_energy h A (T_s - T) / (rho c eps V), held over the energy interval (Simulation::gas_wall_convection).
+// T += dt_energy h A (T_s - T) / (rho c eps V), held over the energy interval
+// (Simulation::gas_wall_convection).
 // Forward Euler keeps a temperature between those it exchanges with (no overshoot, no growing oscillation)
 // while dt sum H / C <= 1 for every body; beyond 2 the error grows each step. So each is refused above 1, for
 // the worst body the case allows (docs/physics.md, "Stability of the explicit heat steps").
@@ -179,7 +181,7 @@ void check_heat_stability(const Case& c, double dt) {
     const int dim = c.bed.dimension == 3 ? 3 : 2;
     if (h.contact_conduction || h.gas_lens) {
         // The smallest particle is the worst: its heat capacity falls as r^3, its conductances as r or r^2.
-        // A contact's radius is at most the smaller sphere's (or heat.contact_radius), H <= 4 a k1 k2 / (k1 + k2);
+        // A contact's radius is at most the smaller sphere's (or heat.contact_radius): H <= 4 a k1 k2 / (k1 + k2);
         // the lens never conducts across less than heat.min_gap S over r_out <= R*, H <= pi k_g R*^2 / S, and
         // reaches pairs 2 (1 + f) R* - r_i - r_j apart (R* = 2 r_i r_j / (r_i + r_j)), walls f R away.
         const double r = 0.5 * smallest_diameter(c), r_max = 0.5 * largest_diameter(c);
@@ -200,8 +202,8 @@ void check_heat_stability(const Case& c, double dt) {
             return (contacts * 4.0 * a * kp * kp / (kp + kp) + walls * 4.0 * a * kp * h.wall_conductivity /
                                                                    (kp + h.wall_conductivity)) / capacity;
         };
-        const double lens_rate = h.gas_lens ? kPi * kg * (lens_pairs * r_lens * r_lens + walls * r * r) / s / capacity
-                                            : 0.0;
+        const double lens_rate =
+            h.gas_lens ? kPi * kg * (lens_pairs * r_lens * r_lens + walls * r * r) / s / capacity : 0.0;
         const double n_cond = dt_heat * conduction_rate(h.conductivity), n_lens = dt_heat * lens_rate;
         const double number = n_cond + n_lens;
         if (!(number <= 1.0)) {
@@ -212,20 +214,22 @@ void check_heat_stability(const Case& c, double dt) {
                     const double mid = 0.5 * (lo + hi);
                     (dt_heat * conduction_rate(mid) + n_lens <= 1.0 ? lo : hi) = mid;
                 }
-                largest = fmt::format("the largest stable heat.conductivity is {:.3g} W/m/K", three_digits(lo, true));
+                largest = fmt::format("the largest stable heat.conductivity is {:.3g} W/m/K",
+                                      three_digits(lo, true));
             } else if (h.gas_lens && n_cond < 1.0) {
                 const double room = 1.0 - n_cond;  // the lens part is k_g / S times a constant
-                largest = fmt::format("the largest stable gas.thermal_conductivity is {:.3g} W/m/K, or the smallest "
-                                      "stable heat.min_gap {:.3g} m",
-                                      three_digits(kg * room / n_lens, true), three_digits(s * n_lens / room, false));
+                largest = fmt::format("the largest stable gas.thermal_conductivity is {:.3g} W/m/K, or the "
+                                      "smallest stable heat.min_gap {:.3g} m",
+                                      three_digits(kg * room / n_lens, true),
+                                      three_digits(s * n_lens / room, false));
             } else {
                 largest = "no value of heat.conductivity alone makes it stable";
             }
             const int interval = int(std::floor(h.step_interval / number));
             throw Error(fmt::format(
-                "{}: the explicit conduction step is unstable: a particle of {:.4g} m ({:.4g} J/K) may have {} "
-                "contacts{} and {} conducting walls, up to dt sum H / (m c_p,p) = {:.4g} > 1 over the conduction "
-                "step {:.4g} s (heat.step_interval = {}); {}, {}",
+                "{}: the explicit conduction step is unstable: a particle of {:.4g} m ({:.4g} J/K) may have "
+                "{} contacts{} and {} conducting walls, up to dt sum H / (m c_p,p) = {:.4g} > 1 over the "
+                "conduction step {:.4g} s (heat.step_interval = {}); {}, {}",
                 where_set(c, {"heat.conductivity", "heat.contact_conduction", "heat.gas_lens", "heat.min_gap",
                               "gas.thermal_conductivity", "heat.step_interval"}),
                 2.0 * r, capacity, h.contact_conduction ? contacts : 0,
@@ -236,21 +240,21 @@ void check_heat_stability(const Case& c, double dt) {
         }
     }
     if (c.gas.enabled && h.gas_wall_coefficient > 0) {
-        // The corner cell of the bottom row is the worst: its side wall (both when the grid is one column wide),
-        // the plate, and in a 2-D bed the front and back at every cell; its gas at the voidage's floor.
+        // The corner cell of the bottom row is the worst: its side wall (both when the grid is one column
+        // wide), the plate, and in a 2-D bed the front and back at every cell; its gas at the voidage's floor.
         const double dx = c.bed.width / c.grid.nx, dy = c.bed.height / c.grid.ny, depth = slab_depth(c);
-        const double area = (side ? (c.grid.nx == 1 ? 2.0 : 1.0) * dy * depth : 0.0) + (plate ? dx * depth : 0.0) +
-                            (front_back ? 2.0 * dx * dy : 0.0);  // m^2
+        const double area = (side ? (c.grid.nx == 1 ? 2.0 : 1.0) * dy * depth : 0.0) +
+                            (plate ? dx * depth : 0.0) + (front_back ? 2.0 * dx * dy : 0.0);  // m^2
         const double eps_min = CouplingProperties{}.min_voidage;
         const double capacity = c.gas.density * c.gas.specific_heat * eps_min * dx * dy * depth;  // J/K
         const double dt_energy = dt * c.time.energy_interval;
         const double number = dt_energy * h.gas_wall_coefficient * area / capacity;
         if (area > 0 && !(number <= 1.0))
             throw Error(fmt::format(
-                "{}: heat.gas_wall_coefficient = {} W/m^2/K makes the explicit gas-wall exchange unstable: the gas "
-                "of a corner cell ({:.4g} J/K at the voidage floor {}) exchanges h A = {:.4g} W/K with its walls over "
-                "the energy step {:.4g} s (time.energy_interval = {}), dt h A / (rho c eps V) = {:.4g} > 1; the "
-                "largest stable heat.gas_wall_coefficient is {:.3g} W/m^2/K",
+                "{}: heat.gas_wall_coefficient = {} W/m^2/K makes the explicit gas-wall exchange unstable: the "
+                "gas of a corner cell ({:.4g} J/K at the voidage floor {}) exchanges h A = {:.4g} W/K with its "
+                "walls over the energy step {:.4g} s (time.energy_interval = {}), dt h A / (rho c eps V) = "
+                "{:.4g} > 1; the largest stable heat.gas_wall_coefficient is {:.3g} W/m^2/K",
                 where_set(c, {"heat.gas_wall_coefficient"}), h.gas_wall_coefficient, capacity, eps_min,
                 h.gas_wall_coefficient * area, dt_energy, c.time.energy_interval, number,
                 three_digits(capacity / (dt_energy * area), true)));
@@ -270,8 +274,8 @@ void check_temperatures(const Case& c) {
         {"feed.temperature", c.feed.temperature.value_or(0.0)}};
     for (const auto& [key, value] : given)
         if (value > kMaxTemperature)
-            throw Error(fmt::format("{}: {} = {} K is above {} K, the bound beyond which a run's temperature is "
-                                    "taken for a blow-up (no polymer bed is near it)",
+            throw Error(fmt::format("{}: {} = {} K is above {} K, the bound beyond which a run's temperature "
+                                    "is taken for a blow-up (no polymer bed is near it)",
                                     where_set(c, {key}), key, value, kMaxTemperature));
 }
 
