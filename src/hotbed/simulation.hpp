@@ -45,8 +45,8 @@ struct StageProfile {
 };
 
 // energy_imbalance's smallest scale: the heat that warms the gas that entered the bed since t = 0 by this
-// much (K). Below the gas's rise of every paper's case (Eq. 6's design: 2 K and more), so their figures keep
-// the heat generated as the scale; an isothermal bed without reaction gets this one.
+// much (K). Below the gas's rise of every reacting paper's case (Eq. 6's design: 2 K and more), so their
+// figures keep the heat generated as the scale; an isothermal bed without reaction gets this one.
 inline constexpr double kImbalanceFloorKelvin = 0.1;
 
 struct BedObservations {
