@@ -154,7 +154,7 @@ TEST(HeatChecks, GasWallLimitIsItsClosedFormAndItsLargestValueIsAccepted) {
 TEST(HeatChecks, TemperaturesAboveTheGuardsBoundAreRefused) {
     EXPECT_LT(1000.0, hotbed::kMaxTemperature);
     EXPECT_NE(refusal("[heat]\nwalls = \"fixed\"\ncontact_conduction = true\nwall_temperature = 2e4\n")
-                  .find("heat.wall_temperature must be in [100, 1000] (K), got 2.0e4"),
+                  .find("heat.wall_temperature must be in [100, 1000] (K), got 20000.0"),
               std::string::npos);
     EXPECT_NE(refusal("[particles]\ninitial_temperature = 9000\n").find("must be in [100, 1000]"), std::string::npos);
     EXPECT_EQ(refusal("[particles]\ninitial_temperature = 900\n"), "");
