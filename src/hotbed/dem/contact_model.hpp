@@ -24,6 +24,7 @@
 // row in NormalModel and ContactModel::kernel(); a rolling, cohesion or heat part is a template flag of the
 // kernel and its function here. Each part's coefficients are checked in ContactModel::from_case-like
 // construction (contact_model_for in simulation.cpp), with the key named.
+#include <algorithm>
 #include <cmath>
 
 #include "hotbed/core/constants.hpp"
@@ -150,25 +151,49 @@ struct Vec3 {
     return f_t;
 }
 
+// How many steps one contact's rolling torque takes at least to stop its relative rolling: N_max = q n_p +
+// n_w / 2 (docs/physics.md, "Rolling resistance"). A torque that stops w_rel in one step overshoots when a
+// particle has several contacts: their stops add up, and the step's update of the spins, omega' = omega -
+// sum_j (I_rel / I_i) (omega_i - omega_j), grows without bound once a particle has three or more (for equal
+// spheres, the weighted graph Laplacian's eigenvalues reach 1 - contacts). With each contact stopping at
+// most 1/N_max of its rolling per step, the rolling torques never increase the rotational kinetic energy
+// (K <= 2 M, Gershgorin on the update's matrix): n_p is the most particles that can touch one (one of r_max
+// among neighbours of r_min), n_w the walls (4 in 2-D, 6 in 3-D), each counting half (a wall's term of the
+// update is not doubled), and q = I_max / (I_min + I_max) bounds a pair's I_rel / I_i (1/2 for equal
+// spheres). dimension 2 or 3; the radii and moments of inertia are the bed's extremes (> 0).
+inline double rolling_stop_steps(int dimension, double r_min, double r_max, double inertia_min,
+                                 double inertia_max) {
+    // Neighbours may press 10 % of a diameter into one another (a run's overlaps are ~1 %): the sine of
+    // the half angle each (shrunk to r_min, touching where it touched) takes at i's centre, at the least.
+    const double s = 0.9 * r_min / (r_min + r_max);
+    const double n_p = dimension == 3 ? std::floor(2.0 / (1.0 - std::sqrt(1.0 - s * s)))  // caps on a sphere
+                                      : std::floor(kPi / std::asin(s));                  // arcs of a circle
+    const double n_w = dimension == 3 ? 6.0 : 4.0;
+    const double q = inertia_max / (inertia_min + inertia_max);
+    return std::max(1.0, q * n_p + 0.5 * n_w);
+}
+
 // Rolling resistance, a constant torque (model A of Ai et al. 2011): up to mu_r R* |F_n|, against the
-// relative rolling w_rel = omega_i - omega_j (wall: omega_i), and never more than stops w_rel within the
-// step (the torque that brings w_rel to zero in dt with the pair's rotational inertia I_rel). Returns the
-// torque on i (j receives the opposite). Branch-free.
-inline double rolling_torque(double w_rel, double f_n, double r_eff, double mu_r, double inertia_rel, double dt) {
+// relative rolling w_rel = omega_i - omega_j (wall: omega_i), and never more than stops w_rel within
+// stop_time (the torque I_rel w_rel / stop_time that brings w_rel to zero with the pair's rotational inertia
+// I_rel; stop_time = rolling_stop_steps() x dt, so that a particle's contacts together cannot overshoot).
+// Returns the torque on i (j receives the opposite). Branch-free.
+inline double rolling_torque(double w_rel, double f_n, double r_eff, double mu_r, double inertia_rel,
+                             double stop_time) {
     const double limit = mu_r * r_eff * std::fabs(f_n);
-    const double stop = inertia_rel * w_rel / dt;  // the torque that stops the rolling in one step
+    const double stop = inertia_rel * w_rel / stop_time;  // the torque that stops the rolling in stop_time
     return -(std::fabs(stop) < limit ? stop : std::copysign(limit, w_rel));
 }
 
 // 3-D rolling resistance: the torque on i against the rolling part of w_rel = omega_i - omega_j (its
-// component normal to n), up to mu_r R* |F_n| and never more than stops it within the step.
+// component normal to n), up to mu_r R* |F_n| and never more than stops it within stop_time.
 inline Vec3 rolling_torque(const Vec3& w_rel, const Vec3& n, double f_n, double r_eff, double mu_r,
-                           double inertia_rel, double dt) {
+                           double inertia_rel, double stop_time) {
     const double along = w_rel.x * n.x + w_rel.y * n.y + w_rel.z * n.z;
     const Vec3 w{w_rel.x - along * n.x, w_rel.y - along * n.y, w_rel.z - along * n.z};
     const double speed = std::sqrt(w.x * w.x + w.y * w.y + w.z * w.z);
-    const double limit = mu_r * r_eff * std::fabs(f_n), stop = inertia_rel * speed / dt;
-    const double scale = -(stop < limit ? inertia_rel / dt : (speed > 0.0 ? limit / speed : 0.0));
+    const double limit = mu_r * r_eff * std::fabs(f_n), stop = inertia_rel * speed / stop_time;
+    const double scale = -(stop < limit ? inertia_rel / stop_time : (speed > 0.0 ? limit / speed : 0.0));
     return {scale * w.x, scale * w.y, scale * w.z};
 }
 

@@ -28,6 +28,12 @@ void DemSolver::choose_kernel(const Particles& p) {
     uniform_radius_ = n ? p.radius[0] : 0.0;
     uniform_mass_ = n ? p.mass[0] : 0.0;
     uniform_inertia_ = n ? p.inertia[0] : 0.0;
+    // rolling: each contact stops at most its share of the rolling in a step (rolling_stop_steps), from the
+    // bed's extreme sizes now (growth and feed change them)
+    if (model_.rolling && n) {
+        const auto [i_min, i_max] = std::minmax_element(p.inertia.begin(), p.inertia.end());
+        rolling_stop_time_ = dt_ * rolling_stop_steps(p.dimension, p.min_radius(), p.max_radius(), *i_min, *i_max);
+    }
     using Kernel = void (DemSolver::*)(Particles&, bool);
     // [sintering][dimension 3][normal][uniform][rolling]: the compositions that cases use
     // (docs/architecture.md); sintering is 2-D only (initialise refuses it in 3-D)
@@ -721,6 +727,7 @@ struct PairArrays {
 struct PairConstants {
     ContactCoefficients k;
     double dt;
+    double stop_time;  // rolling: the time within which one contact may stop its rolling (rolling_stop_steps dt)
     double radius, mass, inertia;  // of every particle, when the sizes are uniform
 };
 
@@ -772,7 +779,8 @@ template <class Normal, bool kUniform, bool kRolling>
         a.ft[m] = touching ? f.f_t : 0.0;
         if constexpr (kRolling) {
             const double i_rel = kUniform ? 0.5 * c.inertia : effective(a.inertia[i], a.inertia[j]);
-            const double t_roll = rolling_torque(a.w[i] - a.w[j], f.f_n, r_eff, c.k.rolling_friction, i_rel, dt);
+            const double t_roll = rolling_torque(a.w[i] - a.w[j], f.f_n, r_eff, c.k.rolling_friction, i_rel,
+                                                 c.stop_time);
             a.roll[m] = touching ? t_roll : 0.0;
         }
         const double o = touching ? (kUniform ? overlap : overlap / (2.0 * (ri < rj ? ri : rj))) : 0.0;
@@ -838,7 +846,7 @@ template <class Normal, bool kUniform, bool kRolling>
         if constexpr (kRolling) {
             const double i_rel = kUniform ? 0.5 * c.inertia : effective(a.inertia[i], a.inertia[j]);
             const Vec3 w_rel{a.wx[i] - a.wx[j], a.wy[i] - a.wy[j], a.w[i] - a.w[j]};
-            const Vec3 t = rolling_torque(w_rel, n, f.f_n, r_eff, c.k.rolling_friction, i_rel, dt);
+            const Vec3 t = rolling_torque(w_rel, n, f.f_n, r_eff, c.k.rolling_friction, i_rel, c.stop_time);
             a.roll_x[m] = touching ? t.x : 0.0;
             a.roll_y[m] = touching ? t.y : 0.0;
             a.roll[m] = touching ? t.z : 0.0;
@@ -858,7 +866,7 @@ template <class Normal, bool kUniform, bool kRolling>
 template <class Normal, bool kRolling, int kAxis, int kSign, int kFirstSign>
 [[gnu::always_inline]] inline void slab_wall_contact(const ContactCoefficients& k, double overlap, const Vec3& v,
                                                      const Vec3& w, double r, double m, double inertia, double dt,
-                                                     double& s1, double& s2, Vec3& f, Vec3& t) {
+                                                     double stop_time, double& s1, double& s2, Vec3& f, Vec3& t) {
     constexpr int b = kAxis == 0 ? 1 : 0, c = kAxis == 2 ? 1 : 2;
     // the components by a constant axis (no run-time choice of member: the structs stay in registers, and
     // the front and back walls' loop, slab_walls_3d, vectorizes)
@@ -903,7 +911,7 @@ template <class Normal, bool kRolling, int kAxis, int kSign, int kFirstSign>
     if constexpr (kRolling) {
         Vec3 n{0.0, 0.0, 0.0};
         set(n, a_, s);
-        const Vec3 roll = rolling_torque(w, n, normal.f_n, r, k.rolling_friction, inertia, dt);
+        const Vec3 roll = rolling_torque(w, n, normal.f_n, r, k.rolling_friction, inertia, stop_time);
         t = {t.x + roll.x, t.y + roll.y, t.z + roll.z};
     }
 }
@@ -927,12 +935,12 @@ struct SlabArrays {
 template <class Normal, bool kRolling, int kSign>
 [[gnu::always_inline]] inline double slab_wall_where_touching(const ContactCoefficients& k, double overlap,
                                                               const Vec3& v, const Vec3& w, double r, double m,
-                                                              double inertia, double dt, double& s1, double& s2,
-                                                              Vec3& f, Vec3& t) {
+                                                              double inertia, double dt, double stop_time,
+                                                              double& s1, double& s2, Vec3& f, Vec3& t) {
     const bool touching = overlap > 0.0;
     double a = s1, b = s2;
     Vec3 f2 = f, t2 = t;
-    slab_wall_contact<Normal, kRolling, 2, kSign, 1>(k, overlap, v, w, r, m, inertia, dt, a, b, f2, t2);
+    slab_wall_contact<Normal, kRolling, 2, kSign, 1>(k, overlap, v, w, r, m, inertia, dt, stop_time, a, b, f2, t2);
     s1 = touching ? a : 0.0;
     s2 = touching ? b : 0.0;
     f = {touching ? f2.x : f.x, touching ? f2.y : f.y, touching ? f2.z : f.z};
@@ -957,9 +965,9 @@ template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
         Vec3 f{fx[i], fy[i], fz[i]}, t{tqx[i], tqy[i], tq[i]};
         const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
         const double front = slab_wall_where_touching<Normal, kRolling, -1>(c.k, ri - z[i], v, wi, ri, mi, ii, c.dt,
-                                                                             front_x[i], front_y[i], f, t);
+                                                                             c.stop_time, front_x[i], front_y[i], f, t);
         const double back = slab_wall_where_touching<Normal, kRolling, 1>(c.k, z[i] + ri - depth, v, wi, ri, mi, ii,
-                                                                           c.dt, back_x[i], back_y[i], f, t);
+                                                                           c.dt, c.stop_time, back_x[i], back_y[i], f, t);
         const double o = front > back ? front : back;
         const double ratio = kUniform ? o : o / (2.0 * ri);
         max_overlap = ratio > max_overlap ? ratio : max_overlap;
@@ -1066,12 +1074,12 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     constexpr PairKernel kernel = pair_kernel<Normal, kUniform, kRolling, kDim>();
     const std::int32_t* first = thread_first_.data();
     const int parts = threads_;
-    const double dt = dt_;
+    const double dt = dt_, stop_time = rolling_stop_time_;
     const double width = box_.width, height = box_.height;
     const double h = 0.5 * dt_, inv_m = 1.0 / uniform_mass_, inv_i = 1.0 / uniform_inertia_;
     const double uniform_weight = uniform_mass_ * gravity_;
     const double g = gravity_;
-    const PairConstants constants{model_.pair, dt, uniform_radius_, uniform_mass_, uniform_inertia_};
+    const PairConstants constants{model_.pair, dt, stop_time, uniform_radius_, uniform_mass_, uniform_inertia_};
     const ContactCoefficients wall_k = model_.wall;
     const bool gas = add_gas_force_;
     const double* __restrict x = p.x.data();
@@ -1112,7 +1120,8 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     constexpr SlabWallKernel slab_kernel = slab_wall_kernel<Normal, kUniform, kRolling>();
     constexpr std::size_t kSlabChunk = 256;  // particles: 2 KiB of each of the 24 arrays slab_walls_3d touches
     constexpr int kSideWalls = (1 << kWallLeft) | (1 << kWallRight) | (1 << kWallBottom) | (1 << kWallTop);
-    const PairConstants slab_constants{model_.front_back, dt, uniform_radius_, uniform_mass_, uniform_inertia_};
+    const PairConstants slab_constants{model_.front_back, dt, stop_time, uniform_radius_, uniform_mass_,
+                                       uniform_inertia_};
     const double depth = box_.depth;
     const SlabArrays slab_arrays{z, radius, mass, inertia, gfx, gfy, gfz, vx, vy, vz, wx, wy, w, fx, fy, fz, tqx, tqy,
                                  tq, p.front_spring_x.data(), p.front_spring_y.data(), p.back_spring_x.data(),
@@ -1164,7 +1173,7 @@ void DemSolver::forces_of(Particles& p, bool kick) {
                     }
                     max_overlap = std::max(max_overlap, kUniform ? overlap : overlap / (2.0 * ri));
                     slab_wall_contact<Normal, kRolling, kAxis, kSign, kFirstSign>(k, overlap, v, wi, ri, mi, ii, dt,
-                                                                                s1[i], s2[i], f, t);
+                                                                                stop_time, s1[i], s2[i], f, t);
                 };
                 wall.template operator()<0, -1, -1>(kWallLeft, ri - x[i], p.wall_spring[kWallLeft].data(),
                                                     p.wall_spring_z[kWallLeft].data(), wall_k);
@@ -1242,7 +1251,7 @@ void DemSolver::forces_of(Particles& p, bool kick) {
                     tqi += ri * f.f_t;
                     if constexpr (kRolling)
                         tqi += rolling_torque(wi, f.f_n, ri, wall_k.rolling_friction,
-                                              kUniform ? uniform_inertia_ : inertia[i], dt);
+                                              kUniform ? uniform_inertia_ : inertia[i], stop_time);
                 };
                 wall(kWallLeft, ri - xi, -1.0, 0.0);
                 wall(kWallRight, xi + ri - width, 1.0, 0.0);

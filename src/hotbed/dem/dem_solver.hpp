@@ -184,6 +184,7 @@ private:
     bool uniform_ = true;
     int dimension_ = 2;
     double uniform_radius_ = 0, uniform_mass_ = 0, uniform_inertia_ = 0;
+    double rolling_stop_time_ = 0;  // s, rolling_stop_steps() x dt for the bed's sizes (rolling on)
     int threads_;
     bool add_gas_force_ = false;
     DemStepStats stats_;
