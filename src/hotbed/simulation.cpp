@@ -108,12 +108,15 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
       dem_(contact_model_for(c), box_for(c), dt_, kGravity, skin_for(c), threads) {
     if (c.sintering.enabled) dem_.enable_sintering(sintering_model_for(c));
     dem_.initialise(particles_);
-    // Settle the placed particles under gravity (no gas); t = 0 is the end of settling.
+    // Settle the placed particles under gravity (no gas); t = 0 is the end of settling. The energy it may
+    // give them is bounded by what they have when placed (settling_problem).
     const auto n_settle = settle ? std::int64_t(std::ceil(c.initial.settle_time / dt_ - 1e-9)) : 0;
+    settle_releasable_ = releasable_energy(particles_, kGravity);
     for (std::int64_t s = 0; s < n_settle; ++s) {
         dem_.step(particles_);
         if (settling && (s + 1) % 100 == 0) settling(double(s + 1) * dt_, c.initial.settle_time);
     }
+    settled_kinetic_ = kinetic_energy(particles_);
     for (std::size_t i = 0; i < particles_.size(); ++i) {
         particles_.temperature[i] = c.particles.initial_temperature;
     }
@@ -922,6 +925,25 @@ double kinetic_energy(const Particles& p) {
             energy += p.mass[i] * p.vz[i] * p.vz[i] +
                       p.inertia[i] * (p.omega_x[i] * p.omega_x[i] + p.omega_y[i] * p.omega_y[i]);
     return 0.5 * energy;
+}
+
+double releasable_energy(const Particles& p, double g) {
+    double potential = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) potential += p.mass[i] * g * (p.y[i] - p.radius[i]);
+    return potential + kinetic_energy(p);
+}
+
+std::string settling_energy_problem(double kinetic, double releasable) {
+    if (!(kinetic > releasable)) return {};
+    return fmt::format("the particles' kinetic energy at its end, {:.4g} J, is above all that gravity could give "
+                       "them ({:.4g} J: their kinetic energy when placed and their weight's height above the "
+                       "plate): the contacts injected energy (the time step too large for the contact, or a "
+                       "contact coefficient out of its range)",
+                       kinetic, releasable);
+}
+
+std::string Simulation::settling_problem() const {
+    return settling_energy_problem(settled_kinetic_, settle_releasable_);
 }
 
 BedObservations Simulation::observe() const {

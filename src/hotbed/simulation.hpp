@@ -173,6 +173,10 @@ public:
     // Checks the state for a blow-up (non-finite values, a particle outside the bed, a cell voidage outside
     // (0, 1] before the clamp, a gas solve that did not converge, overlap beyond `max_overlap_ratio`). Returns an empty string when healthy, else what, where and when.
     std::string health_problem(double max_overlap_ratio) const;
+    // The gas-free settling before t = 0 checked for energy it cannot have had (settling_energy_problem):
+    // empty when its end's kinetic energy is within what the placed bed could release; empty for a
+    // simulation that did not settle (a restart).
+    std::string settling_problem() const;
 
 private:
     Simulation(const Case& c, int threads, bool settle, const SettlingProgress& settling = {});
@@ -180,6 +184,7 @@ private:
     double dt_;
     Particles particles_;
     DemSolver dem_;
+    double settle_releasable_ = 0, settled_kinetic_ = 0;  // J: releasable_energy when placed, kinetic at t = 0
     std::unique_ptr<ContactHeat> heat_;  // heat through contacts and walls; null when off
     std::array<double, 6> gas_wall_rate_{};  // W from the gas to each wall, held over the energy interval
     double time_ = 0;
@@ -255,5 +260,12 @@ double bed_surface_height(const Particles& p, double width, double diameter);
 
 // Translational plus rotational kinetic energy, J.
 double kinetic_energy(const Particles& p);
+// The most energy the gas-free settling can give the particles, J: their kinetic energy and their weight's
+// height above the plate, sum m g (y - r) (g along -y); the contacts only store or dissipate energy.
+double releasable_energy(const Particles& p, double g);
+// A settling whose particles end with more kinetic energy than releasable_energy() of the placed bed gained
+// it from the contact law (a blow-up that stays within the bed and the overlap limit, as the rolling stop
+// of several contacts once did): what, with both numbers; empty when within.
+std::string settling_energy_problem(double kinetic, double releasable);
 
 }  // namespace hotbed

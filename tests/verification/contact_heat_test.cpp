@@ -84,7 +84,8 @@ TEST(ContactHeat, VectorizedLogMatchesTheLibrary) {
 // kernel; both must give the lens of gas_lens_pair_conductance, the numbered closed form, at every distance:
 // overlapping, touching, apart, beyond the lens; equal and unequal spheres.
 TEST(ContactHeat, LensPassEqualsTheClosedForm) {
-    const double kg = 0.03, f = 0.2, s = 1e-5;
+    const double kg = 0.03, f = 0.2;
+    for (const double s : {1e-5, 2e-3})  // a cut-off within the lens, and one above the centre distance
     for (const double r2 : {0.5e-3, 0.35e-3}) {
         const double r1 = 0.5e-3, r_lens = 2.0 * r1 * r2 / (r1 + r2);
         double worst = 0, largest = 0;
@@ -121,8 +122,8 @@ TEST(ContactHeat, LensPassEqualsTheClosedForm) {
             contact.step(p, dem, 1e-6);
             worst = std::max(worst, std::fabs(both.pair_conductance()[0] - contact.pair_conductance()[0] - expected));
         }
-        std::printf("[ report ] lens pass, radii %.2g and %.2g mm: largest difference %.2g of %.4g W/K\n", 1e3 * r1,
-                    1e3 * r2, worst, largest);
+        std::printf("[ report ] lens pass, radii %.2g and %.2g mm, S = %.2g m: largest difference %.2g of %.4g W/K\n",
+                    1e3 * r1, 1e3 * r2, s, worst, largest);
         ASSERT_GT(largest, 0.0);
         EXPECT_LT(worst, 1e-13 * largest);
     }
@@ -395,6 +396,29 @@ TEST(ContactHeat, GasLensMatchesItsIntegral) {
     EXPECT_EQ(gas_lens_pair_conductance(r, 2.0 * r + 2.01 * f * r, kg, f, s), 0.0);  // the lenses do not meet
     std::printf("[ report ] gas lens of touching 1 mm spheres: %.4g W/K (PP gas, S = 10 um)\n",
                 gas_lens_pair_conductance(r, 2.0 * r, kg, f, s));
+}
+
+// A cut-off S above every gap of the lens: the gas conducts across S over the whole lens, H = pi k_g
+// (r_out^2 - r_in^2) / S, between two spheres as at a wall (the quadrature agrees). The pair's formula once
+// lacked the wall's clamp of u_s = (d - S) / 2 at 0: a cut-off above the centre distance gave the lens
+// without any cut-off (S = 1 m the same as S = 1e-30 m).
+TEST(ContactHeat, GasLensCutOffAboveEveryGapFlattensTheLens) {
+    const double r = 0.5e-3, kg = 2.09e-2, f = 0.2, lens = (1.0 + f) * r;
+    for (const double gap : {-2e-6, 0.0, 2e-5, 6e-5}) {  // (the wall's lens reaches 1e-4 = f r)
+        const double d = 2.0 * r + gap, h = r + gap;
+        const double pair_area = std::min(r * r, lens * lens - 0.25 * d * d) - std::max(r * r - 0.25 * d * d, 0.0);
+        const double wall_area = std::min(r * r, lens * lens - h * h) - std::max(r * r - h * h, 0.0);
+        for (const double s : {2e-3, 1.0}) {  // above d: no gap of the lens is wider
+            const double pair = gas_lens_pair_conductance(r, d, kg, f, s);
+            const double wall = gas_lens_wall_conductance(r, h, kg, f, s);
+            EXPECT_NEAR(pair, kPi * kg * pair_area / s, 1e-12 * pair) << "gap " << gap << ", S " << s;
+            EXPECT_NEAR(wall, kPi * kg * wall_area / s, 1e-12 * wall) << "gap " << gap << ", S " << s;
+            EXPECT_NEAR(pair, lens_by_quadrature(false, r, d, kg, f, s), 1e-5 * pair) << "gap " << gap;
+        }
+        // the cut-off lowers the conductance as it grows, for the pair as for the wall
+        EXPECT_LT(gas_lens_pair_conductance(r, d, kg, f, 1.0), gas_lens_pair_conductance(r, d, kg, f, 1e-5));
+        EXPECT_LT(gas_lens_wall_conductance(r, h, kg, f, 1.0), gas_lens_wall_conductance(r, h, kg, f, 1e-5));
+    }
 }
 
 // A small bed at rest, gas off: the case's conduction through the Simulation.

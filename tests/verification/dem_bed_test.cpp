@@ -2,10 +2,14 @@
 // inside the box; momentum is conserved by the contact forces; results are reproducible.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 
+#include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
+#include "hotbed/dem/packing.hpp"
 #include "hotbed/simulation.hpp"
 #include "support/dem_fixtures.hpp"
 
@@ -130,6 +134,39 @@ TEST(SettledBed, SettlingReportsItsProgress) {
     for (std::size_t k = 0; k < reported.size(); ++k) EXPECT_DOUBLE_EQ(reported[k], double(100 * (k + 1)) * 1.298e-5);
     Simulation without(c, 1);
     EXPECT_EQ(with.particles().y, without.particles().y);
+}
+
+// The settling's energy check (run.cpp stops a run at t = 0 on it, as on an overlap): the contacts only
+// store or dissipate energy, so the settling can give the particles at most their kinetic energy when placed
+// and their weight's height above the plate (closed form for two particles). A settled bed ends far within
+// it; a kinetic energy above it (the huge rolling resistance gave a 4e-8 J bed 1e3 J) is refused
+// with both numbers.
+TEST(SettledBed, SettlingCannotGainMoreThanGravityReleases) {
+    const double g = 9.81, r = 0.5 * kDiameter, m = pp_mass(), inertia = 0.4 * m * r * r;
+    Particles two = particles_at({{0.01, 0.02, 0.3, -0.4}, {0.02, r, 0.0, 0.0}});
+    two.omega[1] = 100.0;
+    const double expected = m * g * (0.02 - r) + 0.5 * m * (0.3 * 0.3 + 0.4 * 0.4) + 0.5 * inertia * 100.0 * 100.0;
+    EXPECT_NEAR(releasable_energy(two, g), expected, 1e-12 * expected);
+
+    Case c = small_bed();
+    c.particles.count = 300;
+    c.bed.width = 0.02;
+    c.initial.settle_time = 0.05;
+    Particles placed;
+    Random rng(c.random.seed);
+    place_particles(c, rng, placed);
+    const double releasable = releasable_energy(placed, kGravity);
+    const Simulation sim(c, 1);
+    EXPECT_EQ(sim.settling_problem(), "");
+    EXPECT_LT(kinetic_energy(sim.particles()), 1e-2 * releasable) << "a settled bed keeps most of its height";
+    EXPECT_EQ(settling_energy_problem(releasable, releasable), "");
+
+    Particles exploded = sim.particles();
+    for (std::size_t i = 0; i < exploded.size(); ++i) exploded.vx[i] = 1.0;  // 1 m/s each: far above m g h
+    const std::string problem = settling_energy_problem(kinetic_energy(exploded), releasable);
+    EXPECT_EQ(problem.rfind("the particles' kinetic energy at its end, ", 0), 0u) << problem;
+    EXPECT_NE(problem.find(fmt::format("{:.4g} J", kinetic_energy(exploded))), std::string::npos) << problem;
+    EXPECT_NE(problem.find(fmt::format("({:.4g} J", releasable)), std::string::npos) << problem;
 }
 
 }  // namespace

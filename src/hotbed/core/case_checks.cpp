@@ -145,6 +145,15 @@ std::vector<std::string> check_case_physics(const Case& c) {
         throw Error(fmt::format("{}: the bed ({} x {} m) must be larger than {} ({} m)", c.source, c.bed.width,
                                 c.bed.height, sizes, d));
     check_coupling_physics(c);
+    // The gas lens's cut-off is a gap far below a particle (a roughness, the gas's mean free path): at a
+    // tenth of a diameter the lens is already flat over most of its area (its widest gap between touching
+    // spheres, at the rim of a lens of thickness 0.2, is a quarter diameter), and beyond it the cut-off
+    // decides the conductance alone.
+    if (c.heat.gas_lens && !(c.heat.min_gap <= 0.1 * d_min))
+        throw Error(fmt::format("{}: heat.min_gap = {} m must be <= 0.1 x the smallest particle diameter ({} m): the "
+                                "gas lens's cut-off is a gap far below a particle (a roughness or the gas's mean "
+                                "free path, micrometres)",
+                                where_set(c, {"heat.min_gap"}), c.heat.min_gap, d_min));
     fit_lattice(c);  // throws if the particles do not fit
 
     const double dt = time_step(c);

@@ -21,7 +21,9 @@ double gas_lens_pair_conductance(double radius, double distance, double k_gas, d
     if (!(d < 2.0 * lens)) return 0.0;
     const double r_out = std::sqrt(std::min(r * r, lens * lens - 0.25 * d * d));
     const double r_in = d < 2.0 * r ? std::sqrt(r * r - 0.25 * d * d) : 0.0;  // the overlap circle
-    const double u_s = 0.5 * (d - min_gap);  // where the gap is min_gap
+    // where the gap is min_gap; none of the lens's gap is wider when min_gap > d (u_s = 0: r_s = r), as at
+    // the wall
+    const double u_s = std::max(0.5 * (d - min_gap), 0.0);
     const double r_s = u_s < r ? std::sqrt(r * r - u_s * u_s) : 0.0;
     double h = 0.0;
     if (r_s > r_in) h += kPi * k_gas * (std::min(r_s, r_out) * std::min(r_s, r_out) - r_in * r_in) / min_gap;
@@ -161,7 +163,7 @@ struct PairHeatConstants {
     const double r2 = r * r, lens = l.reach * r, quarter_d2 = 0.25 * d * d;
     const double r_out2 = std::max(std::min(r2, lens * lens - quarter_d2), zero);
     const double r_in2 = std::max(r2 - quarter_d2, zero);  // the overlap circle (0 apart)
-    const double u_s = 0.5 * (d - s);                      // where the gap is min_gap
+    const double u_s = std::max(0.5 * (d - s), zero);      // where the gap is min_gap (0: all of it, s > d)
     const double r_s2 = std::max(r2 - u_s * u_s, zero);    // 0 where u_s >= r
     const double flat = pk * std::max(std::min(r_s2, r_out2) - r_in2, zero) / s;  // gap <= min_gap
     const double r_lo2 = std::max(r_in2, r_s2);
