@@ -381,10 +381,10 @@ RunResult run_case(const Case& c, const RunOptions& options, std::ostream& log) 
         last_checkpoint_step = sim.steps();
     };
 
-    // The settling before t = 0 runs unchecked: a blow-up there (a non-finite state, a particle out of the bed,
-    // an overlap beyond a particle radius or the run's limit if that is looser, more kinetic energy than the
-    // placed bed could release) stops the run at t = 0; the run's own overlap limit applies from its first
-    // step on.
+    // The settling before t = 0 runs unchecked: a blow-up there (a non-finite state, a particle out of the
+    // bed, an overlap beyond a particle radius or the run's limit if that is looser, more kinetic energy than
+    // the placed bed could release) stops the run at t = 0; the run's own overlap limit applies from its
+    // first step on.
     if (!options.restart) {
         std::string problem = sim.health_problem(std::max(options.max_overlap_ratio, 0.5));
         if (problem.empty()) problem = sim.settling_problem();

@@ -935,11 +935,12 @@ double releasable_energy(const Particles& p, double g) {
 
 std::string settling_energy_problem(double kinetic, double releasable) {
     if (!(kinetic > releasable)) return {};
-    return fmt::format("the particles' kinetic energy at its end, {:.4g} J, is above all that gravity could give "
-                       "them ({:.4g} J: their kinetic energy when placed and their weight's height above the "
-                       "plate): the contacts injected energy (the time step too large for the contact, or a "
-                       "contact coefficient out of its range)",
-                       kinetic, releasable);
+    return fmt::format(
+        "the particles' kinetic energy at its end, {:.4g} J, is above all that gravity could give "
+        "them ({:.4g} J: their kinetic energy when placed and their weight's height above the "
+        "plate): the contacts injected energy (the time step too large for the contact, or a "
+        "contact coefficient out of its range)",
+        kinetic, releasable);
 }
 
 std::string Simulation::settling_problem() const {

@@ -184,7 +184,7 @@ private:
     double dt_;
     Particles particles_;
     DemSolver dem_;
-    double settle_releasable_ = 0, settled_kinetic_ = 0;  // J: releasable_energy when placed, kinetic at t = 0
+    double settle_releasable_ = 0, settled_kinetic_ = 0;  // J: releasable_energy placed, kinetic at t = 0
     std::unique_ptr<ContactHeat> heat_;  // heat through contacts and walls; null when off
     std::array<double, 6> gas_wall_rate_{};  // W from the gas to each wall, held over the energy interval
     double time_ = 0;

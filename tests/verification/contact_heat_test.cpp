@@ -122,7 +122,8 @@ TEST(ContactHeat, LensPassEqualsTheClosedForm) {
             contact.step(p, dem, 1e-6);
             worst = std::max(worst, std::fabs(both.pair_conductance()[0] - contact.pair_conductance()[0] - expected));
         }
-        std::printf("[ report ] lens pass, radii %.2g and %.2g mm, S = %.2g m: largest difference %.2g of %.4g W/K\n",
+        std::printf("[ report ] lens pass, radii %.2g and %.2g mm, S = %.2g m: largest difference %.2g of "
+                    "%.4g W/K\n",
                     1e3 * r1, 1e3 * r2, s, worst, largest);
         ASSERT_GT(largest, 0.0);
         EXPECT_LT(worst, 1e-13 * largest);
@@ -406,7 +407,9 @@ TEST(ContactHeat, GasLensCutOffAboveEveryGapFlattensTheLens) {
     const double r = 0.5e-3, kg = 2.09e-2, f = 0.2, lens = (1.0 + f) * r;
     for (const double gap : {-2e-6, 0.0, 2e-5, 6e-5}) {  // (the wall's lens reaches 1e-4 = f r)
         const double d = 2.0 * r + gap, h = r + gap;
-        const double pair_area = std::min(r * r, lens * lens - 0.25 * d * d) - std::max(r * r - 0.25 * d * d, 0.0);
+        // r_out^2 - r_in^2 of each lens
+        const double pair_area =
+            std::min(r * r, lens * lens - 0.25 * d * d) - std::max(r * r - 0.25 * d * d, 0.0);
         const double wall_area = std::min(r * r, lens * lens - h * h) - std::max(r * r - h * h, 0.0);
         for (const double s : {2e-3, 1.0}) {  // above d: no gap of the lens is wider
             const double pair = gas_lens_pair_conductance(r, d, kg, f, s);

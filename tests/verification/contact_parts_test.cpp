@@ -136,7 +136,8 @@ double spin_energy_growth(int dimension, std::vector<Vec3> w, const std::vector<
     const double huge = 1e6, f_n = 1.0, r = 0.5e-3;  // mu_r R* |F_n| far above any stop: each contact stops
     auto energy = [&] {
         double e = 0.0;
-        for (std::size_t i = 0; i < w.size(); ++i) e += 0.5 * inertia[i] * (w[i].x * w[i].x + w[i].y * w[i].y + w[i].z * w[i].z);
+        for (std::size_t i = 0; i < w.size(); ++i)
+            e += 0.5 * inertia[i] * (w[i].x * w[i].x + w[i].y * w[i].y + w[i].z * w[i].z);
         return e;
     };
     double worst = 0.0, before = energy();
@@ -149,20 +150,26 @@ double spin_energy_growth(int dimension, std::vector<Vec3> w, const std::vector<
             const Vec3& b = w[std::size_t(j)];
             Vec3 roll{0.0, 0.0, 0.0};
             if (dimension == 3) {
-                roll = rolling_torque(Vec3{a.x - b.x, a.y - b.y, a.z - b.z}, pair_n[m], f_n, 0.5 * r, huge, i_rel,
-                                      stop_time);
+                roll = rolling_torque(Vec3{a.x - b.x, a.y - b.y, a.z - b.z}, pair_n[m], f_n, 0.5 * r, huge,
+                                      i_rel, stop_time);
             } else {
                 roll.z = rolling_torque(a.z - b.z, f_n, 0.5 * r, huge, i_rel, stop_time);
             }
-            t[std::size_t(i)] = {t[std::size_t(i)].x + roll.x, t[std::size_t(i)].y + roll.y, t[std::size_t(i)].z + roll.z};
-            t[std::size_t(j)] = {t[std::size_t(j)].x - roll.x, t[std::size_t(j)].y - roll.y, t[std::size_t(j)].z - roll.z};
+            t[std::size_t(i)] = {t[std::size_t(i)].x + roll.x, t[std::size_t(i)].y + roll.y,
+                                 t[std::size_t(i)].z + roll.z};
+            t[std::size_t(j)] = {t[std::size_t(j)].x - roll.x, t[std::size_t(j)].y - roll.y,
+                                 t[std::size_t(j)].z - roll.z};
         }
         for (const int i : walls) {
             const Vec3& a = w[std::size_t(i)];
             Vec3 roll{0.0, 0.0, 0.0};
-            if (dimension == 3) roll = rolling_torque(a, Vec3{0.0, -1.0, 0.0}, f_n, r, huge, inertia[std::size_t(i)], stop_time);
-            else roll.z = rolling_torque(a.z, f_n, r, huge, inertia[std::size_t(i)], stop_time);
-            t[std::size_t(i)] = {t[std::size_t(i)].x + roll.x, t[std::size_t(i)].y + roll.y, t[std::size_t(i)].z + roll.z};
+            if (dimension == 3)
+                roll =
+                    rolling_torque(a, Vec3{0.0, -1.0, 0.0}, f_n, r, huge, inertia[std::size_t(i)], stop_time);
+            else
+                roll.z = rolling_torque(a.z, f_n, r, huge, inertia[std::size_t(i)], stop_time);
+            t[std::size_t(i)] = {t[std::size_t(i)].x + roll.x, t[std::size_t(i)].y + roll.y,
+                                 t[std::size_t(i)].z + roll.z};
         }
         for (std::size_t i = 0; i < w.size(); ++i) {
             const double k = dt / inertia[i];
@@ -189,9 +196,11 @@ TEST(ContactParts, RollingStopsOfManyContactsNeverRaiseTheSpinEnergy) {
         for (int k = 0; k < (dimension == 3 ? n_side : 1); ++k)
             for (int j = 0; j < n_side; ++j)
                 for (int i = 0; i < n_side; ++i) {
-                    if (dimension == 2) centres.push_back({(i + 0.5 * (j % 2)) * 2 * r, j * std::sqrt(3.0) * r, 0.0});
-                    else if ((i + j + k) % 2 == 0) centres.push_back({i * std::sqrt(2.0) * r, j * std::sqrt(2.0) * r,
-                                                                      k * std::sqrt(2.0) * r});  // fcc
+                    if (dimension == 2)
+                        centres.push_back({(i + 0.5 * (j % 2)) * 2 * r, j * std::sqrt(3.0) * r, 0.0});
+                    else if ((i + j + k) % 2 == 0)
+                        centres.push_back(
+                            {i * std::sqrt(2.0) * r, j * std::sqrt(2.0) * r, k * std::sqrt(2.0) * r});  // fcc
                 }
         std::vector<std::pair<int, int>> pairs;
         std::vector<Vec3> normals;
@@ -212,14 +221,17 @@ TEST(ContactParts, RollingStopsOfManyContactsNeverRaiseTheSpinEnergy) {
         ASSERT_EQ(most, dimension == 2 ? 6 : 12);
         Random rng(11);
         std::vector<Vec3> w(centres.size());
-        for (Vec3& v : w) v = {dimension == 3 ? rng.uniform(-50, 50) : 0.0, dimension == 3 ? rng.uniform(-50, 50) : 0.0,
-                               rng.uniform(-50, 50)};
+        for (Vec3& v : w)
+            v = {dimension == 3 ? rng.uniform(-50, 50) : 0.0, dimension == 3 ? rng.uniform(-50, 50) : 0.0,
+                 rng.uniform(-50, 50)};
         const std::vector<double> inertias(centres.size(), inertia);
         const double steps = rolling_stop_steps(dimension, r, r, inertia, inertia);
         EXPECT_EQ(steps, dimension == 2 ? 5.0 : 12.0);  // q n_p + n_w / 2: 6/2 + 4/2 and 18/2 + 6/2
-        const double capped = spin_energy_growth(dimension, w, inertias, pairs, normals, walls, steps * dt, dt, 200);
+        const double capped =
+            spin_energy_growth(dimension, w, inertias, pairs, normals, walls, steps * dt, dt, 200);
         EXPECT_LE(capped, 1.0 + 1e-12) << dimension << "-D";
-        const double one_step = spin_energy_growth(dimension, w, inertias, pairs, normals, walls, dt, dt, 200);
+        const double one_step =
+            spin_energy_growth(dimension, w, inertias, pairs, normals, walls, dt, dt, 200);
         EXPECT_GT(one_step, 2.0) << dimension << "-D: the stop within one step per contact overshoots";
     }
 }
@@ -228,8 +240,8 @@ TEST(ContactParts, RollingStopsOfManyContactsNeverRaiseTheSpinEnergy) {
 double mechanical_energy(const Particles& p, double g) {
     double e = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.inertia[i] * p.omega[i] * p.omega[i] +
-             p.mass[i] * g * p.y[i];
+        e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) +
+             0.5 * p.inertia[i] * p.omega[i] * p.omega[i] + p.mass[i] * g * p.y[i];
         if (p.dimension == 3)
             e += 0.5 * p.mass[i] * p.vz[i] * p.vz[i] +
                  0.5 * p.inertia[i] * (p.omega_x[i] * p.omega_x[i] + p.omega_y[i] * p.omega_y[i]);
@@ -261,8 +273,10 @@ double packed_column_energy_gain(int dimension, bool mixed) {
     PpLaw law = pp_law(0.3);
     law.model.rolling = true;
     law.model.front_back = law.model.wall;
-    law.model.pair.rolling_friction = law.model.wall.rolling_friction = law.model.front_back.rolling_friction = 1e6;
-    const double dt = contact_duration(kRestitution, 0.5 * pp_mass() * 0.216, kStiffness) / 20;  // 0.3 mm radii
+    law.model.pair.rolling_friction = law.model.wall.rolling_friction =
+        law.model.front_back.rolling_friction = 1e6;
+    const double dt =
+        contact_duration(kRestitution, 0.5 * pp_mass() * 0.216, kStiffness) / 20;  // 0.3 mm radii
     DemSolver dem(law, Box{width, 0.05, dimension == 3 ? depth : 0.0}, dt, g, 0.2e-3, 1);
     dem.initialise(p);
     const double e0 = mechanical_energy(p, g);

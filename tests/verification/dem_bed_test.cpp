@@ -145,7 +145,8 @@ TEST(SettledBed, SettlingCannotGainMoreThanGravityReleases) {
     const double g = 9.81, r = 0.5 * kDiameter, m = pp_mass(), inertia = 0.4 * m * r * r;
     Particles two = particles_at({{0.01, 0.02, 0.3, -0.4}, {0.02, r, 0.0, 0.0}});
     two.omega[1] = 100.0;
-    const double expected = m * g * (0.02 - r) + 0.5 * m * (0.3 * 0.3 + 0.4 * 0.4) + 0.5 * inertia * 100.0 * 100.0;
+    const double expected =
+        m * g * (0.02 - r) + 0.5 * m * (0.3 * 0.3 + 0.4 * 0.4) + 0.5 * inertia * 100.0 * 100.0;
     EXPECT_NEAR(releasable_energy(two, g), expected, 1e-12 * expected);
 
     Case c = small_bed();

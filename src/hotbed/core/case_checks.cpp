@@ -150,10 +150,11 @@ std::vector<std::string> check_case_physics(const Case& c) {
     // spheres, at the rim of a lens of thickness 0.2, is a quarter diameter), and beyond it the cut-off
     // decides the conductance alone.
     if (c.heat.gas_lens && !(c.heat.min_gap <= 0.1 * d_min))
-        throw Error(fmt::format("{}: heat.min_gap = {} m must be <= 0.1 x the smallest particle diameter ({} m): the "
-                                "gas lens's cut-off is a gap far below a particle (a roughness or the gas's mean "
-                                "free path, micrometres)",
-                                where_set(c, {"heat.min_gap"}), c.heat.min_gap, d_min));
+        throw Error(
+            fmt::format("{}: heat.min_gap = {} m must be <= 0.1 x the smallest particle diameter ({} m): the "
+                        "gas lens's cut-off is a gap far below a particle (a roughness or the gas's mean "
+                        "free path, micrometres)",
+                        where_set(c, {"heat.min_gap"}), c.heat.min_gap, d_min));
     fit_lattice(c);  // throws if the particles do not fit
 
     const double dt = time_step(c);

@@ -167,7 +167,7 @@ inline double rolling_stop_steps(int dimension, double r_min, double r_max, doub
     // the half angle each (shrunk to r_min, touching where it touched) takes at i's centre, at the least.
     const double s = 0.9 * r_min / (r_min + r_max);
     const double n_p = dimension == 3 ? std::floor(2.0 / (1.0 - std::sqrt(1.0 - s * s)))  // caps on a sphere
-                                      : std::floor(kPi / std::asin(s));                  // arcs of a circle
+                                      : std::floor(kPi / std::asin(s));                   // arcs of a circle
     const double n_w = dimension == 3 ? 6.0 : 4.0;
     const double q = inertia_max / (inertia_min + inertia_max);
     return std::max(1.0, q * n_p + 0.5 * n_w);

@@ -32,7 +32,8 @@ void DemSolver::choose_kernel(const Particles& p) {
     // bed's extreme sizes now (growth and feed change them)
     if (model_.rolling && n) {
         const auto [i_min, i_max] = std::minmax_element(p.inertia.begin(), p.inertia.end());
-        rolling_stop_time_ = dt_ * rolling_stop_steps(p.dimension, p.min_radius(), p.max_radius(), *i_min, *i_max);
+        rolling_stop_time_ =
+            dt_ * rolling_stop_steps(p.dimension, p.min_radius(), p.max_radius(), *i_min, *i_max);
     }
     using Kernel = void (DemSolver::*)(Particles&, bool);
     // [sintering][dimension 3][normal][uniform][rolling]: the compositions that cases use
@@ -727,7 +728,7 @@ struct PairArrays {
 struct PairConstants {
     ContactCoefficients k;
     double dt;
-    double stop_time;  // rolling: the time within which one contact may stop its rolling (rolling_stop_steps dt)
+    double stop_time;  // rolling: the least time a contact takes to stop its rolling (rolling_stop_steps dt)
     double radius, mass, inertia;  // of every particle, when the sizes are uniform
 };
 
@@ -779,8 +780,8 @@ template <class Normal, bool kUniform, bool kRolling>
         a.ft[m] = touching ? f.f_t : 0.0;
         if constexpr (kRolling) {
             const double i_rel = kUniform ? 0.5 * c.inertia : effective(a.inertia[i], a.inertia[j]);
-            const double t_roll = rolling_torque(a.w[i] - a.w[j], f.f_n, r_eff, c.k.rolling_friction, i_rel,
-                                                 c.stop_time);
+            const double t_roll =
+                rolling_torque(a.w[i] - a.w[j], f.f_n, r_eff, c.k.rolling_friction, i_rel, c.stop_time);
             a.roll[m] = touching ? t_roll : 0.0;
         }
         const double o = touching ? (kUniform ? overlap : overlap / (2.0 * (ri < rj ? ri : rj))) : 0.0;
@@ -864,9 +865,10 @@ template <class Normal, bool kUniform, bool kRolling>
 // components are left out (exact zeros: the result is the generic law's). Adds the wall's force and torque to
 // f and t.
 template <class Normal, bool kRolling, int kAxis, int kSign, int kFirstSign>
-[[gnu::always_inline]] inline void slab_wall_contact(const ContactCoefficients& k, double overlap, const Vec3& v,
-                                                     const Vec3& w, double r, double m, double inertia, double dt,
-                                                     double stop_time, double& s1, double& s2, Vec3& f, Vec3& t) {
+[[gnu::always_inline]] inline void slab_wall_contact(const ContactCoefficients& k, double overlap,
+                                                     const Vec3& v, const Vec3& w, double r, double m,
+                                                     double inertia, double dt, double stop_time, double& s1,
+                                                     double& s2, Vec3& f, Vec3& t) {
     constexpr int b = kAxis == 0 ? 1 : 0, c = kAxis == 2 ? 1 : 2;
     // the components by a constant axis (no run-time choice of member: the structs stay in registers, and
     // the front and back walls' loop, slab_walls_3d, vectorizes)
@@ -934,13 +936,15 @@ struct SlabArrays {
 // One wall (z = 0: kSign = -1; z = depth: +1) of one particle, applied where it touches (overlap > 0).
 template <class Normal, bool kRolling, int kSign>
 [[gnu::always_inline]] inline double slab_wall_where_touching(const ContactCoefficients& k, double overlap,
-                                                              const Vec3& v, const Vec3& w, double r, double m,
-                                                              double inertia, double dt, double stop_time,
-                                                              double& s1, double& s2, Vec3& f, Vec3& t) {
+                                                              const Vec3& v, const Vec3& w, double r,
+                                                              double m, double inertia, double dt,
+                                                              double stop_time, double& s1, double& s2,
+                                                              Vec3& f, Vec3& t) {
     const bool touching = overlap > 0.0;
     double a = s1, b = s2;
     Vec3 f2 = f, t2 = t;
-    slab_wall_contact<Normal, kRolling, 2, kSign, 1>(k, overlap, v, w, r, m, inertia, dt, stop_time, a, b, f2, t2);
+    slab_wall_contact<Normal, kRolling, 2, kSign, 1>(k, overlap, v, w, r, m, inertia, dt, stop_time, a, b, f2,
+                                                     t2);
     s1 = touching ? a : 0.0;
     s2 = touching ? b : 0.0;
     f = {touching ? f2.x : f.x, touching ? f2.y : f.y, touching ? f2.z : f.z};
@@ -964,10 +968,10 @@ template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
         const double mi = kUniform ? c.mass : mass[i], ii = kUniform ? c.inertia : inertia[i];
         Vec3 f{fx[i], fy[i], fz[i]}, t{tqx[i], tqy[i], tq[i]};
         const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
-        const double front = slab_wall_where_touching<Normal, kRolling, -1>(c.k, ri - z[i], v, wi, ri, mi, ii, c.dt,
-                                                                             c.stop_time, front_x[i], front_y[i], f, t);
-        const double back = slab_wall_where_touching<Normal, kRolling, 1>(c.k, z[i] + ri - depth, v, wi, ri, mi, ii,
-                                                                           c.dt, c.stop_time, back_x[i], back_y[i], f, t);
+        const double front = slab_wall_where_touching<Normal, kRolling, -1>(
+            c.k, ri - z[i], v, wi, ri, mi, ii, c.dt, c.stop_time, front_x[i], front_y[i], f, t);
+        const double back = slab_wall_where_touching<Normal, kRolling, 1>(
+            c.k, z[i] + ri - depth, v, wi, ri, mi, ii, c.dt, c.stop_time, back_x[i], back_y[i], f, t);
         const double o = front > back ? front : back;
         const double ratio = kUniform ? o : o / (2.0 * ri);
         max_overlap = ratio > max_overlap ? ratio : max_overlap;
@@ -1079,7 +1083,8 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     const double h = 0.5 * dt_, inv_m = 1.0 / uniform_mass_, inv_i = 1.0 / uniform_inertia_;
     const double uniform_weight = uniform_mass_ * gravity_;
     const double g = gravity_;
-    const PairConstants constants{model_.pair, dt, stop_time, uniform_radius_, uniform_mass_, uniform_inertia_};
+    const PairConstants constants{model_.pair, dt, stop_time, uniform_radius_, uniform_mass_,
+                                  uniform_inertia_};
     const ContactCoefficients wall_k = model_.wall;
     const bool gas = add_gas_force_;
     const double* __restrict x = p.x.data();
@@ -1172,8 +1177,8 @@ void DemSolver::forces_of(Particles& p, bool kick) {
                         return;
                     }
                     max_overlap = std::max(max_overlap, kUniform ? overlap : overlap / (2.0 * ri));
-                    slab_wall_contact<Normal, kRolling, kAxis, kSign, kFirstSign>(k, overlap, v, wi, ri, mi, ii, dt,
-                                                                                stop_time, s1[i], s2[i], f, t);
+                    slab_wall_contact<Normal, kRolling, kAxis, kSign, kFirstSign>(
+                        k, overlap, v, wi, ri, mi, ii, dt, stop_time, s1[i], s2[i], f, t);
                 };
                 wall.template operator()<0, -1, -1>(kWallLeft, ri - x[i], p.wall_spring[kWallLeft].data(),
                                                     p.wall_spring_z[kWallLeft].data(), wall_k);

@@ -427,9 +427,10 @@ constexpr auto param_table = std::to_array<Param>({
         "normal impact velocity at which the Hertz contact time sets the time step (Eq. 8's equivalent) and "
         "validate's collision check"),
     real(HOTBED_FIELD(contact, rolling_friction), Range{Bound{0.0, true}, Bound{1.0, true}}, "",
-        "rolling resistance mu_r particle-particle: a torque up to mu_r R* |F_n| against the relative rolling; "
-        "0 = none (with wall_rolling_friction 0, the rolling part is off); at most 1: mu_r R* is the lever arm "
-        "of the normal force, within the contact circle, itself far smaller than R* (measured: 0.001-0.1)"),
+        "rolling resistance mu_r particle-particle: a torque up to mu_r R* |F_n| against the relative "
+        "rolling; 0 = none (with wall_rolling_friction 0, the rolling part is off); at most 1: mu_r R* is "
+        "the lever arm of the normal force, within the contact circle, itself far smaller than R* "
+        "(measured: 0.001-0.1)"),
     real(HOTBED_FIELD(contact, wall_rolling_friction), Range{Bound{0.0, true}, Bound{1.0, true}}, "",
         "rolling resistance mu_r particle-wall (at most 1, as rolling_friction)"),
 
@@ -494,8 +495,9 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(heat, lens_thickness), above(0), "",
         "the gas lens reaches (1 + this) R from the centre (MFiX's FLPC; the neighbour skin must cover it)"),
     with_rule(real(HOTBED_FIELD(heat, min_gap), at_least(1e-10), "m",
-        "smallest gap the gas lens conducts across (Rong & Horio's cut-off: a roughness or the gas's mean free "
-        "path; not below an atomic spacing, 1e-10 m)"), "<= 0.1 x the smallest particle diameter (gas lens on)"),
+                   "smallest gap the gas lens conducts across (Rong & Horio's cut-off: a roughness or the "
+                   "gas's mean free path; not below an atomic spacing, 1e-10 m)"),
+              "<= 0.1 x the smallest particle diameter (gas lens on)"),
     integer(HOTBED_FIELD(heat, step_interval), at_least(1), "particle steps",
         "conduction through contacts and walls every n-th particle step, each pass over n steps' time (as "
         "gas.step_interval; docs/physics.md: impacts are sampled, not lost; on Fig. 8's bed 10 changes the "
