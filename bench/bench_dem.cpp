@@ -82,7 +82,7 @@ const SettledBed& settled_bed() {
     return bed;
 }
 // The paper's material as a 3-D slab five diameters deep (42,000 particles, cases/pp_slab_settle.toml: the
-// bed of ../shared/peers/liggghts/run3d.sh).
+// bed of bench/liggghts/slab3d.in).
 const SettledBed& settled_slab() {
     static const SettledBed bed = settle(HOTBED_SOURCE_DIR "/cases/pp_slab_settle.toml");
     return bed;

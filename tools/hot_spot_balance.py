@@ -36,8 +36,9 @@ def reaction_heat(t, k_p0, activation_energy, pressure, catalyst, heat_of_polyme
 
 
 def self_test():
-    """Against hand values: REFERENCE.md's PE h_p (Re_p 622 at 3 u_mf: 429 W/m2/K), and Eq. (5) for a PE
-    particle at 380 K (8.948e-6 exp(-10585 / (8.314462618 x 380)) x 2.1e6 x 4.06e-9 x 3.77e6 = 1.0088e-2 W)."""
+    """Against hand values: the PE h_p of docs/paper-numbers.md 2.5 (Re_p 622 at 3 u_mf: 429 W/m2/K), and
+    Eq. (5) for a PE particle at 380 K
+    (8.948e-6 exp(-10585 / (8.314462618 x 380)) x 2.1e6 x 4.06e-9 x 3.77e6 = 1.0088e-2 W)."""
     slip = 622 * 1e-5 / (20.44 * 1e-3)  # m/s
     h = ranz_marshall_h(slip, 1e-3, 20.44, 1e-5, 0.0291, 1800.0)
     q = reaction_heat(380.0, 8.948e-6, 10585.0, 2.1e6, 4.06e-9, 3.77e6)

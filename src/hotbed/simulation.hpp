@@ -1,6 +1,6 @@
 #pragma once
 // The Simulation owns the state (particles; the gas grid comes with the gas phase) and the order of the
-// step (DESIGN.md); nothing else knows that order. Each stage is timed into a StageProfile.
+// step (docs/architecture.md); nothing else knows that order. Each stage is timed into a StageProfile.
 #include <array>
 #include <cmath>
 #include <cstdint>

@@ -1,5 +1,5 @@
-// Gas-particle correlations against the derived numbers of shared/REFERENCE.md (Kaneko et al. 1999, Tables
-// 1-2).
+// Gas-particle correlations against the derived numbers of docs/paper-numbers.md section 2 (Kaneko et al.
+// 1999, Tables 1-2).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +18,7 @@ namespace {
 constexpr double kD = 1.0e-3, kMu = 1.0e-5;
 constexpr double kRhoGasPp = 74.84, kRhoPp = 667.0, kCpGasPp = 1.67e3, kLambdaPp = 2.09e-2;
 constexpr double kRhoGasPe = 20.44, kRhoPe = 717.0, kCpGasPe = 1.80e3, kLambdaPe = 2.91e-2;
-constexpr double kRhoGasAmbient = 1.495;  // propylene at 0.1013 MPa, 343 K (REFERENCE.md)
+constexpr double kRhoGasAmbient = 1.495;  // propylene at 0.1013 MPa, 343 K (docs/paper-numbers.md, choice 4)
 constexpr double kKp0 = 8.948e-6, kActivation = 10585.0;
 
 // Relative closeness: |actual - expected| <= rel * |expected|.
@@ -27,7 +27,7 @@ void expect_rel(double actual, double expected, double rel) {
 }
 
 TEST(WenYuDrag, DragCoefficientBranches) {
-    expect_rel(wen_yu_drag_coefficient(476.66), 0.5728, 2e-4);  // ambient terminal velocity (REFERENCE.md)
+    expect_rel(wen_yu_drag_coefficient(476.66), 0.5728, 2e-4);  // ambient u_t, docs/paper-numbers.md 2.6
     expect_rel(wen_yu_drag_coefficient(1.0), 24.0 * 1.15, 1e-14);
     EXPECT_DOUBLE_EQ(wen_yu_drag_coefficient(1000.0), 0.44);
     EXPECT_DOUBLE_EQ(wen_yu_drag_coefficient(3630.0), 0.44);
@@ -113,7 +113,7 @@ TEST(ErgunDrag, GidaspowAndPaperForms) {
 }
 
 TEST(RanzMarshall, PaperCasesAtThreeUmf) {
-    // Slip = superficial velocity 3 u_mf (REFERENCE.md).
+    // Slip = superficial velocity 3 u_mf (docs/paper-numbers.md 2.5).
     const double slip_pp = 3.0 * wen_yu_minimum_fluidization_velocity(kRhoGasPp, kRhoPp, kMu, kD);
     const double slip_pe = 3.0 * wen_yu_minimum_fluidization_velocity(kRhoGasPe, kRhoPe, kMu, kD);
     expect_rel(prandtl(kCpGasPp, kMu, kLambdaPp), 0.799, 1e-3);
@@ -147,7 +147,7 @@ TEST(Kinetics, DesignCatalystMassEq6) {
                                               kActivation, 363.0, 2.1e6, 3.77e6);
     expect_rel(wc_pp, 2.52e-10, 2e-3);
     expect_rel(wc_pe, 4.06e-9, 2e-3);
-    // Adiabatic heating rate of a PE particle with the Eq. (6) w_c: 9.99 K/s (REFERENCE.md).
+    // Adiabatic heating rate of a PE particle with the Eq. (6) w_c: 9.99 K/s (docs/paper-numbers.md 2.12).
     const double mass_pe = kRhoPe * kPi * kD * kD * kD / 6.0;
     const double heating =
         polymerization_heat_rate(

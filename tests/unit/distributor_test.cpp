@@ -1,5 +1,5 @@
-// The distributor's superficial velocity per bottom cell (Section 4.3, Fig. 9; REFERENCE.md's reading of
-// "5 holes").
+// The distributor's superficial velocity per bottom cell (Section 4.3, Fig. 9; docs/paper-numbers.md,
+// choice 1: the reading of "5 holes").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,7 +20,7 @@ TEST(Distributor, PorousIsUniformAtThreeWenYuUmf) {
     Case c;  // PP defaults, 3 u_mf
     const std::vector<double> u = inlet_superficial_velocities(c, paper_grid(c));
     ASSERT_EQ(u.size(), 41u);
-    EXPECT_NEAR(case_wen_yu_umf(c), 0.0520, 5e-5);  // REFERENCE.md
+    EXPECT_NEAR(case_wen_yu_umf(c), 0.0520, 5e-5);  // docs/paper-numbers.md 2.3
     for (double v : u) EXPECT_NEAR(v, 3 * case_wen_yu_umf(c), 1e-15);
 }
 

@@ -40,7 +40,7 @@ double wall_restitution(double dt) {
 
 TEST(ContactLaw, DashpotCoefficientsMatchReference) {
     const PpLaw law = pp_law();
-    // REFERENCE.md: 7.923e-4 N s/m (pair, m_eff = m/2) and 1.1205e-3 N s/m (wall, m_eff = m) for PP.
+    // docs/paper-numbers.md 2.7: 7.923e-4 N s/m (pair, m_eff = m/2), 1.1205e-3 N s/m (wall, m_eff = m), PP.
     EXPECT_NEAR(law.damping_pair, 7.923e-4, 0.0005 * 7.923e-4);
     EXPECT_NEAR(law.damping_wall, 1.1205e-3, 0.0005 * 1.1205e-3);
     EXPECT_NEAR(pp_mass(), 3.4924e-7, 1e-4 * 3.4924e-7);

@@ -1,8 +1,8 @@
 // Verification of the energy balances: Eq. (7) for one particle (exponential relaxation with the time
-// constant m c_p/(h S) of REFERENCE.md, adiabatic heating at R_p (-dH)/(m c_p)), Eq. (1) for the gas (a
-// temperature front carried at the gas velocity, a uniform temperature kept uniform by a moving voidage blob
-// whose velocities come from SimpleSolver, the global energy balance, the stability check) and the exact
-// exchange of energy between the particle update and the gas step.
+// constant m c_p/(h S) of docs/paper-numbers.md 2.9, adiabatic heating at R_p (-dH)/(m c_p)), Eq. (1) for
+// the gas (a temperature front carried at the gas velocity, a uniform temperature kept uniform by a moving
+// voidage blob whose velocities come from SimpleSolver, the global energy balance, the stability check) and
+// the exact exchange of energy between the particle update and the gas step.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,7 +42,7 @@ double particle_area() {
     return kPi * kDp * kDp;
 }  // m^2
 
-// Wen-Yu u_mf (REFERENCE.md): 0.0520 m/s for PP.
+// Wen-Yu u_mf (docs/paper-numbers.md 2.3): 0.0520 m/s for PP.
 double wen_yu_umf() {
     const double ar = kRhoG * (kRhoP - kRhoG) * kGravity * kDp * kDp * kDp / (kMuG * kMuG);
     const double re = std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7;
@@ -60,7 +60,7 @@ TEST(ParticleEnergy, ReferenceNumbers) {
     EXPECT_NEAR(particle_mass(), 3.4924e-7, 1e-11);
     EXPECT_NEAR(wen_yu_umf(), 0.0520, 1e-4);
     const double h = pp_conductance() / particle_area();
-    EXPECT_NEAR(h, 439.0, 1.0);  // REFERENCE.md: h_p = 439 W/m^2/K
+    EXPECT_NEAR(h, 439.0, 1.0);  // docs/paper-numbers.md 2.5: h_p = 439 W/m^2/K
     EXPECT_NEAR(particle_thermal_time_constant(particle_heat_capacity(), pp_conductance()), 0.42, 0.005);
 }
 
@@ -89,7 +89,7 @@ TEST(ParticleEnergy, RelaxesOnTheExponentialWithTheReferenceTimeConstant) {
                 ASSERT_NEAR(t_p - kT0, expected, 1e-9 * std::abs(expected)) << "t = " << n * kDt;  // exact
             }
         }
-        // Fitted time constant within 1 % of 0.42 s (REFERENCE.md); the heat went to the gas.
+        // Fitted time constant within 1 % of 0.42 s (docs/paper-numbers.md 2.9); the heat went to the gas.
         const double t_end = steps * kDt;
         const double tau_fit = -t_end / std::log((t_p - kT0) / (t_start - kT0));
         EXPECT_NEAR(tau_fit, 0.42, 0.01 * 0.42);
@@ -98,7 +98,8 @@ TEST(ParticleEnergy, RelaxesOnTheExponentialWithTheReferenceTimeConstant) {
     }
 }
 
-// No exchange: the particle heats at R_p (-dH)/(m c_p) = 2.04 K/s (PP, table w_c 7e-10 kg; REFERENCE.md).
+// No exchange: the particle heats at R_p (-dH)/(m c_p) = 2.04 K/s (PP, table w_c 7e-10 kg;
+// docs/paper-numbers.md 2.12).
 TEST(ParticleEnergy, AdiabaticHeatingRate) {
     const double mc = particle_heat_capacity();
     const double factor = arrhenius_rate_factor(kKp0, kActivation, kT0, kPressure);
@@ -238,7 +239,7 @@ TEST(ParticleEnergy, EachSizeRelaxesOnItsOwnExponential) {
     }
     EXPECT_LT(tau[0], tau[1]);
     EXPECT_LT(tau[1], tau[2]);
-    EXPECT_NEAR(tau[1], 0.42, 0.005);  // REFERENCE.md, the case's 1 mm particle
+    EXPECT_NEAR(tau[1], 0.42, 0.005);  // docs/paper-numbers.md 2.9, the case's 1 mm particle
     const double dt = 1e-3;
     double given = 0.0;
     const int steps = 400;

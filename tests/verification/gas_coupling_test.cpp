@@ -26,7 +26,8 @@ Case pp_gas_case() {
 TEST(GasCoupling, SingleParticleReachesWenYuTerminalVelocity) {
     // One particle falls through still gas in a closed column (no distributor). Cells of 10 x 10 diameters
     // keep the voidage near 1 (1 - eps ~ 0.005, a 0.4 % effect on the terminal speed); the slip between
-    // the particle and the gas of its cell reaches the Wen-Yu terminal velocity (REFERENCE.md: 0.4850 m/s).
+    // the particle and the gas of its cell reaches the Wen-Yu terminal velocity (0.4850 m/s,
+    // docs/paper-numbers.md 2.6).
     Case c = pp_gas_case();
     c.particles.count = 1;
     c.bed.width = 0.05;
@@ -203,7 +204,7 @@ TEST(GasCoupling, FixedPackedBedGivesErgunPressureDrop) {
 
 TEST(GasCoupling, FluidizedBedCarriesItsBuoyantWeightAndConservesGas) {
     // A 4.4 cm slice of the paper's PP bed (4,000 particles: the same bed height, so the same 276.5 Pa of
-    // buoyant weight per distributor area as the 14,000-particle bed, REFERENCE.md) at u = 3 u_mf.
+    // buoyant weight per distributor area as the 14,000-particle bed, docs/paper-numbers.md 2.4) at 3 u_mf.
     Case c = pp_gas_case();
     c.particles.count = 4000;
     c.bed.width = 0.044;
@@ -334,10 +335,10 @@ namespace hotbed::test {
 namespace {
 
 TEST(GasCoupling, PaperBedCarriesItsBuoyantWeight) {
-    // The 14,000-particle PP bed of cases/fig3_pp_pressure.toml (REFERENCE.md: 276.5 Pa of buoyant weight
-    // per distributor area), settled for 0.15 s, fluidized at 3 u_mf; the pressure drop averaged over
-    // 0.15-0.45 s, once the initial lift of the packed bed has broken up. The gas every 10th particle step,
-    // as in the paper cases.
+    // The 14,000-particle PP bed of cases/fig3_pp_pressure.toml (docs/paper-numbers.md 2.4: 276.5 Pa of
+    // buoyant weight per distributor area), settled for 0.15 s, fluidized at 3 u_mf; the pressure drop
+    // averaged over 0.15-0.45 s, once the initial lift of the packed bed has broken up. The gas every 10th
+    // particle step, as in the paper cases.
     Case c;
     c.time.step = 1.298e-5;
     c.gas.step_interval = 10;

@@ -77,8 +77,8 @@ TEST(ReactorEnergy, PeBedMeetsItsEq6DesignAndTheBalanceCloses) {
 
 TEST(ReactorEnergy, ClosedBedWithoutExchangeHeatsAtTheReactionRate) {
     // No gas flow, no exchange (gas thermal conductivity ~0 and the particles at rest: Nu -> 2 times a tiny
-    // conductivity): each particle heats at R_p (-dH_r) / (m c_p) (REFERENCE.md: 2.04 K/s for PP with the
-    // table's w_c = 7.0e-10 kg), to first order in the Arrhenius rise.
+    // conductivity): each particle heats at R_p (-dH_r) / (m c_p) (docs/paper-numbers.md 2.12: 2.04 K/s for
+    // PP with the table's w_c = 7.0e-10 kg), to first order in the Arrhenius rise.
     Case c;
     c.particles.count = 600;
     c.bed.width = 0.03;

@@ -46,7 +46,8 @@ inline ArrheniusHeat arrhenius_heat(double k_p0, double activation_energy, doubl
 // Eq. (6): catalyst mass per particle (kg) such that the reaction heat of n_t particles at T_p,0 heats the
 // gas flow V_g (m^3/s) from T_g,i to T_g,o:
 //   w_c = V_g rho_g c_p,g (T_g,o - T_g,i) / (n_t k_p0 exp(-E / (R T_p,0)) p_r (-dH_r)).
-// heat_of_polymerization = -dH_r > 0, J/kg (Table 2 prints kJ/kg values as "J/kg"; see REFERENCE.md).
+// heat_of_polymerization = -dH_r > 0, J/kg (Table 2 prints kJ/kg values as "J/kg"; docs/paper-numbers.md,
+// reading 1).
 inline double design_catalyst_mass(double particle_count, double gas_flow_rate, double rho_g, double cp_g,
                                    double outlet_temperature, double inlet_temperature, double k_p0,
                                    double activation_energy, double initial_particle_temperature,

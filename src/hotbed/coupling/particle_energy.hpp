@@ -47,7 +47,7 @@ inline double exchange_factor(double x) {
     return -std::expm1(-x) / x;
 }
 
-// m c_p,p / (h_p S_p), s (0.42 s for PP at 3 u_mf, REFERENCE.md).
+// m c_p,p / (h_p S_p), s (0.42 s for PP at 3 u_mf, docs/paper-numbers.md 2.9).
 inline double particle_thermal_time_constant(double heat_capacity, double conductance) {
     return heat_capacity / conductance;
 }

@@ -36,8 +36,8 @@ inline double damping_eta(double restitution) {
     return -2.0 * l / std::sqrt(kPi * kPi + l * l);
 }
 
-// Dashpot coefficient c = eta sqrt(m_eff k) (REFERENCE.md item 4): a free binary collision then rebounds
-// with exactly the restitution e.
+// Dashpot coefficient c = eta sqrt(m_eff k) (docs/paper-numbers.md, reading 4): a free binary collision
+// then rebounds with exactly the restitution e.
 inline double dashpot_coefficient(double restitution, double effective_mass, double stiffness) {
     return damping_eta(restitution) * std::sqrt(effective_mass * stiffness);
 }

@@ -1,7 +1,7 @@
 #pragma once
-// The particle phase as a structure of arrays (DESIGN.md): every per-particle quantity is one contiguous
-// array, so the force and integration loops stream through memory. Each particle is a sphere of its own
-// radius, mass and moment of inertia, moving in the x-y plane (x horizontal, y up) and spinning about z.
+// The particle phase as a structure of arrays (docs/architecture.md): every per-particle quantity is one
+// contiguous array, so the force and integration loops stream through memory. Each particle is a sphere of
+// its own radius, mass and moment of inertia, moving in the x-y plane (x horizontal, y up), spinning about z.
 //
 // One table, particle_fields(), lists every array with its name, unit, temperature (hot: touched every
 // step; warm: every energy step; cold: outputs), whether a checkpoint saves it and whether the VTK writer

@@ -5,7 +5,7 @@
 //   perforated  gas only through holes; each hole carries an equal share of the porous plate's total flow
 //               (so a hole of width w among n holes has u = U W / (n w)), split among the bottom cells it
 //               overlaps by overlap length; default: `holes` holes one cell wide, evenly spaced with half a
-//               pitch to each side wall, centred on the nearest cell (REFERENCE.md's reading of "5 holes");
+//               pitch to each side wall, centred on the nearest cell (docs/paper-numbers.md, choice 1);
 //   profile     a superficial velocity per bottom cell (Fig. 9), in m/s or in multiples of u_mf;
 //   none        no gas flow.
 #include <string>

@@ -558,8 +558,8 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "The holes must lie inside the bed and must not overlap.\n\n"
      "The keys of the other types are kept but ignored, so `--set distributor.type=...` can switch types."},
     {"reaction", "polymerization heat release (Eqs. 5-6, Table 2)",
-     "Table 2's catalyst masses do not agree with Eq. (6) for PP (factor 2.8, see REFERENCE.md): leave "
-     "`catalyst_mass` unset for Eq. (6), or pin it to the table value."},
+     "Table 2's catalyst masses do not agree with Eq. (6) for PP (factor 2.8, docs/paper-numbers.md, "
+     "reading 2): leave `catalyst_mass` unset for Eq. (6), or pin it to the table value."},
     {"growth", "growing polymer particles (issue 13, docs/growth.md)",
      "Off by default. Each particle is a catalyst grain of w_c (the reaction's catalyst mass per particle) "
      "with its polymer: volume w_c / catalyst_density + m_pol / polymer_density, mass w_c + m_pol. At t = 0 "
