@@ -123,7 +123,7 @@ TEST(HeatChecks, GasLensLimitIsItsClosedForm) {
     const double r = 0.5 * c.particles.diameter, dt_heat = hotbed::time_step(c) * c.heat.step_interval;
     const double capacity = hotbed::particle_mass(c) * c.particles.specific_heat;
     const double s_min = dt_heat * 7.0 * hotbed::kPi * c.gas.thermal_conductivity * r * r / capacity;
-    const std::string message = refusal("[heat]\ngas_lens = true\nmin_gap = 1e-12\n");
+    const std::string message = refusal("[heat]\ngas_lens = true\nmin_gap = 1e-9\n");
     EXPECT_NE(message.find("7 gas-lens neighbours"), std::string::npos) << message;
     const double printed = value_after(message, "the smallest stable heat.min_gap");
     EXPECT_GE(printed, s_min);
