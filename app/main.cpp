@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 
@@ -33,6 +34,16 @@ void warn_oversubscribed(int threads) {
         std::cerr << fmt::format("warning: {} threads on {} core(s): the threads take turns on the cores and "
                                  "the run is slower, not faster (give --threads {} or fewer)\n",
                                  threads, cores, cores);
+}
+
+// The first value of OMP_NUM_THREADS (a list such as "4,2" sets nested levels), or 0 when unset or not a number.
+int omp_num_threads_variable() {
+    const char* v = std::getenv("OMP_NUM_THREADS");
+    if (v == nullptr) return 0;
+    char* end = nullptr;
+    const long n = std::strtol(v, &end, 10);
+    if (end == v || n <= 0) return 0;
+    return n > 1000000000L ? 1000000000 : int(n);
 }
 
 int run_main(int argc, char** argv) {
@@ -113,7 +124,16 @@ int run_main(int argc, char** argv) {
         const int printed = app.exit(e);
         return printed == 0 ? 0 : kExitUsage;
     }
-    warn_oversubscribed(sweep->parsed() ? std::max(1, sweep_options.threads) * sweep_options.jobs : options.threads);
+    // Without --threads, OpenMP takes OMP_NUM_THREADS: held to the same limit (its first value, as OpenMP reads it)
+    const int env_threads = omp_num_threads_variable();
+    if (!sweep->parsed() && options.threads == 0 && env_threads > hotbed::kMaxThreads) {
+        std::cerr << fmt::format("OMP_NUM_THREADS={} is above the {} threads a run may use: set it lower or give "
+                                 "--threads N\n",
+                                 env_threads, hotbed::kMaxThreads);
+        return kExitUsage;
+    }
+    warn_oversubscribed(sweep->parsed() ? std::max(1, sweep_options.threads) * sweep_options.jobs
+                                        : (options.threads > 0 ? options.threads : env_threads));
 
     if (*compare) {
         std::vector<std::filesystem::path> dirs(compare_dirs.begin(), compare_dirs.end());

@@ -49,6 +49,20 @@ TEST(NewUser, ThreadCountsBeyondTheLimitAreUsageErrors) {
     EXPECT_EQ(hotbed::kMaxThreads, 1024);
 }
 
+// Without --threads the run takes OMP_NUM_THREADS: the same limit holds (it crashed the same way).
+TEST(NewUser, AnOpenMpThreadCountBeyondTheLimitIsAUsageError) {
+    const fs::path dir = fresh_dir("omp_threads");
+    const std::string args = " run " + kDemo + " --out " + dir.string() + " --quiet --set time.end=2.5e-5";
+    const CommandResult r = hotbed::test::run_command("OMP_NUM_THREADS=100000 " + std::string(HOTBED_BINARY) + args);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_TRUE(has(r.output, "OMP_NUM_THREADS=100000 is above the 1024 threads")) << r.output;
+    EXPECT_FALSE(fs::exists(dir));
+    const CommandResult given = hotbed::test::run_command("OMP_NUM_THREADS=100000 " + std::string(HOTBED_BINARY) +
+                                                          args + " --threads 1 --set initial.settle_time=0");
+    EXPECT_EQ(given.status, 0) << given.output;  // --threads decides, the variable is not used
+    fs::remove_all(dir);
+}
+
 // More threads than cores still run (results do not depend on the count) but are said to be slower.
 TEST(NewUser, MoreThreadsThanCoresAreWarnedAbout) {
     const int over = hotbed::available_cores() + 1;
