@@ -1084,14 +1084,14 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
         if (p.x[i] < -r || p.x[i] > w + r || p.y[i] < -r || p.y[i] > h + r)
             return fmt::format("particle {} left the bed: at ({:.6g}, {:.6g}) m at t = {:.6g} s (step {})", p.id[i],
                                p.x[i], p.y[i], time_, steps_);
-    }
-    // A temperature at or below 0 K or above any a polymer bed reaches (kMaxTemperature, which the case's own
-    // temperatures are held below) is a heat step that blew up: stopped before its row is written.
-    for (std::size_t i = 0; i < p.size(); ++i)
+        // A temperature at or below 0 K or above any a polymer bed reaches (kMaxTemperature, which the case's own
+        // temperatures are held below) is a heat step that blew up: stopped before its row is written.
         if (!(p.temperature[i] > 0.0 && p.temperature[i] <= kMaxTemperature))
             return fmt::format("particle {} at ({:.6g}, {:.6g}) m has a temperature of {:.6g} K, outside (0, {:g}] K, at "
                                "t = {:.6g} s (step {}): the heat steps are unstable",
                                p.id[i], p.x[i], p.y[i], p.temperature[i], kMaxTemperature, time_, steps_);
+    }
+    // the gas the same way
     for (std::size_t cidx = 0; cidx < gas_temperature_.size(); ++cidx)
         if (!(gas_temperature_[cidx] > 0.0 && gas_temperature_[cidx] <= kMaxTemperature)) {
             const int i = int(cidx) % grid_.nx, j = int(cidx) / grid_.nx;

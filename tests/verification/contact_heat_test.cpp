@@ -4,6 +4,8 @@
 // (conduction between particles sums to zero; a hotter wall's heat is what the bed stores).
 #include <gtest/gtest.h>
 
+#include "support/heat_beds.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -424,20 +426,7 @@ TEST(ContactHeat, GasLensCutOffAboveEveryGapFlattensTheLens) {
     }
 }
 
-// A small bed at rest, gas off: the case's conduction through the Simulation.
-Case resting_bed() {
-    Case c;
-    c.particles.count = 300;
-    c.bed.width = 0.02;
-    c.bed.height = 0.04;
-    c.gas.enabled = false;
-    c.distributor.type = "none";
-    c.mixing.enabled = false;
-    c.initial.settle_time = 0.08;
-    c.time.step = 1.298e-5;
-    c.heat.contact_conduction = true;
-    return c;
-}
+using hotbed::test::resting_bed;
 
 TEST(ContactHeat, ConductionBetweenParticlesSumsToZero) {
     Case c = resting_bed();

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "hotbed/core/case_checks.hpp"
+#include "support/heat_beds.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/simulation.hpp"
 
@@ -57,16 +58,7 @@ TEST(EnergyImbalance, IsothermalBedWithoutReactionReadsRoundOff) {
 // The resting bed of contact_heat_test: no gas, conduction through contacts of the bound's radius (the
 // particle's own), plate and side walls fixed at 380 K against particles at 343 K.
 Case resting_bed_against_hot_walls() {
-    Case c;
-    c.particles.count = 300;
-    c.bed.width = 0.02;
-    c.bed.height = 0.04;
-    c.gas.enabled = false;
-    c.distributor.type = "none";
-    c.mixing.enabled = false;
-    c.initial.settle_time = 0.08;
-    c.time.step = 1.298e-5;
-    c.heat.contact_conduction = true;
+    Case c = resting_bed();
     c.heat.contact_radius = 0.5 * c.particles.diameter;
     c.heat.plate = "fixed";
     c.heat.side_walls = "fixed";

@@ -99,8 +99,8 @@ void check_heat(const Case& c, std::vector<std::string>& warnings) {
 // The feed disc (feed.position, feed.spread): each fed particle tries a few places drawn uniformly in the disc
 // and waits when none is free and inside the bed. A disc mostly outside the bed delivers a fraction of
 // feed.rate (a 10 m spread over a 15 cm bed: 2e-4 of it), so the share of the disc inside the bed (the
-// centres' box [r, W - r] x [r, H - r]) is integrated over x, chord by chord: none inside is refused, under
-// a tenth is said.
+// centres' box [r, W - r] x [r, H - r]) is integrated over x, chord by chord: under a tenth is said (the
+// reader keeps feed.position inside the bed, so some of the disc always is).
 void check_feed_disc(const Case& c, std::vector<std::string>& warnings) {
     if (!c.feed.enabled || !c.growth.enabled) return;
     const double r = 0.5 * c.feed.diameter, s = c.feed.spread;
@@ -122,10 +122,6 @@ void check_feed_disc(const Case& c, std::vector<std::string>& warnings) {
         share = x0 >= x_lo && x0 <= x_hi && y0 >= y_lo && y0 <= y_hi ? 1.0 : 0.0;
     }
     const std::string where = where_set(c, {"feed.spread", "feed.position"});
-    if (!(share > 0.0))
-        throw Error(fmt::format("{}: the feed disc (centre ({:.4g}, {:.4g}) m, feed.spread = {} m) has no place inside "
-                                "the bed ({} x {} m) for a particle of feed.diameter = {} m: nothing would be fed",
-                                where, x0, y0, s, c.bed.width, c.bed.height, c.feed.diameter));
     if (share < 0.1)
         warnings.push_back(fmt::format("{}: only {:.3g} % of the feed disc (feed.spread = {} m) lies inside the bed: "
                                        "most places it draws are outside, and the feed delivers far less than "
@@ -192,16 +188,13 @@ double three_digits(double x, bool down) {
 // radius r or more (a larger one holds a sphere of radius r on the same side, nearer): their centres (of
 // the radius-r spheres) lie 2r to b = 2r + g from its centre and 2r from each other; two centres at angle theta
 // are at most sqrt(g^2 + 4 b^2 sin^2(theta/2)) apart, so any two are at least 2 alpha apart, sin alpha =
-// sqrt(4r^2 - g^2) / (2b): 2-D pi / alpha, 3-D (caps of half-angle alpha on the sphere) 2 / (1 - cos alpha);
+// sqrt(4r^2 - g^2) / (2b), and most_around (dem/contact_model.hpp) counts them;
 // and never more than the spheres of radius r that fit beside it in one of radius 3r + g. Touching (g = 0):
 // 6 and 14 (the kissing numbers are 6 and 12).
 int most_neighbours(int dimension, double gap_over_radius) {
     const double g = gap_over_radius;
     double bound = dimension == 3 ? (3 + g) * (3 + g) * (3 + g) - 1 : (3 + g) * (3 + g) - 1;
-    if (g < 2.0) {
-        const double alpha = std::asin(std::sqrt(4.0 - g * g) / (2.0 * (2.0 + g)));
-        bound = std::min(bound, dimension == 3 ? 2.0 / (1.0 - std::cos(alpha)) : kPi / alpha);
-    }
+    if (g < 2.0) bound = std::min(bound, most_around(dimension, std::sqrt(4.0 - g * g) / (2.0 * (2.0 + g))));
     return int(std::floor(bound + 1e-9));
 }
 

@@ -151,6 +151,16 @@ struct Vec3 {
     return f_t;
 }
 
+// The most spheres (discs in 2-D) that can sit around one when each takes, seen from its centre, a cap (an
+// arc) of half-angle alpha, sin alpha = sin_half_angle: floor(pi / alpha) in 2-D, floor(2 / (1 - cos alpha))
+// in 3-D (the caps' area against the sphere's). The rolling stop below and the heat checks' neighbour counts
+// (core/case_checks.cpp) both bound a particle's contacts with it.
+inline double most_around(int dimension, double sin_half_angle) {
+    const double s = sin_half_angle;
+    const double count = dimension == 3 ? 2.0 / (1.0 - std::sqrt(1.0 - s * s)) : kPi / std::asin(s);
+    return std::floor(count + 1e-9);  // a count that is whole but for round-off (6 touching discs: 5.999...)
+}
+
 // How many steps one contact's rolling torque takes at least to stop its relative rolling: N_max = q n_p +
 // n_w / 2 (docs/physics.md, "Rolling resistance"). A torque that stops w_rel in one step overshoots when a
 // particle has several contacts: their stops add up, and the step's update of the spins, omega' = omega -
@@ -166,8 +176,7 @@ inline double rolling_stop_steps(int dimension, double r_min, double r_max, doub
     // Neighbours may press 10 % of a diameter into one another (a run's overlaps are ~1 %): the sine of
     // the half angle each (shrunk to r_min, touching where it touched) takes at i's centre, at the least.
     const double s = 0.9 * r_min / (r_min + r_max);
-    const double n_p = dimension == 3 ? std::floor(2.0 / (1.0 - std::sqrt(1.0 - s * s)))  // caps on a sphere
-                                      : std::floor(kPi / std::asin(s));                   // arcs of a circle
+    const double n_p = most_around(dimension, s);
     const double n_w = dimension == 3 ? 6.0 : 4.0;
     const double q = inertia_max / (inertia_min + inertia_max);
     return std::max(1.0, q * n_p + 0.5 * n_w);
