@@ -233,7 +233,8 @@ void time_series_row(const RowValues& v, std::vector<double>& row) {
 
 namespace {
 BondGraph bond_graph(const Simulation& sim) {
-    return {sim.dem().pair_row_starts(), sim.dem().pair_partners(), sim.dem().necks()};
+    const std::span<const double> necks = sim.sintering() ? sim.sintering()->necks() : std::span<const double>();
+    return {sim.dem().pair_row_starts(), sim.dem().pair_partners(), necks};
 }
 // (p.z is empty in 2-D)
 ClusterParticles cluster_particles(const Particles& p) { return {p.mass, p.x, p.y, p.radius, p.id, p.z}; }

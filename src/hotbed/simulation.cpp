@@ -53,8 +53,9 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
     : case_(c),
       dt_(time_step(c)),
       particles_(placed(c)),
+      sintering_(c.sintering.enabled ? std::make_unique<SinteringPart>(sintering_model_for(c)) : nullptr),
       dem_(contact_model_for(c), box_for(c), dt_, kGravity, neighbour_skin(c), threads) {
-    if (c.sintering.enabled) dem_.enable_sintering(sintering_model_for(c));
+    if (sintering_) dem_.attach_pair_part(*sintering_);
     dem_.initialise(particles_);
     // Settle the placed particles under gravity (no gas); t = 0 is the end of settling. The energy it may
     // give them is bounded by what they have when placed (settling_problem).

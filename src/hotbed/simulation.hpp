@@ -23,6 +23,7 @@
 #include "hotbed/gas/staggered_grid.hpp"
 #include "hotbed/parts/growth_part.hpp"
 #include "hotbed/parts/particle_energy_part.hpp"
+#include "hotbed/parts/sintering_part.hpp"
 #include "hotbed/setup/parts_for_case.hpp"
 
 namespace hotbed {
@@ -141,6 +142,8 @@ public:
     const Particles& particles() const { return particles_; }
     Particles& particles() { return particles_; }
     const DemSolver& dem() const { return dem_; }
+    // The sintering part (parts/sintering_part.hpp: the bonds, their necks and rotations), or null when off.
+    const SinteringPart* sintering() const { return sintering_.get(); }
     // The contact and wall heat part, or null when the case has none (heat.*).
     const ContactHeat* contact_heat() const { return heat_.get(); }
     const StageProfile& profile() const { return profile_; }
@@ -198,6 +201,7 @@ private:
     Case case_;
     double dt_;
     Particles particles_;
+    std::unique_ptr<SinteringPart> sintering_;  // attached to dem_ (declared before it: it outlives the DEM)
     DemSolver dem_;
     double settle_releasable_ = 0, settled_kinetic_ = 0;  // J: releasable_energy placed, kinetic at t = 0
     std::unique_ptr<ContactHeat> heat_;  // heat through contacts and walls; null when off

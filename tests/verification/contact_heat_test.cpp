@@ -180,13 +180,14 @@ TEST(ContactHeat, SinteringNeckConductsWithItsRadius) {
     melt.softening_temperature = 430.0;
     melt.bridge_length = 0.05 * 2.0 * r;
     melt.enduring_time = contact_duration(0.9, 0.5 * p.mass[0], k);
-    dem.enable_sintering(melt);
+    SinteringPart bonds(melt);
+    dem.attach_pair_part(bonds);
     dem.add_gas_force(true);
     p.gas_fx = {hold, -hold};
     dem.initialise(p);
     for (int s = 0; s < 200; ++s) dem.step(p);
-    ASSERT_EQ(dem.necks().size(), 1u);
-    const double x = std::sqrt(dem.necks()[0]);
+    ASSERT_EQ(bonds.necks().size(), 1u);
+    const double x = std::sqrt(bonds.necks()[0]);
     EXPECT_DOUBLE_EQ(x, 0.3 * r);
     const double h = contact_conductance(x, kp, kp);
     EXPECT_NEAR(h, 6e-5, 1e-15);

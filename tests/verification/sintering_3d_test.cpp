@@ -169,11 +169,13 @@ TEST(Sintering3d, LawBendingAndTwistingAreTheParallelBondsMoments) {
 // 450 K for 3 ms and then cooled below the softening point (the neck stays).
 struct SlabPair {
     Particles p;
+    SinteringPart bonds;
     DemSolver dem;
     double dt;
     Vec3 n;
     SlabPair(const SinteringModel& s, Vec3 along, int dimension = 3, double steps_per_collision = 20.0)
-        : dem(pp_law(), Box{0.1, 0.1, dimension == 3 ? kDepth : 0.0}, s.enduring_time / steps_per_collision, 0.0,
+        : bonds(s),
+          dem(pp_law(), Box{0.1, 0.1, dimension == 3 ? kDepth : 0.0}, s.enduring_time / steps_per_collision, 0.0,
               0.25 * kDiameter, 1),
           dt(s.enduring_time / steps_per_collision), n(unit(along)) {
         const double hold = 1e-5;
@@ -189,7 +191,7 @@ struct SlabPair {
             if (dimension == 3) p.z[k] = c.z + sign * half * n.z;
             p.temperature[k] = 450.0;
         }
-        dem.enable_sintering(s);
+        dem.attach_pair_part(bonds);
         dem.add_gas_force(true);
         push(hold);
         dem.initialise(p);
@@ -203,7 +205,7 @@ struct SlabPair {
         p.gas_fy[a] = f * n.y, p.gas_fy[b] = -f * n.y;
         if (p.dimension == 3) p.gas_fz[a] = f * n.z, p.gas_fz[b] = -f * n.z;
     }
-    double neck() const { return dem.necks().empty() ? 0.0 : dem.necks()[0]; }
+    double neck() const { return bonds.necks().empty() ? 0.0 : bonds.necks()[0]; }
     void run(double seconds) {
         const auto steps = std::int64_t(std::llround(seconds / dt));
         for (std::int64_t s = 0; s < steps; ++s) dem.step(p);
@@ -227,7 +229,7 @@ TEST(Sintering3d, BondPulledApartBreaksAtTheBridgeStrength) {
             const double f = peak * f_max * std::min(1.0, double(s) * pair.dt / ramp);
             pair.push(-f);
             pair.dem.step(pair.p);
-            if (pair.dem.bond_count() == 0) broke = f / f_max;
+            if (pair.bonds.bond_count() == 0) broke = f / f_max;
         }
         std::printf("[ report ] 3-D bond pulled to %.2f F_max along a tilted axis: %s %.5f F_max\n", peak,
                     broke > 0 ? "broke at" : "held,", broke);
@@ -281,7 +283,7 @@ TEST(Sintering3d, BondResistsBendingAndTwistingWithTheParallelBondsStiffnesses) 
         std::printf("[ report ] 3-D bond %s: half-period %.6g s (closed form %.6g s)\n", twist ? "twisted" : "bent",
                     measured, expected);
         EXPECT_NEAR(measured, expected, 0.01 * expected);
-        EXPECT_EQ(pair.dem.bond_count(), 1u);
+        EXPECT_EQ(pair.bonds.bond_count(), 1u);
     }
 }
 
@@ -310,7 +312,7 @@ TEST(Sintering3d, BondResistsShearWithTheTangentialSpring) {
     });
     std::printf("[ report ] 3-D bond sheared: half-period %.6g s (closed form %.6g s)\n", measured, expected);
     EXPECT_NEAR(measured, expected, 0.01 * expected);
-    EXPECT_EQ(pair.dem.bond_count(), 1u);
+    EXPECT_EQ(pair.bonds.bond_count(), 1u);
 }
 
 // The 2-D law is the 3-D law in the x-y plane: the same bonded pair in a 2-D bed and in a slab (in its x-y
@@ -349,8 +351,8 @@ TEST(Sintering3d, PairInThePlaneGivesTheTwoDimensionalLaw) {
             ASSERT_EQ(slab.p.omega_x[b], 0.0);
             ASSERT_EQ(slab.p.omega_y[b], 0.0);
         }
-        ASSERT_EQ(flat.dem.bond_count(), slab.dem.bond_count()) << "step " << s;
-        broke = broke || flat.dem.bond_count() == 0;
+        ASSERT_EQ(flat.bonds.bond_count(), slab.bonds.bond_count()) << "step " << s;
+        broke = broke || flat.bonds.bond_count() == 0;
     }
     std::printf("[ report ] bonded pair in the x-y plane, 2-D vs 3-D over 20000 steps: largest force difference "
                 "%.2e of the largest force (torques over r included), positions and spins %.2e of d and "
@@ -391,16 +393,16 @@ TEST(Sintering3d, SlabBondsAndClosesItsBalances) {
     const BedObservations o = sim.observe();
     std::printf("[ report ] sintering slab at 0.05 s: %zu bonds among %zu particles, gas mass imbalance %.2e, "
                 "energy imbalance %.2e, largest overlap %.3g d\n",
-                sim.dem().bond_count(), sim.particles().size(), o.mass_imbalance, o.energy_imbalance,
+                sim.sintering()->bond_count(), sim.particles().size(), o.mass_imbalance, o.energy_imbalance,
                 o.max_overlap_ratio);
-    EXPECT_GT(sim.dem().bond_count(), sim.particles().size() / 4);
+    EXPECT_GT(sim.sintering()->bond_count(), sim.particles().size() / 4);
     EXPECT_LT(std::fabs(o.mass_imbalance), 1e-9);
     EXPECT_LT(std::fabs(o.energy_imbalance), 1e-9);
     EXPECT_LT(o.max_overlap_ratio, 0.05);
     // every bond out of the plane too: some bond's rotation has an x or y part
     double out_of_plane = 0.0;
-    for (std::size_t m = 0; m < sim.dem().bond_rotations_x().size(); ++m)
-        out_of_plane = std::max(out_of_plane, std::fabs(sim.dem().bond_rotations_x()[m]));
+    for (std::size_t m = 0; m < sim.sintering()->bond_rotations_x().size(); ++m)
+        out_of_plane = std::max(out_of_plane, std::fabs(sim.sintering()->bond_rotations_x()[m]));
     EXPECT_GT(out_of_plane, 0.0);
 }
 
@@ -409,12 +411,12 @@ TEST(Sintering3d, SlabIsBitIdenticalForOneAndTwoThreadsAndAcrossARestart) {
     Simulation one(c, 1), two(c, 2);
     one.run_until(0.02);
     two.run_until(0.02);
-    ASSERT_GT(one.dem().bond_count(), 0u);
+    ASSERT_GT(one.sintering()->bond_count(), 0u);
     EXPECT_EQ(state_of(one), state_of(two));
     const std::string at = state_of(one);
-    const std::size_t bonds_then = one.dem().bond_count();
+    const std::size_t bonds_then = one.sintering()->bond_count();
     one.run_until(0.04);
-    EXPECT_NE(one.dem().bond_count(), bonds_then);  // the bonds changed after the checkpoint
+    EXPECT_NE(one.sintering()->bond_count(), bonds_then);  // the bonds changed after the checkpoint
     Simulation restarted(c, 1);
     StateReader r(at, "the checkpoint");
     restarted.load_state(r);

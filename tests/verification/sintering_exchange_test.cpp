@@ -38,9 +38,9 @@ std::map<IdPair, double> by_ids(const Particles& p, const DemSolver& dem, std::s
 }
 
 // The bonded pairs (neck > 0) by ids.
-std::set<IdPair> bonds_by_ids(const Particles& p, const DemSolver& dem) {
+std::set<IdPair> bonds_by_ids(const Particles& p, const DemSolver& dem, const SinteringPart& bonds) {
     std::set<IdPair> out;
-    for (const auto& [ids, s] : by_ids(p, dem, dem.necks()))
+    for (const auto& [ids, s] : by_ids(p, dem, bonds.necks()))
         if (s > 0.0) out.insert(ids);
     return out;
 }
@@ -69,8 +69,9 @@ TEST(SinteringExchange, BondSurvivesACompactionThatKeepsBothAndGoesWithAWithdraw
                                 {0.08, 0.08, 0.0, 0.0}});
     const SinteringModel s = melt();
     const double dt = s.enduring_time / 20.0;
+    SinteringPart bonds(s);
     DemSolver dem(pp_law(), Box{0.1, 0.1}, dt, 0.0, 0.25 * kDiameter, 2);
-    dem.enable_sintering(s);
+    dem.attach_pair_part(bonds);
     dem.add_gas_force(true);
     std::fill(p.temperature.begin(), p.temperature.end(), 450.0);
     p.gas_fx[0] = hold;
@@ -83,9 +84,9 @@ TEST(SinteringExchange, BondSurvivesACompactionThatKeepsBothAndGoesWithAWithdraw
         for (int k = 0; k < steps; ++k) dem.step(p);
     };
     run(int(0.003 / dt));
-    ASSERT_EQ(dem.bond_count(), 1u);
-    const std::map<IdPair, double> neck = by_ids(p, dem, dem.necks());
-    const std::map<IdPair, double> rotation = by_ids(p, dem, dem.bond_rotations());
+    ASSERT_EQ(bonds.bond_count(), 1u);
+    const std::map<IdPair, double> neck = by_ids(p, dem, bonds.necks());
+    const std::map<IdPair, double> rotation = by_ids(p, dem, bonds.bond_rotations());
     const std::map<IdPair, double> touch = by_ids(p, dem, dem.pair_fields().find("sintering_touch_time")->values);
     ASSERT_GT(neck.at({0, 1}), 0.0);
     ASSERT_GT(touch.at({0, 1}), s.enduring_time);
@@ -106,15 +107,15 @@ TEST(SinteringExchange, BondSurvivesACompactionThatKeepsBothAndGoesWithAWithdraw
         dem.particles_replaced(p, from);
     }
     push(hold);
-    EXPECT_EQ(dem.bond_count(), 1u);
-    EXPECT_EQ(bonds_by_ids(p, dem), (std::set<IdPair>{{0, 1}}));
-    EXPECT_EQ(by_ids(p, dem, dem.necks()).at({0, 1}), neck.at({0, 1}));
-    EXPECT_EQ(by_ids(p, dem, dem.bond_rotations()).at({0, 1}), rotation.at({0, 1}));
+    EXPECT_EQ(bonds.bond_count(), 1u);
+    EXPECT_EQ(bonds_by_ids(p, dem, bonds), (std::set<IdPair>{{0, 1}}));
+    EXPECT_EQ(by_ids(p, dem, bonds.necks()).at({0, 1}), neck.at({0, 1}));
+    EXPECT_EQ(by_ids(p, dem, bonds.bond_rotations()).at({0, 1}), rotation.at({0, 1}));
     EXPECT_EQ(by_ids(p, dem, dem.pair_fields().find("sintering_touch_time")->values).at({0, 1}), touch.at({0, 1}));
     // and the bond goes on acting: it holds and its neck grows (hot, in touch)
     run(200);
-    ASSERT_EQ(dem.bond_count(), 1u);
-    EXPECT_GT(by_ids(p, dem, dem.necks()).at({0, 1}), neck.at({0, 1}));
+    ASSERT_EQ(bonds.bond_count(), 1u);
+    EXPECT_GT(by_ids(p, dem, bonds.necks()).at({0, 1}), neck.at({0, 1}));
 
     // The withdrawal of id 1: its bond leaves with it; the partner that stays has none and no pair with it.
     {
@@ -125,12 +126,12 @@ TEST(SinteringExchange, BondSurvivesACompactionThatKeepsBothAndGoesWithAWithdraw
         dem.particles_replaced(p, keep);
     }
     push(0.0);
-    EXPECT_EQ(dem.bond_count(), 0u);
-    EXPECT_TRUE(bonds_by_ids(p, dem).empty());
-    EXPECT_EQ(dem.necks().size(), dem.pair_count());
-    for (const auto& [ids, v] : by_ids(p, dem, dem.necks())) EXPECT_NE(ids.second, 1);
+    EXPECT_EQ(bonds.bond_count(), 0u);
+    EXPECT_TRUE(bonds_by_ids(p, dem, bonds).empty());
+    EXPECT_EQ(bonds.necks().size(), dem.pair_count());
+    for (const auto& [ids, v] : by_ids(p, dem, bonds.necks())) EXPECT_NE(ids.second, 1);
     run(200);
-    EXPECT_EQ(dem.bond_count(), 0u);  // no bond comes back from a stale history
+    EXPECT_EQ(bonds.bond_count(), 0u);  // no bond comes back from a stale history
 }
 
 // The agglomerates by a union-find of their own over the bonded id pairs: the count of clusters of two or
@@ -175,16 +176,16 @@ TEST(SinteringExchange, AgglomeratesEqualAUnionFindOverTheBondsAfterEveryExchang
     const Case c = sintering_continuous_bed();
     Simulation sim(c, 2);
     ASSERT_TRUE(sim.has_exchange());
-    ASSERT_TRUE(sim.dem().sintering());
+    ASSERT_TRUE(sim.sintering() != nullptr);
     AgglomerateTracker tracker(c.bed.width);
     int exchanges = 0, withdrawn_bonded = 0, checked_with_bonds = 0;
-    std::set<IdPair> bonds = bonds_by_ids(sim.particles(), sim.dem());
+    std::set<IdPair> bonds = bonds_by_ids(sim.particles(), sim.dem(), *sim.sintering());
     std::uint64_t moved = 0;
     while (sim.time() < 0.04) {
         sim.step();
         const ExchangeTotals& e = sim.exchange_totals();
         const std::uint64_t now = std::uint64_t(e.fed + e.withdrawn);
-        const std::set<IdPair> after = bonds_by_ids(sim.particles(), sim.dem());
+        const std::set<IdPair> after = bonds_by_ids(sim.particles(), sim.dem(), *sim.sintering());
         if (now != moved) {
             moved = now;
             ++exchanges;
@@ -194,9 +195,9 @@ TEST(SinteringExchange, AgglomeratesEqualAUnionFindOverTheBondsAfterEveryExchang
             for (const auto& [a, b] : bonds)
                 if (!present.count(a) || !present.count(b)) ++withdrawn_bonded;
             for (const auto& [a, b] : after) ASSERT_TRUE(present.count(a) && present.count(b));
-            ASSERT_EQ(sim.dem().necks().size(), sim.dem().pair_count());
+            ASSERT_EQ(sim.sintering()->necks().size(), sim.dem().pair_count());
             const AgglomerateStatistics& s =
-                tracker.update(sim.time(), {sim.dem().pair_row_starts(), sim.dem().pair_partners(), sim.dem().necks()},
+                tracker.update(sim.time(), {sim.dem().pair_row_starts(), sim.dem().pair_partners(), sim.sintering()->necks()},
                                {p.mass, p.x, p.y, p.radius, p.id});
             const Clusters expected = brute_force(after);
             ASSERT_EQ(s.bonds, expected.bonds) << "t = " << sim.time();
@@ -229,7 +230,7 @@ TEST(SinteringExchange, RestartWithBondsAndExchangesIsBitIdentical) {
     const double exchanged = straight.exchange_totals().fed + straight.exchange_totals().withdrawn;
     straight.run_until(0.03);
     EXPECT_GT(straight.exchange_totals().fed + straight.exchange_totals().withdrawn, exchanged);
-    EXPECT_GT(straight.dem().bond_count(), 0u);
+    EXPECT_GT(straight.sintering()->bond_count(), 0u);
     Simulation restarted(c, 2);
     StateReader r(at_half, "the checkpoint");
     restarted.load_state(r);

@@ -39,14 +39,16 @@ SinteringModel melt(double viscosity) {
 // solver's gas force) at the overlap that balances it, at rest, no gravity.
 struct HeldPair {
     Particles p;
+    SinteringPart bonds;
     DemSolver dem;
     double dt;
     HeldPair(const SinteringModel& s, double temperature, double hold = 1e-5)
         : p(particles_at({{0.05 - 0.5 * kDiameter + 0.5 * hold / kStiffness, 0.05, 0.0, 0.0},
                           {0.05 + 0.5 * kDiameter - 0.5 * hold / kStiffness, 0.05, 0.0, 0.0}})),
+          bonds(s),
           dem(pp_law(), Box{0.1, 0.1}, s.enduring_time / 20.0, 0.0, 0.25 * kDiameter, 1),
           dt(s.enduring_time / 20.0) {
-        dem.enable_sintering(s);
+        dem.attach_pair_part(bonds);
         dem.add_gas_force(true);
         for (std::size_t i = 0; i < 2; ++i) p.temperature[i] = temperature;
         push(hold);
@@ -58,7 +60,7 @@ struct HeldPair {
         p.gas_fx[left] = f;
         p.gas_fx[right] = -f;
     }
-    double neck() const { return dem.necks().empty() ? 0.0 : dem.necks()[0]; }
+    double neck() const { return bonds.necks().empty() ? 0.0 : bonds.necks()[0]; }
     void run(double seconds) {
         const auto steps = std::int64_t(std::llround(seconds / dt));
         for (std::int64_t s = 0; s < steps; ++s) dem.step(p);
@@ -94,7 +96,7 @@ TEST(Sintering, NoNeckBelowTheSofteningPointAndItPersists) {
     HeldPair cold(melt(1e2), kSoftening - 1.0);
     cold.run(0.01);
     EXPECT_EQ(cold.neck(), 0.0);
-    EXPECT_EQ(cold.dem.bond_count(), 0u);
+    EXPECT_EQ(cold.bonds.bond_count(), 0u);
     HeldPair hot(melt(1e2), 450.0);
     hot.run(0.003);
     const double grown = hot.neck();
@@ -118,7 +120,7 @@ double pull_apart(double peak, double ramp, double hold) {
         const double f = peak * f_max * std::min(1.0, double(s) * pair.dt / ramp);
         pair.push(-f);
         pair.dem.step(pair.p);
-        if (pair.dem.bond_count() == 0) return f / f_max;
+        if (pair.bonds.bond_count() == 0) return f / f_max;
     }
     return 0.0;
 }
@@ -163,7 +165,7 @@ TEST(Sintering, BondResistsRollingAsABendingSpring) {
     std::printf("[ report ] bonded pair counter-spinning: half-period %.6g s (closed form %.6g s), k_r %.4g N m\n",
                 measured, half_period, k_r);
     EXPECT_NEAR(measured, half_period, 0.01 * half_period);
-    EXPECT_EQ(pair.dem.bond_count(), 1u);
+    EXPECT_EQ(pair.bonds.bond_count(), 1u);
     EXPECT_LT(std::fabs(pair.p.omega[left]), 0.5);  // damped
 }
 
@@ -187,13 +189,13 @@ double energy_rise(double speed, double spin, bool expect_break) {
         for (std::size_t i = 0; i < p.size(); ++i)
             e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
         const double d = std::hypot(p.x[1] - p.x[0], p.y[1] - p.y[0]), overlap = kDiameter - d;
-        const bool bonded = pair.dem.bond_count() > 0;
+        const bool bonded = pair.bonds.bond_count() > 0;
         if (bonded || overlap > 0) e += 0.5 * law.stiffness * overlap * overlap;  // the bond's, or the contact's
         const double xi = pair.dem.springs().empty() ? 0.0 : pair.dem.springs()[0];
         e += 0.5 * law.stiffness * xi * xi;
         if (bonded) {  // the bond's bending spring, k_r = k x^2 / 4
-            const double phi = pair.dem.bond_rotations()[0];
-            e += 0.5 * 0.25 * law.stiffness * pair.dem.necks()[0] * phi * phi;
+            const double phi = pair.bonds.bond_rotations()[0];
+            e += 0.5 * 0.25 * law.stiffness * pair.bonds.necks()[0] * phi * phi;
         }
         return e;
     };
@@ -205,7 +207,7 @@ double energy_rise(double speed, double spin, bool expect_break) {
         const double e = energy();
         worst = std::max(worst, (e - lowest) / e0);
         lowest = std::min(lowest, e);
-        broke = broke || pair.dem.bond_count() == 0;
+        broke = broke || pair.bonds.bond_count() == 0;
     }
     std::printf("[ report ] bonded pair spinning at %.0f rad/s, driven at %.2g m/s: energy %.4g -> %.4g J, largest rise %.2e of the start, "
                 "%s\n", spin, speed, e0, energy(), worst, broke ? "the bond broke" : "the bond held");
@@ -241,7 +243,7 @@ TEST(Sintering, BedBelowTheSofteningPointIsBitIdenticalOnAndOff) {
     Simulation on(c, 1);
     off.run_until(0.05);
     on.run_until(0.05);
-    EXPECT_EQ(on.dem().bond_count(), 0u);
+    EXPECT_EQ(on.sintering()->bond_count(), 0u);
     EXPECT_EQ(on.particles().x, off.particles().x);
     EXPECT_EQ(on.particles().y, off.particles().y);
     EXPECT_EQ(on.particles().omega, off.particles().omega);
@@ -261,7 +263,7 @@ TEST(Sintering, RestartWithBondsIsBitIdentical) {
     Simulation straight(c, 1);
     straight.run_until(0.03);
     const std::string at_half = state_of(straight);
-    const std::size_t bonds_half = straight.dem().bond_count();
+    const std::size_t bonds_half = straight.sintering()->bond_count();
     EXPECT_GT(bonds_half, 0u);
     straight.run_until(0.06);
     Simulation restarted(c, 1);
@@ -269,8 +271,8 @@ TEST(Sintering, RestartWithBondsIsBitIdentical) {
     restarted.load_state(r);
     restarted.run_until(0.06);
     std::printf("[ report ] sintering bed: %zu bonds at 0.03 s, %zu at 0.06 s\n", bonds_half,
-                straight.dem().bond_count());
-    EXPECT_GT(straight.dem().bond_count(), 0u);
+                straight.sintering()->bond_count());
+    EXPECT_GT(straight.sintering()->bond_count(), 0u);
     EXPECT_EQ(state_of(restarted), state_of(straight));
 }
 
@@ -286,7 +288,7 @@ TEST(Sintering, SettledBedAboveTheSofteningPointBondsIntoOneAgglomerate) {
     const Particles& p = sim.particles();
     std::vector<std::int32_t> scratch;
     const AgglomerateStatistics a =
-        find_agglomerates({sim.dem().pair_row_starts(), sim.dem().pair_partners(), sim.dem().necks()},
+        find_agglomerates({sim.dem().pair_row_starts(), sim.dem().pair_partners(), sim.sintering()->necks()},
                           {p.mass, p.x, p.y, p.radius, p.id}, c.bed.width, scratch);
     double kinetic = 0.0, potential_scale = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -306,12 +308,12 @@ TEST(Sintering, BedIsBitIdenticalForOneAndTwoThreads) {
     Simulation one(c, 1), two(c, 2);
     one.run_until(0.03);
     two.run_until(0.03);
-    EXPECT_GT(one.dem().bond_count(), 0u);
+    EXPECT_GT(one.sintering()->bond_count(), 0u);
     EXPECT_EQ(one.particles().x, two.particles().x);
     EXPECT_EQ(one.particles().y, two.particles().y);
     EXPECT_EQ(one.particles().omega, two.particles().omega);
-    const std::vector<double> a(one.dem().necks().begin(), one.dem().necks().end()),
-        b(two.dem().necks().begin(), two.dem().necks().end());
+    const std::vector<double> a(one.sintering()->necks().begin(), one.sintering()->necks().end()),
+        b(two.sintering()->necks().begin(), two.sintering()->necks().end());
     EXPECT_EQ(a, b);
 }
 

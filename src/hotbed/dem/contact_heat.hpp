@@ -296,11 +296,4 @@ private:
     std::array<double, kHeatWalls> wall_rate_{}, surface_t_{}, particle_h_{}, particle_ht_{}, gas_ha_{}, gas_hat_{};
 };
 
-// The case's heat part (throws hotbed::Error naming a key for inconsistent input); inlet_temperature is the
-// default of the wall and coolant temperatures.
-struct Case;
-ContactHeatSettings contact_heat_for(const Case& c, const ContactModel& model);
-// Whether the case asks for any heat through contacts or walls (otherwise nothing is built).
-bool case_has_contact_heat(const Case& c);
-
 }  // namespace hotbed

@@ -25,10 +25,10 @@ DemSolver::DemSolver(const ContactModel& model, const Box& box, double dt, doubl
 }
 
 // The kernels of the laws Laws... (forces_of for each), as [law][uniform][rolling].
-template <bool kSinter, int kDim, class... Laws>
+template <bool kPart, int kDim, class... Laws>
 constexpr DemSolver::KernelRows DemSolver::kernel_rows(NormalLawList<Laws...>) {
-    return {{{{{&DemSolver::forces_of<Laws, false, false, kDim, kSinter>, &DemSolver::forces_of<Laws, false, true, kDim, kSinter>},
-               {&DemSolver::forces_of<Laws, true, false, kDim, kSinter>, &DemSolver::forces_of<Laws, true, true, kDim, kSinter>}}}...}};
+    return {{{{{&DemSolver::forces_of<Laws, false, false, kDim, kPart>, &DemSolver::forces_of<Laws, false, true, kDim, kPart>},
+               {&DemSolver::forces_of<Laws, true, false, kDim, kPart>, &DemSolver::forces_of<Laws, true, true, kDim, kPart>}}}...}};
 }
 
 void DemSolver::choose_kernel(const Particles& p) {
@@ -48,12 +48,12 @@ void DemSolver::choose_kernel(const Particles& p) {
         rolling_stop_time_ =
             dt_ * rolling_stop_steps(p.dimension, p.min_radius(), p.max_radius(), *i_min, *i_max);
     }
-    // [sintering][dimension 3][normal law][uniform][rolling], generated from the list of laws (NormalLaws)
+    // [pair part][dimension 3][normal law][uniform][rolling], generated from the list of laws (NormalLaws)
     static constexpr std::array<std::array<KernelRows, 2>, 2> kernels{
         {{kernel_rows<false, 2>(NormalLaws{}), kernel_rows<false, 3>(NormalLaws{})},
          {kernel_rows<true, 2>(NormalLaws{}), kernel_rows<true, 3>(NormalLaws{})}}};
     dimension_ = p.dimension;
-    forces_ = kernels[sintering_][dimension_ == 3][std::size_t(model_.normal)][uniform_][model_.rolling];
+    forces_ = kernels[pair_part_ != nullptr][dimension_ == 3][std::size_t(model_.normal)][uniform_][model_.rolling];
 }
 
 double DemSolver::held_reach(double r_max) const {
@@ -62,18 +62,10 @@ double DemSolver::held_reach(double r_max) const {
     return std::cbrt(27.0 / 256.0 * 0.5 * r_max * c2 * c2);
 }
 
-void DemSolver::enable_sintering(const SinteringModel& s) {
-    if (!sintering_) {  // the bonds' histories (dem/sintering.hpp)
-        neck_ = &pair_fields_.add("sintering_neck").values;
-        touch_time_ = &pair_fields_.add("sintering_touch_time").values;
-        roll_angle_ = &pair_fields_.add("sintering_bond_rotation").values;
-        // a 3-D slab's bond rotation about x and y and its twist (dem/sintering.hpp, bond_law_3d)
-        roll_angle_x_ = &pair_fields_.add("sintering_bond_rotation_x", true).values;
-        roll_angle_y_ = &pair_fields_.add("sintering_bond_rotation_y", true).values;
-        twist_angle_ = &pair_fields_.add("sintering_bond_twist", true).values;
-    }
-    sintering_ = true;
-    sinter_ = s;
+void DemSolver::attach_pair_part(PairForcePart& part) {
+    if (pair_part_) throw Error("the DEM takes one pair part");
+    pair_part_ = &part;
+    part.add_rows(pair_fields_);  // its per-pair histories (dem/pair_part.hpp)
 }
 
 void DemSolver::initialise(Particles& p) {
@@ -85,10 +77,7 @@ void DemSolver::initialise(Particles& p) {
     if (history_ && !(held_reach(p.max_radius()) < skin_))
         throw Error(fmt::format("the contacts hold {} m apart, beyond the neighbour skin ({} m)",
                                 held_reach(p.max_radius()), skin_));
-    if (sintering_ && !(sinter_.bridge_length < skin_))
-        throw Error(fmt::format("the bridge length ({} m) must be shorter than the neighbour skin ({} m): the list "
-                                "must keep every bonded pair",
-                                sinter_.bridge_length, skin_));
+    if (pair_part_) pair_part_->check_reach(skin_);
     // Cells no smaller than the longest list distance, 2 r_max + skin.
     set_cells(2.0 * p.max_radius() + skin_);
     grown_since_build_ = 0;
@@ -122,7 +111,7 @@ void DemSolver::initialise(Particles& p) {
             throw Error(fmt::format("the slab ({} m deep) is thinner than its largest particle ({} m)", box_.depth,
                                     2.0 * p.max_radius()));
         for (auto* a : {&pair_fz_, &pair_tx_, &pair_ty_}) a->reserve(8 * n);
-        if (model_.rolling || sintering_) pair_roll_x_.reserve(8 * n), pair_roll_y_.reserve(8 * n);
+        if (model_.rolling || pair_part_) pair_roll_x_.reserve(8 * n), pair_roll_y_.reserve(8 * n);
     }
     col_pair_.reserve(8 * n);
     rebuild(p);
@@ -177,9 +166,7 @@ void DemSolver::particles_replaced(Particles& p, std::span<const std::int32_t> f
     rebuild(p);
     replaced_ = false;
     replaced_rebuild_ = rebuild_count_;
-    // the bonds that a withdrawn particle took are no longer counted: the next step's bond pass runs (or not)
-    // for the bonds that are left, as a run restarted here would (load_state counts them the same way)
-    if (sintering_) bonds_by_part_.assign(1, bond_count());
+    if (pair_part_) pair_part_->histories_changed();  // (a withdrawn particle took its pairs' histories)
 }
 
 int DemSolver::wall_flags(double x, double y, double z, double r) const {
@@ -455,24 +442,15 @@ void DemSolver::resize_pair_arrays() {
     pair_fx_.resize(pairs);
     pair_fy_.resize(pairs);
     pair_ft_.resize(pairs);
-    if (model_.rolling || sintering_) pair_roll_.resize(pairs);  // sintering: the bonds' bending moments
+    if (model_.rolling || pair_part_) pair_roll_.resize(pairs);  // a pair part's moments (sintering's bonds)
     if (dimension_ == 3) {
         for (auto* a : {&pair_fz_, &pair_tx_, &pair_ty_}) a->resize(pairs);
-        if (model_.rolling || sintering_) pair_roll_x_.resize(pairs), pair_roll_y_.resize(pairs);
+        if (model_.rolling || pair_part_) pair_roll_x_.resize(pairs), pair_roll_y_.resize(pairs);
     }
     pair_row_.resize(pairs);
     pair_origin_.resize(pairs);
     col_pair_.resize(pairs);
-    if (sintering_) {
-        for (auto* a : {&spring_before_, &bond_fx_, &bond_fy_, &bond_ft_, &bond_xi_,
-                        &bond_phi_, &bond_moment_, &bond_holds_, &eta_})
-            a->resize(pairs);
-        if (dimension_ == 3)  // the spring's y and z before the kernel
-            for (auto* a : {&spring_before_y_, &spring_before_z_}) a->resize(pairs);
-        bonded_.resize(pairs);
-        // the pairs are new: no cached viscosity (bond_pass)
-        eta_temperature_.assign(pairs, std::numeric_limits<double>::quiet_NaN());
-    }
+    if (pair_part_) pair_part_->list_rebuilt(pairs, dimension_);
 }
 
 void DemSolver::build_transpose() {
@@ -626,10 +604,7 @@ void DemSolver::load_state(StateReader& r, const Particles& p) {
     build_transpose();  // sizes the pair arrays
     std::fill(pair_origin_.begin(), pair_origin_.end(), -1);  // the list before this one is not known
     pair_fields_.load_state(r);
-    if (sintering_) {
-        touch_dirty_ = true;  // the pass runs when anything is bonded or hot (prepare_bonds)
-        bonds_by_part_.assign(1, bond_count());
-    }
+    if (pair_part_) pair_part_->histories_changed();
     mark_wall_candidates(p);
 }
 
@@ -1146,9 +1121,20 @@ struct DemSolver::ForceArrays {
             gfz, pfz, ptx, pty, prollx, prolly, slab_arrays, arrays};
 }
 
+PairStep DemSolver::pair_step() const {
+    const auto data = [](const std::vector<double>& a) { return a.empty() ? nullptr : const_cast<double*>(a.data()); };
+    const bool slab = dimension_ == 3;
+    return {pair_row_.data(), partner_.data(),
+            data(pair_fx_), data(pair_fy_), data(pair_ft_), data(pair_roll_),
+            slab ? data(pair_fz_) : nullptr, slab ? data(pair_tx_) : nullptr, slab ? data(pair_ty_) : nullptr,
+            slab ? data(pair_roll_x_) : nullptr, slab ? data(pair_roll_y_) : nullptr,
+            data(*spring_), slab ? data(*spring_y_) : nullptr, slab ? data(*spring_z_) : nullptr,
+            &model_, dt_, dimension_, uniform_, uniform_radius_, uniform_mass_, uniform_inertia_};
+}
+
 // Pass 1: the pairs of the thread's rows.
-// With sintering, the bonds' pass follows the kernel over the same pairs (bond_pass).
-template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+// With a pair part (dem/pair_part.hpp) acting this step, it sees the same pairs before and after the kernel.
+template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 [[gnu::always_inline]] inline void DemSolver::pair_pass(Particles& p, const ForceArrays& a, int me, int team,
                                                         double& max_overlap) {
     constexpr PairKernel kernel = &pair_kernel<Normal, kUniform, kRolling, kDim>;
@@ -1159,17 +1145,16 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
     const PairArrays& arrays = a.arrays;
     for (int part = me; part < parts; part += team) {
         const std::size_t begin = std::size_t(row[first[part]]), end = std::size_t(row[first[part + 1]]);
-        if constexpr (kSinter) if (bonds_active_) keep_springs(begin, end);
+        if constexpr (kPart) if (pair_part_active_) pair_part_->before_kernel(p, pair_step_, begin, end, part);
         max_overlap = std::max(max_overlap, kernel(begin, end, constants, arrays));
-        if constexpr (kSinter && kDim == 3) if (bonds_active_) bond_pass_3d(p, begin, end, part);
-        if constexpr (kSinter && kDim == 2) if (bonds_active_) bond_pass(p, begin, end, part);
+        if constexpr (kPart) if (pair_part_active_) pair_part_->after_kernel(p, pair_step_, begin, end, part);
     }
 }
 
 // 3-D: one particle's pair sums (its row of the half list, then the pairs where it is the partner),
 // gravity and the side walls (the same model, a wall of infinite radius and mass), into fx.. and
 // tqx..; slab_walls_3d then adds the front and back walls, the gas force and the kick
-template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 [[gnu::always_inline]] inline void DemSolver::gather_3d(Particles& p, const ForceArrays& a, std::size_t i,
                                                         double& max_overlap) {
     using WallLaw = typename Normal::WallLaw;  // the particle-wall contacts' law
@@ -1192,13 +1177,13 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
     for (std::int32_t m = row[i]; m < row[i + 1]; ++m) {
         f_x += pfx[m], f_y += pfy[m], f_z += pfz[m];
         t_x += ptx[m], t_y += pty[m], t_z += pft[m];
-        if constexpr (kRolling || kSinter) r_x += prollx[m], r_y += prolly[m], r_z += proll[m];
+        if constexpr (kRolling || kPart) r_x += prollx[m], r_y += prolly[m], r_z += proll[m];
     }
     for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
         const std::int32_t m = col_pair[q];
         f_x -= pfx[m], f_y -= pfy[m], f_z -= pfz[m];
         t_x += ptx[m], t_y += pty[m], t_z += pft[m];
-        if constexpr (kRolling || kSinter) r_x -= prollx[m], r_y -= prolly[m], r_z -= proll[m];
+        if constexpr (kRolling || kPart) r_x -= prollx[m], r_y -= prolly[m], r_z -= proll[m];
     }
     Vec3 f{f_x, f_y, f_z}, t{ri * t_x + r_x, ri * t_y + r_y, ri * t_z + r_z};  // t: the torque, N m
     const double mi = kUniform ? uniform_mass_ : mass[i], ii = kUniform ? uniform_inertia_ : inertia[i];
@@ -1234,7 +1219,7 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
 // 3-D: the particles [lo, hi) finished, in chunks: the sums per particle (scalar), then the front and
 // back walls, the gas force and the kick over the chunk (vectorized). Out of line, as the compiler kept it
 // when it was a lambda of forces_of (the code of the 3-D kernels unchanged by the split).
-template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 [[gnu::noinline]] void DemSolver::finish_3d(Particles& p, const ForceArrays& a, std::size_t lo, std::size_t hi, bool kick,
                           double& max_overlap) {
     constexpr SlabWallKernel slab_kernel = &slab_wall_kernel<typename Normal::WallLaw, kUniform, kRolling>;
@@ -1246,7 +1231,7 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
     for (std::size_t c0 = lo; c0 < hi; c0 += kSlabChunk) {
         const std::size_t c1 = std::min(c0 + kSlabChunk, hi);
         for (std::size_t i = c0; i < c1; ++i)
-            gather_3d<Normal, kUniform, kRolling, kDim, kSinter>(p, a, i, max_overlap);
+            gather_3d<Normal, kUniform, kRolling, kDim, kPart>(p, a, i, max_overlap);
         max_overlap =
             std::max(max_overlap, slab_kernel(c0, c1, slab_constants, depth, slab_arrays, gas, kick));
     }
@@ -1254,7 +1239,7 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
 
 // 2-D: the walls of particle i (the same model, a wall of infinite radius and mass) added to its force
 // fxi, fyi and torque tqi
-template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 [[gnu::always_inline]] inline void DemSolver::side_walls_2d(Particles& p, const ForceArrays& a, std::size_t i,
                                                             double ri, double& fxi, double& fyi, double& tqi,
                                                             double& max_overlap) {
@@ -1292,7 +1277,7 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
 
 // 2-D pass 2 over the thread's parts: each particle sums its pairs in a fixed order, then walls, gravity,
 // the gas force, and the second half kick.
-template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 [[gnu::always_inline]] inline void DemSolver::finish_2d(Particles& p, const ForceArrays& a, int me, int team,
                                                         bool kick, double& max_overlap) {
     const std::int32_t* first = a.first;
@@ -1314,18 +1299,18 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
                 fxi += pfx[m];
                 fyi += pfy[m];
                 tqi += ri * pft[m];
-                if constexpr (kRolling || kSinter) tqi += proll[m];  // sintering: the bonds' bending
+                if constexpr (kRolling || kPart) tqi += proll[m];  // a pair part's moments too
             }
             for (std::int32_t q = col[i]; q < col[i + 1]; ++q) {
                 const std::int32_t m = col_pair[q];
                 fxi -= pfx[m];
                 fyi -= pfy[m];
                 tqi += ri * pft[m];
-                if constexpr (kRolling || kSinter) tqi -= proll[m];
+                if constexpr (kRolling || kPart) tqi -= proll[m];
             }
             fyi -= kUniform ? uniform_weight : mass[i] * g;
             if (near_wall[i])
-                side_walls_2d<Normal, kUniform, kRolling, kDim, kSinter>(p, a, i, ri, fxi, fyi, tqi,
+                side_walls_2d<Normal, kUniform, kRolling, kDim, kPart>(p, a, i, ri, fxi, fyi, tqi,
                                                                          max_overlap);
             if (gas) {
                 fxi += gfx[i];
@@ -1350,14 +1335,17 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
 
 // The contacts, walls, gravity, the gas force and (kick) the second half kick of the composition, in one
 // parallel region: pass 1 over the pairs, a barrier, pass 2 over the particles.
-template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 void DemSolver::forces_of(Particles& p, bool kick) {
     const ForceArrays a = force_arrays(p);
     const std::int32_t* first = a.first;
     const std::int32_t* __restrict row = a.row;
     const int parts = threads_;
     double max_overlap = 0.0;  // m for uniform sizes, else over the smaller diameter
-    if constexpr (kSinter) prepare_bonds(p);
+    if constexpr (kPart) {
+        pair_part_active_ = pair_part_->prepare(p, threads_);
+        if (pair_part_active_) pair_step_ = pair_step();
+    }
 
 #pragma omp parallel num_threads(threads_) reduction(max : max_overlap)
     {
@@ -1366,7 +1354,7 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         // result does not depend on the split.
         const int team = omp_get_num_threads(), me = omp_get_thread_num();
         const double start = omp_get_wtime();
-        pair_pass<Normal, kUniform, kRolling, kDim, kSinter>(p, a, me, team, max_overlap);
+        pair_pass<Normal, kUniform, kRolling, kDim, kPart>(p, a, me, team, max_overlap);
         const double pass1_end = omp_get_wtime();
 #pragma omp barrier
         const double pass2_start = omp_get_wtime();
@@ -1374,10 +1362,10 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         // infinite radius and mass), gravity, the gas force, and the second half kick.
         if constexpr (kDim == 3)
             for (int part = me; part < parts; part += team)
-                finish_3d<Normal, kUniform, kRolling, kDim, kSinter>(
+                finish_3d<Normal, kUniform, kRolling, kDim, kPart>(
                     p, a, std::size_t(first[part]), std::size_t(first[part + 1]), kick, max_overlap);
         else
-            finish_2d<Normal, kUniform, kRolling, kDim, kSinter>(p, a, me, team, kick, max_overlap);
+            finish_2d<Normal, kUniform, kRolling, kDim, kPart>(p, a, me, team, kick, max_overlap);
         if (team == parts) {  // the speed of this thread on its part (balance_threads)
             ThreadSpeed& s = speed_[std::size_t(me)];
             s.busy += (pass1_end - start) + (omp_get_wtime() - pass2_start);  // not the wait between

@@ -37,8 +37,8 @@
 
 #include "hotbed/dem/contact_model.hpp"
 #include "hotbed/dem/pair_fields.hpp"
+#include "hotbed/dem/pair_part.hpp"
 #include "hotbed/dem/particles.hpp"
-#include "hotbed/dem/sintering.hpp"
 
 namespace hotbed {
 
@@ -103,20 +103,11 @@ public:
     }
     // Include p.gas_fx, p.gas_fy in the total force (the coupled simulation; off by default).
     void add_gas_force(bool on) { add_gas_force_ = on; }
-    // Sintering bonds (dem/sintering.hpp; 2-D and 3-D): call before initialise(). Off by default; when off
-    // nothing of it runs and the pair loop is the one without it.
-    void enable_sintering(const SinteringModel& s);
-    bool sintering() const { return sintering_; }
-    // s = x^2 of every pair of the half list (0 = no bond), m^2; empty without sintering
-    std::span<const double> necks() const { return row_values(neck_); }
-    std::size_t bond_count() const;  // pairs with a neck
-    // the bond's relative rotation phi = integral of (omega_i - omega_j) dt of every pair (0 = no bond), rad;
-    // empty without sintering. In 3-D: the z component of its bending part; bond_rotations_x/_y the x and y
-    // components, bond_twists its part along n (empty in 2-D)
-    std::span<const double> bond_rotations() const { return row_values(roll_angle_); }
-    std::span<const double> bond_rotations_x() const { return row_values(roll_angle_x_); }
-    std::span<const double> bond_rotations_y() const { return row_values(roll_angle_y_); }
-    std::span<const double> bond_twists() const { return row_values(twist_angle_); }
+    // A part that acts on the pairs after the contact kernel (dem/pair_part.hpp; sintering's bonds,
+    // parts/sintering_part.hpp): call before initialise(); the part must outlive the solver's steps. Without
+    // one nothing of it runs and the pair loop is the one without it.
+    void attach_pair_part(PairForcePart& part);
+    bool has_pair_part() const { return pair_part_ != nullptr; }
 
     const DemStepStats& stats() const { return stats_; }
     std::int64_t rebuild_count() const { return rebuild_count_; }
@@ -176,7 +167,7 @@ public:
 
 private:
     void forces(Particles& p, bool kick) { (this->*forces_)(p, kick); }
-    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
     void forces_of(Particles& p, bool kick);
     // forces_of's steps, inside its parallel region (dem_solver.cpp): the arrays and constants it reads
     // (force_arrays, before the region); pass 1, the thread's pairs (pair_pass); pass 2, the thread's
@@ -185,21 +176,21 @@ private:
     // front and back walls, the gas force and the kick of each chunk). max_overlap: the thread's largest.
     struct ForceArrays;
     ForceArrays force_arrays(Particles& p);
-    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
     void pair_pass(Particles& p, const ForceArrays& a, int me, int team, double& max_overlap);
-    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
     void gather_3d(Particles& p, const ForceArrays& a, std::size_t i, double& max_overlap);
-    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
     void finish_3d(Particles& p, const ForceArrays& a, std::size_t lo, std::size_t hi, bool kick,
                    double& max_overlap);
-    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
     void side_walls_2d(Particles& p, const ForceArrays& a, std::size_t i, double ri, double& fxi, double& fyi,
                        double& tqi, double& max_overlap);
-    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kSinter>
+    template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
     void finish_2d(Particles& p, const ForceArrays& a, int me, int team, bool kick, double& max_overlap);
     using Kernel = void (DemSolver::*)(Particles&, bool);
     using KernelRows = std::array<std::array<std::array<Kernel, 2>, 2>, NormalLaws::size>;  // [law][uniform][rolling]
-    template <bool kSinter, int kDim, class... Laws>
+    template <bool kPart, int kDim, class... Laws>
     static constexpr KernelRows kernel_rows(NormalLawList<Laws...>);
     template <bool kUniform, int kDim>
     void begin_step_of(Particles& p);
@@ -214,19 +205,8 @@ private:
     // bit w: the particle may reach wall w (Wall, SlabWall) before the next rebuild
     int wall_flags(double x, double y, double z, double r) const;
     void mark_wall_candidates(const Particles& p);
-    // sintering: the springs of the pairs [begin, end) before the kernel, and after it the bonds' forces,
-    // the necks' growth and the breaking of bonds (dem/sintering.hpp)
-    void keep_springs(std::size_t begin, std::size_t end);
-    // before the step's pass: whether it has anything to do (a particle above the softening point, or a
-    // bond); a step without either only clears the times in touch, once
-    void prepare_bonds(const Particles& p);
-    void bond_pass(const Particles& p, std::size_t begin, std::size_t end, int part);
-    // the same in a 3-D slab (bond_law_3d, scalar over the bonded pairs)
-    void bond_pass_3d(const Particles& p, std::size_t begin, std::size_t end, int part);
-    // the necks' growth over the pairs [begin, end) whose grows[m] is set (stale of them without a cached
-    // eta(T)), and the bonded pairs into list; returns their count
-    std::size_t grow_necks(const Particles& p, std::size_t begin, std::size_t end, const double* grows,
-                           double stale, std::int32_t* list);
+    // the pair part's view of the list and this step's pair forces (pair_step, before the step's region)
+    PairStep pair_step() const;
     // the list rebuild: sort by cell, count each particle's partners (true: some row overflowed its
     // candidate slots), fill the rows and carry the pair histories (returns the largest partner - row span)
     struct ListGeometry;
@@ -305,31 +285,11 @@ private:
     // a law with history (JKR): per pair, 1 if it has touched and still holds (a row of the pair field
     // table, null for the other laws)
     std::vector<double>* held_ = nullptr;
-    // sintering: per pair the neck s = x^2, the time in touch and the bond's relative rotation (rows of the
-    // pair field table, null without sintering), and the spring before this step's kernel (scratch)
-    bool sintering_ = false;
-    SinteringModel sinter_;
-    std::vector<double>* neck_ = nullptr;
-    std::vector<double>* touch_time_ = nullptr;
-    std::vector<double>* roll_angle_ = nullptr;
-    // 3-D: the bond's rotation is a vector: its bending part (about x, roll_angle_x_; y, roll_angle_y_; z,
-    // roll_angle_, the 2-D one) and its twist along n (twist_angle_), rows that exist in a slab only; the
-    // spring's y and z before the kernel (scratch)
-    std::vector<double>* roll_angle_x_ = nullptr;
-    std::vector<double>* roll_angle_y_ = nullptr;
-    std::vector<double>* twist_angle_ = nullptr;
-    std::vector<double> spring_before_, spring_before_y_, spring_before_z_;
-    // bond_pass's scratch, per pair of the list (a thread writes the slots of its own pairs): the bonded
-    // pairs, and bond_forces' outputs for each
-    std::vector<std::int32_t> bonded_;
-    std::vector<double> bond_fx_, bond_fy_, bond_ft_, bond_xi_, bond_phi_, bond_moment_, bond_holds_;
-    // eta(T) of each growing pair at the mean temperature it was last taken at (eta_temperature_, NaN: none
-    // since the list was built): the particles' temperatures change only in the steps that advance the
-    // energy balances (time.energy_interval), so most steps reuse it, bit for bit, instead of an exp()
-    std::vector<double> eta_temperature_, eta_;
-    bool bonds_active_ = false;  // this step's pass runs (prepare_bonds)
-    bool touch_dirty_ = false;   // some time in touch may be nonzero
-    std::vector<std::size_t> bonds_by_part_;  // bonds after the last pass, per thread share (summed: any bond)
+    // the part acting on the pairs after the kernel (null: none), whether it acts this step (its prepare),
+    // and its view of the arrays for this step
+    PairForcePart* pair_part_ = nullptr;
+    bool pair_part_active_ = false;
+    PairStep pair_step_{};
 };
 
 }  // namespace hotbed

@@ -13,7 +13,7 @@
 //                    grow in it), and only above T_soft; it persists when the contact cools.
 //   bridge strength  F_max = sigma_b pi x^2
 //
-// The bond (dem_solver.cpp, bond_pass): a pair with s > 0 keeps its normal spring acting in tension (the
+// The bond (parts/sintering_part.cpp, the pass after the kernel): a pair with s > 0 keeps its normal spring acting in tension (the
 // linear part's k, or for Hertz the flat-punch stiffness 2 E* x of a contact of radius x) and its tangential
 // spring elastic without Coulomb's limit, and a bending spring against the relative rotation (k_r = k_b x^2 / 4,
 // its moment in place of the contact's rolling resistance), also apart within the bridge length. It breaks

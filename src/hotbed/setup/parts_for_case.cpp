@@ -55,4 +55,53 @@ SinteringModel sintering_model_for(const Case& c) {
     return m;
 }
 
+namespace {
+WallHeatKind wall_kind(const std::string& s) {
+    return s == "fixed" ? WallHeatKind::fixed : s == "cooled" ? WallHeatKind::cooled : WallHeatKind::adiabatic;
+}
+}  // namespace
+
+bool case_has_contact_heat(const Case& c) {
+    const HeatSpec& h = c.heat;
+    auto kind = [&](const std::string& own) { return own.empty() ? h.walls : own; };
+    return h.contact_conduction || h.gas_lens || kind(h.side_walls) != "adiabatic" || kind(h.plate) != "adiabatic" ||
+           kind(h.front_back) != "adiabatic";
+}
+
+ContactHeatSettings contact_heat_for(const Case& c, const ContactModel& model) {
+    const HeatSpec& h = c.heat;
+    ContactHeatSettings s;
+    s.conduction = h.contact_conduction;
+    s.gas_lens = h.gas_lens;
+    s.particle_conductivity = h.conductivity;
+    s.wall_conductivity = h.wall_conductivity;
+    s.gas_conductivity = c.gas.thermal_conductivity;
+    s.contact_radius = h.contact_radius;
+    s.lens_thickness = h.lens_thickness;
+    s.min_gap = h.min_gap;
+    s.specific_heat = c.particles.specific_heat;
+    s.pair = {model.normal, model.pair.stiffness,
+              effective_modulus(h.youngs_modulus, h.poisson_ratio, h.youngs_modulus, h.poisson_ratio)};
+    s.wall = {model.normal, model.wall.stiffness,
+              effective_modulus(h.youngs_modulus, h.poisson_ratio, h.wall_youngs_modulus, h.wall_poisson_ratio)};
+    const double depth = slab_depth(c), w = c.bed.width, ht = c.bed.height;
+    const double areas[kHeatWalls] = {ht * depth, ht * depth, w * depth, w * depth, w * ht, w * ht};
+    const std::string* kinds[kHeatWalls] = {&h.side_walls, &h.side_walls, &h.plate, nullptr, &h.front_back,
+                                            &h.front_back};
+    for (int k = 0; k < kHeatWalls; ++k) {
+        WallHeat& wall = s.walls[std::size_t(k)];
+        if (kinds[k] == nullptr) continue;  // the top is the outlet: adiabatic
+        wall.kind = wall_kind(kinds[k]->empty() ? h.walls : *kinds[k]);
+        wall.area = areas[k];
+        wall.coolant_coefficient = h.coolant_coefficient.value_or(0.0);
+        wall.temperature = wall.kind == WallHeatKind::cooled ? h.coolant_temperature.value_or(c.gas.inlet_temperature)
+                                                             : h.wall_temperature.value_or(c.gas.inlet_temperature);
+        if (wall.kind == WallHeatKind::cooled && !(wall.coolant_coefficient > 0))
+            throw Error(fmt::format("{}: cooled walls need heat.coolant_coefficient (W/m^2/K), the heat transfer "
+                                    "coefficient from the wall to its coolant",
+                                    c.source));
+    }
+    return s;
+}
+
 }  // namespace hotbed

@@ -1,10 +1,16 @@
-// DemSolver's sintering pass (dem/sintering.hpp), in its own file: dem_solver.cpp's kernels compile as they
-// did without it (a larger file changed the compiler's inlining of the 3-D wall law).
+// The sintering part's pass (parts/sintering_part.hpp): the bonds' forces, the times in touch and the necks'
+// growth over a thread's own pairs, after the DEM's contact kernel (dem/pair_part.hpp).
+#include "hotbed/parts/sintering_part.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include <fmt/format.h>
+
+#include "hotbed/core/error.hpp"
 #include "hotbed/core/simd.hpp"
-#include "hotbed/dem/dem_solver.hpp"
+#include "hotbed/dem/pair_fields.hpp"
 
 namespace hotbed {
 
@@ -67,7 +73,7 @@ template <bool kHertz, bool kUniform>
             kUniform ? c.shear_inertia : std::min(inertia[i] / (ri * ri), inertia[j] / (rj * rj));
         const double k_t = std::min(hertz ? k_hertz : k.stiffness, shear_limit * shear_inertia);
         const double c_t = k.damping * std::sqrt(m_eff * k_t);
-        const double xi = spring_before[m] + v_t * dt;
+        const double xi = spring_before[q] + v_t * dt;  // (packed in the list's order)
         const double f_t = -k_t * xi - c_t * v_t;
         // bending: the relative rotation phi and the moment on i (on j the opposite)
         const double ii = kUniform ? c.inertia : inertia[i], ij = kUniform ? c.inertia : inertia[j];
@@ -193,40 +199,106 @@ HOTBED_BOND_FORCES(bond_forces_hertz_uniform, true, true)
 
 }  // namespace
 
-std::size_t DemSolver::bond_count() const {
+std::size_t SinteringPart::bond_count() const {
     std::size_t count = 0;
     if (neck_)
         for (const double s : *neck_) count += s > 0.0;
     return count;
 }
 
-void DemSolver::keep_springs(std::size_t begin, std::size_t end) {
-    std::copy(spring_->begin() + std::ptrdiff_t(begin), spring_->begin() + std::ptrdiff_t(end),
-              spring_before_.begin() + std::ptrdiff_t(begin));
-    if (dimension_ != 3) return;
-    std::copy(spring_y_->begin() + std::ptrdiff_t(begin), spring_y_->begin() + std::ptrdiff_t(end),
-              spring_before_y_.begin() + std::ptrdiff_t(begin));
-    std::copy(spring_z_->begin() + std::ptrdiff_t(begin), spring_z_->begin() + std::ptrdiff_t(end),
-              spring_before_z_.begin() + std::ptrdiff_t(begin));
+void SinteringPart::add_rows(PairFields& rows) {
+    neck_ = &rows.add("sintering_neck").values;
+    touch_time_ = &rows.add("sintering_touch_time").values;
+    roll_angle_ = &rows.add("sintering_bond_rotation").values;
+    // a 3-D slab's bond rotation about x and y and its twist (dem/sintering.hpp, bond_law_3d)
+    roll_angle_x_ = &rows.add("sintering_bond_rotation_x", true).values;
+    roll_angle_y_ = &rows.add("sintering_bond_rotation_y", true).values;
+    twist_angle_ = &rows.add("sintering_bond_twist", true).values;
+}
+
+void SinteringPart::check_reach(double skin) const {
+    if (!(model_.bridge_length < skin))
+        throw Error(fmt::format("the bridge length ({} m) must be shorter than the neighbour skin ({} m): the list "
+                                "must keep every bonded pair",
+                                model_.bridge_length, skin));
+}
+
+void SinteringPart::list_rebuilt(std::size_t pairs, int dimension) {
+    dimension_ = dimension;
+    for (auto* a : {&spring_before_, &bond_fx_, &bond_fy_, &bond_ft_, &bond_xi_, &bond_phi_, &bond_moment_,
+                    &bond_holds_, &eta_})
+        a->resize(pairs);
+    if (dimension == 3)  // the spring's y and z before the kernel
+        for (auto* a : {&spring_before_y_, &spring_before_z_}) a->resize(pairs);
+    bonded_.resize(pairs);
+    // the pairs are new: no cached viscosity (bond_pass)
+    eta_temperature_.assign(pairs, std::numeric_limits<double>::quiet_NaN());
+}
+
+// The bonds that a withdrawn particle took are no longer counted, and a restored run counts those it read:
+// the next step's pass runs (or not) for the bonds that are there, the same in a run restarted here.
+void SinteringPart::histories_changed() {
+    touch_dirty_ = true;  // the pass runs when anything is bonded or hot (prepare)
+    bonds_by_share_.assign(1, bond_count());
 }
 
 // Before the step: the pass runs only when a particle is above the softening point (a pair's mean can pass
 // it only then) or a bond exists (it holds, and may break, cold too). Otherwise every pair's time in touch
 // would be reset (a pair counts it only while touching above the softening point): done once, when the bed
 // goes cold. The pass does not run in the cold bed of a reacting run: sintering costs nothing there.
-void DemSolver::prepare_bonds(const Particles& p) {
+bool SinteringPart::prepare(const Particles& p, int threads) {
     bool hot = false;
-    for (const double t : p.temperature) hot |= t > sinter_.softening_temperature;
+    for (const double t : p.temperature) hot |= t > model_.softening_temperature;
     std::size_t bonds = 0;
-    for (const std::size_t b : bonds_by_part_) bonds += b;
-    bonds_active_ = hot || bonds > 0;
-    if (bonds_active_) {
+    for (const std::size_t b : bonds_by_share_) bonds += b;
+    const bool active = hot || bonds > 0;
+    if (active) {
         touch_dirty_ = true;
-        bonds_by_part_.assign(std::size_t(threads_), 0);
+        bonds_by_share_.assign(std::size_t(threads), 0);
+        listed_by_share_.assign(std::size_t(threads), 0);
     } else if (touch_dirty_) {
         std::fill(touch_time_->begin(), touch_time_->end(), 0.0);
         touch_dirty_ = false;
     }
+    return active;
+}
+
+// Before the kernel, which reads none of it, over the pairs [begin, end): every pair's time in touch
+// (touch_times, vectorized), the necks' growth and the list of bonded pairs (grow_necks), and the springs of
+// the listed pairs as the last step left them, packed in the list's order (the bonds' law starts from them,
+// not from the kernel's, which caps them at Coulomb's limit): a gather of the bonded pairs instead of a copy
+// of every pair's spring.
+void SinteringPart::before_kernel(const Particles& p, const PairStep& s, std::size_t begin, std::size_t end,
+                                  int share) {
+    const SinteringModel& m = model_;
+    const double* radius = p.radius.data();
+    // whether each pair's neck grows this step (1) or not (0), in bond_holds_'s slots (free until bond_forces)
+    double* grows = bond_holds_.data();
+    const double stale =
+        s.dimension == 3
+            ? touch_times_3d(begin, end, m.softening_temperature, s.dt, m.enduring_time, s.row_of, s.partner,
+                             p.x.data(), p.y.data(), p.z.data(), radius, p.temperature.data(),
+                             eta_temperature_.data(), touch_time_->data(), grows)
+            : touch_times(begin, end, m.softening_temperature, s.dt, m.enduring_time, s.row_of, s.partner,
+                          p.x.data(), p.y.data(), radius, p.temperature.data(), eta_temperature_.data(),
+                          touch_time_->data(), grows);
+    const std::int32_t* list = bonded_.data() + begin;  // the thread's own slots
+    const std::size_t count = grow_necks(p, s, begin, end, grows, stale, bonded_.data() + begin);
+    listed_by_share_[std::size_t(share)] = count;
+    double* kept = spring_before_.data() + begin;
+    for (std::size_t q = 0; q < count; ++q) kept[q] = s.spring[list[q]];
+    if (s.dimension != 3) return;
+    double* kept_y = spring_before_y_.data() + begin;
+    double* kept_z = spring_before_z_.data() + begin;
+    for (std::size_t q = 0; q < count; ++q) kept_y[q] = s.spring_y[list[q]], kept_z[q] = s.spring_z[list[q]];
+}
+
+void SinteringPart::after_kernel(const Particles& p, const PairStep& s, std::size_t begin, std::size_t end,
+                                 int share) {
+    if (s.dimension == 3)
+        bond_pass_3d(p, s, begin, end, share);
+    else
+        bond_pass(p, s, begin, end, share);
 }
 
 // The necks' growth (Frenkel) in the pairs [begin, end) whose grows[m] is set (touch_times: contacts that
@@ -235,11 +307,11 @@ void DemSolver::prepare_bonds(const Particles& p) {
 // pair (eta_temperature_): only where stale (touch_times' count, nonzero in the steps after the energy
 // balances moved the temperatures) does a scalar loop take the exp(); the growth itself is vectorized
 // (neck_growth), and the list a plain compaction.
-std::size_t DemSolver::grow_necks(const Particles& p, std::size_t begin, std::size_t end, const double* grows,
-                                  double stale, std::int32_t* list) {
-    const SinteringModel& s = sinter_;
-    const std::int32_t* __restrict row_of = pair_row_.data();
-    const std::int32_t* __restrict partner = partner_.data();
+std::size_t SinteringPart::grow_necks(const Particles& p, const PairStep& st, std::size_t begin, std::size_t end,
+                                      const double* grows, double stale, std::int32_t* list) {
+    const SinteringModel& s = model_;
+    const std::int32_t* __restrict row_of = st.row_of;
+    const std::int32_t* __restrict partner = st.partner;
     const double* __restrict temperature = p.temperature.data();
     double* __restrict neck = neck_->data();
     double* __restrict eta_temperature = eta_temperature_.data();
@@ -253,7 +325,8 @@ std::size_t DemSolver::grow_necks(const Particles& p, std::size_t begin, std::si
                 eta[m] = melt_viscosity(s, t_pair);
             }
         }
-    neck_growth(begin, end, s.surface_tension, s.neck_cap, dt_, row_of, partner, p.radius.data(), grows, eta, neck);
+    neck_growth(begin, end, s.surface_tension, s.neck_cap, st.dt, row_of, partner, p.radius.data(), grows, eta,
+                neck);
     std::size_t count = 0;
     for (std::size_t m = begin; m < end; ++m) {
         list[count] = std::int32_t(m);  // no bond (s = 0): its rotation is zero (reset when the bond broke)
@@ -262,38 +335,30 @@ std::size_t DemSolver::grow_necks(const Particles& p, std::size_t begin, std::si
     return count;
 }
 
-// After the kernel, over the pairs [begin, end) (a thread's own rows), in three loops. Every pair's time in
-// touch (touch_times, vectorized); a scalar loop over every pair: the neck's growth (Frenkel, in contacts
-// that have lasted longer than the run's longest collision, above the softening point) and the list of
-// bonded pairs; and, vectorized (bond_forces), the bonds' forces over the
-// list, in place of the kernel's (dem/sintering.hpp): the normal spring acts in tension too, apart within
-// the bridge length; the tangential spring is elastic, up to Coulomb's limit plus the bridge's strength. A
-// bond breaks (s = 0) beyond F_max in tension, beyond that limit in shear, beyond M_max in bending, or
-// beyond the bridge length; the kernel's contact force then stands.
-void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end, int part) {
-    const SinteringModel& s = sinter_;
-    const double dt = dt_;
-    const double soft = s.softening_temperature, enduring = s.enduring_time;
-    const std::int32_t* __restrict row_of = pair_row_.data();
-    const std::int32_t* __restrict partner = partner_.data();
+// After the kernel, over the bonded pairs that before_kernel listed among [begin, end) (a thread's own rows):
+// vectorized (bond_forces), the bonds' forces over the list, in place of the kernel's (dem/sintering.hpp):
+// the normal spring acts in tension too, apart within the bridge length; the tangential spring is elastic,
+// up to Coulomb's limit plus the bridge's strength. A bond breaks (s = 0) beyond F_max in tension, beyond
+// that limit in shear, beyond M_max in bending, or beyond the bridge length; the kernel's contact force then
+// stands.
+void SinteringPart::bond_pass(const Particles& p, const PairStep& st, std::size_t begin, std::size_t end,
+                              int share) {
+    const SinteringModel& s = model_;
+    const double dt = st.dt;
+    const std::int32_t* __restrict row_of = st.row_of;
+    const std::int32_t* __restrict partner = st.partner;
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     const double* __restrict radius = p.radius.data();
-    const double* __restrict temperature = p.temperature.data();
     double* __restrict neck = neck_->data();
-    double* __restrict touch = touch_time_->data();
     double* __restrict roll = roll_angle_->data();
-    std::int32_t* __restrict list = bonded_.data() + begin;  // the thread's own slots
+    const std::int32_t* __restrict list = bonded_.data() + begin;  // the thread's own slots (before_kernel)
+    const std::size_t count = listed_by_share_[std::size_t(share)];
     // Its moment replaces the contact's rolling resistance of a bonded pair; without rolling resistance the
     // kernel writes no moments, so this pass writes every pair's.
-    const bool rolling = model_.rolling;
-    double* __restrict moment = pair_roll_.data();
-    if (!rolling) std::fill(moment + begin, moment + end, 0.0);
-    // whether each pair's neck grows this step (1) or not (0), in bond_holds_'s slots (free until bond_forces)
-    double* __restrict grows = bond_holds_.data();
-    const double stale = touch_times(begin, end, soft, dt, enduring, row_of, partner, x, y, radius, temperature,
-                                     eta_temperature_.data(), touch, grows);
-    const std::size_t count = grow_necks(p, begin, end, grows, stale, list);
+    const ContactModel& model = *st.model;
+    double* __restrict moment = st.roll;
+    if (!model.rolling) std::fill(moment + begin, moment + end, 0.0);
     // A bonded cluster's particles turning together like meshed gears (the tangential springs of all their
     // bonds wound the same way) oscillate at omega^2 = 2 z k_t r^2 / I, z bonds per particle: up to 6 in a
     // 2-D packing. Unlike a contact's spring, capped by Coulomb's limit, a bond's is elastic up to F_max, so
@@ -304,13 +369,13 @@ void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end
     // Potyondy & Cundall's parallel bond) has the same kind of mode, neighbours turning against each other:
     // omega^2 = 2 z k_r / I, so k_r <= (1.6 / dt)^2 I / 12 as well (far above k_b x^2 / 4 at the paper's step).
     // With uniform sizes the pair's masses and inertias are loop constants (the same operations, once).
-    const double r = uniform_radius_, mass = uniform_mass_, inertia = uniform_inertia_;
-    const BondConstants c{model_.pair, dt, bond_spring_cap(2, dt), s.bridge_length, s.bridge_strength,
+    const double r = st.radius, mass = st.mass, inertia = st.inertia;
+    const BondConstants c{model.pair, dt, bond_spring_cap(2, dt), s.bridge_length, s.bridge_strength,
                           r, effective(mass, mass), effective(r, r), effective(inertia, inertia),
                           std::min(inertia / (r * r), inertia / (r * r)), std::min(inertia, inertia)};
-    const bool hertz = normal_law_is_hertzian(model_.normal);
-    const auto bond_forces = uniform_ ? (hertz ? bond_forces_hertz_uniform : bond_forces_linear_uniform)
-                                      : (hertz ? bond_forces_hertz : bond_forces_linear);
+    const bool hertz = normal_law_is_hertzian(model.normal);
+    const auto bond_forces = st.uniform ? (hertz ? bond_forces_hertz_uniform : bond_forces_linear_uniform)
+                                        : (hertz ? bond_forces_hertz : bond_forces_linear);
     double* __restrict ofx = bond_fx_.data() + begin;
     double* __restrict ofy = bond_fy_.data() + begin;
     double* __restrict oft = bond_ft_.data() + begin;
@@ -319,12 +384,12 @@ void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end
     double* __restrict omom = bond_moment_.data() + begin;
     double* __restrict holds = bond_holds_.data() + begin;
     bond_forces(c, count, list, row_of, partner, x, y, p.vx.data(), p.vy.data(), p.omega.data(), radius,
-                    p.mass.data(), p.inertia.data(), neck, roll, spring_before_.data(), pair_fx_.data(),
-                    pair_fy_.data(), ofx, ofy, oft, oxi, ophi, omom, holds);
-    double* __restrict spring = spring_->data();
-    double* __restrict pfx = pair_fx_.data();
-    double* __restrict pfy = pair_fy_.data();
-    double* __restrict pft = pair_ft_.data();
+                p.mass.data(), p.inertia.data(), neck, roll, spring_before_.data() + begin, st.fx, st.fy, ofx, ofy, oft,
+                oxi, ophi, omom, holds);
+    double* __restrict spring = st.spring;
+    double* __restrict pfx = st.fx;
+    double* __restrict pfy = st.fy;
+    double* __restrict pft = st.ft;
     std::size_t bonds = 0;
     for (std::size_t q = 0; q < count; ++q) {
         const std::int32_t m = list[q];
@@ -341,47 +406,48 @@ void DemSolver::bond_pass(const Particles& p, std::size_t begin, std::size_t end
         pft[m] = oft[q];
         ++bonds;
     }
-    bonds_by_part_[std::size_t(part)] = bonds;
+    bonds_by_share_[std::size_t(share)] = bonds;
 }
 
-// The pass in a 3-D slab: the times in touch (touch_times_3d, vectorized), the necks' growth and the bonded
-// pairs (grow_necks), then each bond's law (bond_law_3d, dem/sintering.hpp) in place of the kernel's force,
+// The pass in a 3-D slab, over the bonded pairs that before_kernel listed (the times in touch with z,
+// touch_times_3d): each bond's law (bond_law_3d, dem/sintering.hpp) in place of the kernel's force,
 // torque and rolling moment; a broken bond (s = 0, its rotation and twist reset) leaves the kernel's. Scalar
 // over the bonded pairs, each pair's result depending on that pair only (bit-identical for any thread count).
-void DemSolver::bond_pass_3d(const Particles& p, std::size_t begin, std::size_t end, int part) {
-    const SinteringModel& s = sinter_;
-    const double dt = dt_;
-    const std::int32_t* __restrict row_of = pair_row_.data();
-    const std::int32_t* __restrict partner = partner_.data();
+void SinteringPart::bond_pass_3d(const Particles& p, const PairStep& st, std::size_t begin, std::size_t end,
+                                 int share) {
+    const SinteringModel& s = model_;
+    const double dt = st.dt;
+    const std::int32_t* __restrict row_of = st.row_of;
+    const std::int32_t* __restrict partner = st.partner;
     const double* __restrict x = p.x.data();
     const double* __restrict y = p.y.data();
     const double* __restrict z = p.z.data();
     const double* __restrict radius = p.radius.data();
-    std::int32_t* __restrict list = bonded_.data() + begin;  // the thread's own slots
-    double* __restrict grows = bond_holds_.data();  // (scratch, as in bond_pass)
-    const double stale = touch_times_3d(begin, end, s.softening_temperature, dt, s.enduring_time, row_of, partner,
-                                        x, y, z, radius, p.temperature.data(), eta_temperature_.data(),
-                                        touch_time_->data(), grows);
-    const std::size_t count = grow_necks(p, begin, end, grows, stale, list);
+    const std::int32_t* __restrict list = bonded_.data() + begin;  // the thread's own slots (before_kernel)
+    const std::size_t count = listed_by_share_[std::size_t(share)];
+    const double* kept = spring_before_.data() + begin;  // packed in the list's order
+    const double* kept_y = spring_before_y_.data() + begin;
+    const double* kept_z = spring_before_z_.data() + begin;
     // the bonds' moments replace the contact's rolling resistance; without it the kernel writes none
-    double* __restrict mx = pair_roll_x_.data();
-    double* __restrict my = pair_roll_y_.data();
-    double* __restrict mz = pair_roll_.data();
-    if (!model_.rolling)
+    const ContactModel& model = *st.model;
+    double* __restrict mx = st.roll_x;
+    double* __restrict my = st.roll_y;
+    double* __restrict mz = st.roll;
+    if (!model.rolling)
         for (double* a : {mx, my, mz}) std::fill(a + begin, a + end, 0.0);
     const double cap = bond_spring_cap(3, dt);
-    const bool hertz = normal_law_is_hertzian(model_.normal);
+    const bool hertz = normal_law_is_hertzian(model.normal);
     double* __restrict neck = neck_->data();
     double* __restrict bend_x = roll_angle_x_->data();
     double* __restrict bend_y = roll_angle_y_->data();
     double* __restrict bend_z = roll_angle_->data();
     double* __restrict twist = twist_angle_->data();
-    double* __restrict pfx = pair_fx_.data();
-    double* __restrict pfy = pair_fy_.data();
-    double* __restrict pfz = pair_fz_.data();
-    double* __restrict ptx = pair_tx_.data();
-    double* __restrict pty = pair_ty_.data();
-    double* __restrict ptz = pair_ft_.data();
+    double* __restrict pfx = st.fx;
+    double* __restrict pfy = st.fy;
+    double* __restrict pfz = st.fz;
+    double* __restrict ptx = st.tx;
+    double* __restrict pty = st.ty;
+    double* __restrict ptz = st.ft;
     std::size_t bonds = 0;
     for (std::size_t q = 0; q < count; ++q) {
         const std::int32_t m = list[q];
@@ -397,20 +463,20 @@ void DemSolver::bond_pass_3d(const Particles& p, std::size_t begin, std::size_t 
         in.w_i = {p.omega_x[i], p.omega_y[i], p.omega[i]};
         in.w_j = {p.omega_x[j], p.omega_y[j], p.omega[j]};
         in.r_i = ri, in.r_j = rj;
-        in.spring = {spring_before_[m], spring_before_y_[m], spring_before_z_[m]};
+        in.spring = {kept[q], kept_y[q], kept_z[q]};
         in.bend = {bend_x[m], bend_y[m], bend_z[m]};
         in.twist = twist[m];
         in.neck = neck[m];
         in.m_eff = effective(p.mass[i], p.mass[j]);
         in.r_eff = effective(ri, rj);
         in.i_i = p.inertia[i], in.i_j = p.inertia[j];
-        const Bond3Result b = bond_law_3d(model_.pair, hertz, s, dt, cap, in);
+        const Bond3Result b = bond_law_3d(model.pair, hertz, s, dt, cap, in);
         if (!b.holds) {  // broken: the kernel's contact force, spring and rolling moment stand
             neck[m] = 0.0;
             bend_x[m] = bend_y[m] = bend_z[m] = twist[m] = 0.0;
             continue;
         }
-        (*spring_)[m] = b.spring.x, (*spring_y_)[m] = b.spring.y, (*spring_z_)[m] = b.spring.z;
+        st.spring[m] = b.spring.x, st.spring_y[m] = b.spring.y, st.spring_z[m] = b.spring.z;
         bend_x[m] = b.bend.x, bend_y[m] = b.bend.y, bend_z[m] = b.bend.z;
         twist[m] = b.twist;
         pfx[m] = b.force.x, pfy[m] = b.force.y, pfz[m] = b.force.z;
@@ -420,7 +486,7 @@ void DemSolver::bond_pass_3d(const Particles& p, std::size_t begin, std::size_t 
         mx[m] = b.moment.x, my[m] = b.moment.y, mz[m] = b.moment.z;
         ++bonds;
     }
-    bonds_by_part_[std::size_t(part)] = bonds;
+    bonds_by_share_[std::size_t(share)] = bonds;
 }
 
 }  // namespace hotbed
