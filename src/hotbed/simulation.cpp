@@ -71,30 +71,12 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
     if (case_has_contact_heat(c)) heat_ = std::make_unique<ContactHeat>(contact_heat_for(c, dem_.model()), dem_);
     // heat.step_interval spaces conduction; walls that only float against the gas update every step
     heat_interval_ = c.heat.contact_conduction || c.heat.gas_lens ? c.heat.step_interval : 1;
-    gas_on_ = c.gas.enabled;
-    umf_ = case_wen_yu_umf(c);
-    if (!gas_on_) return;
+    if (!c.gas.enabled) return;
     dem_.add_gas_force(true);
-    // The gas at t = 0: voidage from the packed bed, hydrostatic pressure of a bed carried by the gas, the
-    // distributor's flow up each column.
-    gas_interval_ = c.gas.step_interval;
-    grid_ = StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, slab_depth(c));
-    gas_ = GasFields::for_grid(grid_, 1.0);
-    SimpleSettings gas_settings;
-    gas_settings.threads = dem_.threads();
-    solver_ = std::make_unique<SimpleSolver>(grid_, c.gas.density, gas_settings);
-    CouplingProperties props;
-    props.gas_density = c.gas.density;
-    props.gas_viscosity = c.gas.viscosity;
-    props.diameter = c.particles.diameter;
-    props.drag_law = c.gas.drag_law == "paper"      ? DragLaw::paper
-                     : c.gas.drag_law == "beetstra" ? DragLaw::beetstra
-                                                    : DragLaw::gidaspow;
-    props.threads = dem_.threads();
-    coupling_ = std::make_unique<GasParticleCoupling>(grid_, props, particles_.size());
-    inlet_ = inlet_superficial_velocities(c, grid_, umf_);
-    coupling_->deposit(particles_, gas_);
-    solver_->initialise_hydrostatic(gas_, inlet_, c.particles.density);
+    // The gas at t = 0 (parts/gas_part.hpp): voidage from the packed bed, hydrostatic pressure of a bed
+    // carried by the gas, the distributor's flow up each column.
+    gas_part_ = std::make_unique<GasPart>(c, particles_, case_wen_yu_umf(c), dem_.threads());
+    const StaggeredGrid& grid = gas_part_->grid();
 
     // Energy balances (Eqs. 1-7): with the gas phase. The catalyst mass per particle is the case's, or
     // Eq. (6) for the design outlet temperature at the mean superficial velocity.
@@ -108,7 +90,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
             catalyst_mass_ = *c.reaction.catalyst_mass;
             catalyst_source_ = "case file (reaction.catalyst_mass)";
         } else {
-            const double gas_flow = mean_superficial_velocity(c, umf_) * c.bed.width * slab_depth(c);  // V_g, m^3/s
+            const double gas_flow = mean_superficial_velocity(c, gas_part_->umf()) * c.bed.width * slab_depth(c);  // V_g, m^3/s
             catalyst_mass_ = design_catalyst_mass(c.particles.count, gas_flow, c.gas.density, c.gas.specific_heat,
                                                   c.reaction.design_outlet_temperature, c.gas.inlet_temperature,
                                                   c.reaction.rate_constant, c.reaction.activation_energy,
@@ -128,21 +110,21 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
                                                                   sphere_volume_of_radius(particles_.radius[k]), total_volume);
     }
     if (c.reaction.enabled && !c.growth.enabled) check_catalyst_fits();  // growth: start_growth checks the volume
-    const std::size_t cells = grid_.cell_count(), n = particles_.size();
+    const std::size_t cells = grid.cell_count(), n = particles_.size();
     const double t_gas0 = c.gas.initial_temperature > 0 ? c.gas.initial_temperature : c.gas.inlet_temperature;
     gas_temperature_.assign(cells, t_gas0);
     exchange_a_.assign(cells, 0.0);
     exchange_b_zero_.assign(cells, 0.0);
     cell_heat_b_.assign(cells, 0.0);
     particle_energy_ = std::make_unique<ParticleEnergyPart>(c, n);
-    energy_ = std::make_unique<GasEnergySolver>(grid_, c.gas.density, c.gas.specific_heat);
-    energy_->remember_voidage(gas_.voidage);
+    energy_ = std::make_unique<GasEnergySolver>(grid, c.gas.density, c.gas.specific_heat);
+    energy_->remember_voidage(gas_part_->fields().voidage);
     growth_on_ = c.growth.enabled && c.reaction.enabled;
     if (!growth_on_) return;
     growth_part_ = std::make_unique<GrowthPart>(c, dt_);
     growth_part_->start(particles_, dem_, catalyst_mass_, catalyst_source_);
     exchange_on_ = growth_part_->has_exchange();
-    if (exchange_on_) growth_part_->start_exchange(particles_, grid_, settle, setup_warnings_);
+    if (exchange_on_) growth_part_->start_exchange(particles_, grid, settle, setup_warnings_);
 }
 
 // A particle's catalyst is part of its mass (Eq. 6 spreads the bed's design heat over n_t particles: with one
@@ -170,15 +152,16 @@ void Simulation::check_catalyst_fits() const {
 void Simulation::fit_particle_count() {
     const std::size_t n = particles_.size();
     particle_energy_->resize(n);
-    coupling_->resize_particles(n);
+    gas_part_->resize_particles(n);
 }
 
 // The particle energy stage (parts/particle_energy_part.hpp: Eq. 7 with Eq. 5's heat and the growth's
 // polymer), then the cells' source for the gas (Eq. 1), the gas-wall convection, and the bookkeeping.
 void Simulation::particle_energy_update(double dt_energy) {
     const ParticleEnergyResult e =
-        particle_energy_->update(particles_, grid_, gas_, gas_temperature_, exchange_a_, cell_heat_b_,
-                                 coupling_->equal_sizes(), growth_part_.get(), dem_.threads(), dt_energy);
+        particle_energy_->update(particles_, gas_part_->grid(), gas_part_->fields(), gas_temperature_, exchange_a_,
+                                 cell_heat_b_, gas_part_->coupling().equal_sizes(), growth_part_.get(),
+                                 dem_.threads(), dt_energy);
     if (growth_on_) growth_part_->polymer_added();
     const double heat = e.heat, generated = e.generated, polymer = e.polymer;
     // Deliver the heat as a constant source: A_c = heat_c / dt_energy, B = 0 (explicit in the gas).
@@ -201,6 +184,7 @@ double Simulation::gas_wall_convection() {
     const double h = case_.heat.gas_wall_coefficient;
     const ContactHeatSettings& s = heat_->settings();
     const double depth = slab_depth(case_);
+    const StaggeredGrid& grid = gas_part_->grid();
     double total = 0;
     for (int w = 0; w < kHeatWalls; ++w) {
         gas_wall_rate_[std::size_t(w)] = 0.0;
@@ -208,7 +192,7 @@ double Simulation::gas_wall_convection() {
         const double ts = heat_->surface_temperature(w);
         double ha = 0, hat = 0, rate = 0;
         auto cell = [&](int i, int j, double area) {
-            const std::size_t c = std::size_t(grid_.cell(i, j));
+            const std::size_t c = std::size_t(grid.cell(i, j));
             const double q = h * area * (gas_temperature_[c] - ts);
             exchange_a_[c] -= q;
             rate += q;
@@ -216,12 +200,12 @@ double Simulation::gas_wall_convection() {
             hat += h * area * gas_temperature_[c];
         };
         if (w == kWallLeft || w == kWallRight)
-            for (int j = 0; j < grid_.ny; ++j) cell(w == kWallLeft ? 0 : grid_.nx - 1, j, grid_.dy * depth);
+            for (int j = 0; j < grid.ny; ++j) cell(w == kWallLeft ? 0 : grid.nx - 1, j, grid.dy * depth);
         else if (w == kWallBottom)
-            for (int i = 0; i < grid_.nx; ++i) cell(i, 0, grid_.dx * depth);
+            for (int i = 0; i < grid.nx; ++i) cell(i, 0, grid.dx * depth);
         else if (w == kWallFront || w == kWallBack)
-            for (int j = 0; j < grid_.ny; ++j)
-                for (int i = 0; i < grid_.nx; ++i) cell(i, j, grid_.dx * grid_.dy);
+            for (int j = 0; j < grid.ny; ++j)
+                for (int i = 0; i < grid.nx; ++i) cell(i, j, grid.dx * grid.dy);
         gas_wall_rate_[std::size_t(w)] = rate;
         heat_->set_gas_convection(w, ha, hat);
         total += rate;
@@ -239,24 +223,6 @@ std::unique_ptr<Simulation> Simulation::from_state(const Case& c, int threads, s
 }
 
 namespace {
-void write_gas_report(StateWriter& w, const GasStepReport& g) {
-    w.i32(g.outer_iterations);
-    w.i32(g.linear_iterations);
-    w.boolean(g.refactored);
-    w.boolean(g.converged);
-    for (double v : {g.initial_residual, g.continuity_residual, g.mass_in, g.mass_out, g.mass_accumulation,
-                     g.relative_mass_imbalance})
-        w.f64(v);
-}
-void read_gas_report(StateReader& r, GasStepReport& g) {
-    g.outer_iterations = r.i32();
-    g.linear_iterations = r.i32();
-    g.refactored = r.boolean();
-    g.converged = r.boolean();
-    for (double* v : {&g.initial_residual, &g.continuity_residual, &g.mass_in, &g.mass_out, &g.mass_accumulation,
-                      &g.relative_mass_imbalance})
-        *v = r.f64();
-}
 // Structs of doubles only, written member by member through their bytes.
 template <class T>
 void write_doubles(StateWriter& w, const T& t) {
@@ -274,7 +240,6 @@ void read_doubles(StateReader& r, T& t) {
 }
 static_assert(sizeof(EnergyTotals) == 9 * sizeof(double));
 static_assert(sizeof(GasEnergyReport) == 9 * sizeof(double));
-static_assert(sizeof(CouplingTotals) == 4 * sizeof(double));
 }  // namespace
 
 void Simulation::save_state(StateWriter& w) const {
@@ -287,15 +252,9 @@ void Simulation::save_state(StateWriter& w) const {
     dem_.save_state(w);
     w.boolean(heat_ != nullptr);
     if (heat_) heat_->save_state(w);
-    w.boolean(gas_on_);
-    if (!gas_on_) return;
-    w.tag("GAS_");
-    for (const auto* f : {&gas_.voidage, &gas_.voidage_old, &gas_.pressure, &gas_.ux, &gas_.uy}) w.vec(*f);
-    solver_->save_state(w);
-    w.vec(inlet_);
-    write_gas_report(w, gas_report_);
-    write_doubles(w, coupling_totals_);
-    w.i64(gas_steps_);
+    w.boolean(gas_part_ != nullptr);
+    if (!gas_part_) return;
+    gas_part_->save_state(w);
     w.boolean(energy_on_);
     if (!energy_on_) return;
     w.tag("ENER");
@@ -322,20 +281,10 @@ void Simulation::load_state(StateReader& r) {
     dem_.load_state(r, particles_);
     if (r.boolean() != (heat_ != nullptr)) r.fail("contact heat is on in one and off in the other");
     if (heat_) heat_->load_state(r, dem_, n);
-    if (r.boolean() != gas_on_) r.fail("the gas phase is on in one and off in the other");
-    if (!gas_on_) return;
-    r.expect_tag("GAS_");
-    const std::size_t cells = grid_.cell_count();
-    r.vec_exact(gas_.voidage, cells, "the voidage");
-    r.vec_exact(gas_.voidage_old, cells, "the voidage");
-    r.vec_exact(gas_.pressure, cells, "the pressure");
-    r.vec_exact(gas_.ux, grid_.face_x_count(), "the gas velocity");
-    r.vec_exact(gas_.uy, grid_.face_y_count(), "the gas velocity");
-    solver_->load_state(r);
-    r.vec_exact(inlet_, std::size_t(grid_.nx), "the inlet velocity");
-    read_gas_report(r, gas_report_);
-    read_doubles(r, coupling_totals_);
-    gas_steps_ = r.i64();
+    if (r.boolean() != (gas_part_ != nullptr)) r.fail("the gas phase is on in one and off in the other");
+    if (!gas_part_) return;
+    gas_part_->load_state(r);
+    const std::size_t cells = gas_part_->grid().cell_count();
     if (r.boolean() != energy_on_) r.fail("the energy balance is on in one and off in the other");
     if (!energy_on_) return;
     r.expect_tag("ENER");
@@ -360,11 +309,25 @@ void Simulation::add_profile(const StageProfile& earlier) {
 }
 
 void Simulation::set_inlet_superficial_velocity(std::span<const double> u) {
-    if (!gas_on_) throw Error("the case has no gas phase (gas.enabled = false)");
-    if (u.size() != inlet_.size())
-        throw Error(fmt::format("inlet profile has {} values, the grid has {} bottom cells", u.size(), inlet_.size()));
-    std::copy(u.begin(), u.end(), inlet_.begin());
+    if (!gas_part_) throw Error("the case has no gas phase (gas.enabled = false)");
+    gas_part_->set_inlet_superficial_velocity(u);
 }
+
+namespace {
+const StaggeredGrid kNoGrid{};
+const GasFields kNoFields{};
+const GasStepReport kNoGasReport{};
+const CouplingTotals kNoCoupling{};
+}  // namespace
+
+const StaggeredGrid& Simulation::grid() const { return gas_part_ ? gas_part_->grid() : kNoGrid; }
+const GasFields& Simulation::gas() const { return gas_part_ ? gas_part_->fields() : kNoFields; }
+const GasStepReport& Simulation::last_gas_report() const { return gas_part_ ? gas_part_->last_report() : kNoGasReport; }
+const CouplingTotals& Simulation::last_coupling() const { return gas_part_ ? gas_part_->last_coupling() : kNoCoupling; }
+std::span<const double> Simulation::inlet_superficial_velocity() const {
+    return gas_part_ ? gas_part_->inlet_superficial_velocity() : std::span<const double>();
+}
+double Simulation::wen_yu_umf() const { return gas_part_ ? gas_part_->umf() : case_wen_yu_umf(case_); }
 
 // Runs one stage and adds its wall time to its row of the profile (the one timing helper of the step).
 template <class Stage_>
@@ -374,29 +337,24 @@ void Simulation::timed(Stage stage, Stage_&& run) {
     profile_.seconds[stage] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The gas phase's stages, every gas.step_interval-th particle step: the deposit (voidage, Appendix B, and
-// the exchange coefficients), SIMPLE (Eqs. A.1-A.2), the gas force on each particle, the energy balances.
+// The gas phase's stages, every gas.step_interval-th particle step (parts/gas_part.hpp): the deposit
+// (voidage, Appendix B, and the exchange coefficients), SIMPLE (Eqs. A.1-A.2), the gas force on each
+// particle, the energy balances (which read the gas-step count before this step's).
 void Simulation::gas_step() {
-    timed(kStageDeposit, [&] {
-        coupling_->deposit(particles_, gas_);
-        coupling_->exchange_coefficients(particles_, gas_);
-    });
-    timed(kStageGas, [&] {
-        gas_report_ = solver_->step(gas_, coupling_->beta(), coupling_->drag_solid_vx(), coupling_->drag_solid_vy(),
-                                    inlet_, dt_ * gas_interval_);
-    });
-    timed(kStageGasForces, [&] { coupling_totals_ = coupling_->particle_forces(particles_, gas_); });
+    timed(kStageDeposit, [&] { gas_part_->deposit(particles_); });
+    timed(kStageGas, [&] { gas_part_->solve(dt_); });
+    timed(kStageGasForces, [&] { gas_part_->gas_forces(particles_); });
     if (energy_on_) timed(kStageEnergy, [&] { energy_stage(); });
-    ++gas_steps_;
+    gas_part_->count_step();
 }
 
 // Eq. (7) for the particles every energy interval, then Eq. (1) for the gas over this gas step, and the
 // energy bookkeeping.
 void Simulation::energy_stage() {
-    const double dt_gas = dt_ * gas_interval_;
-    if (gas_steps_ % energy_every_gas_steps_ == 0) particle_energy_update(dt_gas * energy_every_gas_steps_);
-    energy_report_ = energy_->step(gas_, gas_temperature_, exchange_a_, exchange_b_zero_, inlet_,
-                                   case_.gas.inlet_temperature, dt_gas);
+    const double dt_gas = dt_ * gas_part_->interval();
+    if (gas_part_->steps() % energy_every_gas_steps_ == 0) particle_energy_update(dt_gas * energy_every_gas_steps_);
+    energy_report_ = energy_->step(gas_part_->fields(), gas_temperature_, exchange_a_, exchange_b_zero_,
+                                   gas_part_->inlet_superficial_velocity(), case_.gas.inlet_temperature, dt_gas);
     energy_totals_.carried_in += energy_report_.energy_in * dt_gas;
     energy_totals_.carried_out += energy_report_.energy_out * dt_gas;
     energy_totals_.gas_stored += energy_report_.stored_change * dt_gas;
@@ -406,18 +364,18 @@ void Simulation::energy_stage() {
 
 // Sizes from the polymer the energy update added (the next begin_step sees them), then feed and withdrawal.
 void Simulation::growth_stage() {
-    growth_part_->grow(particles_, dem_, grid_, time_);
+    growth_part_->grow(particles_, dem_, gas_part_->grid(), time_);
     if (!exchange_on_) return;
     // contact heat sees this step's rebuild before the exchange makes another (one rebuild at a time)
     if (heat_) heat_->follow_list(particles_, dem_);
-    if (!growth_part_->exchange(particles_, dem_, grid_)) return;
+    if (!growth_part_->exchange(particles_, dem_, gas_part_->grid())) return;
     fit_particle_count();
     // The gas takes the exchange's own voidage change at once, in eps^n as in the next eps^{n+1} (a fed
     // particle's place is gas no more, a withdrawn one's gas at once): continuity (A.1) sees only the motion
     // and growth since the last deposit, not a volume source V_p / dt_gas that the gas would have to push
     // through the bed in one gas step (docs/physics.md). The gas energy's eps^n is the same field.
-    coupling_->add_exchanged_voidage(growth_part_->exchanged_solid(), gas_.voidage_old);
-    energy_->remember_voidage(gas_.voidage_old);
+    gas_part_->take_exchanged_solid(growth_part_->exchanged_solid());
+    energy_->remember_voidage(gas_part_->fields().voidage_old);
 }
 
 // Conduction through contacts and walls, every heat_interval_-th step over that many steps' time; the
@@ -437,7 +395,7 @@ void Simulation::heat_stage() {
 void Simulation::step() {
     if (exchange_on_) growth_part_->count_step(particles_.size());  // the count this step moves
     timed(kStageDrift, [&] { dem_.begin_step(particles_); });
-    if (gas_on_ && steps_ % gas_interval_ == 0) gas_step();
+    if (gas_part_ && gas_part_->due(steps_)) gas_step();
     timed(kStageContacts, [&] { dem_.finish_step(particles_); });  // contacts, walls, gravity, gas force, kick
     if (growth_on_ && growth_part_->sizes_pending()) timed(kStageGrowth, [&] { growth_stage(); });
     if (heat_) timed(kStageHeat, [&] { heat_stage(); });
@@ -501,9 +459,9 @@ BedObservations Simulation::observe() const {
             o.heat_to_wall[std::size_t(w)] = heat_->wall_heat_rate()[std::size_t(w)] + gas_wall_rate_[std::size_t(w)];
         for (const double q : o.heat_to_wall) o.heat_to_walls += q;
     }
-    if (gas_on_) {
-        o.pressure_drop = distributor_pressure_drop(gas_, grid_, case_.gas.density);
-        o.mass_imbalance = gas_report_.relative_mass_imbalance;
+    if (gas_part_) {
+        o.pressure_drop = gas_part_->pressure_drop();
+        o.mass_imbalance = gas_part_->last_report().relative_mass_imbalance;
     }
     if (energy_on_) {
         const Particles& p = particles_;
@@ -518,18 +476,20 @@ BedObservations Simulation::observe() const {
         o.max_particle_x = p.x[where];
         o.max_particle_y = p.y[where];
         o.max_particle_id = p.id[where];
+        const GasFields& gas = gas_part_->fields();
+        const GasStepReport& flow = gas_part_->last_report();
         double gas_volume = 0, gas_heat = 0;
         for (std::size_t cidx = 0; cidx < gas_temperature_.size(); ++cidx) {
-            gas_volume += gas_.voidage[cidx];
-            gas_heat += gas_.voidage[cidx] * gas_temperature_[cidx];
+            gas_volume += gas.voidage[cidx];
+            gas_heat += gas.voidage[cidx] * gas_temperature_[cidx];
         }
         o.mean_gas_temperature = gas_heat / gas_volume;
-        o.outlet_gas_temperature = outlet_temperature(grid_, gas_, gas_temperature_);
+        o.outlet_gas_temperature = outlet_temperature(gas_part_->grid(), gas, gas_temperature_);
         o.heat_generated = heat_rate_generated_;
         // Heat the gas carries away, relative to the inlet enthalpy (the reactor's cooling duty).
         o.heat_removed = energy_report_.energy_out - energy_report_.energy_in -
                          case_.gas.density * case_.gas.specific_heat * case_.gas.inlet_temperature *
-                             (gas_report_.mass_out - gas_report_.mass_in);
+                             (flow.mass_out - flow.mass_in);
         const EnergyTotals& e = energy_totals_;
         // The gas step's stored change includes its continuity term T r_c (defect), which is not a heat source.
         const double residual = e.generated - (e.carried_out - e.carried_in) - e.particle_stored - e.gas_stored +
@@ -593,30 +553,17 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
     // the gas the same way
     for (std::size_t cidx = 0; cidx < gas_temperature_.size(); ++cidx)
         if (!(gas_temperature_[cidx] > 0.0 && gas_temperature_[cidx] <= kMaxTemperature)) {
-            const int i = int(cidx) % grid_.nx, j = int(cidx) / grid_.nx;
+            const StaggeredGrid& g = gas_part_->grid();
+            const int i = int(cidx) % g.nx, j = int(cidx) / g.nx;
             return fmt::format("the gas of cell ({}, {}) at ({:.6g}, {:.6g}) m has a temperature of {:.6g} K, outside "
                                "(0, {:g}] K, at t = {:.6g} s (step {}): the heat steps are unstable",
-                               i, j, (i + 0.5) * grid_.dx, (j + 0.5) * grid_.dy, gas_temperature_[cidx],
+                               i, j, (i + 0.5) * g.dx, (j + 0.5) * g.dy, gas_temperature_[cidx],
                                kMaxTemperature, time_, steps_);
         }
-    if (gas_on_ && gas_steps_ > 0) {
-        // The voidage 1 - V_s / V_cell of the last deposit, before its clamp at the case's minimum: more solid
-        // than a cell holds (soft spheres pressed together, particles clamped into an edge cell) or not a
-        // number leaves (0, 1]; the clamp would hide it from the gas.
-        const int c = first_cell_without_voidage(coupling_->solid_volume(), grid_);
-        if (c >= 0) {
-            const int i = c % grid_.nx, j = c / grid_.nx;
-            return fmt::format("the voidage of cell ({}, {}) at ({:.6g}, {:.6g}) m left (0, 1]: {:.6g} (solid volume "
-                               "{:.6g} m^3 in a cell of {:.6g} m^3) at t = {:.6g} s (step {})",
-                               i, j, (i + 0.5) * grid_.dx, (j + 0.5) * grid_.dy,
-                               1.0 - coupling_->solid_volume()[std::size_t(c)] / grid_.cell_volume(),
-                               coupling_->solid_volume()[std::size_t(c)], grid_.cell_volume(), time_, steps_);
-        }
+    if (gas_part_) {
+        std::string gas = gas_part_->health_problem(time_, steps_);
+        if (!gas.empty()) return gas;
     }
-    if (gas_on_ && gas_steps_ > 0 && !gas_report_.converged)
-        return fmt::format("the gas solve did not converge at t = {:.6g} s (step {}): continuity residual {:.3g} "
-                           "after {} SIMPLE iterations",
-                           time_, steps_, gas_report_.continuity_residual, gas_report_.outer_iterations);
     const double ratio = dem_.stats().max_overlap_ratio;
     if (ratio > max_overlap_ratio)
         return fmt::format("overlap of {:.3g} particle diameters (limit {:.3g}) at t = {:.6g} s (step {}): the "

@@ -16,11 +16,8 @@
 #include "hotbed/dem/dem_solver.hpp"
 #include "hotbed/core/random.hpp"
 #include "hotbed/dem/particles.hpp"
-#include "hotbed/coupling/gas_particle_coupling.hpp"
 #include "hotbed/gas/gas_energy.hpp"
-#include "hotbed/gas/gas_state.hpp"
-#include "hotbed/gas/simple_solver.hpp"
-#include "hotbed/gas/staggered_grid.hpp"
+#include "hotbed/parts/gas_part.hpp"
 #include "hotbed/parts/growth_part.hpp"
 #include "hotbed/parts/particle_energy_part.hpp"
 #include "hotbed/setup/parts_for_case.hpp"
@@ -145,16 +142,20 @@ public:
     const ContactHeat* contact_heat() const { return heat_.get(); }
     const StageProfile& profile() const { return profile_; }
     int threads() const { return dem_.threads(); }
-    bool has_gas() const { return gas_on_; }
-    const StaggeredGrid& grid() const { return grid_; }
-    const GasFields& gas() const { return gas_; }
-    const GasStepReport& last_gas_report() const { return gas_report_; }
-    const CouplingTotals& last_coupling() const { return coupling_totals_; }
-    std::span<const double> inlet_superficial_velocity() const { return inlet_; }
+    // The gas flow (parts/gas_part.hpp), or null when the case has no gas phase. The accessors below forward
+    // to it; without gas they give an empty grid and fields, empty reports and no inlet.
+    const GasPart* gas_part() const { return gas_part_.get(); }
+    bool has_gas() const { return gas_part_ != nullptr; }
+    const StaggeredGrid& grid() const;
+    const GasFields& gas() const;
+    const GasStepReport& last_gas_report() const;
+    const CouplingTotals& last_coupling() const;
+    std::span<const double> inlet_superficial_velocity() const;
     // Changes the distributor's superficial velocity per bottom cell (grid.nx values, m/s) from now on.
     void set_inlet_superficial_velocity(std::span<const double> u);
-    double wen_yu_umf() const { return umf_; }
-    std::int64_t gas_steps() const { return gas_steps_; }
+    // u_mf by Wen-Yu for the case's particles and gas, m/s (with or without a gas phase)
+    double wen_yu_umf() const;
+    std::int64_t gas_steps() const { return gas_part_ ? gas_part_->steps() : 0; }
     bool has_energy() const { return energy_on_; }
     std::span<const double> gas_temperature() const { return gas_temperature_; }
     const EnergyTotals& energy_totals() const { return energy_totals_; }
@@ -205,19 +206,9 @@ private:
     double time_ = 0;
     std::int64_t steps_ = 0;
     StageProfile profile_;
-    // gas phase
-    bool gas_on_ = false;
-    int gas_interval_ = 1;
     int heat_interval_ = 1;  // heat.step_interval
-    double umf_ = 0;
-    StaggeredGrid grid_;
-    GasFields gas_;
-    std::unique_ptr<SimpleSolver> solver_;
-    std::unique_ptr<GasParticleCoupling> coupling_;
-    std::vector<double> inlet_;
-    GasStepReport gas_report_;
-    CouplingTotals coupling_totals_;
-    std::int64_t gas_steps_ = 0;
+    // the gas flow (parts/gas_part.hpp): null without a gas phase
+    std::unique_ptr<GasPart> gas_part_;
     // energy
     bool energy_on_ = false;
     int energy_every_gas_steps_ = 1;

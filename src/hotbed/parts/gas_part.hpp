@@ -1,0 +1,88 @@
+#pragma once
+// The gas flow as one part (issue 26): the staggered grid over the bed, the gas fields, the SIMPLE solver
+// (Eqs. A.1-A.2), the gas-particle coupling (Appendix B, Eqs. A.9-A.16) and the distributor's inlet profile,
+// with the last step's reports and the gas-step counter. It exists only when the case has a gas phase
+// (gas.enabled), translates the case's gas keys (grid, drag law, density, viscosity, distributor), owns its
+// checkpoint section (GAS_) and is called by Simulation::step every gas.step_interval particle steps as
+// three timed stages:
+//   deposit     the voidage from the particles (Appendix B) and the exchange coefficients;
+//   solve       SIMPLE over gas.step_interval particle steps;
+//   gas_forces  the gas force on every particle (held by the DEM until the next gas step);
+// then count_step() once the gas energy of the same step (which reads steps() before it) is done.
+// The gas energy (Eq. 1) and the particle energy read its grid, fields and inlet through const accessors.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hotbed/core/case.hpp"
+#include "hotbed/coupling/gas_particle_coupling.hpp"
+#include "hotbed/dem/particles.hpp"
+#include "hotbed/gas/gas_state.hpp"
+#include "hotbed/gas/simple_solver.hpp"
+#include "hotbed/gas/staggered_grid.hpp"
+
+namespace hotbed {
+
+class StateReader;
+class StateWriter;
+
+class GasPart {
+public:
+    // The gas at t = 0: voidage from the (settled) particles, hydrostatic pressure of a bed carried by the
+    // gas, the distributor's flow up each column (u_mf: Wen-Yu's for the case, coupling/umf.hpp). Throws
+    // hotbed::Error on a grid or distributor the case cannot have.
+    GasPart(const Case& c, const Particles& particles, double umf, int threads);
+    GasPart(const GasPart&) = delete;
+    GasPart& operator=(const GasPart&) = delete;
+
+    // Whether particle step `steps` is a gas step (every gas.step_interval-th).
+    bool due(std::int64_t steps) const { return steps % interval_ == 0; }
+    int interval() const { return interval_; }
+    // The stages of a gas step, in this order.
+    void deposit(const Particles& p);
+    void solve(double dt_particle);  // SIMPLE over interval() particle steps of dt_particle
+    void gas_forces(Particles& p);
+    void count_step() { ++steps_; }
+
+    // The per-particle scratch of the coupling for another number of particles (feed and withdrawal).
+    void resize_particles(std::size_t particles);
+    // Feed and withdrawal after the last deposit: the exchanged particles' solid volume per cell (m^3, zeroed)
+    // taken into eps^n (GasParticleCoupling::add_exchanged_voidage).
+    void take_exchanged_solid(std::span<double> solid_change);
+    // Changes the distributor's superficial velocity per bottom cell (grid.nx values, m/s) from now on.
+    void set_inlet_superficial_velocity(std::span<const double> u);
+
+    const StaggeredGrid& grid() const { return grid_; }
+    const GasFields& fields() const { return fields_; }
+    const GasParticleCoupling& coupling() const { return *coupling_; }
+    std::span<const double> inlet_superficial_velocity() const { return inlet_; }
+    const GasStepReport& last_report() const { return report_; }
+    const CouplingTotals& last_coupling() const { return coupling_totals_; }
+    double umf() const { return umf_; }
+    std::int64_t steps() const { return steps_; }
+    // Pa, distributor minus outlet less the gas's own head
+    double pressure_drop() const;
+    // A deposit's voidage outside (0, 1] before its clamp, or a SIMPLE step that did not converge: what,
+    // where and when (time, s; step: the particle step); empty when healthy or before the first gas step.
+    std::string health_problem(double time, std::int64_t step) const;
+
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r);
+
+private:
+    int interval_ = 1;
+    double gas_density_ = 0;
+    double umf_ = 0;
+    StaggeredGrid grid_;
+    GasFields fields_;
+    std::unique_ptr<SimpleSolver> solver_;
+    std::unique_ptr<GasParticleCoupling> coupling_;
+    std::vector<double> inlet_;
+    GasStepReport report_;
+    CouplingTotals coupling_totals_;
+    std::int64_t steps_ = 0;
+};
+
+}  // namespace hotbed
