@@ -78,13 +78,9 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
     gas_part_ = std::make_unique<GasPart>(c, particles_, case_wen_yu_umf(c), dem_.threads());
     const StaggeredGrid& grid = gas_part_->grid();
 
-    // Energy balances (Eqs. 1-7): with the gas phase. The catalyst mass per particle is the case's, or
-    // Eq. (6) for the design outlet temperature at the mean superficial velocity.
-    energy_on_ = true;
-    if (c.time.energy_interval % c.gas.step_interval != 0)
-        throw Error(fmt::format("{}: time.energy_interval ({}) must be a multiple of gas.step_interval ({})", c.source,
-                                c.time.energy_interval, c.gas.step_interval));
-    energy_every_gas_steps_ = c.time.energy_interval / c.gas.step_interval;
+    // Energy balances (Eqs. 1-7): with the gas phase (parts/gas_energy_part.hpp). The catalyst mass per
+    // particle is the case's, or Eq. (6) for the design outlet temperature at the mean superficial velocity.
+    gas_energy_ = std::make_unique<GasEnergyPart>(c, *gas_part_);
     if (c.reaction.enabled) {
         if (c.reaction.catalyst_mass) {
             catalyst_mass_ = *c.reaction.catalyst_mass;
@@ -110,15 +106,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
                                                                   sphere_volume_of_radius(particles_.radius[k]), total_volume);
     }
     if (c.reaction.enabled && !c.growth.enabled) check_catalyst_fits();  // growth: start_growth checks the volume
-    const std::size_t cells = grid.cell_count(), n = particles_.size();
-    const double t_gas0 = c.gas.initial_temperature > 0 ? c.gas.initial_temperature : c.gas.inlet_temperature;
-    gas_temperature_.assign(cells, t_gas0);
-    exchange_a_.assign(cells, 0.0);
-    exchange_b_zero_.assign(cells, 0.0);
-    cell_heat_b_.assign(cells, 0.0);
-    particle_energy_ = std::make_unique<ParticleEnergyPart>(c, n);
-    energy_ = std::make_unique<GasEnergySolver>(grid, c.gas.density, c.gas.specific_heat);
-    energy_->remember_voidage(gas_part_->fields().voidage);
+    particle_energy_ = std::make_unique<ParticleEnergyPart>(c, particles_.size());
     growth_on_ = c.growth.enabled && c.reaction.enabled;
     if (!growth_on_) return;
     growth_part_ = std::make_unique<GrowthPart>(c, dt_);
@@ -158,59 +146,22 @@ void Simulation::fit_particle_count() {
 // The particle energy stage (parts/particle_energy_part.hpp: Eq. 7 with Eq. 5's heat and the growth's
 // polymer), then the cells' source for the gas (Eq. 1), the gas-wall convection, and the bookkeeping.
 void Simulation::particle_energy_update(double dt_energy) {
-    const ParticleEnergyResult e =
-        particle_energy_->update(particles_, gas_part_->grid(), gas_part_->fields(), gas_temperature_, exchange_a_,
-                                 cell_heat_b_, gas_part_->coupling().equal_sizes(), growth_part_.get(),
-                                 dem_.threads(), dt_energy);
+    const ParticleEnergyResult e = particle_energy_->update(
+        particles_, gas_part_->grid(), gas_part_->fields(), gas_energy_->temperature(), gas_energy_->exchange_a(),
+        gas_energy_->cell_heat_b(), gas_part_->coupling().equal_sizes(), growth_part_.get(), dem_.threads(),
+        dt_energy);
     if (growth_on_) growth_part_->polymer_added();
     const double heat = e.heat, generated = e.generated, polymer = e.polymer;
-    // Deliver the heat as a constant source: A_c = heat_c / dt_energy, B = 0 (explicit in the gas).
-    for (std::size_t cidx = 0; cidx < exchange_a_.size(); ++cidx)
-        exchange_a_[cidx] -= cell_heat_b_[cidx] * gas_temperature_[cidx];
+    // Deliver the heat as a constant source (explicit in the gas).
+    gas_energy_->deliver_particle_heat();
     // Convection from the gas to the walls over the same interval, taken out of the cells' source.
-    const double to_walls = heat_ ? gas_wall_convection() * dt_energy : 0.0;
+    const double to_walls = heat_ ? gas_energy_->wall_convection(*heat_, gas_part_->grid()) * dt_energy : 0.0;
     heat_rate_generated_ = generated;
     energy_totals_.generated += generated * dt_energy;
     energy_totals_.particle_stored += e.stored_change;
     energy_totals_.in_transit += heat - to_walls;
     energy_totals_.to_walls += to_walls;
     energy_totals_.polymer += polymer;
-}
-
-// Gas-wall convection, h_gw A (T_g - T_s) from each fixed or cooled wall's cells (the side walls' edge
-// columns, the plate's bottom row, the front and back walls' every cell), with the gas temperature at the
-// update and the wall surface's temperature, held over the energy interval like the particles' source.
-double Simulation::gas_wall_convection() {
-    const double h = case_.heat.gas_wall_coefficient;
-    const ContactHeatSettings& s = heat_->settings();
-    const double depth = slab_depth(case_);
-    const StaggeredGrid& grid = gas_part_->grid();
-    double total = 0;
-    for (int w = 0; w < kHeatWalls; ++w) {
-        gas_wall_rate_[std::size_t(w)] = 0.0;
-        if (s.walls[std::size_t(w)].kind == WallHeatKind::adiabatic || !(h > 0)) continue;
-        const double ts = heat_->surface_temperature(w);
-        double ha = 0, hat = 0, rate = 0;
-        auto cell = [&](int i, int j, double area) {
-            const std::size_t c = std::size_t(grid.cell(i, j));
-            const double q = h * area * (gas_temperature_[c] - ts);
-            exchange_a_[c] -= q;
-            rate += q;
-            ha += h * area;
-            hat += h * area * gas_temperature_[c];
-        };
-        if (w == kWallLeft || w == kWallRight)
-            for (int j = 0; j < grid.ny; ++j) cell(w == kWallLeft ? 0 : grid.nx - 1, j, grid.dy * depth);
-        else if (w == kWallBottom)
-            for (int i = 0; i < grid.nx; ++i) cell(i, 0, grid.dx * depth);
-        else if (w == kWallFront || w == kWallBack)
-            for (int j = 0; j < grid.ny; ++j)
-                for (int i = 0; i < grid.nx; ++i) cell(i, j, grid.dx * grid.dy);
-        gas_wall_rate_[std::size_t(w)] = rate;
-        heat_->set_gas_convection(w, ha, hat);
-        total += rate;
-    }
-    return total;
 }
 
 std::unique_ptr<Simulation> Simulation::from_state(const Case& c, int threads, std::string_view state,
@@ -239,7 +190,6 @@ void read_doubles(StateReader& r, T& t) {
     std::memcpy(&t, v, sizeof(T));
 }
 static_assert(sizeof(EnergyTotals) == 9 * sizeof(double));
-static_assert(sizeof(GasEnergyReport) == 9 * sizeof(double));
 }  // namespace
 
 void Simulation::save_state(StateWriter& w) const {
@@ -255,18 +205,14 @@ void Simulation::save_state(StateWriter& w) const {
     w.boolean(gas_part_ != nullptr);
     if (!gas_part_) return;
     gas_part_->save_state(w);
-    w.boolean(energy_on_);
-    if (!energy_on_) return;
+    w.boolean(gas_energy_ != nullptr);
+    if (!gas_energy_) return;
+    gas_energy_->save_state(w);
     w.tag("ENER");
-    energy_->save_state(w);
-    write_doubles(w, energy_report_);
     write_doubles(w, energy_totals_);
-    for (const auto* v : {&gas_temperature_, &exchange_a_, &exchange_b_zero_, &cell_heat_b_}) w.vec(*v);
     particle_energy_->save_state(w);
     w.f64(catalyst_mass_);
     w.f64(heat_rate_generated_);
-    w.i32(transit_steps_left_);
-    for (const double v : gas_wall_rate_) w.f64(v);
     w.boolean(growth_on_);
     if (growth_on_) growth_part_->save_state(w);
 }
@@ -284,20 +230,14 @@ void Simulation::load_state(StateReader& r) {
     if (r.boolean() != (gas_part_ != nullptr)) r.fail("the gas phase is on in one and off in the other");
     if (!gas_part_) return;
     gas_part_->load_state(r);
-    const std::size_t cells = gas_part_->grid().cell_count();
-    if (r.boolean() != energy_on_) r.fail("the energy balance is on in one and off in the other");
-    if (!energy_on_) return;
+    if (r.boolean() != (gas_energy_ != nullptr)) r.fail("the energy balance is on in one and off in the other");
+    if (!gas_energy_) return;
+    gas_energy_->load_state(r);
     r.expect_tag("ENER");
-    energy_->load_state(r);
-    read_doubles(r, energy_report_);
     read_doubles(r, energy_totals_);
-    for (auto* v : {&gas_temperature_, &exchange_a_, &exchange_b_zero_, &cell_heat_b_})
-        r.vec_exact(*v, cells, "a per-cell energy array");
     particle_energy_->load_state(r, n);
     catalyst_mass_ = r.f64();
     heat_rate_generated_ = r.f64();
-    transit_steps_left_ = r.i32();
-    for (double& v : gas_wall_rate_) v = r.f64();
     if (r.boolean() != growth_on_) r.fail("growth is on in one and off in the other");
     if (!growth_on_) return;
     growth_part_->load_state(r, double(steps_) * double(n));
@@ -327,6 +267,13 @@ const CouplingTotals& Simulation::last_coupling() const { return gas_part_ ? gas
 std::span<const double> Simulation::inlet_superficial_velocity() const {
     return gas_part_ ? gas_part_->inlet_superficial_velocity() : std::span<const double>();
 }
+std::span<const double> Simulation::gas_temperature() const {
+    return gas_energy_ ? gas_energy_->temperature() : std::span<const double>();
+}
+const GasEnergyReport& Simulation::last_energy_report() const {
+    static const GasEnergyReport kNone{};
+    return gas_energy_ ? gas_energy_->last_report() : kNone;
+}
 double Simulation::wen_yu_umf() const { return gas_part_ ? gas_part_->umf() : case_wen_yu_umf(case_); }
 
 // Runs one stage and adds its wall time to its row of the profile (the one timing helper of the step).
@@ -344,7 +291,7 @@ void Simulation::gas_step() {
     timed(kStageDeposit, [&] { gas_part_->deposit(particles_); });
     timed(kStageGas, [&] { gas_part_->solve(dt_); });
     timed(kStageGasForces, [&] { gas_part_->gas_forces(particles_); });
-    if (energy_on_) timed(kStageEnergy, [&] { energy_stage(); });
+    if (gas_energy_) timed(kStageEnergy, [&] { energy_stage(); });
     gas_part_->count_step();
 }
 
@@ -352,14 +299,14 @@ void Simulation::gas_step() {
 // energy bookkeeping.
 void Simulation::energy_stage() {
     const double dt_gas = dt_ * gas_part_->interval();
-    if (gas_part_->steps() % energy_every_gas_steps_ == 0) particle_energy_update(dt_gas * energy_every_gas_steps_);
-    energy_report_ = energy_->step(gas_part_->fields(), gas_temperature_, exchange_a_, exchange_b_zero_,
-                                   gas_part_->inlet_superficial_velocity(), case_.gas.inlet_temperature, dt_gas);
-    energy_totals_.carried_in += energy_report_.energy_in * dt_gas;
-    energy_totals_.carried_out += energy_report_.energy_out * dt_gas;
-    energy_totals_.gas_stored += energy_report_.stored_change * dt_gas;
-    energy_totals_.continuity_defect += energy_report_.continuity_defect * dt_gas;
-    energy_totals_.in_transit -= energy_report_.exchange * dt_gas;
+    if (gas_energy_->particle_update_due(gas_part_->steps()))
+        particle_energy_update(dt_gas * gas_energy_->gas_steps_per_update());
+    const GasEnergyReport& g = gas_energy_->step(*gas_part_, dt_gas);
+    energy_totals_.carried_in += g.energy_in * dt_gas;
+    energy_totals_.carried_out += g.energy_out * dt_gas;
+    energy_totals_.gas_stored += g.stored_change * dt_gas;
+    energy_totals_.continuity_defect += g.continuity_defect * dt_gas;
+    energy_totals_.in_transit -= g.exchange * dt_gas;
 }
 
 // Sizes from the polymer the energy update added (the next begin_step sees them), then feed and withdrawal.
@@ -375,7 +322,7 @@ void Simulation::growth_stage() {
     // and growth since the last deposit, not a volume source V_p / dt_gas that the gas would have to push
     // through the bed in one gas step (docs/physics.md). The gas energy's eps^n is the same field.
     gas_part_->take_exchanged_solid(growth_part_->exchanged_solid());
-    energy_->remember_voidage(gas_part_->fields().voidage_old);
+    gas_energy_->remember_voidage(gas_part_->fields().voidage_old);
 }
 
 // Conduction through contacts and walls, every heat_interval_-th step over that many steps' time; the
@@ -456,14 +403,15 @@ BedObservations Simulation::observe() const {
     o.max_overlap_ratio = dem_.stats().max_overlap_ratio;
     if (heat_) {
         for (int w = 0; w < kHeatWalls; ++w)
-            o.heat_to_wall[std::size_t(w)] = heat_->wall_heat_rate()[std::size_t(w)] + gas_wall_rate_[std::size_t(w)];
+            o.heat_to_wall[std::size_t(w)] = heat_->wall_heat_rate()[std::size_t(w)] +
+                                             (gas_energy_ ? gas_energy_->wall_rates()[std::size_t(w)] : 0.0);
         for (const double q : o.heat_to_wall) o.heat_to_walls += q;
     }
     if (gas_part_) {
         o.pressure_drop = gas_part_->pressure_drop();
         o.mass_imbalance = gas_part_->last_report().relative_mass_imbalance;
     }
-    if (energy_on_) {
+    if (gas_energy_) {
         const Particles& p = particles_;
         double sum = 0, hottest = -1;
         std::size_t where = 0;
@@ -479,15 +427,16 @@ BedObservations Simulation::observe() const {
         const GasFields& gas = gas_part_->fields();
         const GasStepReport& flow = gas_part_->last_report();
         double gas_volume = 0, gas_heat = 0;
-        for (std::size_t cidx = 0; cidx < gas_temperature_.size(); ++cidx) {
+        const std::span<const double> t_gas = gas_energy_->temperature();
+        for (std::size_t cidx = 0; cidx < t_gas.size(); ++cidx) {
             gas_volume += gas.voidage[cidx];
-            gas_heat += gas.voidage[cidx] * gas_temperature_[cidx];
+            gas_heat += gas.voidage[cidx] * t_gas[cidx];
         }
         o.mean_gas_temperature = gas_heat / gas_volume;
-        o.outlet_gas_temperature = outlet_temperature(gas_part_->grid(), gas, gas_temperature_);
+        o.outlet_gas_temperature = outlet_temperature(gas_part_->grid(), gas, t_gas);
         o.heat_generated = heat_rate_generated_;
         // Heat the gas carries away, relative to the inlet enthalpy (the reactor's cooling duty).
-        o.heat_removed = energy_report_.energy_out - energy_report_.energy_in -
+        o.heat_removed = gas_energy_->last_report().energy_out - gas_energy_->last_report().energy_in -
                          case_.gas.density * case_.gas.specific_heat * case_.gas.inlet_temperature *
                              (flow.mass_out - flow.mass_in);
         const EnergyTotals& e = energy_totals_;
@@ -551,15 +500,10 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
                                p.id[i], p.x[i], p.y[i], p.temperature[i], kMaxTemperature, time_, steps_);
     }
     // the gas the same way
-    for (std::size_t cidx = 0; cidx < gas_temperature_.size(); ++cidx)
-        if (!(gas_temperature_[cidx] > 0.0 && gas_temperature_[cidx] <= kMaxTemperature)) {
-            const StaggeredGrid& g = gas_part_->grid();
-            const int i = int(cidx) % g.nx, j = int(cidx) / g.nx;
-            return fmt::format("the gas of cell ({}, {}) at ({:.6g}, {:.6g}) m has a temperature of {:.6g} K, outside "
-                               "(0, {:g}] K, at t = {:.6g} s (step {}): the heat steps are unstable",
-                               i, j, (i + 0.5) * g.dx, (j + 0.5) * g.dy, gas_temperature_[cidx],
-                               kMaxTemperature, time_, steps_);
-        }
+    if (gas_energy_) {
+        std::string gas = gas_energy_->health_problem(gas_part_->grid(), time_, steps_);
+        if (!gas.empty()) return gas;
+    }
     if (gas_part_) {
         std::string gas = gas_part_->health_problem(time_, steps_);
         if (!gas.empty()) return gas;

@@ -1,6 +1,8 @@
 #pragma once
-// The Simulation owns the state (particles; the gas grid comes with the gas phase) and the order of the
-// step (docs/architecture.md); nothing else knows that order. Each stage is timed into a StageProfile.
+// The Simulation owns the particles, the DEM and the parts the case turns on (parts/: the gas flow with its
+// grid, the gas and particle energy, growth; dem/contact_heat.hpp), what their stages share (time, counters,
+// the energy bookkeeping) and the order of the step (docs/architecture.md); nothing else knows that order.
+// Each stage is timed into a StageProfile.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -16,7 +18,7 @@
 #include "hotbed/dem/dem_solver.hpp"
 #include "hotbed/core/random.hpp"
 #include "hotbed/dem/particles.hpp"
-#include "hotbed/gas/gas_energy.hpp"
+#include "hotbed/parts/gas_energy_part.hpp"
 #include "hotbed/parts/gas_part.hpp"
 #include "hotbed/parts/growth_part.hpp"
 #include "hotbed/parts/particle_energy_part.hpp"
@@ -121,8 +123,8 @@ public:
     const std::vector<std::string>& setup_warnings() const { return setup_warnings_; }
 
     // Checkpoints: everything the step reads (particles in their order, the pair list, time and counters,
-    // gas fields and temperature, the solvers' warm starts, the energy bookkeeping). The stage profile is not
-    // part of it.
+    // each part's own section: the gas fields and temperature, the solvers' warm starts; the energy
+    // bookkeeping). The stage profile is not part of it.
     void save_state(StateWriter& w) const;
     void load_state(StateReader& r);
     // Adds earlier wall time per stage (a restarted run's summary covers the whole run).
@@ -156,10 +158,13 @@ public:
     // u_mf by Wen-Yu for the case's particles and gas, m/s (with or without a gas phase)
     double wen_yu_umf() const;
     std::int64_t gas_steps() const { return gas_part_ ? gas_part_->steps() : 0; }
-    bool has_energy() const { return energy_on_; }
-    std::span<const double> gas_temperature() const { return gas_temperature_; }
+    // The gas energy (parts/gas_energy_part.hpp, with the gas phase), or null; the accessors forward to it
+    // (without it: no cells and an empty report).
+    const GasEnergyPart* gas_energy_part() const { return gas_energy_.get(); }
+    bool has_energy() const { return gas_energy_ != nullptr; }
+    std::span<const double> gas_temperature() const;
     const EnergyTotals& energy_totals() const { return energy_totals_; }
-    const GasEnergyReport& last_energy_report() const { return energy_report_; }
+    const GasEnergyReport& last_energy_report() const;
     double catalyst_mass() const { return catalyst_mass_; }
     bool has_growth() const { return growth_on_; }
     // the growth part (parts/growth_part.hpp), or null when the case does not grow its particles
@@ -202,25 +207,21 @@ private:
     DemSolver dem_;
     double settle_releasable_ = 0, settled_kinetic_ = 0;  // J: releasable_energy placed, kinetic at t = 0
     std::unique_ptr<ContactHeat> heat_;  // heat through contacts and walls; null when off
-    std::array<double, 6> gas_wall_rate_{};  // W from the gas to each wall, held over the energy interval
     double time_ = 0;
     std::int64_t steps_ = 0;
     StageProfile profile_;
     int heat_interval_ = 1;  // heat.step_interval
     // the gas flow (parts/gas_part.hpp): null without a gas phase
     std::unique_ptr<GasPart> gas_part_;
-    // energy
-    bool energy_on_ = false;
-    int energy_every_gas_steps_ = 1;
+    // energy: the gas's (parts/gas_energy_part.hpp) and the particles' (parts/particle_energy_part.hpp)
+    // parts, null without the gas phase; what they share with the growth and the contact heat: the catalyst
+    // per particle, the bed's energy bookkeeping, the last update's heat release
+    std::unique_ptr<GasEnergyPart> gas_energy_;
+    std::unique_ptr<ParticleEnergyPart> particle_energy_;
     double catalyst_mass_ = 0;
     std::string catalyst_source_ = "none";
-    std::unique_ptr<GasEnergySolver> energy_;
-    GasEnergyReport energy_report_;
     EnergyTotals energy_totals_;
-    std::vector<double> gas_temperature_, exchange_a_, exchange_b_zero_, cell_heat_b_;  // per cell
-    std::unique_ptr<ParticleEnergyPart> particle_energy_;  // Eq. (7) per particle (parts/particle_energy_part.hpp)
     double heat_rate_generated_ = 0;
-    int transit_steps_left_ = 0;
     // growth with feed and withdrawal (parts/growth_part.hpp): null when off
     bool growth_on_ = false;
     bool exchange_on_ = false;  // growth with feed or withdrawal
@@ -234,7 +235,6 @@ private:
     void particle_energy_update(double dt_energy);
     void growth_stage();
     void heat_stage();
-    double gas_wall_convection();  // returns the total W; subtracts it from the cells' exchange source
 };
 
 

@@ -20,7 +20,7 @@
 
 namespace hotbed {
 
-inline constexpr std::uint32_t kCheckpointVersion = 12;  // 12: the pair field table (every per-pair history by name, PAIR; contact heat's pair history moved there) and the particle arrays parts add; 11: the pressure solves' statistics (summary.json over the whole run); 7: ids by slot, voidage sums, slab fields; 8: particle age, growth (DEM cells, GROW), robust hot-spot measures; 9: contact heat and wall heat; 10: agglomerates and defluidization (the output state), the sintering bonds' rotations
+inline constexpr std::uint32_t kCheckpointVersion = 13;  // 13: the gas energy its own part (TGAS), the bookkeeping after it (ENER); 12: the pair field table (every per-pair history by name, PAIR; contact heat's pair history moved there) and the particle arrays parts add; 11: the pressure solves' statistics (summary.json over the whole run); 7: ids by slot, voidage sums, slab fields; 8: particle age, growth (DEM cells, GROW), robust hot-spot measures; 9: contact heat and wall heat; 10: agglomerates and defluidization (the output state), the sintering bonds' rotations
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 
 // The run loop's own state (run.cpp) at the checkpoint.

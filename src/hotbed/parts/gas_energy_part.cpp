@@ -1,0 +1,117 @@
+#include "hotbed/parts/gas_energy_part.hpp"
+
+#include <fmt/format.h>
+
+#include "hotbed/core/derived.hpp"
+#include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
+#include "hotbed/setup/case_checks.hpp"  // kMaxTemperature
+
+namespace hotbed {
+
+static_assert(sizeof(GasEnergyReport) == 9 * sizeof(double), "save_state and load_state write every member");
+
+GasEnergyPart::GasEnergyPart(const Case& c, const GasPart& gas)
+    : inlet_temperature_(c.gas.inlet_temperature), wall_coefficient_(c.heat.gas_wall_coefficient),
+      depth_(slab_depth(c)) {
+    if (c.time.energy_interval % c.gas.step_interval != 0)
+        throw Error(fmt::format("{}: time.energy_interval ({}) must be a multiple of gas.step_interval ({})", c.source,
+                                c.time.energy_interval, c.gas.step_interval));
+    every_gas_steps_ = c.time.energy_interval / c.gas.step_interval;
+    const std::size_t cells = gas.grid().cell_count();
+    const double t_gas0 = c.gas.initial_temperature > 0 ? c.gas.initial_temperature : c.gas.inlet_temperature;
+    temperature_.assign(cells, t_gas0);
+    exchange_a_.assign(cells, 0.0);
+    exchange_b_zero_.assign(cells, 0.0);
+    cell_heat_b_.assign(cells, 0.0);
+    solver_ = std::make_unique<GasEnergySolver>(gas.grid(), c.gas.density, c.gas.specific_heat);
+    solver_->remember_voidage(gas.fields().voidage);
+}
+
+// The particles' heat as a constant source over the energy interval: A_c = heat_c / dt_energy, B = 0
+// (explicit in the gas).
+void GasEnergyPart::deliver_particle_heat() {
+    for (std::size_t cidx = 0; cidx < exchange_a_.size(); ++cidx)
+        exchange_a_[cidx] -= cell_heat_b_[cidx] * temperature_[cidx];
+}
+
+// Gas-wall convection, h_gw A (T_g - T_s) from each fixed or cooled wall's cells (the side walls' edge
+// columns, the plate's bottom row, the front and back walls' every cell), with the gas temperature at the
+// update and the wall surface's temperature, held over the energy interval like the particles' source.
+double GasEnergyPart::wall_convection(ContactHeat& heat, const StaggeredGrid& grid) {
+    const double h = wall_coefficient_;
+    const ContactHeatSettings& s = heat.settings();
+    const double depth = depth_;
+    double total = 0;
+    for (int w = 0; w < kHeatWalls; ++w) {
+        wall_rate_[std::size_t(w)] = 0.0;
+        if (s.walls[std::size_t(w)].kind == WallHeatKind::adiabatic || !(h > 0)) continue;
+        const double ts = heat.surface_temperature(w);
+        double ha = 0, hat = 0, rate = 0;
+        auto cell = [&](int i, int j, double area) {
+            const std::size_t c = std::size_t(grid.cell(i, j));
+            const double q = h * area * (temperature_[c] - ts);
+            exchange_a_[c] -= q;
+            rate += q;
+            ha += h * area;
+            hat += h * area * temperature_[c];
+        };
+        if (w == kWallLeft || w == kWallRight)
+            for (int j = 0; j < grid.ny; ++j) cell(w == kWallLeft ? 0 : grid.nx - 1, j, grid.dy * depth);
+        else if (w == kWallBottom)
+            for (int i = 0; i < grid.nx; ++i) cell(i, 0, grid.dx * depth);
+        else if (w == kWallFront || w == kWallBack)
+            for (int j = 0; j < grid.ny; ++j)
+                for (int i = 0; i < grid.nx; ++i) cell(i, j, grid.dx * grid.dy);
+        wall_rate_[std::size_t(w)] = rate;
+        heat.set_gas_convection(w, ha, hat);
+        total += rate;
+    }
+    return total;
+}
+
+const GasEnergyReport& GasEnergyPart::step(const GasPart& gas, double dt_gas) {
+    report_ = solver_->step(gas.fields(), temperature_, exchange_a_, exchange_b_zero_, gas.inlet_superficial_velocity(),
+                            inlet_temperature_, dt_gas);
+    return report_;
+}
+
+std::string GasEnergyPart::health_problem(const StaggeredGrid& grid, double time, std::int64_t step) const {
+    for (std::size_t cidx = 0; cidx < temperature_.size(); ++cidx)
+        if (!(temperature_[cidx] > 0.0 && temperature_[cidx] <= kMaxTemperature)) {
+            const int i = int(cidx) % grid.nx, j = int(cidx) / grid.nx;
+            return fmt::format("the gas of cell ({}, {}) at ({:.6g}, {:.6g}) m has a temperature of {:.6g} K, outside "
+                               "(0, {:g}] K, at t = {:.6g} s (step {}): the heat steps are unstable",
+                               i, j, (i + 0.5) * grid.dx, (j + 0.5) * grid.dy, temperature_[cidx], kMaxTemperature,
+                               time, step);
+        }
+    return {};
+}
+
+// The TGAS section: the solver's remembered eps^n, the last report, the cells' temperature and exchange
+// terms, the gas-wall rates.
+void GasEnergyPart::save_state(StateWriter& w) const {
+    w.tag("TGAS");
+    solver_->save_state(w);
+    for (const double v : {report_.energy_in, report_.energy_out, report_.exchange, report_.stored_change,
+                           report_.continuity_defect, report_.imbalance, report_.max_cell_number,
+                           report_.continuity_residual, report_.outlet_temperature})
+        w.f64(v);
+    for (const auto* v : {&temperature_, &exchange_a_, &exchange_b_zero_, &cell_heat_b_}) w.vec(*v);
+    for (const double v : wall_rate_) w.f64(v);
+}
+
+void GasEnergyPart::load_state(StateReader& r) {
+    r.expect_tag("TGAS");
+    solver_->load_state(r);
+    for (double* v : {&report_.energy_in, &report_.energy_out, &report_.exchange, &report_.stored_change,
+                      &report_.continuity_defect, &report_.imbalance, &report_.max_cell_number,
+                      &report_.continuity_residual, &report_.outlet_temperature})
+        *v = r.f64();
+    const std::size_t cells = temperature_.size();
+    for (auto* v : {&temperature_, &exchange_a_, &exchange_b_zero_, &cell_heat_b_})
+        r.vec_exact(*v, cells, "a per-cell energy array");
+    for (double& v : wall_rate_) v = r.f64();
+}
+
+}  // namespace hotbed
