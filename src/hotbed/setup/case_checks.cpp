@@ -204,7 +204,7 @@ int most_neighbours(int dimension, double gap_over_radius) {
 // The explicit heat steps' limits (issue 30). Contact conduction and the gas lens advance each particle by
 // T += dt_heat sum H (T_o - T) / (m c_p,p) (dem/contact_heat.cpp), the gas-wall exchange each gas cell by
 // T += dt_energy h A (T_s - T) / (rho c eps V), held over the energy interval
-// (Simulation::gas_wall_convection).
+// (GasEnergyPart::wall_convection, parts/gas_energy_part.cpp).
 // Forward Euler keeps a temperature between those it exchanges with (no overshoot, no growing oscillation)
 // while dt sum H / C <= 1 for every body; beyond 2 the error grows each step. So each is refused above 1, for
 // the worst body the case allows (docs/physics.md, "Stability of the explicit heat steps").
