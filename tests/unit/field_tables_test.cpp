@@ -186,5 +186,36 @@ TEST(FieldTables, ARowAddedLaterIsSizedToTheList) {
     EXPECT_EQ(p.added[f].values.size(), p.size());
 }
 
+// A cache row (saved = false) is carried like any row but not checkpointed: the state holds only the saved
+// rows, and after a restore the cache is zeros (the part takes it again).
+TEST(FieldTables, ACacheRowIsCarriedButNotCheckpointed) {
+    PairFields rows;
+    PairField& kept = rows.add("kept");
+    PairField& cache = rows.add("cache", false, false);
+    rows.resize(3);
+    for (std::size_t m = 0; m < 3; ++m) kept.values[m] = 1.0 + double(m), cache.values[m] = 10.0 + double(m);
+    rows.keep_old();
+    rows.resize(2);
+    const std::int32_t origin[2] = {2, -1};
+    rows.carry(origin, 0, 2);
+    EXPECT_EQ(cache.values[0], 12.0);
+    EXPECT_EQ(cache.values[1], 0.0);
+    StateWriter w;
+    rows.save_state(w);
+    PairFields plain;  // the same table without the cache reads the same state: it holds only "kept"
+    plain.add("kept");
+    plain.resize(2);
+    StateReader r(w.bytes(), "test state");
+    plain.load_state(r);
+    EXPECT_EQ(plain.begin()->values[0], 3.0);
+    PairFields again;
+    again.add("kept");
+    const PairField& restored = again.add("cache", false, false);
+    again.resize(2);
+    StateReader r2(w.bytes(), "test state");
+    again.load_state(r2);
+    EXPECT_EQ(restored.values, (std::vector<double>{0.0, 0.0}));
+}
+
 }  // namespace
 }  // namespace hotbed

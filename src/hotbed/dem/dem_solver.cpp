@@ -447,6 +447,13 @@ void DemSolver::resize_pair_arrays() {
         for (auto* a : {&pair_fz_, &pair_tx_, &pair_ty_}) a->resize(pairs);
         if (model_.rolling || pair_part_) pair_roll_x_.resize(pairs), pair_roll_y_.resize(pairs);
     }
+    // without rolling resistance the kernel writes no moments: a pair part's start from zero in the new list
+    // (and the part sets back to zero those it stops writing, dem/pair_part.hpp)
+    if (pair_part_ && !model_.rolling) {
+        std::fill(pair_roll_.begin(), pair_roll_.end(), 0.0);
+        std::fill(pair_roll_x_.begin(), pair_roll_x_.end(), 0.0);
+        std::fill(pair_roll_y_.begin(), pair_roll_y_.end(), 0.0);
+    }
     pair_row_.resize(pairs);
     pair_origin_.resize(pairs);
     col_pair_.resize(pairs);

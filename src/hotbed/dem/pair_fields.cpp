@@ -7,10 +7,11 @@
 
 namespace hotbed {
 
-PairField& PairFields::add(std::string_view name, bool slab_only) {
+PairField& PairFields::add(std::string_view name, bool slab_only, bool saved) {
     PairField& row = rows_.emplace_back();
     row.name = std::string(name);
     row.slab_only = slab_only;
+    row.saved = saved;
     row.values.assign(present(row) ? pairs_ : 0, 0.0);
     return row;
 }
@@ -47,10 +48,17 @@ void PairFields::carry(const std::int32_t* __restrict origin, std::size_t begin,
     }
 }
 
+std::uint64_t PairFields::saved_count() const {
+    std::uint64_t count = 0;
+    for (const PairField& row : rows_) count += row.saved;
+    return count;
+}
+
 void PairFields::save_state(StateWriter& w) const {
     w.tag("PAIR");
-    w.u64(rows_.size());
+    w.u64(saved_count());
     for (const PairField& row : rows_) {
+        if (!row.saved) continue;
         w.text(row.name);
         w.vec(row.values);
     }
@@ -59,11 +67,15 @@ void PairFields::save_state(StateWriter& w) const {
 void PairFields::load_state(StateReader& r) {
     r.expect_tag("PAIR");
     const std::uint64_t count = r.u64();
-    if (count != rows_.size())
+    if (count != saved_count())
         throw Error(fmt::format("{}: the checkpoint has {} per-pair histories, this case's parts keep {} (a part "
                                 "such as sintering or contact heat is on in one and off in the other)",
-                                r.what(), count, rows_.size()));
+                                r.what(), count, saved_count()));
     for (PairField& row : rows_) {
+        if (!row.saved) {
+            row.values.assign(present(row) ? pairs_ : 0, 0.0);
+            continue;
+        }
         const std::string name = r.text();
         if (name != row.name)
             throw Error(fmt::format("{}: the checkpoint's per-pair history '{}' stands where this case keeps '{}'",

@@ -25,6 +25,8 @@ class StateWriter;
 struct PairField {
     std::string name;             // in checkpoint messages
     bool slab_only = false;       // exists only in a 3-D slab: empty in 2-D
+    bool saved = true;            // false: a cache the part can take again (carried, not checkpointed; 0 after
+                                  // a restore)
     std::vector<double> values;   // per pair of the list, in its order (take data() again after a rebuild)
     std::vector<double> old;      // during a rebuild: the values of the list before (the carry's source)
 };
@@ -32,7 +34,7 @@ struct PairField {
 class PairFields {
 public:
     // A new row, sized to the list as it stands (zeros). The reference stays valid for the table's life.
-    PairField& add(std::string_view name, bool slab_only = false);
+    PairField& add(std::string_view name, bool slab_only = false, bool saved = true);
     // 3: the slab-only rows exist (call before the first resize)
     void set_dimension(int dimension) { dimension_ = dimension; }
     std::size_t size() const { return rows_.size(); }
@@ -53,13 +55,15 @@ public:
     // origin[m] < 0. Threads may carry disjoint ranges at once.
     void carry(const std::int32_t* origin, std::size_t begin, std::size_t end);
 
-    // Checkpoints: every row, by name, in the order the parts added them; load_state needs the same rows
-    // (the same parts on) and resize() to have been called for the list read.
+    // Checkpoints: every saved row, by name, in the order the parts added them; load_state needs the same
+    // rows (the same parts on) and resize() to have been called for the list read; an unsaved row (a cache)
+    // is zeros after it.
     void save_state(StateWriter& w) const;
     void load_state(StateReader& r);
 
 private:
     bool present(const PairField& row) const { return !row.slab_only || dimension_ == 3; }
+    std::uint64_t saved_count() const;
     std::deque<PairField> rows_;  // a deque: add() keeps the earlier rows' addresses
     int dimension_ = 2;
     std::size_t pairs_ = 0;

@@ -33,7 +33,9 @@ class PairFields;
 // step). Per pair m of the half list: the row particle row_of[m] (i) and its partner partner[m] (j > i);
 // the kernel's force on i (fx, fy, and in 3-D fz; j gets the opposite), its n x F_t (2-D: ft, the z
 // component; 3-D: tx, ty, ft), the moment on i (roll, and in 3-D roll_x, roll_y: rolling resistance, or 0
-// without it) and the tangential spring (spring; in 3-D spring_y, spring_z too).
+// without it) and the tangential spring (spring; in 3-D spring_y, spring_z too). Without rolling resistance
+// the kernel writes no moments: the DEM zeroes them at every rebuild, and a part that writes a pair's moment
+// sets it back to 0 in the step it stops acting on that pair.
 struct PairStep {
     const std::int32_t* row_of;
     const std::int32_t* partner;

@@ -214,6 +214,9 @@ void SinteringPart::add_rows(PairFields& rows) {
     roll_angle_x_ = &rows.add("sintering_bond_rotation_x", true).values;
     roll_angle_y_ = &rows.add("sintering_bond_rotation_y", true).values;
     twist_angle_ = &rows.add("sintering_bond_twist", true).values;
+    // the eta(T) cache: carried, not checkpointed
+    eta_temperature_ = &rows.add("sintering_eta_temperature", false, false).values;
+    eta_ = &rows.add("sintering_eta", false, false).values;
 }
 
 void SinteringPart::check_reach(double skin) const {
@@ -226,13 +229,11 @@ void SinteringPart::check_reach(double skin) const {
 void SinteringPart::list_rebuilt(std::size_t pairs, int dimension) {
     dimension_ = dimension;
     for (auto* a : {&spring_before_, &bond_fx_, &bond_fy_, &bond_ft_, &bond_xi_, &bond_phi_, &bond_moment_,
-                    &bond_holds_, &eta_})
+                    &bond_holds_})
         a->resize(pairs);
     if (dimension == 3)  // the spring's y and z before the kernel
         for (auto* a : {&spring_before_y_, &spring_before_z_}) a->resize(pairs);
     bonded_.resize(pairs);
-    // the pairs are new: no cached viscosity (bond_pass)
-    eta_temperature_.assign(pairs, std::numeric_limits<double>::quiet_NaN());
 }
 
 // The bonds that a withdrawn particle took are no longer counted, and a restored run counts those it read:
@@ -278,9 +279,9 @@ void SinteringPart::before_kernel(const Particles& p, const PairStep& s, std::si
         s.dimension == 3
             ? touch_times_3d(begin, end, m.softening_temperature, s.dt, m.enduring_time, s.row_of, s.partner,
                              p.x.data(), p.y.data(), p.z.data(), radius, p.temperature.data(),
-                             eta_temperature_.data(), touch_time_->data(), grows)
+                             eta_temperature_->data(), touch_time_->data(), grows)
             : touch_times(begin, end, m.softening_temperature, s.dt, m.enduring_time, s.row_of, s.partner,
-                          p.x.data(), p.y.data(), radius, p.temperature.data(), eta_temperature_.data(),
+                          p.x.data(), p.y.data(), radius, p.temperature.data(), eta_temperature_->data(),
                           touch_time_->data(), grows);
     const std::int32_t* list = bonded_.data() + begin;  // the thread's own slots
     const std::size_t count = grow_necks(p, s, begin, end, grows, stale, bonded_.data() + begin);
@@ -314,8 +315,8 @@ std::size_t SinteringPart::grow_necks(const Particles& p, const PairStep& st, st
     const std::int32_t* __restrict partner = st.partner;
     const double* __restrict temperature = p.temperature.data();
     double* __restrict neck = neck_->data();
-    double* __restrict eta_temperature = eta_temperature_.data();
-    double* __restrict eta = eta_.data();
+    double* __restrict eta_temperature = eta_temperature_->data();
+    double* __restrict eta = eta_->data();
     if (stale > 0.0)
         for (std::size_t m = begin; m < end; ++m) {
             if (grows[m] == 0.0) continue;  // (so above the softening point)
@@ -355,10 +356,10 @@ void SinteringPart::bond_pass(const Particles& p, const PairStep& st, std::size_
     const std::int32_t* __restrict list = bonded_.data() + begin;  // the thread's own slots (before_kernel)
     const std::size_t count = listed_by_share_[std::size_t(share)];
     // Its moment replaces the contact's rolling resistance of a bonded pair; without rolling resistance the
-    // kernel writes no moments, so this pass writes every pair's.
+    // kernel writes no moments (zero from the rebuild on), so a bond that breaks sets its own back to zero.
     const ContactModel& model = *st.model;
+    const bool rolling = model.rolling;
     double* __restrict moment = st.roll;
-    if (!model.rolling) std::fill(moment + begin, moment + end, 0.0);
     // A bonded cluster's particles turning together like meshed gears (the tangential springs of all their
     // bonds wound the same way) oscillate at omega^2 = 2 z k_t r^2 / I, z bonds per particle: up to 6 in a
     // 2-D packing. Unlike a contact's spring, capped by Coulomb's limit, a bond's is elastic up to F_max, so
@@ -396,6 +397,7 @@ void SinteringPart::bond_pass(const Particles& p, const PairStep& st, std::size_
         if (holds[q] == 0.0) {  // broken: the kernel's contact force, spring and rolling moment stand
             neck[m] = 0.0;
             roll[m] = 0.0;
+            if (!rolling) moment[m] = 0.0;
             continue;
         }
         roll[m] = ophi[q];
@@ -428,13 +430,12 @@ void SinteringPart::bond_pass_3d(const Particles& p, const PairStep& st, std::si
     const double* kept = spring_before_.data() + begin;  // packed in the list's order
     const double* kept_y = spring_before_y_.data() + begin;
     const double* kept_z = spring_before_z_.data() + begin;
-    // the bonds' moments replace the contact's rolling resistance; without it the kernel writes none
+    // the bonds' moments replace the contact's rolling resistance; without it the kernel writes none (zero
+    // from the rebuild on), so a bond that breaks sets its own back to zero
     const ContactModel& model = *st.model;
     double* __restrict mx = st.roll_x;
     double* __restrict my = st.roll_y;
     double* __restrict mz = st.roll;
-    if (!model.rolling)
-        for (double* a : {mx, my, mz}) std::fill(a + begin, a + end, 0.0);
     const double cap = bond_spring_cap(3, dt);
     const bool hertz = normal_law_is_hertzian(model.normal);
     double* __restrict neck = neck_->data();
@@ -474,6 +475,7 @@ void SinteringPart::bond_pass_3d(const Particles& p, const PairStep& st, std::si
         if (!b.holds) {  // broken: the kernel's contact force, spring and rolling moment stand
             neck[m] = 0.0;
             bend_x[m] = bend_y[m] = bend_z[m] = twist[m] = 0.0;
+            if (!model.rolling) mx[m] = my[m] = mz[m] = 0.0;
             continue;
         }
         st.spring[m] = b.spring.x, st.spring_y[m] = b.spring.y, st.spring_z[m] = b.spring.z;

@@ -7,8 +7,9 @@
 //     rebuild and compaction, and checkpointed by the table): the neck s = x^2 ("sintering_neck"), the time
 //     in touch above the softening point ("sintering_touch_time"), the bond's relative rotation
 //     ("sintering_bond_rotation"; in a 3-D slab its x and y parts and its twist too);
-//   - its scratch per pair (the springs before the kernel, the bonded pairs, the bond forces' outputs) and
-//     its cache of eta(T) per pair;
+//   - its cache of eta(T) per pair, two rows that are carried but not checkpointed (a restore takes them
+//     again), and its scratch per pair (the springs before the kernel, the bonded pairs, the bond forces'
+//     outputs);
 //   - the bonds counted per thread share, which decide whether the next step's pass runs.
 // Its state beyond the rows is derived: after a restore it is recounted from the necks (histories_changed)
 // and the cache is rebuilt, so a restarted run is bit-identical with no checkpoint section of its own.
@@ -83,10 +84,12 @@ private:
     std::vector<double> spring_before_, spring_before_y_, spring_before_z_;
     std::vector<std::int32_t> bonded_;
     std::vector<double> bond_fx_, bond_fy_, bond_ft_, bond_xi_, bond_phi_, bond_moment_, bond_holds_;
-    // eta(T) of each growing pair at the mean temperature it was last taken at (eta_temperature_, NaN: none
-    // since the list was built): the particles' temperatures change only in the steps that advance the
-    // energy balances (time.energy_interval), so most steps reuse it, bit for bit, instead of an exp()
-    std::vector<double> eta_temperature_, eta_;
+    // eta(T) of each growing pair at the mean temperature it was last taken at (eta_temperature_, 0: none):
+    // the particles' temperatures change only in the steps that advance the energy balances
+    // (time.energy_interval), so most steps reuse it, bit for bit, instead of an exp(). Cache rows of the pair
+    // field table: carried through rebuilds (a settling bed rebuilds every few steps), not checkpointed
+    std::vector<double>* eta_temperature_ = nullptr;
+    std::vector<double>* eta_ = nullptr;
     bool touch_dirty_ = false;                // some time in touch may be nonzero
     std::vector<std::size_t> bonds_by_share_;  // bonds after the last pass, per thread share (summed: any bond)
     std::vector<std::size_t> listed_by_share_;  // this step's bonded pairs per thread share (before_kernel)
