@@ -22,6 +22,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# The 3-D gas's pressure solve (issue 27): hypre's structured-grid multigrid. Debian's libhypre-dev has neither
+# a CMake package nor a pkg-config file; it is built against OpenMPI, so MPI is a build dependency too.
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_path(HYPRE_INCLUDE_DIR HYPRE_struct_ls.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
+add_library(hotbed_hypre INTERFACE)
+target_include_directories(hotbed_hypre SYSTEM INTERFACE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(hotbed_hypre INTERFACE ${HYPRE_LIBRARY} MPI::MPI_CXX)
+target_compile_definitions(hotbed_hypre INTERFACE OMPI_SKIP_MPICXX)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # No errno from sqrt/exp (lets loops with them vectorize); no contraction into fused multiply-adds, so the
@@ -33,6 +42,11 @@ endif()
 
 # The library: every .cpp under src/hotbed (one file per concept, see docs/architecture.md).
 file(GLOB_RECURSE HOTBED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/hotbed/*.cpp)
+# ... except the files that need MPI and hypre: they are the hotbed_gas3d library below, which the hotbed
+# binary does not link until the 3-D gas is part of the run.
+set(HOTBED_GAS3D_SOURCES ${PROJECT_SOURCE_DIR}/src/hotbed/core/mpi_session.cpp
+                         ${PROJECT_SOURCE_DIR}/src/hotbed/gas/pressure_3d.cpp)
+list(REMOVE_ITEM HOTBED_SOURCES ${HOTBED_GAS3D_SOURCES})
 add_library(hotbed_lib STATIC ${HOTBED_SOURCES})
 # The particle phase's branch-free loops select between results (touching or not, sliding or not). With
 # the default -ftrapping-math GCC keeps a division or a product under such a select in a branch, which it
@@ -45,6 +59,9 @@ target_include_directories(hotbed_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(hotbed_lib PUBLIC HOTBED_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hotbed_lib PUBLIC fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                                         Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::CAIRO)
+
+add_library(hotbed_gas3d STATIC ${HOTBED_GAS3D_SOURCES})
+target_link_libraries(hotbed_gas3d PUBLIC hotbed_lib hotbed_hypre)
 
 add_executable(hotbed ${PROJECT_SOURCE_DIR}/app/main.cpp)
 target_link_libraries(hotbed PRIVATE hotbed_lib CLI11::CLI11)
@@ -69,6 +86,13 @@ if(HOTBED_BUILD_TESTS)
                            DISCOVERY_TIMEOUT 60)
     endif()
   endforeach()
+  # The 3-D gas's hypre solve in its own executable, whose main initializes MPI (core/mpi_session.hpp).
+  file(GLOB gas3d_test_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/gas3d/*.cpp)
+  add_executable(hotbed_gas3d_tests ${gas3d_test_sources})
+  target_include_directories(hotbed_gas3d_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(hotbed_gas3d_tests PRIVATE hotbed_gas3d GTest::gtest)
+  gtest_discover_tests(hotbed_gas3d_tests PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
+                       DISCOVERY_TIMEOUT 60)
   # the analysis tools' formulas against hand values (standard-library Python)
   add_test(NAME Tools.HotSpotBalanceSelfTest
            COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/hot_spot_balance.py --self-test)
