@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include <immintrin.h>
+
 #include <fmt/format.h>
 
 #include "hotbed/core/error.hpp"
@@ -97,80 +99,126 @@ template <bool kHertz, bool kUniform>
     }
 }
 
-// The time in touch of each pair m in [begin, end): counted while the pair touches above the softening
-// point (its mean temperature), reset to zero otherwise; and whether its neck grows this step (grows[m] = 1:
-// a contact that has lasted longer than the run's longest collision, so above the softening point).
-// Returns how many growing pairs have no eta(T) cached at their mean temperature (eta_temperature, see
-// grow_necks): in most steps none, and the scalar loop with its exp() is skipped. Branch-free, so that the
-// loop vectorizes (the count as an omp simd reduction).
-HOTBED_SIMD_CLONES double touch_times(std::size_t begin, std::size_t end, double soft, double dt, double enduring,
-                                      const std::int32_t* __restrict row_of, const std::int32_t* __restrict partner,
-                                      const double* __restrict x, const double* __restrict y,
-                                      const double* __restrict radius, const double* __restrict temperature,
-                                      const double* __restrict eta_temperature, double* __restrict touch,
-                                      double* __restrict grows) {
-    double stale = 0.0;
-#pragma omp simd reduction(+ : stale)
+// Frenkel's growth of a neck s = x^2 over dt with eta(T) given, capped at (cap a)^2: the operations of
+// grown_neck (neck_growth_rate_at, capped_neck) with std::min and std::max written as selects, which GCC
+// if-converts; the vectorized pass and the scalar loop for the stale pairs both take it, so the same bits.
+[[gnu::always_inline]] inline double neck_after(double s, double a, double viscosity, double surface_tension,
+                                                double cap_ratio, double dt) {
+    const double rate = 1.5 * surface_tension * a / viscosity;                // neck_growth_rate_at
+    const double cap = cap_ratio * a;                                         // capped_neck
+    const double reach = s + rate * dt, top = s < cap * cap ? cap * cap : s;  // std::max(s, cap^2)
+    return top < reach ? top : reach;                                         // std::min(reach, top)
+}
+
+// The constants of the pass before the kernel (touch_and_grow).
+struct TouchConstants {
+    double soft, dt, enduring, surface_tension, cap_ratio;
+    double contact, a;  // uniform sizes: r + r and sintering_radius(r, r)
+};
+
+// One pass over the pairs m in [begin, end): the time in touch, counted while the pair touches above the
+// softening point (its mean temperature) and reset to zero otherwise; and the neck's growth in a contact
+// that has lasted longer than the run's longest collision (so above the softening point), with eta(T)
+// cached at the pair's mean temperature (eta_temperature). A growing pair without it cached is left for the
+// scalar loop (stale[m] = 1; the count is returned: in most steps none, and that loop with its exp() is
+// skipped). Branch-free, so that the loop vectorizes (the count as an omp simd reduction); kUniform: every
+// particle's radius the same bits (the contact and Frenkel radius constants, the same operations once).
+template <bool k3d, bool kUniform>
+[[gnu::always_inline]] inline double touch_and_grow_body(
+    const TouchConstants& c, std::size_t begin, std::size_t end, const std::int32_t* __restrict row_of,
+    const std::int32_t* __restrict partner, const double* __restrict x, const double* __restrict y,
+    const double* __restrict z, const double* __restrict radius, const double* __restrict temperature,
+    const double* __restrict eta_temperature, const double* __restrict eta, double* __restrict touch,
+    double* __restrict stale, double* __restrict neck) {
+    const double soft = c.soft, dt = c.dt, enduring = c.enduring;
+    const double surface_tension = c.surface_tension, cap_ratio = c.cap_ratio;
+    double count = 0.0;
+#pragma omp simd reduction(+ : count)
     for (std::size_t m = begin; m < end; ++m) {
         const std::int32_t i = row_of[m], j = partner[m];
         const double t_pair = 0.5 * (temperature[i] + temperature[j]);
         const bool hot = t_pair > soft;
-        const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
-        const double contact = radius[i] + radius[j];
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        double d2 = dx * dx + dy * dy;
+        if constexpr (k3d) {
+            const double dz = z[j] - z[i];
+            d2 = dx * dx + dy * dy + dz * dz;
+        }
+        const double ri = kUniform ? 0.0 : radius[i], rj = kUniform ? 0.0 : radius[j];
+        const double contact = kUniform ? c.contact : ri + rj;
         const bool touching = d2 < contact * contact;
         const double in_touch = touching & hot ? touch[m] + dt : 0.0;
         touch[m] = in_touch;
         const bool growing = touching & (in_touch > enduring);
-        grows[m] = growing ? 1.0 : 0.0;
-        stale += growing & !(eta_temperature[m] == t_pair) ? 1.0 : 0.0;
-    }
-    return stale;
-}
-
-// The same in a 3-D slab (z in the distance).
-HOTBED_SIMD_CLONES double touch_times_3d(std::size_t begin, std::size_t end, double soft, double dt,
-                                         double enduring, const std::int32_t* __restrict row_of,
-                                         const std::int32_t* __restrict partner, const double* __restrict x,
-                                         const double* __restrict y, const double* __restrict z,
-                                         const double* __restrict radius, const double* __restrict temperature,
-                                         const double* __restrict eta_temperature, double* __restrict touch,
-                                         double* __restrict grows) {
-    double stale = 0.0;
-#pragma omp simd reduction(+ : stale)
-    for (std::size_t m = begin; m < end; ++m) {
-        const std::int32_t i = row_of[m], j = partner[m];
-        const double t_pair = 0.5 * (temperature[i] + temperature[j]);
-        const bool hot = t_pair > soft;
-        const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i], d2 = dx * dx + dy * dy + dz * dz;
-        const double contact = radius[i] + radius[j];
-        const bool touching = d2 < contact * contact;
-        const double in_touch = touching & hot ? touch[m] + dt : 0.0;
-        touch[m] = in_touch;
-        const bool growing = touching & (in_touch > enduring);
-        grows[m] = growing ? 1.0 : 0.0;
-        stale += growing & !(eta_temperature[m] == t_pair) ? 1.0 : 0.0;
-    }
-    return stale;
-}
-
-// Frenkel's growth of the necks of the pairs [begin, end) whose grows[m] is set, with eta(T) cached in eta
-// (capped_neck, neck_growth_rate_at: the same operations as grown_neck). Branch-free, so that it vectorizes.
-HOTBED_SIMD_CLONES void neck_growth(std::size_t begin, std::size_t end, double surface_tension, double cap_ratio,
-                                    double dt, const std::int32_t* __restrict row_of,
-                                    const std::int32_t* __restrict partner, const double* __restrict radius,
-                                    const double* __restrict grows, const double* __restrict eta,
-                                    double* __restrict neck) {
-#pragma omp simd
-    for (std::size_t m = begin; m < end; ++m) {
-        const std::int32_t i = row_of[m], j = partner[m];
+        const bool cached = eta_temperature[m] == t_pair;
+        stale[m] = growing & !cached ? 1.0 : 0.0;
+        count += growing & !cached ? 1.0 : 0.0;
         const double s = neck[m];
-        const double a = sintering_radius(radius[i], radius[j]);
-        const double rate = 1.5 * surface_tension * a / eta[m];  // neck_growth_rate_at
-        const double cap = cap_ratio * a;                         // capped_neck
-        const double reach = s + rate * dt, top = s < cap * cap ? cap * cap : s;  // std::max(s, cap^2)
-        const double grown = top < reach ? top : reach;                               // std::min(reach, top)
-        neck[m] = grows[m] != 0.0 ? grown : s;
+        const double a = kUniform ? c.a : sintering_radius(ri, rj);
+        const double grown = neck_after(s, a, eta[m], surface_tension, cap_ratio, dt);
+        neck[m] = growing & cached ? grown : s;
     }
+    return count;
+}
+
+// One SIMD-cloned function per dimension and sizes (target_clones on plain functions).
+#define HOTBED_TOUCH_AND_GROW(name, k3d, uniform)                                                                    \
+    HOTBED_SIMD_CLONES double name(const TouchConstants& c, std::size_t begin, std::size_t end,                     \
+                                   const std::int32_t* __restrict row_of, const std::int32_t* __restrict partner,   \
+                                   const double* __restrict x, const double* __restrict y,                          \
+                                   const double* __restrict z, const double* __restrict radius,                     \
+                                   const double* __restrict temperature, const double* __restrict eta_temperature,  \
+                                   const double* __restrict eta, double* __restrict touch,                          \
+                                   double* __restrict stale, double* __restrict neck) {                             \
+        return touch_and_grow_body<k3d, uniform>(c, begin, end, row_of, partner, x, y, z, radius, temperature,      \
+                                                 eta_temperature, eta, touch, stale, neck);                         \
+    }
+HOTBED_TOUCH_AND_GROW(touch_and_grow_2d, false, false)
+HOTBED_TOUCH_AND_GROW(touch_and_grow_2d_uniform, false, true)
+HOTBED_TOUCH_AND_GROW(touch_and_grow_3d, true, false)
+HOTBED_TOUCH_AND_GROW(touch_and_grow_3d_uniform, true, true)
+#undef HOTBED_TOUCH_AND_GROW
+
+// The bonded pairs (neck != 0) among [begin, end), in increasing order, into list; returns their count. A
+// plain compaction, or with AVX-512 sixteen pairs at a time (the compress instruction, stored masked so that
+// nothing is written beyond the count: the slots after it belong to no one else only up to end).
+std::size_t bonded_pairs_scalar(const double* neck, std::size_t begin, std::size_t end, std::int32_t* list) {
+    std::size_t count = 0;
+    for (std::size_t m = begin; m < end; ++m) {
+        list[count] = std::int32_t(m);
+        count += neck[m] != 0.0;
+    }
+    return count;
+}
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(HOTBED_NO_CLONES)
+#define HOTBED_COMPRESS 1
+[[gnu::target("avx512f")]] std::size_t bonded_pairs_avx512(const double* neck, std::size_t begin, std::size_t end,
+                                                            std::int32_t* list) {
+    std::size_t count = 0, m = begin;
+    const __m512i step = _mm512_set1_epi32(16);
+    __m512i index = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(begin)),
+                                     _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+    const __m512d zero = _mm512_setzero_pd();
+    for (; m + 16 <= end; m += 16) {
+        const __mmask8 lo = _mm512_cmp_pd_mask(_mm512_loadu_pd(neck + m), zero, _CMP_NEQ_UQ);
+        const __mmask8 hi = _mm512_cmp_pd_mask(_mm512_loadu_pd(neck + m + 8), zero, _CMP_NEQ_UQ);
+        const __mmask16 bonded = __mmask16(lo | (unsigned(hi) << 8));
+        const __m512i packed = _mm512_maskz_compress_epi32(bonded, index);
+        const int n = __builtin_popcount(unsigned(bonded));
+        _mm512_mask_storeu_epi32(list + count, __mmask16((1u << n) - 1u), packed);
+        count += std::size_t(n);
+        index = _mm512_add_epi32(index, step);
+    }
+    return count + bonded_pairs_scalar(neck, m, end, list + count);
+}
+#endif
+std::size_t bonded_pairs(const double* neck, std::size_t begin, std::size_t end, std::int32_t* list) {
+#ifdef HOTBED_COMPRESS
+    static const bool avx512 = __builtin_cpu_supports("avx512f");
+    if (avx512) return bonded_pairs_avx512(neck, begin, end, list);
+#endif
+    return bonded_pairs_scalar(neck, begin, end, list);
 }
 
 // One SIMD-cloned function per normal model (target_clones does not apply to templates; a run-time flag in
@@ -264,31 +312,33 @@ bool SinteringPart::prepare(const Particles& p, int threads) {
     return active;
 }
 
-// Before the kernel, which reads none of it, over the pairs [begin, end): every pair's time in touch
-// (touch_times, vectorized), the necks' growth and the list of bonded pairs (grow_necks), and the springs of
-// the listed pairs as the last step left them, packed in the list's order (the bonds' law starts from them,
-// not from the kernel's, which caps them at Coulomb's limit): a gather of the bonded pairs instead of a copy
-// of every pair's spring.
+// Before the kernel, which reads none of it, over the pairs [begin, end): every pair's time in touch and
+// its neck's growth (touch_and_grow, vectorized; the growing pairs without eta(T) cached after it in
+// grow_stale), the list of bonded pairs (bonded_pairs), and the springs of the listed pairs as the last step
+// left them, packed in the list's order (the bonds' law starts from them, not from the kernel's, which caps
+// them at Coulomb's limit): a gather of the bonded pairs instead of a copy of every pair's spring.
 void SinteringPart::before_kernel(const Particles& p, const PairStep& s, std::size_t begin, std::size_t end,
                                   int share) {
     const SinteringModel& m = model_;
-    const double* radius = p.radius.data();
-    // whether each pair's neck grows this step (1) or not (0), in bond_holds_'s slots (free until bond_forces)
-    double* grows = bond_holds_.data();
-    const double stale =
-        s.dimension == 3
-            ? touch_times_3d(begin, end, m.softening_temperature, s.dt, m.enduring_time, s.row_of, s.partner,
-                             p.x.data(), p.y.data(), p.z.data(), radius, p.temperature.data(),
-                             eta_temperature_->data(), touch_time_->data(), grows)
-            : touch_times(begin, end, m.softening_temperature, s.dt, m.enduring_time, s.row_of, s.partner,
-                          p.x.data(), p.y.data(), radius, p.temperature.data(), eta_temperature_->data(),
-                          touch_time_->data(), grows);
-    const std::int32_t* list = bonded_.data() + begin;  // the thread's own slots
-    const std::size_t count = grow_necks(p, s, begin, end, grows, stale, bonded_.data() + begin);
+    const double r = s.radius;
+    const TouchConstants c{m.softening_temperature, s.dt, m.enduring_time, m.surface_tension, m.neck_cap,
+                           r + r, sintering_radius(r, r)};
+    const bool slab = s.dimension == 3;
+    const auto pass = slab ? (s.uniform ? touch_and_grow_3d_uniform : touch_and_grow_3d)
+                           : (s.uniform ? touch_and_grow_2d_uniform : touch_and_grow_2d);
+    // the growing pairs without eta(T) cached (1) or not (0), in bond_holds_'s slots (free until bond_forces)
+    double* stale = bond_holds_.data();
+    const double count_stale =
+        pass(c, begin, end, s.row_of, s.partner, p.x.data(), p.y.data(), slab ? p.z.data() : nullptr,
+             p.radius.data(), p.temperature.data(), eta_temperature_->data(), eta_->data(), touch_time_->data(),
+             stale, neck_->data());
+    if (count_stale > 0.0) grow_stale(p, s, begin, end, stale);
+    std::int32_t* list = bonded_.data() + begin;  // the thread's own slots
+    const std::size_t count = bonded_pairs(neck_->data(), begin, end, list);
     listed_by_share_[std::size_t(share)] = count;
     double* kept = spring_before_.data() + begin;
     for (std::size_t q = 0; q < count; ++q) kept[q] = s.spring[list[q]];
-    if (s.dimension != 3) return;
+    if (!slab) return;
     double* kept_y = spring_before_y_.data() + begin;
     double* kept_z = spring_before_z_.data() + begin;
     for (std::size_t q = 0; q < count; ++q) kept_y[q] = s.spring_y[list[q]], kept_z[q] = s.spring_z[list[q]];
@@ -302,38 +352,28 @@ void SinteringPart::after_kernel(const Particles& p, const PairStep& s, std::siz
         bond_pass(p, s, begin, end, share);
 }
 
-// The necks' growth (Frenkel) in the pairs [begin, end) whose grows[m] is set (touch_times: contacts that
-// have lasted longer than the run's longest collision, above the softening point), and the list of bonded
-// pairs (necks > 0) into list; returns their count. eta(T) at the pair's mean temperature is cached per
-// pair (eta_temperature_): only where stale (touch_times' count, nonzero in the steps after the energy
-// balances moved the temperatures) does a scalar loop take the exp(); the growth itself is vectorized
-// (neck_growth), and the list a plain compaction.
-std::size_t SinteringPart::grow_necks(const Particles& p, const PairStep& st, std::size_t begin, std::size_t end,
-                                      const double* grows, double stale, std::int32_t* list) {
+// The growth (Frenkel) of the growing pairs among [begin, end) whose eta(T) was not cached at their mean
+// temperature (stale[m] set; after the steps that advance the energy balances, and for pairs new to the
+// list): eta taken (one exp each) and cached, then the same growth as touch_and_grow's.
+void SinteringPart::grow_stale(const Particles& p, const PairStep& st, std::size_t begin, std::size_t end,
+                               const double* stale) {
     const SinteringModel& s = model_;
     const std::int32_t* __restrict row_of = st.row_of;
     const std::int32_t* __restrict partner = st.partner;
     const double* __restrict temperature = p.temperature.data();
+    const double* __restrict radius = p.radius.data();
     double* __restrict neck = neck_->data();
     double* __restrict eta_temperature = eta_temperature_->data();
     double* __restrict eta = eta_->data();
-    if (stale > 0.0)
-        for (std::size_t m = begin; m < end; ++m) {
-            if (grows[m] == 0.0) continue;  // (so above the softening point)
-            const double t_pair = 0.5 * (temperature[row_of[m]] + temperature[partner[m]]);
-            if (!(eta_temperature[m] == t_pair)) {
-                eta_temperature[m] = t_pair;
-                eta[m] = melt_viscosity(s, t_pair);
-            }
-        }
-    neck_growth(begin, end, s.surface_tension, s.neck_cap, st.dt, row_of, partner, p.radius.data(), grows, eta,
-                neck);
-    std::size_t count = 0;
     for (std::size_t m = begin; m < end; ++m) {
-        list[count] = std::int32_t(m);  // no bond (s = 0): its rotation is zero (reset when the bond broke)
-        count += neck[m] != 0.0;
+        if (stale[m] == 0.0) continue;
+        const std::int32_t i = row_of[m], j = partner[m];
+        const double t_pair = 0.5 * (temperature[i] + temperature[j]);
+        eta_temperature[m] = t_pair;
+        eta[m] = melt_viscosity(s, t_pair);
+        neck[m] = neck_after(neck[m], sintering_radius(radius[i], radius[j]), eta[m], s.surface_tension, s.neck_cap,
+                             st.dt);
     }
-    return count;
 }
 
 // After the kernel, over the bonded pairs that before_kernel listed among [begin, end) (a thread's own rows):
@@ -411,8 +451,8 @@ void SinteringPart::bond_pass(const Particles& p, const PairStep& st, std::size_
     bonds_by_share_[std::size_t(share)] = bonds;
 }
 
-// The pass in a 3-D slab, over the bonded pairs that before_kernel listed (the times in touch with z,
-// touch_times_3d): each bond's law (bond_law_3d, dem/sintering.hpp) in place of the kernel's force,
+// The pass in a 3-D slab, over the bonded pairs that before_kernel listed (the times in touch with z):
+// each bond's law (bond_law_3d, dem/sintering.hpp) in place of the kernel's force,
 // torque and rolling moment; a broken bond (s = 0, its rotation and twist reset) leaves the kernel's. Scalar
 // over the bonded pairs, each pair's result depending on that pair only (bit-identical for any thread count).
 void SinteringPart::bond_pass_3d(const Particles& p, const PairStep& st, std::size_t begin, std::size_t end,

@@ -65,10 +65,8 @@ private:
     // the pass in 2-D and in a 3-D slab
     void bond_pass(const Particles& p, const PairStep& s, std::size_t begin, std::size_t end, int share);
     void bond_pass_3d(const Particles& p, const PairStep& s, std::size_t begin, std::size_t end, int share);
-    // the necks' growth over the pairs [begin, end) whose grows[m] is set (stale of them without a cached
-    // eta(T)), and the bonded pairs into list; returns their count
-    std::size_t grow_necks(const Particles& p, const PairStep& s, std::size_t begin, std::size_t end,
-                           const double* grows, double stale, std::int32_t* list);
+    // the growth of the growing pairs of [begin, end) whose eta(T) is not cached (stale[m] set)
+    void grow_stale(const Particles& p, const PairStep& s, std::size_t begin, std::size_t end, const double* stale);
 
     SinteringModel model_;
     int dimension_ = 2;
