@@ -53,7 +53,8 @@ void DemSolver::choose_kernel(const Particles& p) {
         {{kernel_rows<false, 2>(NormalLaws{}), kernel_rows<false, 3>(NormalLaws{})},
          {kernel_rows<true, 2>(NormalLaws{}), kernel_rows<true, 3>(NormalLaws{})}}};
     dimension_ = p.dimension;
-    forces_ = kernels[pair_part_ != nullptr][dimension_ == 3][std::size_t(model_.normal)][uniform_][model_.rolling];
+    forces_ = kernels[0][dimension_ == 3][std::size_t(model_.normal)][uniform_][model_.rolling];
+    forces_part_ = kernels[1][dimension_ == 3][std::size_t(model_.normal)][uniform_][model_.rolling];
 }
 
 double DemSolver::held_reach(double r_max) const {
@@ -1152,9 +1153,9 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
     const PairArrays& arrays = a.arrays;
     for (int part = me; part < parts; part += team) {
         const std::size_t begin = std::size_t(row[first[part]]), end = std::size_t(row[first[part + 1]]);
-        if constexpr (kPart) if (pair_part_active_) pair_part_->before_kernel(p, pair_step_, begin, end, part);
+        if constexpr (kPart) pair_part_->before_kernel(p, pair_step_, begin, end, part);
         max_overlap = std::max(max_overlap, kernel(begin, end, constants, arrays));
-        if constexpr (kPart) if (pair_part_active_) pair_part_->after_kernel(p, pair_step_, begin, end, part);
+        if constexpr (kPart) pair_part_->after_kernel(p, pair_step_, begin, end, part);
     }
 }
 
@@ -1349,10 +1350,6 @@ void DemSolver::forces_of(Particles& p, bool kick) {
     const std::int32_t* __restrict row = a.row;
     const int parts = threads_;
     double max_overlap = 0.0;  // m for uniform sizes, else over the smaller diameter
-    if constexpr (kPart) {
-        pair_part_active_ = pair_part_->prepare(p, threads_);
-        if (pair_part_active_) pair_step_ = pair_step();
-    }
 
 #pragma omp parallel num_threads(threads_) reduction(max : max_overlap)
     {

@@ -166,7 +166,17 @@ public:
     void load_state(StateReader& r, const Particles& p);
 
 private:
-    void forces(Particles& p, bool kick) { (this->*forces_)(p, kick); }
+    // the composition's kernel; with a pair part, the one that calls it in the steps where it acts (its
+    // prepare) and the plain one in the others (a cold bed with sintering on: no bond, nothing above the
+    // softening point), so that a part costs only its prepare where it has nothing to do
+    void forces(Particles& p, bool kick) {
+        if (pair_part_ && pair_part_->prepare(p, threads_)) {
+            pair_step_ = pair_step();
+            (this->*forces_part_)(p, kick);
+        } else {
+            (this->*forces_)(p, kick);
+        }
+    }
     template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
     void forces_of(Particles& p, bool kick);
     // forces_of's steps, inside its parallel region (dem_solver.cpp): the arrays and constants it reads
@@ -224,6 +234,7 @@ private:
     double grown_since_build_ = 0;  // m, the largest radius growth since the list was built (sizes_changed)
     // the kernel of the run's composition (choose_kernel), and the sizes when all particles are equal
     void (DemSolver::*forces_)(Particles&, bool) = nullptr;
+    void (DemSolver::*forces_part_)(Particles&, bool) = nullptr;  // the same with the pair part's calls
     bool uniform_ = true;
     int dimension_ = 2;
     double uniform_radius_ = 0, uniform_mass_ = 0, uniform_inertia_ = 0;
@@ -285,10 +296,8 @@ private:
     // a law with history (JKR): per pair, 1 if it has touched and still holds (a row of the pair field
     // table, null for the other laws)
     std::vector<double>* held_ = nullptr;
-    // the part acting on the pairs after the kernel (null: none), whether it acts this step (its prepare),
-    // and its view of the arrays for this step
+    // the part acting on the pairs after the kernel (null: none) and its view of the arrays for this step
     PairForcePart* pair_part_ = nullptr;
-    bool pair_part_active_ = false;
     PairStep pair_step_{};
 };
 
