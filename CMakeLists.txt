@@ -45,7 +45,8 @@ file(GLOB_RECURSE HOTBED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/hot
 # ... except the files that need MPI and hypre: they are the hotbed_gas3d library below, which the hotbed
 # binary does not link until the 3-D gas is part of the run.
 set(HOTBED_GAS3D_SOURCES ${PROJECT_SOURCE_DIR}/src/hotbed/core/mpi_session.cpp
-                         ${PROJECT_SOURCE_DIR}/src/hotbed/gas/pressure_3d.cpp)
+                         ${PROJECT_SOURCE_DIR}/src/hotbed/gas/pressure_3d.cpp
+                         ${PROJECT_SOURCE_DIR}/src/hotbed/gas/simple_solver_3d.cpp)
 list(REMOVE_ITEM HOTBED_SOURCES ${HOTBED_GAS3D_SOURCES})
 add_library(hotbed_lib STATIC ${HOTBED_SOURCES})
 # The particle phase's branch-free loops select between results (touching or not, sliding or not). With

@@ -1,0 +1,282 @@
+// The 3-D SIMPLE solver of the gas (gas/simple_solver_3d.hpp, issue 27 item 1): a flow uniform in z equals the
+// 2-D solver's on the same x-y grid (a packed bed, and a voidage varying in x, y and time), a fixed packed bed
+// in a 3-D box gives Ergun's pressure drop, the gas volume balance closes every step, and a pressure solve
+// that does not converge is reported.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "hotbed/core/constants.hpp"
+#include "hotbed/core/error.hpp"
+#include "hotbed/coupling/drag.hpp"
+#include "hotbed/gas/simple_solver.hpp"
+#include "hotbed/gas/simple_solver_3d.hpp"
+
+namespace hotbed {
+namespace {
+
+constexpr double kRho = 74.84, kMu = 1e-5, kDiameter = 1e-3;  // PP's gas at 3.1 MPa (Table 2), 1 mm particles
+
+// Both solvers with tight linear tolerances: the continuity residual to 1e-13 of the flow, the 2-D PCG and
+// the 3-D CG (hypre) with it.
+SimpleSettings tight_2d() {
+    SimpleSettings s;
+    s.continuity_tolerance = 1e-13;
+    s.max_linear_iterations = 2000;
+    s.preconditioner = PressurePreconditioner::mic0;
+    return s;
+}
+SimpleSettings3d tight_3d() {
+    SimpleSettings3d s;
+    s.continuity_tolerance = 1e-13;
+    s.pressure.tolerance = 1e-14;
+    s.pressure.max_iterations = 500;
+    return s;
+}
+
+double max_abs(const std::vector<double>& v) {
+    double m = 0.0;
+    for (double x : v) m = std::max(m, std::fabs(x));
+    return m;
+}
+
+// A problem given on the x-y grid (per 2-D cell): voidage eps(i, j, step), drag coefficient from Ergun at the
+// inlet's interstitial velocity, solid velocities, and an inlet per column.
+struct Problem2d {
+    int nx, ny;
+    double width, height, depth;
+    double (*voidage)(int i, int j, int step, int nx, int ny);
+    double (*inlet)(int i, int nx);
+    double solid_vx, solid_vy;
+};
+
+struct Differences {
+    double p = 0.0, u = 0.0, w = 0.0;  // max |3-D - 2-D| / max |2-D| (p; u_x and u_y together), max |u_z| / max |u_y|
+};
+
+// Runs both solvers `steps` steps of dt on the problem, the 3-D one with nz identical layers; returns the
+// largest relative differences over all steps and layers.
+Differences z_uniform_against_2d(const Problem2d& pb, int nz, int steps, double dt) {
+    const StaggeredGrid g2 = StaggeredGrid::over_bed(pb.nx, pb.ny, pb.width, pb.height, pb.depth);
+    const StaggeredGrid3d g3 = StaggeredGrid3d::over_bed(pb.nx, pb.ny, nz, pb.width, pb.height, pb.depth);
+    SimpleSolver s2(g2, kRho, tight_2d());
+    SimpleSolver3d s3(g3, kRho, tight_3d());
+    GasFields f2 = GasFields::for_grid(g2, 1.0);
+    GasFields3d f3 = GasFields3d::for_grid(g3, 1.0);
+    const std::size_t n2 = g2.cell_count(), n3 = g3.cell_count();
+    std::vector<double> beta2(n2), vx2(n2, pb.solid_vx), vy2(n2, pb.solid_vy), inlet2(std::size_t(pb.nx));
+    std::vector<double> beta3(n3), vx3(n3, pb.solid_vx), vy3(n3, pb.solid_vy), vz3(n3, 0.0);
+    std::vector<double> inlet3(std::size_t(pb.nx) * nz);
+    for (int i = 0; i < pb.nx; ++i) {
+        inlet2[i] = pb.inlet(i, pb.nx);
+        for (int k = 0; k < nz; ++k) inlet3[i + pb.nx * k] = inlet2[i];
+    }
+    auto set_voidage = [&](int step) {
+        for (int j = 0; j < pb.ny; ++j)
+            for (int i = 0; i < pb.nx; ++i) {
+                const double e = pb.voidage(i, j, step, pb.nx, pb.ny);
+                const double b = e < 1.0 ? ergun_beta(e, inlet2[i] / e, kRho, kMu, kDiameter) : 0.0;
+                f2.voidage[g2.cell(i, j)] = e;
+                beta2[g2.cell(i, j)] = b;
+                for (int k = 0; k < nz; ++k) {
+                    f3.voidage[g3.cell(i, j, k)] = e;
+                    beta3[g3.cell(i, j, k)] = b;
+                }
+            }
+    };
+    set_voidage(0);
+    s2.initialise_hydrostatic(f2, inlet2, 900.0);
+    s3.initialise_hydrostatic(f3, inlet3, 900.0);
+    Differences d;
+    for (int s = 1; s <= steps; ++s) {
+        set_voidage(s);
+        const GasStepReport r2 = s2.step(f2, beta2, vx2, vy2, inlet2, dt);
+        const GasStepReport3d r3 = s3.step(f3, beta3, vx3, vy3, vz3, inlet3, dt);
+        EXPECT_TRUE(r2.converged) << "2-D step " << s;
+        EXPECT_TRUE(r3.converged) << "3-D step " << s;
+        EXPECT_TRUE(r3.pressure_converged) << "3-D step " << s;
+        const double p_scale = max_abs(f2.pressure), u_scale = std::max(max_abs(f2.ux), max_abs(f2.uy));
+        for (int k = 0; k < nz; ++k)
+            for (int j = 0; j < pb.ny; ++j)
+                for (int i = 0; i <= pb.nx; ++i) {
+                    if (i < pb.nx) {
+                        d.p = std::max(d.p, std::fabs(f3.pressure[g3.cell(i, j, k)] - f2.pressure[g2.cell(i, j)]) / p_scale);
+                        d.u = std::max(d.u, std::fabs(f3.uy[g3.face_y(i, j + 1, k)] - f2.uy[g2.face_y(i, j + 1)]) / u_scale);
+                    }
+                    d.u = std::max(d.u, std::fabs(f3.ux[g3.face_x(i, j, k)] - f2.ux[g2.face_x(i, j)]) / u_scale);
+                }
+        d.w = std::max(d.w, max_abs(f3.uz) / u_scale);
+    }
+    return d;
+}
+
+TEST(SimpleSolver3d, ZUniformPackedBedEqualsTheTwoDimensionalSolver) {
+    // A packed bed (eps = 0.4) in the lower half of a 6 x 16 grid, the freeboard above; nz = 3 and nz = 4
+    // layers of the same voidage and inlet, slip front and back walls: every layer is the 2-D result.
+    Problem2d pb{6, 16, 6e-3, 16e-3, 3e-3,
+                 [](int, int j, int, int, int ny) { return j < ny / 2 ? 0.4 : 1.0; },
+                 [](int, int) { return 0.1; }, 0.0, 0.0};
+    for (int nz : {3, 4}) {
+        const Differences d = z_uniform_against_2d(pb, nz, 40, 1e-4);
+        std::printf("[ report ] z-uniform packed bed, nz %d: max rel. difference p %.2e, u %.2e; max |w|/|u| %.2e\n",
+                    nz, d.p, d.u, d.w);
+        EXPECT_LT(d.p, 1e-10);
+        EXPECT_LT(d.u, 1e-10);
+        EXPECT_LT(d.w, 1e-13);
+    }
+}
+
+TEST(SimpleSolver3d, ZUniformVaryingVoidageEqualsTheTwoDimensionalSolver) {
+    // A voidage that varies in x and y and moves up in time (a bubble-like dip from 0.45 to 0.95), an inlet
+    // that varies along x, moving solids: u_x, convection and storage all act; every layer is the 2-D result.
+    Problem2d pb{8, 12, 8e-3, 12e-3, 2e-3,
+                 [](int i, int j, int step, int nx, int ny) {
+                     const double x = (i + 0.5) / nx, y = (j + 0.5) / ny, yc = 0.3 + 0.01 * step;
+                     const double r2 = (x - 0.4) * (x - 0.4) + (y - yc) * (y - yc);
+                     return y > 0.8 ? 1.0 : 0.45 + 0.5 * std::exp(-r2 / 0.02);
+                 },
+                 [](int i, int nx) { return 0.05 + 0.1 * (i + 0.5) / nx; }, 0.002, -0.003};
+    for (int nz : {3, 4}) {
+        const Differences d = z_uniform_against_2d(pb, nz, 30, 5e-5);
+        std::printf("[ report ] z-uniform varying voidage, nz %d: max rel. difference p %.2e, u %.2e; max |w|/|u| %.2e\n",
+                    nz, d.p, d.u, d.w);
+        EXPECT_LT(d.p, 1e-10);
+        EXPECT_LT(d.u, 1e-10);
+        EXPECT_LT(d.w, 1e-13);
+    }
+}
+
+double ergun_gradient(double eps, double d, double rho, double mu, double u) {
+    return 150 * (1 - eps) * (1 - eps) * mu * u / (eps * eps * eps * d * d) +
+           1.75 * (1 - eps) * rho * u * u / (eps * eps * eps * d);
+}
+
+TEST(SimpleSolver3d, FixedPackedBedInABoxGivesErgun) {
+    // A packed bed (eps = 0.4, 1 mm spheres) in the lower 10 of 20 layers of a 4 x 20 x 4 box, 0.1 m/s
+    // superficial; the drag coefficient of each cell from Ergun at its own gas velocity (the gidaspow law of the
+    // 2-D test's packed bed, tests/verification/gas_coupling_test.cpp). At steady state the pressure gradient
+    // inside the bed less the gas head is Ergun's.
+    constexpr int kNx = 4, kNy = 20, kNz = 4, kRows = 10;
+    constexpr double kEps = 0.4, kU = 0.1;
+    const StaggeredGrid3d g = StaggeredGrid3d::over_bed(kNx, kNy, kNz, 16e-3, 80e-3, 16e-3);
+    SimpleSolver3d solver(g, kRho, tight_3d());
+    GasFields3d f = GasFields3d::for_grid(g, 1.0);
+    const std::size_t n = g.cell_count();
+    for (int k = 0; k < kNz; ++k)
+        for (int j = 0; j < kRows; ++j)
+            for (int i = 0; i < kNx; ++i) f.voidage[g.cell(i, j, k)] = kEps;
+    std::vector<double> beta(n, 0.0), zeros(n, 0.0), inlet(std::size_t(kNx) * kNz, kU);
+    solver.initialise_hydrostatic(f, inlet);
+    for (int s = 0; s < 400; ++s) {
+        for (int k = 0; k < kNz; ++k)
+            for (int j = 0; j < kRows; ++j)
+                for (int i = 0; i < kNx; ++i) {
+                    const double uy = 0.5 * (f.uy[g.face_y(i, j, k)] + f.uy[g.face_y(i, j + 1, k)]);
+                    const double ux = 0.5 * (f.ux[g.face_x(i, j, k)] + f.ux[g.face_x(i + 1, j, k)]);
+                    const double uz = 0.5 * (f.uz[g.face_z(i, j, k)] + f.uz[g.face_z(i, j, k + 1)]);
+                    beta[g.cell(i, j, k)] = ergun_beta(kEps, std::sqrt(ux * ux + uy * uy + uz * uz), kRho, kMu, kDiameter);
+                }
+        const GasStepReport3d r = solver.step(f, beta, zeros, zeros, zeros, inlet, 1e-4);
+        ASSERT_TRUE(r.converged) << "step " << s;
+    }
+    auto layer_mean = [&](int j) {
+        double sum = 0;
+        for (int k = 0; k < kNz; ++k)
+            for (int i = 0; i < kNx; ++i) sum += f.pressure[g.cell(i, j, k)];
+        return sum / (kNx * kNz);
+    };
+    const double measured = (layer_mean(1) - layer_mean(8)) / (7 * g.dy) - kRho * kGravity;
+    const double expected = ergun_gradient(kEps, kDiameter, kRho, kMu, kU);
+    std::printf("[ report ] 3-D packed bed: gradient %.2f Pa/m, Ergun %.2f Pa/m, relative error %.2e\n", measured,
+                expected, measured / expected - 1.0);
+    EXPECT_NEAR(measured, expected, 0.01 * expected);
+}
+
+// A 3-D problem varying in x, y, z and time: a dip of the voidage moving up and to the front, an inlet varying
+// in x and z, moving solids.
+struct Bubbling3d {
+    StaggeredGrid3d g = StaggeredGrid3d::over_bed(6, 10, 5, 6e-3, 10e-3, 5e-3);
+    std::vector<double> beta, vx, vy, vz, inlet;
+    Bubbling3d() {
+        const std::size_t n = g.cell_count();
+        beta.assign(n, 0.0);
+        vx.assign(n, 0.001);
+        vy.assign(n, -0.002);
+        vz.assign(n, 0.0015);
+        inlet.resize(std::size_t(g.nx) * g.nz);
+        for (int k = 0; k < g.nz; ++k)
+            for (int i = 0; i < g.nx; ++i) inlet[i + g.nx * k] = 0.06 + 0.05 * ((i + 0.5) / g.nx) * ((k + 1.0) / g.nz);
+    }
+    void set_voidage(GasFields3d& f, int step) {
+        for (int k = 0; k < g.nz; ++k)
+            for (int j = 0; j < g.ny; ++j)
+                for (int i = 0; i < g.nx; ++i) {
+                    const double x = (i + 0.5) / g.nx, y = (j + 0.5) / g.ny, z = (k + 0.5) / g.nz;
+                    const double yc = 0.3 + 0.01 * step, zc = 0.4 + 0.005 * step;
+                    const double r2 = (x - 0.5) * (x - 0.5) + (y - yc) * (y - yc) + (z - zc) * (z - zc);
+                    const double e = y > 0.8 ? 1.0 : 0.45 + 0.5 * std::exp(-r2 / 0.03);
+                    const int c = g.cell(i, j, k);
+                    f.voidage[c] = e;
+                    beta[c] = e < 1.0 ? ergun_beta(e, 0.2, kRho, kMu, kDiameter) : 0.0;
+                }
+    }
+};
+
+TEST(SimpleSolver3d, GasVolumeBalanceClosesEveryStep) {
+    // inflow - outflow - storage over the whole grid, every step, with the voidage changing in x, y, z and t.
+    Bubbling3d b;
+    SimpleSolver3d solver(b.g, kRho, tight_3d());
+    GasFields3d f = GasFields3d::for_grid(b.g, 1.0);
+    b.set_voidage(f, 0);
+    solver.initialise_hydrostatic(f, b.inlet, 900.0);
+    double worst = 0.0, worst_storage = 0.0;
+    for (int s = 1; s <= 30; ++s) {
+        b.set_voidage(f, s);
+        const GasStepReport3d r = solver.step(f, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5);
+        ASSERT_TRUE(r.converged) << "step " << s;
+        worst = std::max(worst, std::fabs(r.relative_mass_imbalance));
+        worst_storage = std::max(worst_storage, std::fabs(r.mass_accumulation / r.mass_in));
+        EXPECT_LT(std::fabs(r.relative_mass_imbalance), 1e-12) << "step " << s;
+    }
+    std::printf("[ report ] 3-D gas volume balance: worst |in - out - storage| / in %.2e (storage up to %.2f of in), "
+                "max |w| %.3e m/s\n",
+                worst, worst_storage, max_abs(f.uz));
+    EXPECT_GT(worst_storage, 0.01);  // the storage term is exercised
+    EXPECT_GT(max_abs(f.uz), 1e-6);  // and the flow is 3-D
+}
+
+TEST(SimpleSolver3d, UnconvergedPressureSolveIsReported) {
+    // One CG iteration cannot reach 1e-14: the step returns with the report saying so, and no exception.
+    Bubbling3d b;
+    SimpleSettings3d s = tight_3d();
+    s.pressure.max_iterations = 1;
+    s.max_outer_iterations = 2;
+    SimpleSolver3d solver(b.g, kRho, s);
+    GasFields3d f = GasFields3d::for_grid(b.g, 1.0);
+    b.set_voidage(f, 0);
+    solver.initialise_hydrostatic(f, b.inlet, 900.0);
+    b.set_voidage(f, 1);
+    GasStepReport3d r;
+    EXPECT_NO_THROW(r = solver.step(f, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5));
+    EXPECT_FALSE(r.pressure_converged);
+    EXPECT_FALSE(r.last_pressure.converged);
+    EXPECT_EQ(r.last_pressure.iterations, 1);
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.outer_iterations, 2);
+}
+
+TEST(SimpleSolver3d, WrongSizesAreRefused) {
+    Bubbling3d b;
+    SimpleSolver3d solver(b.g, kRho);
+    GasFields3d f = GasFields3d::for_grid(b.g, 1.0);
+    std::vector<double> short_inlet(b.inlet.size() - 1, 0.1);
+    EXPECT_THROW(solver.step(f, b.beta, b.vx, b.vy, b.vz, short_inlet, 1e-4), Error);
+    f.uz.pop_back();
+    EXPECT_THROW(solver.step(f, b.beta, b.vx, b.vy, b.vz, b.inlet, 1e-4), Error);
+}
+
+}  // namespace
+}  // namespace hotbed
