@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "hotbed/core/constants.hpp"
@@ -246,6 +247,58 @@ TEST(SimpleSolver3d, GasVolumeBalanceClosesEveryStep) {
                 worst, worst_storage, max_abs(f.uz));
     EXPECT_GT(worst_storage, 0.01);  // the storage term is exercised
     EXPECT_GT(max_abs(f.uz), 1e-6);  // and the flow is 3-D
+}
+
+TEST(SimpleSolver3d, ExchangingXAndZExchangesTheVelocities) {
+    // The front/back walls are gas walls as the side walls are: the 3-D problem above on its grid turned about
+    // y (x and z exchanged, cell (i, j, k) -> (k, j, i), the solids' v_x and v_z exchanged) gives the same
+    // pressure and u_y, and u_z where u_x was. It checks the z momentum (A.2) against the x momentum on a flow
+    // that varies along all three axes.
+    Bubbling3d a;
+    Bubbling3d b;
+    b.g = StaggeredGrid3d::over_bed(a.g.nz, a.g.ny, a.g.nx, a.g.depth(), a.g.height(), a.g.width());
+    std::swap(b.vx, b.vz);
+    for (int k = 0; k < a.g.nz; ++k)
+        for (int i = 0; i < a.g.nx; ++i) b.inlet[k + b.g.nx * i] = a.inlet[i + a.g.nx * k];
+    SimpleSolver3d sa(a.g, kRho, tight_3d()), sb(b.g, kRho, tight_3d());
+    GasFields3d fa = GasFields3d::for_grid(a.g, 1.0), fb = GasFields3d::for_grid(b.g, 1.0);
+    auto turn = [&](int step) {
+        a.set_voidage(fa, step);
+        for (int k = 0; k < a.g.nz; ++k)
+            for (int j = 0; j < a.g.ny; ++j)
+                for (int i = 0; i < a.g.nx; ++i) {
+                    fb.voidage[b.g.cell(k, j, i)] = fa.voidage[a.g.cell(i, j, k)];
+                    b.beta[b.g.cell(k, j, i)] = a.beta[a.g.cell(i, j, k)];
+                }
+    };
+    turn(0);
+    sa.initialise_hydrostatic(fa, a.inlet, 900.0);
+    sb.initialise_hydrostatic(fb, b.inlet, 900.0);
+    double dp = 0.0, du = 0.0;
+    for (int s = 1; s <= 20; ++s) {
+        turn(s);
+        ASSERT_TRUE(sa.step(fa, a.beta, a.vx, a.vy, a.vz, a.inlet, 5e-5).converged);
+        ASSERT_TRUE(sb.step(fb, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5).converged);
+        const double p_scale = max_abs(fa.pressure), u_scale = max_abs(fa.uy);
+        const StaggeredGrid3d& g = a.g;
+        for (int k = 0; k <= g.nz; ++k)
+            for (int j = 0; j <= g.ny; ++j)
+                for (int i = 0; i <= g.nx; ++i) {
+                    const bool in_x = i < g.nx, in_y = j < g.ny, in_z = k < g.nz;
+                    if (in_x && in_y && in_z)
+                        dp = std::max(dp, std::fabs(fa.pressure[g.cell(i, j, k)] - fb.pressure[b.g.cell(k, j, i)]) / p_scale);
+                    if (in_x && in_z)
+                        du = std::max(du, std::fabs(fa.uy[g.face_y(i, j, k)] - fb.uy[b.g.face_y(k, j, i)]) / u_scale);
+                    if (in_y && in_z)
+                        du = std::max(du, std::fabs(fa.ux[g.face_x(i, j, k)] - fb.uz[b.g.face_z(k, j, i)]) / u_scale);
+                    if (in_x && in_y)
+                        du = std::max(du, std::fabs(fa.uz[g.face_z(i, j, k)] - fb.ux[b.g.face_x(k, j, i)]) / u_scale);
+                }
+    }
+    std::printf("[ report ] x and z exchanged: max rel. difference p %.2e, u %.2e (max |u_x| %.3f, |u_z| %.3f m/s)\n",
+                dp, du, max_abs(fa.ux), max_abs(fa.uz));
+    EXPECT_LT(dp, 1e-10);
+    EXPECT_LT(du, 1e-10);
 }
 
 TEST(SimpleSolver3d, UnconvergedPressureSolveIsReported) {
