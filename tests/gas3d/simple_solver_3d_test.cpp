@@ -12,6 +12,7 @@
 
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 #include "hotbed/coupling/drag.hpp"
 #include "hotbed/gas/simple_solver.hpp"
 #include "hotbed/gas/simple_solver_3d.hpp"
@@ -319,6 +320,44 @@ TEST(SimpleSolver3d, UnconvergedPressureSolveIsReported) {
     EXPECT_EQ(r.last_pressure.iterations, 1);
     EXPECT_FALSE(r.converged);
     EXPECT_EQ(r.outer_iterations, 2);
+}
+
+TEST(SimpleSolver3d, RestartFromACheckpointTakesTheSameSteps) {
+    // 12 steps straight, against 6 steps, a checkpoint of the solver (and the fields), a new solver loading it
+    // and 6 more: the same bits (the warm start's extrapolation carried over).
+    Bubbling3d b;
+    GasFields3d straight = GasFields3d::for_grid(b.g, 1.0);
+    SimpleSolver3d s1(b.g, kRho, tight_3d());
+    b.set_voidage(straight, 0);
+    s1.initialise_hydrostatic(straight, b.inlet, 900.0);
+    GasFields3d restarted = straight;
+    for (int s = 1; s <= 12; ++s) {
+        b.set_voidage(straight, s);
+        s1.step(straight, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5);
+    }
+    SimpleSolver3d s2(b.g, kRho, tight_3d());
+    s2.initialise_hydrostatic(restarted, b.inlet, 900.0);
+    for (int s = 1; s <= 6; ++s) {
+        b.set_voidage(restarted, s);
+        s2.step(restarted, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5);
+    }
+    StateWriter w;
+    s2.save_state(w);
+    SimpleSolver3d s3(b.g, kRho, tight_3d());
+    StateReader r(w.bytes(), "test checkpoint");
+    s3.load_state(r);
+    for (int s = 7; s <= 12; ++s) {
+        b.set_voidage(restarted, s);
+        s3.step(restarted, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5);
+    }
+    EXPECT_EQ(straight.pressure, restarted.pressure);
+    EXPECT_EQ(straight.ux, restarted.ux);
+    EXPECT_EQ(straight.uy, restarted.uy);
+    EXPECT_EQ(straight.uz, restarted.uz);
+    // a checkpoint of another grid is refused, naming what differs
+    SimpleSolver3d other(StaggeredGrid3d::over_bed(6, 10, 4, 6e-3, 10e-3, 4e-3), kRho);
+    StateReader r2(w.bytes(), "test checkpoint");
+    EXPECT_THROW(other.load_state(r2), Error);
 }
 
 TEST(SimpleSolver3d, WrongSizesAreRefused) {

@@ -9,6 +9,7 @@
 
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/core/state_io.hpp"
 
 namespace hotbed {
 
@@ -443,6 +444,30 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
     have_previous_pressure_ = true;
     dt_last_ = dt;
     return rep;
+}
+
+void SimpleSolver3d::save_state(StateWriter& w) const {
+    w.tag("SIM3");
+    w.i32(grid_.nx);
+    w.i32(grid_.ny);
+    w.i32(grid_.nz);
+    w.vec(p_previous_);
+    w.vec(p_last_);
+    w.f64(dt_last_);
+    w.boolean(have_previous_pressure_);
+    w.f64(q_ref_);
+}
+
+void SimpleSolver3d::load_state(StateReader& r) {
+    r.expect_tag("SIM3");
+    const int nx = r.i32(), ny = r.i32(), nz = r.i32();
+    if (nx != grid_.nx || ny != grid_.ny || nz != grid_.nz) r.fail("the 3-D gas grid differs");
+    const std::size_t nc = grid_.cell_count();
+    r.vec_exact(p_previous_, nc, "the previous pressure");
+    r.vec_exact(p_last_, nc, "the last pressure");
+    dt_last_ = r.f64();
+    have_previous_pressure_ = r.boolean();
+    q_ref_ = r.f64();
 }
 
 void SimpleSolver3d::initialise_hydrostatic(GasFields3d& f, std::span<const double> inlet, double solid_density) {

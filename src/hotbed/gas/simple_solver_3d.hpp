@@ -58,6 +58,9 @@ struct GasStepReport3d {
     double relative_mass_imbalance = 0.0;  // (in - out - accumulation) / in (or / Q_ref where in == 0)
 };
 
+class StateReader;
+class StateWriter;
+
 class SimpleSolver3d {
 public:
     // gas_density: rho_g, kg/m^3. Allocates all work arrays and the hypre solver (no allocation in step()).
@@ -85,6 +88,12 @@ public:
     double gas_density() const { return rho_; }
     const SimpleSettings3d& settings() const { return settings_; }
     const PressureSolver3d& pressure_solver() const { return pressure_; }
+
+    // Checkpoints: the warm start between steps (p^{n-1}, p^n, dt^{n-1}, the extrapolation flag). hypre's
+    // matrix and PFMG hierarchy are not saved: the coefficients change every step, so the next step sets them
+    // up again from the same bits either way, and a restarted run takes the same iterates.
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r);
 
 private:
     // eps_f^{n+1} and the fluxes eps^n u^n on every face; S_f and a_f of the x, y and z faces, Eq. (A.2);
