@@ -151,6 +151,34 @@ TEST(SimpleSolver3d, ZUniformVaryingVoidageEqualsTheTwoDimensionalSolver) {
     }
 }
 
+TEST(SimpleSolver3d, UniformFlowThroughAnEmptyBoxKeepsThePlugFlowAndTheGasHead) {
+    // eps = 1, no drag, a uniform inlet: the plug flow u_y = U stays (its convection balances through every
+    // control volume), u_x = u_z = 0, and the pressure is the gas's own head rho_g g (H - y) at the cell centres.
+    const StaggeredGrid3d g = StaggeredGrid3d::over_bed(5, 8, 4, 5e-3, 8e-3, 4e-3);
+    SimpleSolver3d solver(g, kRho, tight_3d());
+    GasFields3d f = GasFields3d::for_grid(g, 1.0);
+    const std::size_t n = g.cell_count();
+    constexpr double kU = 0.3;
+    std::vector<double> zeros(n, 0.0), inlet(std::size_t(g.nx) * g.nz, kU);
+    solver.initialise_hydrostatic(f, inlet);
+    for (int s = 0; s < 20; ++s) ASSERT_TRUE(solver.step(f, zeros, zeros, zeros, zeros, inlet, 1e-4).converged);
+    double dp = 0.0, du = 0.0;
+    const double head = kRho * kGravity * g.height();
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                const double y = (j + 0.5) * g.dy;
+                dp = std::max(dp, std::fabs(f.pressure[g.cell(i, j, k)] - kRho * kGravity * (g.height() - y)) / head);
+                du = std::max(du, std::fabs(f.uy[g.face_y(i, j + 1, k)] - kU) / kU);
+            }
+    std::printf("[ report ] plug flow in an empty box: max rel. error p %.2e, u_y %.2e; max |u_x| %.1e, |u_z| %.1e\n",
+                dp, du, max_abs(f.ux), max_abs(f.uz));
+    EXPECT_LT(dp, 1e-12);
+    EXPECT_LT(du, 1e-12);
+    EXPECT_LT(max_abs(f.ux), 1e-12 * kU);
+    EXPECT_LT(max_abs(f.uz), 1e-12 * kU);
+}
+
 double ergun_gradient(double eps, double d, double rho, double mu, double u) {
     return 150 * (1 - eps) * (1 - eps) * mu * u / (eps * eps * eps * d * d) +
            1.75 * (1 - eps) * rho * u * u / (eps * eps * eps * d);
