@@ -1,6 +1,8 @@
 // SIMPLE for the Anderson-Jackson gas equations (A.1)-(A.2); see simple_solver.hpp for the scheme.
 #include "hotbed/gas/simple_solver.hpp"
 
+#include "hotbed/gas/gas_step_balance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -624,15 +626,9 @@ GasStepReport SimpleSolver::step(GasFields& f, std::span<const double> beta, std
     const double v_dt = grid_.cell_volume() / dt;
 
     // Flow scale for the relative residual (m^3/s).
-    double q_in = 0.0, acc = 0.0, acc_abs = 0.0;
-    for (int i = 0; i < nx; ++i) q_in += inlet[i] * area_y;
-    for (std::size_t c = 0; c < nc; ++c) {
-        const double d = v_dt * (f.voidage[c] - f.voidage_old[c]);
-        acc += d;
-        acc_abs += std::abs(d);
-        if (!(beta[c] >= 0.0)) throw Error("SimpleSolver::step: beta_cell must be >= 0 and finite");
-    }
-    q_ref_ = std::max(std::abs(q_in) + acc_abs, grid_.width() * grid_.depth * 1e-6);
+    const GasFlowScale scale = gas_flow_scale(inlet, area_y, f.voidage, f.voidage_old, v_dt, beta,
+                                              grid_.width() * grid_.depth * 1e-6, "SimpleSolver::step");
+    q_ref_ = scale.q_ref;
     const double tol_abs = settings_.continuity_tolerance * q_ref_;
 
     assemble(f, beta, svx, svy, inlet, dt);
@@ -641,16 +637,7 @@ GasStepReport SimpleSolver::step(GasFields& f, std::span<const double> beta, std
     const bool extrapolate =
         settings_.extrapolate_pressure && have_previous_pressure_ &&
         std::memcmp(f.pressure.data(), p_last_.data(), nc * sizeof(double)) == 0;
-    if (extrapolate) {
-        const double ratio = dt / dt_last_;
-        for (std::size_t c = 0; c < nc; ++c) {
-            const double pn = f.pressure[c];
-            f.pressure[c] = pn + ratio * (pn - p_previous_[c]);
-            p_previous_[c] = pn;
-        }
-    } else {
-        std::copy(f.pressure.begin(), f.pressure.end(), p_previous_.begin());
-    }
+    warm_start_pressure(f.pressure, p_previous_, extrapolate, dt, dt_last_);
 
     if (settings_.preconditioner == PressurePreconditioner::mic0) {
         build_mic0();
@@ -710,15 +697,7 @@ GasStepReport SimpleSolver::step(GasFields& f, std::span<const double> beta, std
     double q_out = 0.0;
     const std::size_t top = grid_.face_y(0, ny);
     for (int i = 0; i < nx; ++i) q_out += eps_y_[top + i] * f.uy[top + i] * area_y;
-    double p_sum = 0.0;
-    for (std::size_t c = 0; c < nc; ++c) p_sum += f.pressure[c];
-    if (!std::isfinite(res) || !std::isfinite(p_sum) || !std::isfinite(q_out))
-        throw Error("SimpleSolver::step: the gas solution is not finite (unstable step, dt = " +
-                    std::to_string(dt) + " s)");
-    rep.mass_in = q_in;
-    rep.mass_out = q_out;
-    rep.mass_accumulation = acc;
-    rep.relative_mass_imbalance = (q_in - q_out - acc) / (q_in > 0.0 ? q_in : q_ref_);
+    close_gas_balance(rep, scale, q_out, res, f.pressure, dt, "SimpleSolver::step");
 
     std::copy(f.voidage.begin(), f.voidage.end(), f.voidage_old.begin());
     std::copy(f.pressure.begin(), f.pressure.end(), p_last_.begin());

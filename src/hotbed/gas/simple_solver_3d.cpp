@@ -2,6 +2,8 @@
 // and gas/simple_solver.cpp for the 2-D solver it follows face for face.
 #include "hotbed/gas/simple_solver_3d.hpp"
 
+#include "hotbed/gas/gas_step_balance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -376,15 +378,10 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
 
     GasStepReport3d rep;
     const double area_y = g.dx * g.dz, v_dt = g.cell_volume() / dt;
-    double q_in = 0.0, acc = 0.0, acc_abs = 0.0;  // flow scale for the relative residual (m^3/s)
-    for (double u : inlet) q_in += u * area_y;
-    for (std::size_t c = 0; c < nc; ++c) {
-        const double d = v_dt * (f.voidage[c] - f.voidage_old[c]);
-        acc += d;
-        acc_abs += std::abs(d);
-        if (!(beta[c] >= 0.0)) throw Error("SimpleSolver3d::step: beta_cell must be >= 0 and finite");
-    }
-    q_ref_ = std::max(std::abs(q_in) + acc_abs, g.width() * g.depth() * 1e-6);
+    // flow scale for the relative residual (m^3/s)
+    const GasFlowScale scale = gas_flow_scale(inlet, area_y, f.voidage, f.voidage_old, v_dt, beta,
+                                              g.width() * g.depth() * 1e-6, "SimpleSolver3d::step");
+    q_ref_ = scale.q_ref;
     const double tol_abs = settings_.continuity_tolerance * q_ref_;
 
     face_voidages_and_fluxes(f);
@@ -397,11 +394,7 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
     // Warm start p*: the last pressure, extrapolated linearly in time when the previous step is known.
     const bool extrapolate = settings_.extrapolate_pressure && have_previous_pressure_ &&
                              std::memcmp(f.pressure.data(), p_last_.data(), nc * sizeof(double)) == 0;
-    for (std::size_t c = 0; c < nc; ++c) {
-        const double pn = f.pressure[c];
-        if (extrapolate) f.pressure[c] = pn + dt / dt_last_ * (pn - p_previous_[c]);
-        p_previous_[c] = pn;
-    }
+    warm_start_pressure(f.pressure, p_previous_, extrapolate, dt, dt_last_);
 
     // SIMPLE: predictor, continuity check, pressure correction, velocity/pressure correction, repeat.
     predict(f);
@@ -424,20 +417,13 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
     rep.continuity_residual = res / q_ref_;
     rep.converged = res <= tol_abs;
 
-    double q_out = 0.0, p_sum = 0.0;
+    double q_out = 0.0;
     for (int k = 0; k < g.nz; ++k)
         for (int i = 0; i < g.nx; ++i) {
             const int fc = g.face_y(i, g.ny, k);
             q_out += eps_y_[fc] * f.uy[fc] * area_y;
         }
-    for (double p : f.pressure) p_sum += p;
-    if (!std::isfinite(res) || !std::isfinite(p_sum) || !std::isfinite(q_out))
-        throw Error("SimpleSolver3d::step: the gas solution is not finite (unstable step, dt = " +
-                    std::to_string(dt) + " s)");
-    rep.mass_in = q_in;
-    rep.mass_out = q_out;
-    rep.mass_accumulation = acc;
-    rep.relative_mass_imbalance = (q_in - q_out - acc) / (q_in > 0.0 ? q_in : q_ref_);
+    close_gas_balance(rep, scale, q_out, res, f.pressure, dt, "SimpleSolver3d::step");
 
     std::copy(f.voidage.begin(), f.voidage.end(), f.voidage_old.begin());
     std::copy(f.pressure.begin(), f.pressure.end(), p_last_.begin());

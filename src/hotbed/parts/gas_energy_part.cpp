@@ -89,7 +89,8 @@ std::string GasEnergyPart::health_problem(const StaggeredGrid& grid, double time
 }
 
 // The TGAS section: the solver's remembered eps^n, the last report, the cells' temperature and exchange
-// terms, the gas-wall rates.
+// terms (not the implicit part of Eq. 1's source, which is zero: the particles' heat is explicit), the
+// gas-wall rates.
 void GasEnergyPart::save_state(StateWriter& w) const {
     w.tag("TGAS");
     solver_->save_state(w);
@@ -97,7 +98,7 @@ void GasEnergyPart::save_state(StateWriter& w) const {
                            report_.continuity_defect, report_.imbalance, report_.max_cell_number,
                            report_.continuity_residual, report_.outlet_temperature})
         w.f64(v);
-    for (const auto* v : {&temperature_, &exchange_a_, &exchange_b_zero_, &cell_heat_b_}) w.vec(*v);
+    for (const auto* v : {&temperature_, &exchange_a_, &cell_heat_b_}) w.vec(*v);
     for (const double v : wall_rate_) w.f64(v);
 }
 
@@ -109,7 +110,7 @@ void GasEnergyPart::load_state(StateReader& r) {
                       &report_.continuity_residual, &report_.outlet_temperature})
         *v = r.f64();
     const std::size_t cells = temperature_.size();
-    for (auto* v : {&temperature_, &exchange_a_, &exchange_b_zero_, &cell_heat_b_})
+    for (auto* v : {&temperature_, &exchange_a_, &cell_heat_b_})
         r.vec_exact(*v, cells, "a per-cell energy array");
     for (double& v : wall_rate_) v = r.f64();
 }

@@ -68,7 +68,8 @@ private:
     int every_gas_steps_ = 1;
     std::unique_ptr<GasEnergySolver> solver_;
     GasEnergyReport report_;
-    std::vector<double> temperature_, exchange_a_, exchange_b_zero_, cell_heat_b_;  // per cell
+    std::vector<double> temperature_, exchange_a_, cell_heat_b_;  // per cell
+    std::vector<double> exchange_b_zero_;  // Eq. (1)'s implicit source part B: zero (the heat is explicit)
     std::array<double, 6> wall_rate_{};
 };
 

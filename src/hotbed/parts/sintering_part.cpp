@@ -6,7 +6,9 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__x86_64__)
 #include <immintrin.h>
+#endif
 
 #include <fmt/format.h>
 
@@ -275,7 +277,6 @@ void SinteringPart::check_reach(double skin) const {
 }
 
 void SinteringPart::list_rebuilt(std::size_t pairs, int dimension) {
-    dimension_ = dimension;
     for (auto* a : {&spring_before_, &bond_fx_, &bond_fy_, &bond_ft_, &bond_xi_, &bond_phi_, &bond_moment_,
                     &bond_holds_})
         a->resize(pairs);

@@ -69,7 +69,6 @@ private:
     void grow_stale(const Particles& p, const PairStep& s, std::size_t begin, std::size_t end, const double* stale);
 
     SinteringModel model_;
-    int dimension_ = 2;
     // the rows of the DEM's pair field table (null until attached; the slab-only ones empty in 2-D)
     std::vector<double>* neck_ = nullptr;
     std::vector<double>* touch_time_ = nullptr;
