@@ -42,6 +42,7 @@ struct CouplingProperties {
 struct CouplingTotals {
     double drag_x = 0, drag_y = 0;        // total drag on the particles, N
     double pressure_x = 0, pressure_y = 0;  // total pressure-gradient force (incl. buoyancy), N
+    double drag_z = 0, pressure_z = 0;    // through the depth: the 3-D gas's (0 with the depth-averaged gas)
 };
 
 class GasParticleCoupling {

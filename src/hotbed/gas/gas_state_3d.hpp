@@ -33,4 +33,15 @@ struct GasFields3d {
     }
 };
 
+// Interstitial gas velocity at the centre of cell (i, j, k), Eqs. (A.13)-(A.14) with w: the mean of the two
+// faces on each axis.
+struct CellVelocity3d {
+    double x = 0.0, y = 0.0, z = 0.0;  // m/s
+};
+inline CellVelocity3d cell_gas_velocity(const GasFields3d& f, const StaggeredGrid3d& grid, int i, int j, int k) {
+    return {0.5 * (f.ux[grid.face_x(i, j, k)] + f.ux[grid.face_x(i + 1, j, k)]),
+            0.5 * (f.uy[grid.face_y(i, j, k)] + f.uy[grid.face_y(i, j + 1, k)]),
+            0.5 * (f.uz[grid.face_z(i, j, k)] + f.uz[grid.face_z(i, j, k + 1)])};
+}
+
 }  // namespace hotbed
