@@ -1,0 +1,438 @@
+// The gas-particle coupling on the 3-D gas grid. See gas_particle_coupling_3d.hpp for the physics and
+// gas_particle_coupling.hpp for the 2-D original it follows step by step.
+#include "hotbed/coupling/gas_particle_coupling_3d.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "hotbed/core/constants.hpp"
+#include "hotbed/coupling/sphere_box_volume.hpp"
+#include "hotbed/coupling/voidage.hpp"
+
+namespace hotbed {
+
+namespace {
+
+std::size_t chunk_count(std::size_t particles) {
+    return (particles + ChunkedCellSums3d::kChunk - 1) / ChunkedCellSums3d::kChunk;
+}
+
+UniformGrid3d uniform_grid(const StaggeredGrid3d& g) {
+    UniformGrid3d u;
+    u.n = {g.nx, g.ny, g.nz};
+    u.h = {g.dx, g.dy, g.dz};
+    return u;
+}
+
+// Appendix B in 3-D: the sphere's exact volume in each box it overlaps (sphere_box_volume.hpp). The cells are
+// at least one diameter on every axis, so at most 2 per axis. Returns the number of pieces used (1..8).
+int split_sphere(double x, double y, double z, double r, const UniformGrid3d& g, CellPieces3d& out) {
+    const SphereCellPieces s = sphere_cell_pieces({x, y, z}, r, g);
+    assert(s.count >= 1 && s.count <= 8);
+    const int count = std::min(s.count, 8);
+    for (int k = 0; k < 8; ++k) {
+        const bool used = k < count;
+        out.cell[k] = used ? s.cell[k] : s.cell[0];
+        out.volume[k] = used ? s.volume[k] : 0.0;
+    }
+    return count;
+}
+
+}  // namespace
+
+ChunkedCellSums3d::ChunkedCellSums3d(std::size_t particles, const StaggeredGrid3d& g)
+    : nx_(g.nx), ny_(g.ny), nz_(g.nz), row_cells_(g.nx * g.nz), inv_dy_(1.0 / g.dy) {
+    slot_.resize(g.cell_count());
+    for (int k = 0; k < nz_; ++k)
+        for (int j = 0; j < ny_; ++j)
+            for (int i = 0; i < nx_; ++i) slot_[std::size_t(g.cell(i, j, k))] = (j * nz_ + k) * nx_ + i;
+    const std::size_t chunks = chunk_count(particles);
+    sums_.assign(chunks * kSums * std::size_t(row_cells_) * std::size_t(std::min(ny_, 4)), 0.0);  // 4 rows to start
+    resize(particles);
+}
+
+void ChunkedCellSums3d::resize(std::size_t particles) {
+    const std::size_t chunks = chunk_count(particles);
+    offset_.assign(chunks + 1, 0);
+    window_lo_.assign(chunks, 0);
+    window_hi_.assign(chunks, -1);
+}
+
+void ChunkedCellSums3d::prepare(std::span<const double> y, int threads) {
+    const std::size_t n = y.size(), nk = chunks();
+    assert(nk * kChunk >= n);
+    const double top = double(ny_ - 1);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t k = 0; k < nk; ++k) {
+        const std::size_t begin = k * kChunk, end = std::min(n, begin + kChunk);
+        double lo = 1e300, hi = -1e300;
+        for (std::size_t p = begin; p < end; ++p) {
+            lo = std::min(lo, y[p]);
+            hi = std::max(hi, y[p]);
+        }
+        // a sphere's pieces reach at most one row beyond its centre's (the cells are >= one diameter tall)
+        window_lo_[k] = begin < end ? std::max(0, int(std::clamp(lo * inv_dy_, 0.0, top)) - 1) : 0;
+        window_hi_[k] = begin < end ? std::min(ny_ - 1, int(std::clamp(hi * inv_dy_, 0.0, top)) + 1) : -1;
+    }
+    for (std::size_t k = 0; k < nk; ++k)
+        offset_[k + 1] = offset_[k] + kSums * std::size_t(row_cells_) * std::size_t(window_hi_[k] - window_lo_[k] + 1);
+    if (offset_[nk] > sums_.size()) sums_.resize(offset_[nk], 0.0);  // zeros; the rest is zero already
+}
+
+void ChunkedCellSums3d::reduce(double* out0, double* out1, double* out2, double* out3, int threads) {
+    const int nk = int(chunks());
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp for schedule(static)
+        for (int j = 0; j < ny_; ++j) {
+            double acc[kSums * kPiece];  // a piece of the row, the chunks that reach it added in chunk order
+            for (int q0 = 0; q0 < row_cells_; q0 += kPiece) {
+                const int len = std::min(kPiece, row_cells_ - q0);
+                std::fill(acc, acc + kSums * len, 0.0);
+                for (int k = 0; k < nk; ++k) {
+                    if (j < window_lo_[k] || j > window_hi_[k]) continue;
+                    const double* b = sums_.data() + offset_[std::size_t(k)] +
+                                      kSums * (std::size_t(j - window_lo_[k]) * std::size_t(row_cells_) + std::size_t(q0));
+#pragma omp simd
+                    for (int q = 0; q < kSums * len; ++q) acc[q] += b[q];
+                }
+                for (int q = 0; q < len; ++q) {
+                    const int s = q0 + q, layer = s / nx_, i = s - layer * nx_;  // s = layer nx + i
+                    const std::size_t c = std::size_t(i) + std::size_t(nx_) * (std::size_t(j) + std::size_t(ny_) * layer);
+                    out0[c] = acc[kSums * q];
+                    out1[c] = acc[kSums * q + 1];
+                    out2[c] = acc[kSums * q + 2];
+                    out3[c] = acc[kSums * q + 3];
+                }
+            }
+        }
+#pragma omp for schedule(static)
+        for (int k = 0; k < nk; ++k)  // zero the chunk's window for the next sums
+            std::fill(sums_.data() + offset_[std::size_t(k)], sums_.data() + offset_[std::size_t(k) + 1], 0.0);
+    }
+}
+
+GasParticleCoupling3d::GasParticleCoupling3d(const StaggeredGrid3d& grid, const CouplingProperties& props,
+                                             std::size_t particles)
+    : grid_(grid), props_(props), particle_volume_(kPi * props.diameter * props.diameter * props.diameter / 6.0) {
+    const std::size_t cells = grid.cell_count();
+    for (auto* a : {&solid_volume_, &solid_vx_, &solid_vy_, &solid_vz_, &beta_, &drag_vx_, &drag_vy_, &drag_vz_,
+                    &gamma_sum_, &gamma_vx_, &gamma_vy_, &gamma_vz_, &gas_ux_, &gas_uy_, &gas_uz_, &ergun_share_,
+                    &sauter_})
+        a->assign(cells, 0.0);
+    wen_yu_.assign(cells, WenYuCellFactors{});
+    if (props.drag_law == DragLaw::beetstra) beetstra_.assign(cells, BeetstraCellFactors{});
+    ergun_.assign(cells, 0);
+    cell_force_.assign(cells, CellForce{});
+    sums_ = ChunkedCellSums3d(particles, grid);
+    resize_particles(particles);
+}
+
+void GasParticleCoupling3d::resize_particles(std::size_t particles) {
+    pieces_.resize(particles);
+    coefficient_.resize(particles);
+    if (chunk_count(particles) != sums_.chunks()) sums_.resize(particles);
+    chunk_totals_.resize(chunk_count(particles));
+}
+
+void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
+    const std::size_t n = p.size();
+    assert(p.dimension == 3 && pieces_.size() == n && sums_.chunks() == chunk_count(n));
+    sums_.prepare(p.y, props_.threads);
+    const UniformGrid3d ug = uniform_grid(grid_);
+    const double case_radius = 0.5 * props_.diameter;
+    const int nk = int(chunk_count(n));
+    const int* slot = sums_.slots();
+    constexpr int kSums = ChunkedCellSums3d::kSums;
+    bool equal = true;
+    // Appendix B: per chunk of particles, in particle order, each piece's V and V v into the chunk's window
+#pragma omp parallel for schedule(static) num_threads(props_.threads) reduction(&& : equal)
+    for (int q = 0; q < nk; ++q) {
+        const std::size_t begin = std::size_t(q) * ChunkedCellSums3d::kChunk;
+        const std::size_t end = std::min(n, begin + ChunkedCellSums3d::kChunk);
+        double* b = sums_.chunk(std::size_t(q));
+        const int first = sums_.first_slot(std::size_t(q));
+        for (std::size_t l = begin; l < end; ++l) {
+            CellPieces3d& s = pieces_[l];
+            const int count = split_sphere(p.x[l], p.y[l], p.z[l], p.radius[l], ug, s);
+            const double vx = p.vx[l], vy = p.vy[l], vz = p.vz[l];
+            for (int k = 0; k < count; ++k) {
+                assert(slot[s.cell[k]] >= first);
+                double* c = b + kSums * std::size_t(slot[s.cell[k]] - first);
+                const double w = s.volume[k];
+                c[0] += w;
+                c[1] += w * vx;
+                c[2] += w * vy;
+                c[3] += w * vz;
+            }
+        }
+        equal = equal && all_equal_to(std::span<const double>(p.radius).subspan(begin, end - begin), case_radius);
+    }
+    sums_.reduce(solid_volume_.data(), solid_vx_.data(), solid_vy_.data(), solid_vz_.data(), props_.threads);
+    for (std::size_t c = 0; c < solid_volume_.size(); ++c) {  // the volume-weighted mean velocity
+        const double inv = solid_volume_[c] > 0.0 ? 1.0 / solid_volume_[c] : 0.0;
+        solid_vx_[c] *= inv;
+        solid_vy_[c] *= inv;
+        solid_vz_[c] *= inv;
+    }
+    equal_sizes_ = equal;
+    if (!equal_sizes_) sauter_diameters(p);
+    const double inv_cell_volume = 1.0 / grid_.cell_volume();
+    for (std::size_t c = 0; c < solid_volume_.size(); ++c)
+        fields.voidage[c] = voidage_of_solid(solid_volume_[c], inv_cell_volume, props_.min_voidage);
+}
+
+void GasParticleCoupling3d::sauter_diameters(const Particles& p) {
+    // d_32 = sum V / sum (V / d) per cell, sum V / d in the deposit's chunks (gamma_* are free until step 2)
+    const std::size_t n = p.size();
+    const int nk = int(chunk_count(n));
+    const int* slot = sums_.slots();
+    constexpr int kSums = ChunkedCellSums3d::kSums;
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int q = 0; q < nk; ++q) {
+        const std::size_t begin = std::size_t(q) * ChunkedCellSums3d::kChunk;
+        const std::size_t end = std::min(n, begin + ChunkedCellSums3d::kChunk);
+        double* b = sums_.chunk(std::size_t(q));
+        const int first = sums_.first_slot(std::size_t(q));
+        for (std::size_t l = begin; l < end; ++l) {
+            const double inv_d = 0.5 / p.radius[l];
+            const CellPieces3d& s = pieces_[l];
+            for (int k = 0; k < 8; ++k) b[kSums * std::size_t(slot[s.cell[k]] - first)] += s.volume[k] * inv_d;
+        }
+    }
+    sums_.reduce(sauter_.data(), gamma_vx_.data(), gamma_vy_.data(), gamma_vz_.data(), props_.threads);
+    for (std::size_t c = 0; c < sauter_.size(); ++c)
+        sauter_[c] = sauter_[c] > 0.0 ? solid_volume_[c] / sauter_[c] : props_.diameter;
+}
+
+void GasParticleCoupling3d::add_exchanged_voidage(std::span<double> solid_change, std::span<double> voidage) const {
+    const double inv_cell_volume = 1.0 / grid_.cell_volume(), lowest = props_.min_voidage;
+    for (std::size_t c = 0; c < solid_change.size(); ++c) {
+        if (solid_change[c] == 0.0) continue;
+        const double s = solid_volume_[c];
+        voidage[c] += voidage_of_solid(s + solid_change[c], inv_cell_volume, lowest) -
+                      voidage_of_solid(s, inv_cell_volume, lowest);
+        solid_change[c] = 0.0;
+    }
+}
+
+void GasParticleCoupling3d::cell_laws(const GasFields3d& fields) {
+    const double rho = props_.gas_density, mu = props_.gas_viscosity, d = props_.diameter;
+    const double cell_volume = grid_.cell_volume(), inv_vp = 1.0 / particle_volume_;
+    const bool beetstra = props_.drag_law == DragLaw::beetstra;
+    // Per cell: the gas velocity at the centre (Eqs. A.13-A.14 with w), the law and its cell factors:
+    //   Ergun (A.9, A.15): beta from the cell's 3-component slip and diameter; a piece V_k gets V_k ergun_share_;
+    //   Wen-Yu (A.10-A.12): the factors of the case's particle, scaled per particle to its own diameter;
+    //   Beetstra: every cell per particle, the cell's part from eps and d_32.
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int k = 0; k < grid_.nz; ++k)
+        for (int j = 0; j < grid_.ny; ++j)
+            for (int i = 0; i < grid_.nx; ++i) {
+                const int c = grid_.cell(i, j, k);
+                const CellVelocity3d u = cell_gas_velocity(fields, grid_, i, j, k);  // (A.13)-(A.14)
+                gas_ux_[c] = u.x;
+                gas_uy_[c] = u.y;
+                gas_uz_[c] = u.z;
+                const double eps = fields.voidage[c];
+                const bool ergun = !beetstra && uses_ergun(eps);
+                ergun_[c] = ergun ? 1 : 0;
+                if (ergun) {
+                    const double sx = u.x - solid_vx_[c], sy = u.y - solid_vy_[c], sz = u.z - solid_vz_[c];
+                    beta_[c] = ergun_beta(eps, std::sqrt(sx * sx + sy * sy + sz * sz), rho, mu, cell_diameter(c),
+                                          props_.drag_law);  // (A.9), (A.15)
+                    drag_vx_[c] = solid_vx_[c];
+                    drag_vy_[c] = solid_vy_[c];
+                    drag_vz_[c] = solid_vz_[c];
+                    ergun_share_[c] = solid_volume_[c] > 0 ? beta_[c] * cell_volume / solid_volume_[c] : 0.0;
+                    wen_yu_[c] = WenYuCellFactors{};
+                } else {
+                    ergun_share_[c] = 0.0;
+                    if (beetstra)
+                        beetstra_[c] = beetstra_cell_factors(eps, rho, mu, cell_diameter(c));
+                    else
+                        wen_yu_[c] = wen_yu_cell_factors(eps, rho, mu, d, inv_vp, props_.drag_law);
+                }
+            }
+}
+
+// Per particle and piece, in blocks: the coefficients zeroed, then the per-particle law's pieces from a list
+// (their sqrt and pow are the cost), each added to its chunk's window; chunks in parallel, added per cell in
+// chunk order: the result does not depend on the number of threads.
+template <class PerPiece>
+void GasParticleCoupling3d::piece_coefficients(const Particles& p, PerPiece per_piece) {
+    const std::size_t n = p.size();
+    const int nk = int(chunk_count(n));
+    const int* slot = sums_.slots();
+    constexpr int kSums = ChunkedCellSums3d::kSums;
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int chunk = 0; chunk < nk; ++chunk) {
+        const std::size_t chunk_begin = std::size_t(chunk) * ChunkedCellSums3d::kChunk;
+        const std::size_t chunk_end = std::min(n, chunk_begin + ChunkedCellSums3d::kChunk);
+        double* sums = sums_.chunk(std::size_t(chunk));  // the deposit's windows (same positions)
+        const int first = sums_.first_slot(std::size_t(chunk));
+        for (std::size_t start = chunk_begin; start < chunk_end; start += kBlock) {
+            const std::size_t end = std::min(chunk_end, start + kBlock);
+            int list[8 * kBlock];
+            int count = 0;
+            for (std::size_t l = start; l < end; ++l) {
+                const CellPieces3d& s = pieces_[l];
+                for (int k = 0; k < 8; ++k) {
+                    coefficient_[l][std::size_t(k)] = 0.0;
+                    list[count] = int(8 * (l - start)) + k;
+                    count += int(s.volume[k] > 0.0 && !ergun_[s.cell[k]]);
+                }
+            }
+            for (int q = 0; q < count; ++q) {  // in particle and piece order
+                const std::size_t l = start + std::size_t(list[q] >> 3);
+                const int k = list[q] & 7;
+                const int c = pieces_[l].cell[k];
+                const double vx = p.vx[l], vy = p.vy[l], vz = p.vz[l];
+                const double sx = gas_ux_[c] - vx, sy = gas_uy_[c] - vy, sz = gas_uz_[c] - vz;
+                const double slip = std::sqrt(sx * sx + sy * sy + sz * sz);
+                const double wg = pieces_[l].volume[k] * per_piece(l, c, slip);  // the part inside the cell
+                coefficient_[l][std::size_t(k)] = wg;
+                double* b = sums + kSums * std::size_t(slot[c] - first);
+                b[0] += wg;
+                b[1] += wg * vx;
+                b[2] += wg * vy;
+                b[3] += wg * vz;
+            }
+        }
+    }
+}
+
+void GasParticleCoupling3d::exchange_coefficients(const Particles& p, const GasFields3d& fields) {
+    const double mu = props_.gas_viscosity, d = props_.diameter;
+    cell_laws(fields);
+    // gamma_l / V_l of a piece of particle l in the per-particle cell c at slip |u - v_l|, one form per case
+    // of the sizes and the law (chosen once, outside the loop): Eqs. (A.10)-(A.12) or Beetstra.
+    const WenYuCellFactors* wy = wen_yu_.data();
+    const BeetstraCellFactors* bf = beetstra_.data();
+    const double* radius = p.radius.data();
+    const double vp = particle_volume_;
+    auto wen_yu_equal = [wy](std::size_t, int c, double slip) { return wen_yu_coefficient_per_volume(wy[c], slip); };
+    auto wen_yu_mixed = [wy, radius, d, vp](std::size_t l, int c, double slip) {
+        const double r = radius[l];
+        return wen_yu_coefficient_per_volume(wy[c], slip, wen_yu_size_scale(2.0 * r, sphere_volume_of_radius(r), d, vp));
+    };
+    auto beetstra_any = [bf, radius, mu, d, vp, equal = equal_sizes_](std::size_t l, int c, double slip) {
+        const double r = radius[l];
+        return equal ? beetstra_particle_coefficient(bf[c], slip, mu, d) / vp
+                     : beetstra_particle_coefficient(bf[c], slip, mu, 2.0 * r) / sphere_volume_of_radius(r);
+    };
+    if (props_.drag_law == DragLaw::beetstra)
+        piece_coefficients(p, beetstra_any);
+    else if (equal_sizes_)
+        piece_coefficients(p, wen_yu_equal);
+    else
+        piece_coefficients(p, wen_yu_mixed);
+    sums_.reduce(gamma_sum_.data(), gamma_vx_.data(), gamma_vy_.data(), gamma_vz_.data(), props_.threads);
+    const double inv_v = 1.0 / grid_.cell_volume();
+    for (std::size_t c = 0; c < beta_.size(); ++c) {  // the gas sees beta = sum w gamma / V, v_s its mean
+        if (ergun_[c]) continue;
+        const double g = gamma_sum_[c];
+        beta_[c] = g * inv_v;
+        drag_vx_[c] = g > 0 ? gamma_vx_[c] / g : 0.0;
+        drag_vy_[c] = g > 0 ? gamma_vy_[c] / g : 0.0;
+        drag_vz_[c] = g > 0 ? gamma_vz_[c] / g : 0.0;
+    }
+}
+
+void GasParticleCoupling3d::cell_forces(const GasFields3d& fields) {
+    // Per cell, per unit piece volume (N/m^3): the Ergun drag ergun_share (u - v_bar) (0 in per-particle
+    // cells, where the piece's own coefficient multiplies u - v_l) and Eq. (A.16)'s f / eps.
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int k = 0; k < grid_.nz; ++k)
+        for (int j = 0; j < grid_.ny; ++j)
+            for (int i = 0; i < grid_.nx; ++i) {
+                const int c = grid_.cell(i, j, k);
+                const CellVelocity3d u = cell_gas_velocity(fields, grid_, i, j, k);
+                const double inv_eps = 1.0 / fields.voidage[c];
+                CellForce& f = cell_force_[c];
+                f.ux = u.x;
+                f.uy = u.y;
+                f.uz = u.z;
+                f.drag_x = ergun_share_[c] * (u.x - solid_vx_[c]);
+                f.drag_y = ergun_share_[c] * (u.y - solid_vy_[c]);
+                f.drag_z = ergun_share_[c] * (u.z - solid_vz_[c]);
+                f.press_x = beta_[c] * (u.x - drag_vx_[c]) * inv_eps;
+                f.press_y = beta_[c] * (u.y - drag_vy_[c]) * inv_eps;
+                f.press_z = beta_[c] * (u.z - drag_vz_[c]) * inv_eps;
+            }
+}
+
+CouplingTotals GasParticleCoupling3d::particle_forces(Particles& p, const GasFields3d& fields) {
+    cell_forces(fields);
+    const std::size_t n = p.size();
+    assert(p.gas_fz.size() == n);
+    const double rho_g = props_.gas_density * kGravity;
+    const double buoyancy = particle_volume_ * rho_g;  // V_p rho_g g of the case's particle
+    const double* radius = p.radius.data();
+    const bool equal = equal_sizes_;
+    const CellForce* cf = cell_force_.data();
+    const int nk = int(chunk_count(n));
+    // Per particle in fixed chunks, the totals per chunk and the chunks in chunk order: independent of threads.
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int q = 0; q < nk; ++q) {
+        const std::size_t begin = std::size_t(q) * ChunkedCellSums3d::kChunk;
+        const std::size_t end = std::min(n, begin + ChunkedCellSums3d::kChunk);
+        CouplingTotals t;
+        for (std::size_t l = begin; l < end; ++l) {
+            const CellPieces3d& s = pieces_[l];
+            const double vx = p.vx[l], vy = p.vy[l], vz = p.vz[l];
+            double drag_x = 0, drag_y = 0, drag_z = 0, press_x = 0, press_y = 0, press_z = 0;
+            for (int k = 0; k < 8; ++k) {  // unused pieces: volume and coefficient 0
+                const CellForce& f = cf[s.cell[k]];
+                const double v = s.volume[k], coef = coefficient_[l][std::size_t(k)];
+                drag_x += v * f.drag_x + coef * (f.ux - vx);
+                drag_y += v * f.drag_y + coef * (f.uy - vy);
+                drag_z += v * f.drag_z + coef * (f.uz - vz);
+                // Eq. (A.16): -V_p grad p = V_p (f / eps - rho_g g), f the cell's drag per unit volume
+                press_x += v * f.press_x;
+                press_y += v * f.press_y;
+                press_z += v * f.press_z;
+            }
+            press_y += equal ? buoyancy : sphere_volume_of_radius(radius[l]) * rho_g;  // V_l rho_g g
+            p.gas_fx[l] = drag_x + press_x;
+            p.gas_fy[l] = drag_y + press_y;
+            p.gas_fz[l] = drag_z + press_z;
+            t.drag_x += drag_x;
+            t.drag_y += drag_y;
+            t.drag_z += drag_z;
+            t.pressure_x += press_x;
+            t.pressure_y += press_y;
+            t.pressure_z += press_z;
+        }
+        chunk_totals_[std::size_t(q)] = t;
+    }
+    CouplingTotals totals;
+    for (int q = 0; q < nk; ++q) {
+        const CouplingTotals& t = chunk_totals_[std::size_t(q)];
+        totals.drag_x += t.drag_x;
+        totals.drag_y += t.drag_y;
+        totals.drag_z += t.drag_z;
+        totals.pressure_x += t.pressure_x;
+        totals.pressure_y += t.pressure_y;
+        totals.pressure_z += t.pressure_z;
+    }
+    return totals;
+}
+
+void add_sphere_volume(double x, double y, double z, double r, double sign, const StaggeredGrid3d& g,
+                       std::span<double> solid_volume) {
+    CellPieces3d s;
+    const int count = split_sphere(x, y, z, r, uniform_grid(g), s);
+    for (int k = 0; k < count; ++k) solid_volume[std::size_t(s.cell[k])] += sign * s.volume[k];
+}
+
+int first_cell_without_voidage(std::span<const double> solid_volume, const StaggeredGrid3d& g) {
+    const double inv_cell_volume = 1.0 / g.cell_volume();
+    for (std::size_t c = 0; c < solid_volume.size(); ++c) {
+        const double eps = 1.0 - solid_volume[c] * inv_cell_volume;
+        if (!(eps > 0.0 && eps <= 1.0)) return int(c);
+    }
+    return -1;
+}
+
+}  // namespace hotbed
