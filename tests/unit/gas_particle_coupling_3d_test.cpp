@@ -210,5 +210,166 @@ TEST(GasParticleCoupling3d, OneCellDeepEqualsTheTwoDimensionalCoupling) {
     }
 }
 
+
+// A 3-D bed with dense and dilute cells, random gas in all three components.
+struct Bed3d {
+    StaggeredGrid3d g = StaggeredGrid3d::over_bed(6, 10, 5, 0.024, 0.04, 0.02);  // 4 mm cells
+    Particles p;
+    GasFields3d f = GasFields3d::for_grid(g, 1.0);
+    Bed3d(std::size_t n, double r0, double r_hi, bool sorted = true) {
+        p = scatter(g, n, 0.9, r0, r_hi, 23, sorted);
+        random_gas(f, 29);
+    }
+};
+
+TEST(GasParticleCoupling3d, DragOnTheParticlesIsWhatTheGasLoses) {
+    // sum over particles of the drag = sum over cells of V beta (u_c - v_s): the gas receives the opposite
+    // (momentum exchange), in x, y and z; and the pressure-gradient force of Eq. (A.16) sums to
+    // sum_c V_s,c beta (u_c - v_s) / eps_c plus the buoyancy.
+    const double d = 1.5e-3;
+    for (const DragLaw law : {DragLaw::gidaspow, DragLaw::paper, DragLaw::beetstra}) {
+        for (const bool mixed : {false, true}) {
+            SCOPED_TRACE(testing::Message() << "law " << int(law) << (mixed ? " mixed" : " equal"));
+            Bed3d b(2500, mixed ? 0.5e-3 : 0.5 * d, mixed ? 1.0e-3 : 0.0);
+            GasParticleCoupling3d c(b.g, properties(law, d, 2), b.p.size());
+            c.deposit(b.p, b.f);
+            c.exchange_coefficients(b.p, b.f);
+            const CouplingTotals t = c.particle_forces(b.p, b.f);
+            double gas[3] = {0, 0, 0}, scale[3] = {0, 0, 0}, press[3] = {0, 0, 0};
+            for (int k = 0; k < b.g.nz; ++k)
+                for (int j = 0; j < b.g.ny; ++j)
+                    for (int i = 0; i < b.g.nx; ++i) {
+                        const int cell = b.g.cell(i, j, k);
+                        const CellVelocity3d u = cell_gas_velocity(b.f, b.g, i, j, k);
+                        const double vb = b.g.cell_volume() * c.beta()[cell];
+                        const double w[3] = {u.x - c.drag_solid_vx()[cell], u.y - c.drag_solid_vy()[cell],
+                                             u.z - c.drag_solid_vz()[cell]};
+                        for (int a = 0; a < 3; ++a) {
+                            gas[a] -= vb * w[a];  // what the gas receives
+                            scale[a] += std::abs(vb * w[a]);
+                            press[a] += c.solid_volume()[cell] * c.beta()[cell] * w[a] / b.f.voidage[cell];
+                        }
+                    }
+            double buoyancy = 0, sum_f[3] = {0, 0, 0};
+            for (std::size_t l = 0; l < b.p.size(); ++l) {
+                buoyancy += sphere_volume_of_radius(b.p.radius[l]) * kRho * kGravity;
+                sum_f[0] += b.p.gas_fx[l];
+                sum_f[1] += b.p.gas_fy[l];
+                sum_f[2] += b.p.gas_fz[l];
+            }
+            press[1] += buoyancy;
+            const double drag[3] = {t.drag_x, t.drag_y, t.drag_z}, pressure[3] = {t.pressure_x, t.pressure_y, t.pressure_z};
+            double worst = 0;
+            for (int a = 0; a < 3; ++a) {
+                worst = std::max(worst, std::abs(drag[a] + gas[a]) / scale[a]);
+                EXPECT_NEAR(drag[a], -gas[a], 1e-13 * scale[a]) << "axis " << a;
+                EXPECT_NEAR(pressure[a], press[a], 1e-12 * (std::abs(press[a]) + scale[a])) << "axis " << a;
+                EXPECT_NEAR(sum_f[a], drag[a] + pressure[a], 1e-12 * (std::abs(press[a]) + scale[a])) << "axis " << a;
+            }
+            std::printf("[ report ] momentum exchange, law %d %s: drag %.3e %.3e %.3e N, |sum F + gas| / sum |.| %.1e\n",
+                        int(law), mixed ? "mixed" : "equal", drag[0], drag[1], drag[2], worst);
+        }
+    }
+}
+
+TEST(GasParticleCoupling3d, PackedBedGivesErgunsBeta) {
+    // 27 spheres of 1 mm on a lattice of pitch 4/3 mm inside every 4 mm cell (wholly inside it): eps =
+    // 1 - 27 pi d^3 / (6 h^3) = 0.779 < 0.8, Ergun (Eq. A.9) with the slip |u - v| in three components.
+    const double d = 1e-3, h = 4e-3, pitch = h / 3;
+    const StaggeredGrid3d g = StaggeredGrid3d::over_bed(3, 3, 3, 3 * h, 3 * h, 3 * h);
+    Particles p = particles_3d(27 * 27);
+    std::size_t n = 0;
+    for (int a = 0; a < 9; ++a)  // y-major, as the DEM sorts them
+        for (int c = 0; c < 9; ++c)
+            for (int b = 0; b < 9; ++b, ++n) {
+                p.x[n] = (b + 0.5) * pitch;
+                p.y[n] = (a + 0.5) * pitch;
+                p.z[n] = (c + 0.5) * pitch;
+                p.vx[n] = 0.01;
+                p.vy[n] = -0.02;
+                p.vz[n] = 0.03;
+                p.set_sphere(n, 0.5 * d, 900.0);
+            }
+    GasFields3d f = GasFields3d::for_grid(g, 1.0);
+    std::fill(f.ux.begin(), f.ux.end(), 0.1);
+    std::fill(f.uy.begin(), f.uy.end(), 0.5);
+    std::fill(f.uz.begin(), f.uz.end(), -0.2);
+    const double w[3] = {0.1 - 0.01, 0.5 + 0.02, -0.2 - 0.03};
+    const double slip = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    const double vp = kPi * d * d * d / 6.0, eps = 1.0 - 27.0 * vp / (h * h * h);
+    for (const DragLaw law : {DragLaw::gidaspow, DragLaw::paper}) {
+        GasParticleCoupling3d c(g, properties(law, d), p.size());
+        c.deposit(p, f);
+        c.exchange_coefficients(p, f);
+        c.particle_forces(p, f);
+        // Eq. (A.9): 150 (1-eps)^2 mu / (eps d^2) + 1.75 (1-eps) rho |u - v| / d, /eps more as printed
+        double beta = 150.0 * (1 - eps) * (1 - eps) * kMu / (eps * d * d) + 1.75 * (1 - eps) * kRho * slip / d;
+        if (law == DragLaw::paper) beta /= eps;
+        double worst = 0;
+        for (std::size_t cell = 0; cell < g.cell_count(); ++cell) {
+            EXPECT_NEAR(f.voidage[cell], eps, 1e-15);
+            worst = std::max(worst, std::abs(c.beta()[cell] - beta) / beta);
+        }
+        // each particle: a 27th of the cell's drag beta V (u - v), plus V_p beta (u - v) / eps (Eq. A.16) and
+        // the buoyancy V_p rho_g g
+        const double share = beta * h * h * h / 27.0 + vp * beta / eps;
+        const double expected[3] = {share * w[0], share * w[1] + vp * kRho * kGravity, share * w[2]};
+        double worst_f = 0;
+        for (std::size_t l = 0; l < p.size(); ++l) {
+            const double got[3] = {p.gas_fx[l], p.gas_fy[l], p.gas_fz[l]};
+            for (int a = 0; a < 3; ++a) worst_f = std::max(worst_f, std::abs(got[a] - expected[a]) / std::abs(expected[a]));
+        }
+        std::printf("[ report ] packed bed eps %.4f, law %d: beta %.6e kg/m^3/s, worst rel. error beta %.1e, forces %.1e\n",
+                    eps, int(law), beta, worst, worst_f);
+        EXPECT_LT(worst, 1e-14);
+        EXPECT_LT(worst_f, 1e-13);
+    }
+}
+
+TEST(GasParticleCoupling3d, SingleParticleFeelsWenYu) {
+    // One 1 mm sphere in the middle of a 10 mm cell (eps = 1 - V_p / V_cell), uniform gas: Eqs. (A.10)-(A.12)
+    // gamma = 3 pi mu d / eps (1 + 0.15 Re^0.687) eps^-1.65 (Re < 1000) or (pi/8) d^2 rho 0.44 |w| eps^-1.65,
+    // Re = rho eps d |w| / mu; the force gamma w (1 + V_p / (eps V_cell)) + V_p rho g on y (Eq. A.16).
+    const double d = 1e-3, h = 1e-2;
+    const StaggeredGrid3d g = StaggeredGrid3d::over_bed(3, 3, 3, 3 * h, 3 * h, 3 * h);
+    Particles p = particles_3d(1);
+    p.x[0] = 1.4 * h;
+    p.y[0] = 1.55 * h;
+    p.z[0] = 1.6 * h;
+    p.vx[0] = 0.05;
+    p.vy[0] = -0.1;
+    p.vz[0] = 0.2;
+    p.set_sphere(0, 0.5 * d, 900.0);
+    GasFields3d f = GasFields3d::for_grid(g, 1.0);
+    std::fill(f.ux.begin(), f.ux.end(), 0.3);
+    std::fill(f.uy.begin(), f.uy.end(), 1.2);
+    std::fill(f.uz.begin(), f.uz.end(), -0.4);
+    const double w[3] = {0.3 - 0.05, 1.2 + 0.1, -0.4 - 0.2};
+    const double slip = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    const double vp = kPi * d * d * d / 6.0, eps = 1.0 - vp / (h * h * h);
+    for (const double rho : {kRho, 20.0}) {  // Re ~ 100 and ~ 1500: both branches of Eq. (A.11)-(A.12)
+        CouplingProperties props = properties(DragLaw::gidaspow, d);
+        props.gas_density = rho;
+        GasParticleCoupling3d c(g, props, 1);
+        c.deposit(p, f);
+        c.exchange_coefficients(p, f);
+        c.particle_forces(p, f);
+        const double re = rho * eps * d * slip / kMu;
+        const double gamma = re < 1000 ? 3 * kPi * kMu * d / eps * (1 + 0.15 * std::pow(re, 0.687)) * std::pow(eps, -1.65)
+                                       : kPi / 8 * d * d * rho * 0.44 * slip * std::pow(eps, -1.65);
+        const int cell = g.cell(1, 1, 1);
+        EXPECT_NEAR(c.beta()[std::size_t(cell)], gamma / (h * h * h), 1e-14 * gamma / (h * h * h));
+        EXPECT_NEAR(c.drag_solid_vz()[std::size_t(cell)], 0.2, 1e-15);
+        const double k = gamma * (1.0 + vp / (eps * h * h * h));
+        const double expected[3] = {k * w[0], k * w[1] + vp * rho * kGravity, k * w[2]};
+        const double got[3] = {p.gas_fx[0], p.gas_fy[0], p.gas_fz[0]};
+        double worst = 0;
+        for (int a = 0; a < 3; ++a) worst = std::max(worst, std::abs(got[a] - expected[a]) / std::abs(expected[a]));
+        std::printf("[ report ] single particle Re %.1f: gamma %.6e kg/s, force (%.6e, %.6e, %.6e) N, rel. error %.1e\n",
+                    re, gamma, got[0], got[1], got[2], worst);
+        EXPECT_LT(worst, 1e-13);
+    }
+}
+
 }  // namespace
 }  // namespace hotbed
