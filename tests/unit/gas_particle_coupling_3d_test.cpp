@@ -371,5 +371,159 @@ TEST(GasParticleCoupling3d, SingleParticleFeelsWenYu) {
     }
 }
 
+
+TEST(GasParticleCoupling3d, ExchangingXAndZExchangesTheForces) {
+    // The bed mirrored in the plane x = z (grid, positions, velocities, gas faces): gravity is along y, so the
+    // coupling must give the same voidage and beta in the mirrored cells and the forces with x and z exchanged.
+    const double d = 1.5e-3;
+    const StaggeredGrid3d ga = StaggeredGrid3d::over_bed(5, 7, 4, 0.020, 0.021, 0.020);  // 4 x 3 x 5 mm
+    const StaggeredGrid3d gb = StaggeredGrid3d::over_bed(4, 7, 5, 0.020, 0.021, 0.020);  // 5 x 3 x 4 mm
+    for (const DragLaw law : {DragLaw::gidaspow, DragLaw::beetstra}) {
+        for (const bool mixed : {false, true}) {
+            SCOPED_TRACE(testing::Message() << "law " << int(law) << (mixed ? " mixed" : " equal"));
+            Particles pa = scatter(ga, 1500, 0.8, mixed ? 0.4e-3 : 0.5 * d, mixed ? 1.0e-3 : 0.0, 31);
+            Particles pb = pa;
+            pb.x = pa.z;
+            pb.z = pa.x;
+            pb.vx = pa.vz;
+            pb.vz = pa.vx;
+            GasFields3d fa = GasFields3d::for_grid(ga, 1.0), fb = GasFields3d::for_grid(gb, 1.0);
+            random_gas(fa, 37);
+            for (int k = 0; k < ga.nz; ++k)
+                for (int j = 0; j < ga.ny; ++j)
+                    for (int i = 0; i <= ga.nx; ++i) fb.uz[gb.face_z(k, j, i)] = fa.ux[ga.face_x(i, j, k)];
+            for (int k = 0; k <= ga.nz; ++k)
+                for (int j = 0; j < ga.ny; ++j)
+                    for (int i = 0; i < ga.nx; ++i) fb.ux[gb.face_x(k, j, i)] = fa.uz[ga.face_z(i, j, k)];
+            for (int k = 0; k < ga.nz; ++k)
+                for (int j = 0; j <= ga.ny; ++j)
+                    for (int i = 0; i < ga.nx; ++i) fb.uy[gb.face_y(k, j, i)] = fa.uy[ga.face_y(i, j, k)];
+            GasParticleCoupling3d ca(ga, properties(law, d), pa.size()), cb(gb, properties(law, d), pb.size());
+            ca.deposit(pa, fa);
+            cb.deposit(pb, fb);
+            ca.exchange_coefficients(pa, fa);
+            cb.exchange_coefficients(pb, fb);
+            ca.particle_forces(pa, fa);
+            cb.particle_forces(pb, fb);
+            double eps_err = 0, beta_err = 0;
+            const double beta_floor = 1e-3 * max_abs({ca.beta().begin(), ca.beta().end()});
+            for (int k = 0; k < ga.nz; ++k)
+                for (int j = 0; j < ga.ny; ++j)
+                    for (int i = 0; i < ga.nx; ++i) {
+                        const std::size_t a = std::size_t(ga.cell(i, j, k)), b = std::size_t(gb.cell(k, j, i));
+                        eps_err = std::max(eps_err, std::abs(fa.voidage[a] - fb.voidage[b]));
+                        beta_err = std::max(beta_err, std::abs(ca.beta()[a] - cb.beta()[b]) / std::max(ca.beta()[a], beta_floor));
+                    }
+            const double f_floor = 1e-3 * std::max({max_abs(pa.gas_fx), max_abs(pa.gas_fy), max_abs(pa.gas_fz)});
+            const double f_err = std::max({worst_relative(pb.gas_fx, pa.gas_fz, f_floor),
+                                           worst_relative(pb.gas_fy, pa.gas_fy, f_floor),
+                                           worst_relative(pb.gas_fz, pa.gas_fx, f_floor)});
+            std::printf("[ report ] x <-> z, law %d %s: eps %.1e, beta %.1e, forces %.1e (rel.)\n", int(law),
+                        mixed ? "mixed" : "equal", eps_err, beta_err, f_err);
+            EXPECT_LT(eps_err, 1e-14);
+            EXPECT_LT(beta_err, 1e-12);
+            EXPECT_LT(f_err, 1e-12);
+        }
+    }
+}
+
+TEST(GasParticleCoupling3d, SameBitsForOneAndTwoThreads) {
+    const double d = 1.5e-3;
+    for (const DragLaw law : {DragLaw::gidaspow, DragLaw::beetstra}) {
+        for (const bool mixed : {false, true}) {
+            for (const bool sorted : {true, false}) {  // unsorted: every chunk's window spans the grid
+                SCOPED_TRACE(testing::Message() << "law " << int(law) << (mixed ? " mixed" : " equal")
+                                                << (sorted ? " sorted" : " unsorted"));
+                Bed3d one(5000, mixed ? 0.5e-3 : 0.5 * d, mixed ? 1.0e-3 : 0.0, sorted), two = one;
+                GasParticleCoupling3d c1(one.g, properties(law, d, 1), one.p.size());
+                GasParticleCoupling3d c2(two.g, properties(law, d, 2), two.p.size());
+                for (int step = 0; step < 2; ++step) {  // a second step reuses the zeroed windows
+                    c1.deposit(one.p, one.f);
+                    c2.deposit(two.p, two.f);
+                    c1.exchange_coefficients(one.p, one.f);
+                    c2.exchange_coefficients(two.p, two.f);
+                    const CouplingTotals t1 = c1.particle_forces(one.p, one.f);
+                    const CouplingTotals t2 = c2.particle_forces(two.p, two.f);
+                    EXPECT_EQ(one.f.voidage, two.f.voidage);
+                    auto same = [](std::span<const double> a, std::span<const double> b) {
+                        return std::equal(a.begin(), a.end(), b.begin(), b.end());
+                    };
+                    EXPECT_TRUE(same(c1.beta(), c2.beta()));
+                    EXPECT_TRUE(same(c1.drag_solid_vx(), c2.drag_solid_vx()));
+                    EXPECT_TRUE(same(c1.drag_solid_vy(), c2.drag_solid_vy()));
+                    EXPECT_TRUE(same(c1.drag_solid_vz(), c2.drag_solid_vz()));
+                    EXPECT_TRUE(same(c1.solid_vz(), c2.solid_vz()));
+                    EXPECT_EQ(one.p.gas_fx, two.p.gas_fx);
+                    EXPECT_EQ(one.p.gas_fy, two.p.gas_fy);
+                    EXPECT_EQ(one.p.gas_fz, two.p.gas_fz);
+                    EXPECT_EQ(t1.drag_x, t2.drag_x);
+                    EXPECT_EQ(t1.drag_z, t2.drag_z);
+                    EXPECT_EQ(t1.pressure_y, t2.pressure_y);
+                    EXPECT_EQ(t1.pressure_z, t2.pressure_z);
+                    for (int c = 0; c < int(one.g.cell_count()); ++c)
+                        ASSERT_EQ(c1.cell_diameter(c), c2.cell_diameter(c));
+                }
+            }
+        }
+    }
+}
+
+TEST(GasParticleCoupling3d, FeedingAndWithdrawingASphereMovesTheVoidageAsADeposit) {
+    // A sphere added after the deposit (add_sphere_volume + add_exchanged_voidage) gives the voidage a new
+    // deposit with it would give; withdrawing it again restores the voidage of the deposit without it.
+    const double d = 1.5e-3;
+    Bed3d b(1200, 0.5 * d, 0.0);
+    GasParticleCoupling3d c(b.g, properties(DragLaw::gidaspow, d), b.p.size());
+    c.deposit(b.p, b.f);
+    const std::vector<double> before = b.f.voidage;
+    std::vector<double> change(b.g.cell_count(), 0.0), voidage = before;
+    const double x = 0.0121, y = 0.0159, z = 0.0081, r = 0.5 * d;  // on a node: 8 pieces
+    add_sphere_volume(x, y, z, r, +1.0, b.g, change);
+    double added = 0;
+    int touched = 0;
+    for (double v : change) {
+        added += v;
+        touched += v != 0.0;
+    }
+    EXPECT_EQ(touched, 8);
+    EXPECT_NEAR(added, sphere_volume_of_radius(r), 1e-15 * sphere_volume_of_radius(r));
+    c.add_exchanged_voidage(change, voidage);
+    EXPECT_EQ(max_abs(change), 0.0);
+    Particles more = b.p;
+    more.resize(b.p.size() + 1);
+    const std::size_t last = b.p.size();
+    more.x[last] = x;
+    more.y[last] = y;
+    more.z[last] = z;
+    more.set_sphere(last, r, 900.0);
+    GasFields3d f_more = b.f;
+    c.resize_particles(more.size());
+    c.deposit(more, f_more);
+    double worst = 0;
+    for (std::size_t cell = 0; cell < voidage.size(); ++cell) worst = std::max(worst, std::abs(voidage[cell] - f_more.voidage[cell]));
+    // and withdrawn again, from the deposit with it
+    add_sphere_volume(x, y, z, r, -1.0, b.g, change);
+    std::vector<double> back = f_more.voidage;
+    c.add_exchanged_voidage(change, back);
+    double worst_back = 0;
+    for (std::size_t cell = 0; cell < back.size(); ++cell) worst_back = std::max(worst_back, std::abs(back[cell] - before[cell]));
+    std::printf("[ report ] fed sphere vs deposit %.1e, withdrawn vs before %.1e (voidage)\n", worst, worst_back);
+    EXPECT_LT(worst, 1e-15);
+    EXPECT_LT(worst_back, 1e-15);
+}
+
+TEST(GasParticleCoupling3d, FirstCellWithoutVoidage) {
+    const StaggeredGrid3d g = StaggeredGrid3d::over_bed(3, 4, 2, 0.03, 0.04, 0.02);
+    std::vector<double> solid(g.cell_count(), 0.25 * g.cell_volume());
+    EXPECT_EQ(first_cell_without_voidage(solid, g), -1);
+    solid[17] = 1.5 * g.cell_volume();
+    solid[20] = std::nan("");
+    EXPECT_EQ(first_cell_without_voidage(solid, g), 17);
+    solid[17] = g.cell_volume();  // eps = 0: none left
+    EXPECT_EQ(first_cell_without_voidage(solid, g), 17);
+    solid[17] = 0.0;
+    EXPECT_EQ(first_cell_without_voidage(solid, g), 20);
+}
+
 }  // namespace
 }  // namespace hotbed
