@@ -42,7 +42,7 @@ int split_sphere(double x, double y, double z, double r, const UniformGrid3d& g,
 }  // namespace
 
 ChunkedCellSums3d::ChunkedCellSums3d(std::size_t particles, const StaggeredGrid3d& g)
-    : nx_(g.nx), ny_(g.ny), nz_(g.nz), row_cells_(g.nx * g.nz), inv_dy_(1.0 / g.dy) {
+    : nx_(g.nx), ny_(g.ny), nz_(g.nz), row_cells_(g.nx * g.nz), dy_(g.dy) {
     slot_.resize(g.cell_count());
     for (int k = 0; k < nz_; ++k)
         for (int j = 0; j < ny_; ++j)
@@ -59,21 +59,22 @@ void ChunkedCellSums3d::resize(std::size_t particles) {
     window_hi_.assign(chunks, -1);
 }
 
-void ChunkedCellSums3d::prepare(std::span<const double> y, int threads) {
+void ChunkedCellSums3d::prepare(std::span<const double> y, std::span<const double> r, int threads) {
     const std::size_t n = y.size(), nk = chunks();
-    assert(nk * kChunk >= n);
-    const double top = double(ny_ - 1);
+    assert(nk * kChunk >= n && r.size() == n);
+    const double inv_dy = 1.0 / dy_, top = double(ny_ - 1);
+    const double margin = 1e-9 * dy_;  // far above the round-off of the split's face tests
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::size_t k = 0; k < nk; ++k) {
         const std::size_t begin = k * kChunk, end = std::min(n, begin + kChunk);
         double lo = 1e300, hi = -1e300;
         for (std::size_t p = begin; p < end; ++p) {
-            lo = std::min(lo, y[p]);
-            hi = std::max(hi, y[p]);
+            lo = std::min(lo, y[p] - r[p]);
+            hi = std::max(hi, y[p] + r[p]);
         }
-        // a sphere's pieces reach at most one row beyond its centre's (the cells are >= one diameter tall)
-        window_lo_[k] = begin < end ? std::max(0, int(std::clamp(lo * inv_dy_, 0.0, top)) - 1) : 0;
-        window_hi_[k] = begin < end ? std::min(ny_ - 1, int(std::clamp(hi * inv_dy_, 0.0, top)) + 1) : -1;
+        // the rows of [y - r, y + r] (the edge rows reach to infinity)
+        window_lo_[k] = begin < end ? int(std::clamp(std::floor((lo - margin) * inv_dy), 0.0, top)) : 0;
+        window_hi_[k] = begin < end ? int(std::clamp(std::floor((hi + margin) * inv_dy), 0.0, top)) : -1;
     }
     for (std::size_t k = 0; k < nk; ++k)
         offset_[k + 1] = offset_[k] + kSums * std::size_t(row_cells_) * std::size_t(window_hi_[k] - window_lo_[k] + 1);
@@ -139,7 +140,7 @@ void GasParticleCoupling3d::resize_particles(std::size_t particles) {
 void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
     const std::size_t n = p.size();
     assert(p.dimension == 3 && pieces_.size() == n && sums_.chunks() == chunk_count(n));
-    sums_.prepare(p.y, props_.threads);
+    sums_.prepare(p.y, p.radius, props_.threads);
     const UniformGrid3d ug = uniform_grid(grid_);
     const double case_radius = 0.5 * props_.diameter;
     const int nk = int(chunk_count(n));
@@ -158,7 +159,7 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
             const int count = split_sphere(p.x[l], p.y[l], p.z[l], p.radius[l], ug, s);
             const double vx = p.vx[l], vy = p.vy[l], vz = p.vz[l];
             for (int k = 0; k < count; ++k) {
-                assert(slot[s.cell[k]] >= first);
+                assert(sums_.in_window(std::size_t(q), slot[s.cell[k]]));
                 double* c = b + kSums * std::size_t(slot[s.cell[k]] - first);
                 const double w = s.volume[k];
                 c[0] += w;
@@ -292,6 +293,7 @@ void GasParticleCoupling3d::piece_coefficients(const Particles& p, PerPiece per_
                 const double slip = std::sqrt(sx * sx + sy * sy + sz * sz);
                 const double wg = pieces_[l].volume[k] * per_piece(l, c, slip);  // the part inside the cell
                 coefficient_[l][std::size_t(k)] = wg;
+                assert(sums_.in_window(std::size_t(chunk), slot[c]));
                 double* b = sums + kSums * std::size_t(slot[c] - first);
                 b[0] += wg;
                 b[1] += wg * vx;

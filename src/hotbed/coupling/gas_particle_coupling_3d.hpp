@@ -41,9 +41,10 @@ struct CellPieces3d {
 
 // Per-cell sums of four quantities over the particles' pieces, independent of the number of threads: the
 // particles in fixed chunks of kChunk, each chunk summed in particle order into its own window, then per cell
-// the chunks added in chunk order. A chunk's window is the y rows its particles can reach (their rows +- 1)
-// over all x and z; the particles are sorted by DEM cell row (y-major), so a window is a few rows. Inside a
-// window the cells are in row-major order (j, then k, then i; slot(c) below), 4 sums per cell.
+// the chunks added in chunk order. A chunk's window is the y rows its spheres reach, [y - r, y + r], over
+// all x and z; the particles are sorted by DEM cell row (y-major), so a window is a row or two. Inside a
+// window the cells are in row-major order (j, then k, then i; slots() below), 4 sums per cell. Storage:
+// about (particles / kChunk) x (rows per window) x nx nz x 4 doubles.
 class ChunkedCellSums3d {
 public:
     static constexpr std::size_t kChunk = 1024;  // particles per chunk
@@ -54,12 +55,16 @@ public:
     // The chunks of another number of particles; the storage is kept (it grows in prepare if needed).
     void resize(std::size_t particles);
     std::size_t chunks() const { return window_lo_.size(); }
-    // The windows from the particles' heights y (m). Grows the storage only if the windows need more than
-    // ever before (never in a steady run).
-    void prepare(std::span<const double> y, int threads);
+    // The windows from the particles' heights y and radii r (m). Grows the storage only if the windows need
+    // more than ever before (never in a steady run).
+    void prepare(std::span<const double> y, std::span<const double> r, int threads);
     // Chunk k's window: cell c's sums at [kSums (slot(c) - first_slot(k)) .. + 3].
     double* chunk(std::size_t k) { return sums_.data() + offset_[k]; }
     int first_slot(std::size_t k) const { return window_lo_[k] * row_cells_; }
+    // Whether slot s (slots()[c]) lies in chunk k's window (for assertions).
+    bool in_window(std::size_t k, int s) const {
+        return s >= first_slot(k) && s < (window_hi_[k] + 1) * row_cells_;
+    }
     const int* slots() const { return slot_.data(); }
     // out0..out3 (cell_count values each) := the sums; the windows are zeroed for the next prepare.
     void reduce(double* out0, double* out1, double* out2, double* out3, int threads);
@@ -67,7 +72,7 @@ public:
 private:
     static constexpr int kPiece = 128;  // cells of a row reduced at once
     int nx_ = 0, ny_ = 0, nz_ = 0, row_cells_ = 0;
-    double inv_dy_ = 0;
+    double dy_ = 0;
     std::vector<int> slot_;  // per cell (i, j, k): (j nz + k) nx + i, its place in a row-major window
     std::vector<double> sums_;
     std::vector<std::size_t> offset_;         // per chunk: start of its window in sums_
