@@ -125,26 +125,11 @@ class GasEnergySolver {
     void load_state(StateReader& r);
 
   private:
-    // The sums of the cell update: exchange (W), stored (m^3 K, times dt), defect (m^3 K/s), res_sq
-    // ((m^3/s)^2), acc_abs (m^3/s), t_sum (K, a finiteness check), worst (the largest N_c).
-    struct CellSums {
-        double exchange = 0.0, stored = 0.0, defect = 0.0, res_sq = 0.0, acc_abs = 0.0, t_sum = 0.0;
-        double worst = 0.0;
-    };
-    // The steps of step(): the sizes and dt; the face fluxes F_f (returns the inlet volume flow, m^3/s); T^n
-    // with its ghost ring into t_pad_; the cell update, Eq. (1); the errors of a bad step; the balance.
+    // The sizes and dt. The face fluxes, T^n with its ghost ring (t_pad_), the cell update, the errors of a
+    // bad step and the balance: the kernels shared with the 3-D solver (gas/gas_energy_kernels.hpp).
     void check_step_inputs(const GasFields& f, std::span<const double> voidage_old,
                            std::span<const double> temperature, std::span<const double> exchange_a,
                            std::span<const double> exchange_b, std::span<const double> inlet, double dt) const;
-    double face_fluxes(const GasFields& f, std::span<const double> inlet);
-    void pad_temperature(std::span<const double> temperature, double inlet_temperature);
-    template <bool kImplicit>
-    CellSums update_cells(const GasFields& f, std::span<const double> voidage_old, std::span<double> temperature,
-                          std::span<const double> exchange_a, std::span<const double> exchange_b, double dt);
-    void refuse_bad_step(const GasFields& f, std::span<double> temperature, const CellSums& sums,
-                         double continuity_residual, double dt) const;
-    void report_energy_flows(GasEnergyReport& rep, const CellSums& sums, double inlet_temperature,
-                             double dt) const;
 
     StaggeredGrid grid_;
     double rho_, cp_;
