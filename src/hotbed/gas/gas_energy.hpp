@@ -45,6 +45,7 @@
 // mean rate) and advance the gas energy with the gas step's dt.
 //
 // Index layout: gas/staggered_grid.hpp; velocities: gas/gas_state.hpp (interstitial u on the faces).
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -82,6 +83,21 @@ struct GasEnergyReport {
     double max_cell_number = 0.0;      // max N_c (the error names the cell when it is too large)
     double continuity_residual = 0.0;  // ||r||_2 / Q_ref of the fluxes used
     double outlet_temperature = 0.0;   // K, flux-weighted over the outflowing top faces (after the step)
+};
+
+// eps^n kept between the calls of the step overload without voidage_old (both solvers, 2-D and 3-D); `who`
+// names the solver's function in the errors.
+class RememberedVoidage {
+  public:
+    explicit RememberedVoidage(std::size_t cells) : values_(cells, 0.0) {}
+    void remember(std::span<const double> voidage, const char* who);  // throws on a wrong size
+    std::span<const double> values(const char* who) const;            // throws when none was remembered
+    void save(StateWriter& w) const;
+    void load(StateReader& r);
+
+  private:
+    std::vector<double> values_;
+    bool have_ = false;
 };
 
 class GasEnergySolver {
@@ -129,7 +145,8 @@ class GasEnergySolver {
     // bad step and the balance: the kernels shared with the 3-D solver (gas/gas_energy_kernels.hpp).
     void check_step_inputs(const GasFields& f, std::span<const double> voidage_old,
                            std::span<const double> temperature, std::span<const double> exchange_a,
-                           std::span<const double> exchange_b, std::span<const double> inlet, double dt) const;
+                           std::span<const double> exchange_b, std::span<const double> inlet,
+                           double dt) const;
 
     StaggeredGrid grid_;
     double rho_, cp_;
@@ -137,8 +154,7 @@ class GasEnergySolver {
     std::vector<double> flux_x_, flux_y_;  // F_f, m^3/s
     std::vector<double> t_pad_;            // T^n with a ring of ghost cells, (nx + 2) x (ny + 2)
     std::vector<double> number_;           // stability number N_c per cell
-    std::vector<double> voidage_prev_;     // eps^n for the overload without voidage_old
-    bool have_voidage_ = false;
+    RememberedVoidage voidage_prev_;       // eps^n for the overload without voidage_old
 };
 
 // Flux-weighted mean temperature (K) of the gas leaving through the top faces: sum F T / sum F over the top

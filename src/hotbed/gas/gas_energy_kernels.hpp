@@ -1,9 +1,9 @@
 #pragma once
 // The pieces of the gas energy step, Eq. (1), that the 2-D GasEnergySolver (gas/gas_energy.hpp, whose header
-// gives the scheme) and the 3-D GasEnergySolver3d (gas/gas_energy_3d.hpp) share: a z layer of the 3-D grid has
-// the 2-D grid's layout, so the x-y face fluxes, the padded temperature, the boundary flows and the outlet sums
-// are computed per layer by the same code, and one row kernel updates the cells (with the z faces in 3-D).
-// Internal to the two solvers.
+// gives the scheme) and the 3-D GasEnergySolver3d (gas/gas_energy_3d.hpp) share: a z layer of the 3-D grid
+// has the 2-D grid's layout, so the x-y face fluxes, the padded temperature, the boundary flows and the
+// outlet sums are computed per layer by the same code, and one row kernel updates the cells (with the z faces
+// in 3-D). Internal to the two solvers.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -22,16 +22,18 @@ struct CellSums {
 };
 
 // Face fluxes F = eps_f u_f A_f (m^3/s) of one layer of nx x ny cells, exactly as the continuity equation of
-// SimpleSolver / SimpleSolver3d: eps_f the mean of the two cells, the distributor faces U_in A_y, the top faces
-// eps of the top cell, the side walls 0. eps (nx ny), ux ((nx + 1) ny), uy (nx (ny + 1)) and inlet (nx) are the
-// layer's; flux_x, flux_y in the layouts of ux, uy. Returns the inlet volume flow (m^3/s).
-inline double layer_face_fluxes(const double* eps, const double* ux, const double* uy, const double* inlet, int nx,
-                                int ny, double area_x, double area_y, double* flux_x, double* flux_y) {
+// SimpleSolver / SimpleSolver3d: eps_f the mean of the two cells, the distributor faces U_in A_y, the top
+// faces eps of the top cell, the side walls 0. eps (nx ny), ux ((nx + 1) ny), uy (nx (ny + 1)) and inlet (nx)
+// are the layer's; flux_x, flux_y in the layouts of ux, uy. Returns the inlet volume flow (m^3/s).
+inline double layer_face_fluxes(const double* eps, const double* ux, const double* uy, const double* inlet,
+                                int nx, int ny, double area_x, double area_y, double* flux_x,
+                                double* flux_y) {
     for (int j = 0; j < ny; ++j) {
         const int c0 = nx * j, f0 = (nx + 1) * j;
         flux_x[f0] = 0.0;
         flux_x[f0 + nx] = 0.0;
-        for (int i = 1; i < nx; ++i) flux_x[f0 + i] = 0.5 * (eps[c0 + i - 1] + eps[c0 + i]) * ux[f0 + i] * area_x;
+        for (int i = 1; i < nx; ++i)
+            flux_x[f0 + i] = 0.5 * (eps[c0 + i - 1] + eps[c0 + i]) * ux[f0 + i] * area_x;
     }
     double q_in = 0.0;
     for (int i = 0; i < nx; ++i) {
@@ -42,7 +44,8 @@ inline double layer_face_fluxes(const double* eps, const double* ux, const doubl
     }
     for (int j = 1; j < ny; ++j) {
         const int f0 = nx * j;  // face_y(0, j) = cell(0, j)
-        for (int i = 0; i < nx; ++i) flux_y[f0 + i] = 0.5 * (eps[f0 + i - nx] + eps[f0 + i]) * uy[f0 + i] * area_y;
+        for (int i = 0; i < nx; ++i)
+            flux_y[f0 + i] = 0.5 * (eps[f0 + i - nx] + eps[f0 + i]) * uy[f0 + i] * area_y;
     }
     return q_in;
 }
@@ -72,14 +75,15 @@ inline void unpad_layer(const double* pad, int nx, int ny, double* t) {
     }
 }
 
-// One row of cells of the update, Eq. (1) (T^n from the padded array; the layouts of the layer helpers above).
+// One row of cells of the update, Eq. (1) (T^n from the padded array; the layouts of the layer helpers
+// above).
 struct EnergyRow {
-    const double* t_pad;       // T^n of the row's first cell in the padded array
-    int row_stride;            // pad: + this is the cell above (nx + 2)
-    int layer_stride;          // pad: + this is the cell in front (3-D only)
-    const double* flux_x;      // the row's x faces: cell i between i and i + 1
-    const double* flux_y;      // the row's bottom faces; the top faces at + nx
-    const double* flux_z;      // the row's back faces; the front faces at + z_stride (3-D only)
+    const double* t_pad;   // T^n of the row's first cell in the padded array
+    int row_stride;        // pad: + this is the cell above (nx + 2)
+    int layer_stride;      // pad: + this is the cell in front (3-D only)
+    const double* flux_x;  // the row's x faces: cell i between i and i + 1
+    const double* flux_y;  // the row's bottom faces; the top faces at + nx
+    const double* flux_z;  // the row's back faces; the front faces at + z_stride (3-D only)
     int z_stride;
     const double *eps, *eps0, *a, *b;  // the row's eps^{n+1}, eps^n, A (W), B (W/K)
     double *t_out, *number;            // T^{n+1}, N_c
@@ -101,7 +105,8 @@ inline void update_energy_row(const EnergyRow& r, int nx, const EnergyConstants&
     double *to = r.t_out, *nr = r.number;
     const int px = r.row_stride, pz = r.layer_stride, nzf = r.z_stride;
     constexpr double imp = kImplicit ? 1.0 : 0.0;
-    double exchange = s.exchange, stored = s.stored, defect = s.defect, res_sq = s.res_sq, acc_abs = s.acc_abs;
+    double exchange = s.exchange, stored = s.stored, defect = s.defect, res_sq = s.res_sq,
+           acc_abs = s.acc_abs;
     double t_sum = s.t_sum, worst = s.worst;
 #pragma omp simd reduction(+ : exchange, stored, defect, res_sq, acc_abs, t_sum) reduction(max : worst)
     for (int i = 0; i < nx; ++i) {
@@ -110,9 +115,9 @@ inline void update_energy_row(const EnergyRow& r, int nx, const EnergyConstants&
         const double in_w = std::max(fw, 0.0), in_e = std::max(-fe, 0.0);
         const double in_s = std::max(fs, 0.0), in_n = std::max(-fn, 0.0);
         double advection = in_w * (tp[i - 1] - tc) + in_e * (tp[i + 1] - tc) + in_s * (tp[i - px] - tc) +
-                           in_n * (tp[i + px] - tc);      // m^3 K/s
-        double inflow = in_w + in_e + in_s + in_n;        // m^3/s
-        const double deps_v_dt = v_dt * (er[i] - e0r[i]);  // m^3/s
+                           in_n * (tp[i + px] - tc);          // m^3 K/s
+        double inflow = in_w + in_e + in_s + in_n;            // m^3/s
+        const double deps_v_dt = v_dt * (er[i] - e0r[i]);     // m^3/s
         double residual = deps_v_dt + (fe - fw) + (fn - fs);  // r_c, m^3/s
         if constexpr (kDepth) {
             const double fb = fz[i], ff = fz[i + nzf];
@@ -121,8 +126,8 @@ inline void update_energy_row(const EnergyRow& r, int nx, const EnergyConstants&
             inflow += in_b + in_f;
             residual += ff - fb;
         }
-        const double capacity = er[i] * volume;  // m^3
-        const double bi = br[i] * inv_rho_c;     // m^3/s
+        const double capacity = er[i] * volume;   // m^3
+        const double bi = br[i] * inv_rho_c;      // m^3/s
         const double q_old = ar[i] - br[i] * tc;  // W
         const double inv = 1.0 / (capacity + imp * dt * bi);
         const double tn1 = tc + dt * (advection - (1.0 - corr) * tc * residual + q_old * inv_rho_c) * inv;
@@ -167,11 +172,13 @@ void refuse_bad_step(const char* who, const GasEnergySettings& settings, const C
                     std::to_string(number[cell]) + " > " + std::to_string(settings.max_cell_number) +
                     " (dt = " + std::to_string(dt) + " s, voidage " + std::to_string(voidage[cell]) + ")");
     if (inconsistent)
-        throw Error(step + ": the velocities do not satisfy continuity with the voidages given (relative residual " +
-                    std::to_string(continuity_residual) + " > " + std::to_string(settings.max_continuity_residual) +
-                    "): pass eps^n as voidage_old and call after the gas flow's step");
-    throw Error(step +
-                ": the gas temperature is not finite (non-finite input: temperature, exchange terms or velocities)");
+        throw Error(
+            step + ": the velocities do not satisfy continuity with the voidages given (relative residual " +
+            std::to_string(continuity_residual) + " > " + std::to_string(settings.max_continuity_residual) +
+            "): pass eps^n as voidage_old and call after the gas flow's step");
+    throw Error(
+        step +
+        ": the gas temperature is not finite (non-finite input: temperature, exchange terms or velocities)");
 }
 
 // The boundary energy flows (per rho c: m^3 K/s) of one layer with the upwind temperatures of the update
@@ -198,14 +205,16 @@ inline void report_energy_flows(GasEnergyReport& rep, const CellSums& sums, doub
     rep.exchange = sums.exchange;
     rep.stored_change = rho_c * stored;
     rep.continuity_defect = rho_c * sums.defect;
-    rep.imbalance = rep.stored_change - (rep.energy_in - rep.energy_out + rep.exchange + rep.continuity_defect);
+    rep.imbalance =
+        rep.stored_change - (rep.energy_in - rep.energy_out + rep.exchange + rep.continuity_defect);
 }
 
 // The outlet sums of one layer's top cells: outflow sum F (per unit area, F = eps u_y > 0), sum F T, sum T.
 struct OutletSums {
     double flux = 0.0, flux_t = 0.0, t_sum = 0.0;
 };
-inline void add_layer_outlet(const double* eps, const double* uy, const double* t, int nx, int ny, OutletSums& s) {
+inline void add_layer_outlet(const double* eps, const double* uy, const double* t, int nx, int ny,
+                             OutletSums& s) {
     for (int i = 0; i < nx; ++i) {
         const int c = i + nx * (ny - 1);
         const double fo = eps[c] * uy[i + nx * ny];  // per unit area: A_y is common
