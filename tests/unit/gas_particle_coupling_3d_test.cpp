@@ -88,12 +88,15 @@ TEST(GasParticleCoupling3d, PiecesAreTheExactSphereVolumeInEachCell) {
     };
     std::vector<double> expected(g.cell_count(), 0.0);
     double worst_sum = 0, worst_piece = 0;
+    int cells_met[9] = {};  // spheres meeting 1, 2, 4 and 8 cells: every case of the split
     for (std::size_t l = 0; l < n; ++l) {
         const CellPieces3d& s = coupling.pieces()[l];
         const double volume = sphere_volume_of_radius(p.radius[l]);
         double sum = 0;
+        int met = 0;
         for (int k = 0; k < 8; ++k) {
             sum += s.volume[k];
+            met += s.volume[k] > 0.0;
             ASSERT_GE(s.cell[k], 0);
             ASSERT_LT(s.cell[k], int(g.cell_count()));
             for (int m = 0; m < k; ++m)  // a cell appears once among the used pieces
@@ -107,6 +110,7 @@ TEST(GasParticleCoupling3d, PiecesAreTheExactSphereVolumeInEachCell) {
             worst_piece = std::max(worst_piece, std::abs(s.volume[k] - exact) / volume);
         }
         worst_sum = std::max(worst_sum, std::abs(sum - volume) / volume);
+        ++cells_met[met];
         for (int c = 0; c < int(g.cell_count()); ++c) {  // every cell's exact share, also those not named
             std::array<double, 3> lo, hi;
             box(c, lo, hi);
@@ -119,8 +123,10 @@ TEST(GasParticleCoupling3d, PiecesAreTheExactSphereVolumeInEachCell) {
         worst_cell = std::max(worst_cell, std::abs(coupling.solid_volume()[c] - expected[c]) / std::max(expected[c], v_ref));
         EXPECT_NEAR(f.voidage[c], std::max(0.2, 1.0 - coupling.solid_volume()[c] / g.cell_volume()), 1e-15);
     }
-    std::printf("[ report ] 3000 spheres: pieces vs volume %.2e, piece vs sphere_box_volume %.2e, cell %.2e (rel.)\n",
+    std::printf("[ report ] 3000 spheres (%d in 1 cell, %d in 2, %d in 4, %d in 8): pieces vs volume %.2e, piece vs "
+                "sphere_box_volume %.2e, cell %.2e (rel.)\n", cells_met[1], cells_met[2], cells_met[4], cells_met[8],
                 worst_sum, worst_piece, worst_cell);
+    for (const int m : {1, 2, 4, 8}) EXPECT_GT(cells_met[m], 20);
     EXPECT_LT(worst_sum, 1e-14);
     EXPECT_LT(worst_piece, 1e-13);
     EXPECT_LT(worst_cell, 1e-13);

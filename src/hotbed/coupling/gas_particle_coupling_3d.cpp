@@ -18,25 +18,83 @@ std::size_t chunk_count(std::size_t particles) {
     return (particles + ChunkedCellSums3d::kChunk - 1) / ChunkedCellSums3d::kChunk;
 }
 
-UniformGrid3d uniform_grid(const StaggeredGrid3d& g) {
-    UniformGrid3d u;
-    u.n = {g.nx, g.ny, g.nz};
-    u.h = {g.dx, g.dy, g.dz};
-    return u;
+// One axis of the split: the nearest face f to the centre x (clamped into the grid); the sphere is cut when
+// f is an interior face strictly inside it (offset s = (f h - x) / r in (-1, 1)): cells lo = f - 1 and
+// hi = f. Otherwise the sphere lies in one cell on this axis (lo = hi), the edge cells reaching to infinity.
+struct AxisCut {
+    int lo = 0, hi = 0;
+    double s = 0.0;
+    bool cut = false;
+};
+inline AxisCut cut_axis(double x, double h, double inv_r, int n) {
+    const int f = int(std::clamp(x / h + 0.5, 0.0, double(n)));
+    const double s = (f * h - x) * inv_r;
+    if (f > 0 && f < n && std::abs(s) < 1.0) return {f - 1, f, s, true};
+    const int c = std::clamp(s > 0.0 ? f - 1 : f, 0, n - 1);
+    return {c, c, 0.0, false};
 }
 
-// Appendix B in 3-D: the sphere's exact volume in each box it overlaps (sphere_box_volume.hpp). The cells are
-// at least one diameter on every axis, so at most 2 per axis. Returns the number of pieces used (1..8).
-int split_sphere(double x, double y, double z, double r, const UniformGrid3d& g, CellPieces3d& out) {
-    const SphereCellPieces s = sphere_cell_pieces({x, y, z}, r, g);
-    assert(s.count >= 1 && s.count <= 8);
-    const int count = std::min(s.count, 8);
-    for (int k = 0; k < 8; ++k) {
-        const bool used = k < count;
-        out.cell[k] = used ? s.cell[k] : s.cell[0];
-        out.volume[k] = used ? s.volume[k] : 0.0;
+// C(u, w) of coupling/voidage.hpp (the fraction in {x < u r, y < w r}) given L(u), L(w), clamped as the 2-D
+// deposit clamps it so that all four pieces are >= 0.
+inline double quadrant(double u, double w, double lu, double lw) {
+    return std::clamp(sphere_quadrant_fraction(u, w), std::max(0.0, lu + lw - 1.0), std::min(lu, lw));
+}
+
+// The eight fractions of a sphere cut by one plane on every axis (offsets sx, sy, sz; index bit 0/1/2 = the
+// high side on x/y/z), by inclusion-exclusion over the caps L, the quadrants C and the corner
+// T = |{x < sx, y < sy, z < sz}| = O(-sx, -sy, -sz) (the mirror image; sphere_box_volume.hpp).
+void octant_fractions(double sx, double sy, double sz, double* f) {
+    const double lx = sphere_fraction_below(sx), ly = sphere_fraction_below(sy), lz = sphere_fraction_below(sz);
+    const double cxy = quadrant(sx, sy, lx, ly), cxz = quadrant(sx, sz, lx, lz), cyz = quadrant(sy, sz, ly, lz);
+    const double t = unit_sphere_octant_volume(-sx, -sy, -sz) * (3.0 / (4.0 * kPi));
+    const double v[8] = {t,
+                         cyz - t,
+                         cxz - t,
+                         lz - cxz - cyz + t,
+                         cxy - t,
+                         ly - cxy - cyz + t,
+                         lx - cxy - cxz + t,
+                         1.0 - lx - ly - lz + cxy + cxz + cyz - t};
+    for (int q = 0; q < 8; ++q) f[q] = std::max(0.0, v[q]);  // a grazed corner may round to -1e-17
+}
+
+// Appendix B in 3-D: the sphere's exact volume in each cell it overlaps. The cells are at least one diameter
+// on every axis, so each axis cuts it at most once and it meets 2^m cells, m the axes that cut it: m = 0 one
+// piece; m = 1 the cap L(s) (a cubic); m = 2 the 2-D deposit's quadrant C (fast closed form), the same
+// pieces as Appendix B's slab split; m = 3 the octant O of sphere_box_volume.hpp (rare: a sphere on a cell
+// edge in all three directions). Fills the first 2^m slots (x fastest, then y, then z); returns 2^m.
+int split_sphere(double x, double y, double z, double r, const StaggeredGrid3d& g, CellPieces3d& out) {
+    assert(2.0 * r <= g.dx * (1 + 1e-12) && 2.0 * r <= g.dy * (1 + 1e-12) && 2.0 * r <= g.dz * (1 + 1e-12));
+    const double inv_r = 1.0 / r;
+    const AxisCut a[3] = {cut_axis(x, g.dx, inv_r, g.nx), cut_axis(y, g.dy, inv_r, g.ny), cut_axis(z, g.dz, inv_r, g.nz)};
+    const int stride[3] = {1, g.nx, g.nx * g.ny};
+    const int base = g.cell(a[0].lo, a[1].lo, a[2].lo);
+    int axis[3], m = 0;
+    for (int d = 0; d < 3; ++d)
+        if (a[d].cut) axis[m++] = d;
+    double f[8] = {1.0, 0, 0, 0, 0, 0, 0, 0};  // index bit b: the high side on axis[b]
+    if (m == 1) {
+        f[0] = sphere_fraction_below(a[axis[0]].s);
+        f[1] = 1.0 - f[0];
+    } else if (m == 2) {
+        const double u = a[axis[0]].s, w = a[axis[1]].s;
+        const double lu = sphere_fraction_below(u), lw = sphere_fraction_below(w), c = quadrant(u, w, lu, lw);
+        f[0] = c;
+        f[1] = lw - c;
+        f[2] = lu - c;
+        f[3] = std::clamp((1.0 - lu - lw) + c, 0.0, 1.0);
+    } else if (m == 3) {
+        octant_fractions(a[0].s, a[1].s, a[2].s, f);
     }
-    return count;
+    const double volume = sphere_volume_of_radius(r);
+    const int used = 1 << m;
+    for (int q = 0; q < 8; ++q) {
+        int c = base;
+        for (int b = 0; b < m; ++b) c += ((q >> b) & 1) * stride[axis[b]];
+        out.cell[q] = q < used ? c : base;
+        out.volume[q] = q < used ? volume * f[q] : 0.0;
+    }
+    return used;
 }
 
 }  // namespace
@@ -141,7 +199,6 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
     const std::size_t n = p.size();
     assert(p.dimension == 3 && pieces_.size() == n && sums_.chunks() == chunk_count(n));
     sums_.prepare(p.y, p.radius, props_.threads);
-    const UniformGrid3d ug = uniform_grid(grid_);
     const double case_radius = 0.5 * props_.diameter;
     const int nk = int(chunk_count(n));
     const int* slot = sums_.slots();
@@ -156,7 +213,7 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
         const int first = sums_.first_slot(std::size_t(q));
         for (std::size_t l = begin; l < end; ++l) {
             CellPieces3d& s = pieces_[l];
-            const int count = split_sphere(p.x[l], p.y[l], p.z[l], p.radius[l], ug, s);
+            const int count = split_sphere(p.x[l], p.y[l], p.z[l], p.radius[l], grid_, s);
             const double vx = p.vx[l], vy = p.vy[l], vz = p.vz[l];
             for (int k = 0; k < count; ++k) {
                 assert(sums_.in_window(std::size_t(q), slot[s.cell[k]]));
@@ -424,7 +481,7 @@ CouplingTotals GasParticleCoupling3d::particle_forces(Particles& p, const GasFie
 void add_sphere_volume(double x, double y, double z, double r, double sign, const StaggeredGrid3d& g,
                        std::span<double> solid_volume) {
     CellPieces3d s;
-    const int count = split_sphere(x, y, z, r, uniform_grid(g), s);
+    const int count = split_sphere(x, y, z, r, g, s);
     for (int k = 0; k < count; ++k) solid_volume[std::size_t(s.cell[k])] += sign * s.volume[k];
 }
 

@@ -2,10 +2,11 @@
 // Two-way coupling of the particles and the gas on the 3-D gas grid (issue 27): the physics of the 2-D
 // coupling (coupling/gas_particle_coupling.hpp, Appendix A-B) with the gas resolved through the depth, so
 // that the gas has a velocity w (u_z) and every cell is a box:
-//   1. deposit: each sphere's volume split exactly over the (at most 2 x 2 x 2) boxes it overlaps
-//      (coupling/sphere_box_volume.hpp; the edge cells reach to infinity, so the pieces add up to the
-//      sphere's volume) -> voidage (clamped at min_voidage), the volume-weighted mean particle velocity in
-//      3 components, and with mixed sizes the cell's Sauter mean d_32 = sum V / sum (V / d);
+//   1. deposit: each sphere's volume split exactly over the (at most 2 x 2 x 2) boxes it overlaps: a cap
+//      (one face cuts it), Appendix B's quadrant function (two faces, coupling/voidage.hpp) or the octant
+//      volume of coupling/sphere_box_volume.hpp (three); the edge cells reach to infinity, so the pieces add
+//      up to the sphere's volume -> voidage (clamped at min_voidage), the volume-weighted mean particle
+//      velocity in 3 components, and with mixed sizes the cell's Sauter mean d_32 = sum V / sum (V / d);
 //   2. exchange coefficients from the gas velocity at the cell centres (Eqs. A.13-A.15 with w):
 //        eps < 0.8  Ergun (Eq. A.9): beta_c from the cell's slip |u - v_bar| (3 components), the cell's drag
 //                   beta_c V (u - v_bar) shared among its particles by their volume in the cell;
