@@ -228,17 +228,18 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
         equal = equal && all_equal_to(std::span<const double>(p.radius).subspan(begin, end - begin), case_radius);
     }
     sums_.reduce(solid_volume_.data(), solid_vx_.data(), solid_vy_.data(), solid_vz_.data(), props_.threads);
-    for (std::size_t c = 0; c < solid_volume_.size(); ++c) {  // the volume-weighted mean velocity
+    const double inv_cell_volume = 1.0 / grid_.cell_volume();
+    const int cells = int(solid_volume_.size());
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int c = 0; c < cells; ++c) {  // the volume-weighted mean velocity; the voidage
         const double inv = solid_volume_[c] > 0.0 ? 1.0 / solid_volume_[c] : 0.0;
         solid_vx_[c] *= inv;
         solid_vy_[c] *= inv;
         solid_vz_[c] *= inv;
+        fields.voidage[c] = voidage_of_solid(solid_volume_[c], inv_cell_volume, props_.min_voidage);
     }
     equal_sizes_ = equal;
     if (!equal_sizes_) sauter_diameters(p);
-    const double inv_cell_volume = 1.0 / grid_.cell_volume();
-    for (std::size_t c = 0; c < solid_volume_.size(); ++c)
-        fields.voidage[c] = voidage_of_solid(solid_volume_[c], inv_cell_volume, props_.min_voidage);
 }
 
 void GasParticleCoupling3d::sauter_diameters(const Particles& p) {
@@ -283,7 +284,7 @@ void GasParticleCoupling3d::cell_laws(const GasFields3d& fields) {
     //   Ergun (A.9, A.15): beta from the cell's 3-component slip and diameter; a piece V_k gets V_k ergun_share_;
     //   Wen-Yu (A.10-A.12): the factors of the case's particle, scaled per particle to its own diameter;
     //   Beetstra: every cell per particle, the cell's part from eps and d_32.
-#pragma omp parallel for schedule(static) num_threads(props_.threads)
+#pragma omp parallel for collapse(2) schedule(static) num_threads(props_.threads)
     for (int k = 0; k < grid_.nz; ++k)
         for (int j = 0; j < grid_.ny; ++j)
             for (int i = 0; i < grid_.nx; ++i) {
@@ -388,7 +389,9 @@ void GasParticleCoupling3d::exchange_coefficients(const Particles& p, const GasF
         piece_coefficients(p, wen_yu_mixed);
     sums_.reduce(gamma_sum_.data(), gamma_vx_.data(), gamma_vy_.data(), gamma_vz_.data(), props_.threads);
     const double inv_v = 1.0 / grid_.cell_volume();
-    for (std::size_t c = 0; c < beta_.size(); ++c) {  // the gas sees beta = sum w gamma / V, v_s its mean
+    const int cells = int(beta_.size());
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int c = 0; c < cells; ++c) {  // the gas sees beta = sum w gamma / V, v_s its mean
         if (ergun_[c]) continue;
         const double g = gamma_sum_[c];
         beta_[c] = g * inv_v;
@@ -401,7 +404,7 @@ void GasParticleCoupling3d::exchange_coefficients(const Particles& p, const GasF
 void GasParticleCoupling3d::cell_forces(const GasFields3d& fields) {
     // Per cell, per unit piece volume (N/m^3): the Ergun drag ergun_share (u - v_bar) (0 in per-particle
     // cells, where the piece's own coefficient multiplies u - v_l) and Eq. (A.16)'s f / eps.
-#pragma omp parallel for schedule(static) num_threads(props_.threads)
+#pragma omp parallel for collapse(2) schedule(static) num_threads(props_.threads)
     for (int k = 0; k < grid_.nz; ++k)
         for (int j = 0; j < grid_.ny; ++j)
             for (int i = 0; i < grid_.nx; ++i) {
