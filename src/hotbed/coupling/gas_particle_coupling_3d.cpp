@@ -26,8 +26,8 @@ struct AxisCut {
     double s = 0.0;
     bool cut = false;
 };
-inline AxisCut cut_axis(double x, double h, double inv_r, int n) {
-    const int f = int(std::clamp(x / h + 0.5, 0.0, double(n)));
+inline AxisCut cut_axis(double x, double h, double inv_h, double inv_r, int n) {
+    const int f = int(std::fmin(std::fmax(x * inv_h + 0.5, 0.0), double(n)));  // a NaN centre gives face 0
     const double s = (f * h - x) * inv_r;
     if (f > 0 && f < n && std::abs(s) < 1.0) return {f - 1, f, s, true};
     const int c = std::clamp(s > 0.0 ? f - 1 : f, 0, n - 1);
@@ -66,7 +66,8 @@ void octant_fractions(double sx, double sy, double sz, double* f) {
 int split_sphere(double x, double y, double z, double r, const StaggeredGrid3d& g, CellPieces3d& out) {
     assert(2.0 * r <= g.dx * (1 + 1e-12) && 2.0 * r <= g.dy * (1 + 1e-12) && 2.0 * r <= g.dz * (1 + 1e-12));
     const double inv_r = 1.0 / r;
-    const AxisCut a[3] = {cut_axis(x, g.dx, inv_r, g.nx), cut_axis(y, g.dy, inv_r, g.ny), cut_axis(z, g.dz, inv_r, g.nz)};
+    const AxisCut a[3] = {cut_axis(x, g.dx, 1.0 / g.dx, inv_r, g.nx), cut_axis(y, g.dy, 1.0 / g.dy, inv_r, g.ny),
+                          cut_axis(z, g.dz, 1.0 / g.dz, inv_r, g.nz)};
     const int stride[3] = {1, g.nx, g.nx * g.ny};
     const int base = g.cell(a[0].lo, a[1].lo, a[2].lo);
     int axis[3], m = 0;
