@@ -531,5 +531,29 @@ TEST(GasParticleCoupling3d, FirstCellWithoutVoidage) {
     EXPECT_EQ(first_cell_without_voidage(solid, g), 20);
 }
 
+
+TEST(GasParticleCoupling3d, ResizedCouplingEqualsAFreshOne) {
+    // Continuous operation: the per-particle arrays and the chunks follow the particle count (1000 -> 2100 ->
+    // 700: one, three and one chunk); each deposit and exchange gives the bits of a coupling made for the count.
+    const double d = 1.5e-3;
+    Bed3d b(2100, 0.5e-3, 1.0e-3);
+    GasParticleCoupling3d resized(b.g, properties(DragLaw::gidaspow, d, 2), 1000);
+    for (const std::size_t n : {std::size_t(1000), std::size_t(2100), std::size_t(700)}) {
+        Particles p = b.p;
+        p.resize(n);
+        GasFields3d f1 = b.f, f2 = b.f;
+        resized.resize_particles(n);
+        GasParticleCoupling3d fresh(b.g, properties(DragLaw::gidaspow, d, 2), n);
+        resized.deposit(p, f1);
+        fresh.deposit(p, f2);
+        resized.exchange_coefficients(p, f1);
+        fresh.exchange_coefficients(p, f2);
+        EXPECT_EQ(f1.voidage, f2.voidage) << n;
+        EXPECT_TRUE(std::equal(resized.beta().begin(), resized.beta().end(), fresh.beta().begin())) << n;
+        EXPECT_TRUE(std::equal(resized.drag_solid_vz().begin(), resized.drag_solid_vz().end(),
+                               fresh.drag_solid_vz().begin())) << n;
+    }
+}
+
 }  // namespace
 }  // namespace hotbed
