@@ -88,12 +88,15 @@ TEST(GasParticleCoupling3d, PiecesAreTheExactSphereVolumeInEachCell) {
     };
     std::vector<double> expected(g.cell_count(), 0.0);
     double worst_sum = 0, worst_piece = 0;
+    int cells_met[9] = {};  // spheres meeting 1, 2, 4 and 8 cells: every case of the split
     for (std::size_t l = 0; l < n; ++l) {
         const CellPieces3d& s = coupling.pieces()[l];
         const double volume = sphere_volume_of_radius(p.radius[l]);
         double sum = 0;
+        int met = 0;
         for (int k = 0; k < 8; ++k) {
             sum += s.volume[k];
+            met += s.volume[k] > 0.0;
             ASSERT_GE(s.cell[k], 0);
             ASSERT_LT(s.cell[k], int(g.cell_count()));
             for (int m = 0; m < k; ++m)  // a cell appears once among the used pieces
@@ -107,6 +110,7 @@ TEST(GasParticleCoupling3d, PiecesAreTheExactSphereVolumeInEachCell) {
             worst_piece = std::max(worst_piece, std::abs(s.volume[k] - exact) / volume);
         }
         worst_sum = std::max(worst_sum, std::abs(sum - volume) / volume);
+        ++cells_met[met];
         for (int c = 0; c < int(g.cell_count()); ++c) {  // every cell's exact share, also those not named
             std::array<double, 3> lo, hi;
             box(c, lo, hi);
@@ -119,8 +123,10 @@ TEST(GasParticleCoupling3d, PiecesAreTheExactSphereVolumeInEachCell) {
         worst_cell = std::max(worst_cell, std::abs(coupling.solid_volume()[c] - expected[c]) / std::max(expected[c], v_ref));
         EXPECT_NEAR(f.voidage[c], std::max(0.2, 1.0 - coupling.solid_volume()[c] / g.cell_volume()), 1e-15);
     }
-    std::printf("[ report ] 3000 spheres: pieces vs volume %.2e, piece vs sphere_box_volume %.2e, cell %.2e (rel.)\n",
+    std::printf("[ report ] 3000 spheres (%d in 1 cell, %d in 2, %d in 4, %d in 8): pieces vs volume %.2e, piece vs "
+                "sphere_box_volume %.2e, cell %.2e (rel.)\n", cells_met[1], cells_met[2], cells_met[4], cells_met[8],
                 worst_sum, worst_piece, worst_cell);
+    for (const int m : {1, 2, 4, 8}) EXPECT_GT(cells_met[m], 20);
     EXPECT_LT(worst_sum, 1e-14);
     EXPECT_LT(worst_piece, 1e-13);
     EXPECT_LT(worst_cell, 1e-13);
@@ -523,6 +529,30 @@ TEST(GasParticleCoupling3d, FirstCellWithoutVoidage) {
     EXPECT_EQ(first_cell_without_voidage(solid, g), 17);
     solid[17] = 0.0;
     EXPECT_EQ(first_cell_without_voidage(solid, g), 20);
+}
+
+
+TEST(GasParticleCoupling3d, ResizedCouplingEqualsAFreshOne) {
+    // Continuous operation: the per-particle arrays and the chunks follow the particle count (1000 -> 2100 ->
+    // 700: one, three and one chunk); each deposit and exchange gives the bits of a coupling made for the count.
+    const double d = 1.5e-3;
+    Bed3d b(2100, 0.5e-3, 1.0e-3);
+    GasParticleCoupling3d resized(b.g, properties(DragLaw::gidaspow, d, 2), 1000);
+    for (const std::size_t n : {std::size_t(1000), std::size_t(2100), std::size_t(700)}) {
+        Particles p = b.p;
+        p.resize(n);
+        GasFields3d f1 = b.f, f2 = b.f;
+        resized.resize_particles(n);
+        GasParticleCoupling3d fresh(b.g, properties(DragLaw::gidaspow, d, 2), n);
+        resized.deposit(p, f1);
+        fresh.deposit(p, f2);
+        resized.exchange_coefficients(p, f1);
+        fresh.exchange_coefficients(p, f2);
+        EXPECT_EQ(f1.voidage, f2.voidage) << n;
+        EXPECT_TRUE(std::equal(resized.beta().begin(), resized.beta().end(), fresh.beta().begin())) << n;
+        EXPECT_TRUE(std::equal(resized.drag_solid_vz().begin(), resized.drag_solid_vz().end(),
+                               fresh.drag_solid_vz().begin())) << n;
+    }
 }
 
 }  // namespace

@@ -18,25 +18,84 @@ std::size_t chunk_count(std::size_t particles) {
     return (particles + ChunkedCellSums3d::kChunk - 1) / ChunkedCellSums3d::kChunk;
 }
 
-UniformGrid3d uniform_grid(const StaggeredGrid3d& g) {
-    UniformGrid3d u;
-    u.n = {g.nx, g.ny, g.nz};
-    u.h = {g.dx, g.dy, g.dz};
-    return u;
+// One axis of the split: the nearest face f to the centre x (clamped into the grid); the sphere is cut when
+// f is an interior face strictly inside it (offset s = (f h - x) / r in (-1, 1)): cells lo = f - 1 and
+// hi = f. Otherwise the sphere lies in one cell on this axis (lo = hi), the edge cells reaching to infinity.
+struct AxisCut {
+    int lo = 0, hi = 0;
+    double s = 0.0;
+    bool cut = false;
+};
+inline AxisCut cut_axis(double x, double h, double inv_h, double inv_r, int n) {
+    const int f = int(std::fmin(std::fmax(x * inv_h + 0.5, 0.0), double(n)));  // a NaN centre gives face 0
+    const double s = (f * h - x) * inv_r;
+    if (f > 0 && f < n && std::abs(s) < 1.0) return {f - 1, f, s, true};
+    const int c = std::clamp(s > 0.0 ? f - 1 : f, 0, n - 1);
+    return {c, c, 0.0, false};
 }
 
-// Appendix B in 3-D: the sphere's exact volume in each box it overlaps (sphere_box_volume.hpp). The cells are
-// at least one diameter on every axis, so at most 2 per axis. Returns the number of pieces used (1..8).
-int split_sphere(double x, double y, double z, double r, const UniformGrid3d& g, CellPieces3d& out) {
-    const SphereCellPieces s = sphere_cell_pieces({x, y, z}, r, g);
-    assert(s.count >= 1 && s.count <= 8);
-    const int count = std::min(s.count, 8);
-    for (int k = 0; k < 8; ++k) {
-        const bool used = k < count;
-        out.cell[k] = used ? s.cell[k] : s.cell[0];
-        out.volume[k] = used ? s.volume[k] : 0.0;
+// C(u, w) of coupling/voidage.hpp (the fraction in {x < u r, y < w r}) given L(u), L(w), clamped as the 2-D
+// deposit clamps it so that all four pieces are >= 0.
+inline double quadrant(double u, double w, double lu, double lw) {
+    return std::clamp(sphere_quadrant_fraction(u, w), std::max(0.0, lu + lw - 1.0), std::min(lu, lw));
+}
+
+// The eight fractions of a sphere cut by one plane on every axis (offsets sx, sy, sz; index bit 0/1/2 = the
+// high side on x/y/z), by inclusion-exclusion over the caps L, the quadrants C and the corner
+// T = |{x < sx, y < sy, z < sz}| = O(-sx, -sy, -sz) (the mirror image; sphere_box_volume.hpp).
+void octant_fractions(double sx, double sy, double sz, double* f) {
+    const double lx = sphere_fraction_below(sx), ly = sphere_fraction_below(sy), lz = sphere_fraction_below(sz);
+    const double cxy = quadrant(sx, sy, lx, ly), cxz = quadrant(sx, sz, lx, lz), cyz = quadrant(sy, sz, ly, lz);
+    const double t = unit_sphere_octant_volume(-sx, -sy, -sz) * (3.0 / (4.0 * kPi));
+    const double v[8] = {t,
+                         cyz - t,
+                         cxz - t,
+                         lz - cxz - cyz + t,
+                         cxy - t,
+                         ly - cxy - cyz + t,
+                         lx - cxy - cxz + t,
+                         1.0 - lx - ly - lz + cxy + cxz + cyz - t};
+    for (int q = 0; q < 8; ++q) f[q] = std::max(0.0, v[q]);  // a grazed corner may round to -1e-17
+}
+
+// Appendix B in 3-D: the sphere's exact volume in each cell it overlaps. The cells are at least one diameter
+// on every axis, so each axis cuts it at most once and it meets 2^m cells, m the axes that cut it: m = 0 one
+// piece; m = 1 the cap L(s) (a cubic); m = 2 the 2-D deposit's quadrant C (fast closed form), the same
+// pieces as Appendix B's slab split; m = 3 the octant O of sphere_box_volume.hpp (rare: a sphere on a cell
+// edge in all three directions). Fills the first 2^m slots (x fastest, then y, then z); returns 2^m.
+int split_sphere(double x, double y, double z, double r, const StaggeredGrid3d& g, CellPieces3d& out) {
+    assert(2.0 * r <= g.dx * (1 + 1e-12) && 2.0 * r <= g.dy * (1 + 1e-12) && 2.0 * r <= g.dz * (1 + 1e-12));
+    const double inv_r = 1.0 / r;
+    const AxisCut a[3] = {cut_axis(x, g.dx, 1.0 / g.dx, inv_r, g.nx), cut_axis(y, g.dy, 1.0 / g.dy, inv_r, g.ny),
+                          cut_axis(z, g.dz, 1.0 / g.dz, inv_r, g.nz)};
+    const int stride[3] = {1, g.nx, g.nx * g.ny};
+    const int base = g.cell(a[0].lo, a[1].lo, a[2].lo);
+    int axis[3], m = 0;
+    for (int d = 0; d < 3; ++d)
+        if (a[d].cut) axis[m++] = d;
+    double f[8] = {1.0, 0, 0, 0, 0, 0, 0, 0};  // index bit b: the high side on axis[b]
+    if (m == 1) {
+        f[0] = sphere_fraction_below(a[axis[0]].s);
+        f[1] = 1.0 - f[0];
+    } else if (m == 2) {
+        const double u = a[axis[0]].s, w = a[axis[1]].s;
+        const double lu = sphere_fraction_below(u), lw = sphere_fraction_below(w), c = quadrant(u, w, lu, lw);
+        f[0] = c;
+        f[1] = lw - c;
+        f[2] = lu - c;
+        f[3] = std::clamp((1.0 - lu - lw) + c, 0.0, 1.0);
+    } else if (m == 3) {
+        octant_fractions(a[0].s, a[1].s, a[2].s, f);
     }
-    return count;
+    const double volume = sphere_volume_of_radius(r);
+    const int used = 1 << m;
+    for (int q = 0; q < 8; ++q) {
+        int c = base;
+        for (int b = 0; b < m; ++b) c += ((q >> b) & 1) * stride[axis[b]];
+        out.cell[q] = q < used ? c : base;
+        out.volume[q] = q < used ? volume * f[q] : 0.0;
+    }
+    return used;
 }
 
 }  // namespace
@@ -141,7 +200,6 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
     const std::size_t n = p.size();
     assert(p.dimension == 3 && pieces_.size() == n && sums_.chunks() == chunk_count(n));
     sums_.prepare(p.y, p.radius, props_.threads);
-    const UniformGrid3d ug = uniform_grid(grid_);
     const double case_radius = 0.5 * props_.diameter;
     const int nk = int(chunk_count(n));
     const int* slot = sums_.slots();
@@ -156,7 +214,7 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
         const int first = sums_.first_slot(std::size_t(q));
         for (std::size_t l = begin; l < end; ++l) {
             CellPieces3d& s = pieces_[l];
-            const int count = split_sphere(p.x[l], p.y[l], p.z[l], p.radius[l], ug, s);
+            const int count = split_sphere(p.x[l], p.y[l], p.z[l], p.radius[l], grid_, s);
             const double vx = p.vx[l], vy = p.vy[l], vz = p.vz[l];
             for (int k = 0; k < count; ++k) {
                 assert(sums_.in_window(std::size_t(q), slot[s.cell[k]]));
@@ -171,17 +229,18 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
         equal = equal && all_equal_to(std::span<const double>(p.radius).subspan(begin, end - begin), case_radius);
     }
     sums_.reduce(solid_volume_.data(), solid_vx_.data(), solid_vy_.data(), solid_vz_.data(), props_.threads);
-    for (std::size_t c = 0; c < solid_volume_.size(); ++c) {  // the volume-weighted mean velocity
+    const double inv_cell_volume = 1.0 / grid_.cell_volume();
+    const int cells = int(solid_volume_.size());
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int c = 0; c < cells; ++c) {  // the volume-weighted mean velocity; the voidage
         const double inv = solid_volume_[c] > 0.0 ? 1.0 / solid_volume_[c] : 0.0;
         solid_vx_[c] *= inv;
         solid_vy_[c] *= inv;
         solid_vz_[c] *= inv;
+        fields.voidage[c] = voidage_of_solid(solid_volume_[c], inv_cell_volume, props_.min_voidage);
     }
     equal_sizes_ = equal;
     if (!equal_sizes_) sauter_diameters(p);
-    const double inv_cell_volume = 1.0 / grid_.cell_volume();
-    for (std::size_t c = 0; c < solid_volume_.size(); ++c)
-        fields.voidage[c] = voidage_of_solid(solid_volume_[c], inv_cell_volume, props_.min_voidage);
 }
 
 void GasParticleCoupling3d::sauter_diameters(const Particles& p) {
@@ -226,7 +285,7 @@ void GasParticleCoupling3d::cell_laws(const GasFields3d& fields) {
     //   Ergun (A.9, A.15): beta from the cell's 3-component slip and diameter; a piece V_k gets V_k ergun_share_;
     //   Wen-Yu (A.10-A.12): the factors of the case's particle, scaled per particle to its own diameter;
     //   Beetstra: every cell per particle, the cell's part from eps and d_32.
-#pragma omp parallel for schedule(static) num_threads(props_.threads)
+#pragma omp parallel for collapse(2) schedule(static) num_threads(props_.threads)
     for (int k = 0; k < grid_.nz; ++k)
         for (int j = 0; j < grid_.ny; ++j)
             for (int i = 0; i < grid_.nx; ++i) {
@@ -331,7 +390,9 @@ void GasParticleCoupling3d::exchange_coefficients(const Particles& p, const GasF
         piece_coefficients(p, wen_yu_mixed);
     sums_.reduce(gamma_sum_.data(), gamma_vx_.data(), gamma_vy_.data(), gamma_vz_.data(), props_.threads);
     const double inv_v = 1.0 / grid_.cell_volume();
-    for (std::size_t c = 0; c < beta_.size(); ++c) {  // the gas sees beta = sum w gamma / V, v_s its mean
+    const int cells = int(beta_.size());
+#pragma omp parallel for schedule(static) num_threads(props_.threads)
+    for (int c = 0; c < cells; ++c) {  // the gas sees beta = sum w gamma / V, v_s its mean
         if (ergun_[c]) continue;
         const double g = gamma_sum_[c];
         beta_[c] = g * inv_v;
@@ -344,7 +405,7 @@ void GasParticleCoupling3d::exchange_coefficients(const Particles& p, const GasF
 void GasParticleCoupling3d::cell_forces(const GasFields3d& fields) {
     // Per cell, per unit piece volume (N/m^3): the Ergun drag ergun_share (u - v_bar) (0 in per-particle
     // cells, where the piece's own coefficient multiplies u - v_l) and Eq. (A.16)'s f / eps.
-#pragma omp parallel for schedule(static) num_threads(props_.threads)
+#pragma omp parallel for collapse(2) schedule(static) num_threads(props_.threads)
     for (int k = 0; k < grid_.nz; ++k)
         for (int j = 0; j < grid_.ny; ++j)
             for (int i = 0; i < grid_.nx; ++i) {
@@ -424,7 +485,7 @@ CouplingTotals GasParticleCoupling3d::particle_forces(Particles& p, const GasFie
 void add_sphere_volume(double x, double y, double z, double r, double sign, const StaggeredGrid3d& g,
                        std::span<double> solid_volume) {
     CellPieces3d s;
-    const int count = split_sphere(x, y, z, r, uniform_grid(g), s);
+    const int count = split_sphere(x, y, z, r, g, s);
     for (int k = 0; k < count; ++k) solid_volume[std::size_t(s.cell[k])] += sign * s.volume[k];
 }
 
