@@ -62,6 +62,7 @@ struct GasSpec {
 struct GridSpec {
     int nx = 41;   // fluid cells across, Table 1
     int ny = 105;  // fluid cells up, Table 1
+    int nz = 1;    // fluid cells through the depth (bed.dimension = 3): 1 = the depth-averaged gas of a slab
 };
 
 struct DistributorSpec {
@@ -75,12 +76,22 @@ struct DistributorSpec {
     int holes = 5;
     std::vector<double> hole_positions;
     double hole_width = 0.0;
-    // profile: superficial velocity per bottom cell, m/s, or multiples of u_mf (exactly nx values).
+    // profile: superficial velocity per bottom cell, m/s, or multiples of u_mf: nx values, or on a 2-D plate
+    // (grid.nz > 1) nx nz values, index i + nx k (nx values are then the same through the depth).
     std::vector<double> profile;
     std::vector<double> profile_umf;
     // Blocked plate (a fouled distributor, any type): x ranges [x0, x1, x2, x3, ...], m, that pass no gas;
     // the flow they would have passed goes through the open part, each open cell in proportion to its own.
     std::vector<double> blocked;
+    // A 2-D plate (grid.nz > 1; gas/distributor.hpp). perforated with round holes of hole_diameter (m; 0 =
+    // the smaller of a bottom cell's dx and dz): at (hole_positions[n], hole_positions_z[n]), m from the left
+    // and back walls, or filling the plate in a `pattern` ("square" or "triangular") of `pitch` (m).
+    double hole_diameter = 0.0;
+    std::vector<double> hole_positions_z;
+    std::string pattern;  // "" = no pattern
+    double pitch = 0.0;
+    // Blocked rectangles [x0, x1, z0, z1, ...], m, through which no gas passes (any type; with `blocked`).
+    std::vector<double> blocked_regions;
 };
 
 struct ReactionSpec {
