@@ -181,6 +181,7 @@ constexpr Param with_default_doc(Param p, std::string_view default_doc) {
 // clang-format on
 
 constexpr std::array<std::string_view, 4> distributor_types{"none", "porous", "perforated", "profile"};
+constexpr std::array<std::string_view, 3> hole_patterns{"", "square", "triangular"};
 constexpr std::array<std::string_view, 3> drag_laws{"gidaspow", "paper", "beetstra"};
 constexpr std::array<std::string_view, 5> size_distributions{"mono", "normal", "lognormal", "discrete", "file"};
 constexpr std::array<std::string_view, 3> wall_heat_kinds{"adiabatic", "fixed", "cooled"};
@@ -279,6 +280,8 @@ constexpr auto param_table = std::to_array<Param>({
 
     integer(HOTBED_FIELD(grid, nx), at_least(1), "cells", "fluid cells across the bed, Table 1"),
     integer(HOTBED_FIELD(grid, ny), at_least(1), "cells", "fluid cells up the column, Table 1"),
+    integer(HOTBED_FIELD(grid, nz), at_least(1), "cells",
+            "fluid cells through the depth (bed.dimension = 3); 1 = the depth-averaged gas, > 1 the 3-D gas"),
 
     choice(HOTBED_FIELD(distributor, type), distributor_types,
         "gas distributor: none (closed bottom), porous plate, perforated plate, or a per-cell profile"),
@@ -309,6 +312,26 @@ constexpr auto param_table = std::to_array<Param>({
         "blocked plate (a fouled distributor, any type): x ranges [x0, x1, x2, x3, ...] that pass no gas; "
         "the open part carries the plate's whole flow"),
         "pairs x0 < x1 inside [0, bed.width], increasing, not overlapping, leaving some of the plate open"),
+    with_rule(real(HOTBED_FIELD(distributor, hole_diameter), at_least(0), "m",
+        "perforated, 2-D plate (grid.nz > 1): diameter of the round holes; 0 = the smaller of a bottom cell's "
+        "dx and dz"),
+        "only with round holes (hole_positions_z or pattern); grid.nz > 1"),
+    with_rule(real_list(HOTBED_FIELD(distributor, hole_positions_z), at_least(0), "m",
+        "perforated, 2-D plate (grid.nz > 1): the round holes' centres from the back wall (z = 0), one for each "
+        "x in hole_positions"),
+        "as many values as hole_positions; each hole inside the plate, no two overlapping; grid.nz > 1"),
+    with_rule(choice(HOTBED_FIELD(distributor, pattern), hole_patterns,
+        "perforated, 2-D plate (grid.nz > 1): round holes filling the plate in a \"square\" or \"triangular\" "
+        "lattice of pitch, centred on the plate; \"\" = none"),
+        "not with hole_positions; needs pitch; grid.nz > 1"),
+    with_rule(real(HOTBED_FIELD(distributor, pitch), at_least(0), "m",
+        "perforated pattern: distance between neighbouring hole centres (triangular rows pitch sqrt(3)/2 apart)"),
+        "at least hole_diameter; with pattern"),
+    with_rule(real_list(HOTBED_FIELD(distributor, blocked_regions), at_least(0), "m",
+        "blocked rectangles on a 2-D plate (any type, grid.nz > 1): [x0, x1, z0, z1, ...] that pass no gas, with "
+        "the x ranges of blocked; the open part carries the plate's whole flow"),
+        "x0 < x1 in [0, bed.width], z0 < z1 in [0, bed.depth], not overlapping each other or blocked, leaving "
+        "some of the plate open; grid.nz > 1"),
 
     boolean(HOTBED_FIELD(reaction, enabled), "polymerization heat release in the particles (Eq. 5)"),
     real(HOTBED_FIELD(reaction, rate_constant), at_least(0), "kg-polymer/s/Pa/kg-cat",
@@ -573,7 +596,8 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "With neither, the default is `superficial_velocity_umf = 3.0`. Giving `superficial_velocity` unsets "
      "`superficial_velocity_umf`; giving both in the file is an error. The mean applies to `none` (unused), "
      "`porous` (uniform over the bottom) and `perforated` (the holes carry the same total flow); "
-     "`profile` ignores it and uses `profile` or `profile_umf` (exactly one of them, `grid.nx` values).\n\n"
+     "`profile` ignores it and uses `profile` or `profile_umf` (exactly one of them, `grid.nx` values; "
+     "on a 2-D plate also `grid.nx` x `grid.nz`).\n\n"
      "`perforated`: with `hole_positions = []` there are `holes` holes evenly spaced with half a pitch to "
      "each wall; "
      "with positions, `holes` is their number. Each hole is `hole_width` wide (0 = one bottom cell). "
@@ -583,6 +607,20 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "part, each open cell's velocity raised in proportion to its own (a hole partly covered loses that "
      "part), so the mean superficial velocity, the bed's gas flow and Eq. (6) are unchanged. A range outside "
      "the plate, or blocking all of its gas, is refused.\n\n"
+     "On a 2-D plate (the gas resolved through the depth, `grid.nz` > 1; bottom cell (i, k) spans "
+     "x in [i dx, (i+1) dx] and z in [k dz, (k+1) dz], z = 0 the back wall): `porous` is uniform over the plate; "
+     "`profile` takes `grid.nx` values (the same through the depth) or `grid.nx` x `grid.nz` values, index "
+     "i + nx k; `perforated` without z keys keeps its x holes, each a slot through the depth. Round holes of "
+     "`hole_diameter` come from `hole_positions` (x) with `hole_positions_z` (z, one for each x: a separate "
+     "list, so that `hole_positions` means the same on every grid and keeps its checks), or from `pattern` = "
+     "\"square\" or \"triangular\" with `pitch`: a lattice centred on the plate holding every hole whose circle "
+     "lies on it (triangular: rows pitch sqrt(3)/2 apart, every other row offset by pitch / 2). Each round "
+     "hole carries an equal share of the porous plate's flow, split among the bottom cells by the exact area "
+     "of its circle in each. A hole reaching outside the plate, two holes overlapping, a pitch below the "
+     "diameter or a pattern leaving no hole is refused. `blocked_regions` closes rectangles "
+     "[x0, x1, z0, z1, ...] (with `blocked`'s x ranges through the whole depth), each cell by the area "
+     "fraction covered, the flow going through the open part as in 1-D. These keys with `grid.nz` = 1 are "
+     "refused: one gas cell through the depth could not tell z apart.\n\n"
      "The keys of the other types are kept but ignored, so `--set distributor.type=...` can switch types."},
     {"reaction", "polymerization heat release (Eqs. 5-6, Table 2)",
      "Table 2's catalyst masses do not agree with Eq. (6) for PP (factor 2.8, docs/paper-numbers.md, "
@@ -1037,6 +1075,7 @@ class CaseReader {
         check_holes();
         check_blocked();
         check_profile();
+        check_plate();
         check_initial();
         check_reaction();
         check_growth();
@@ -1212,6 +1251,7 @@ class CaseReader {
             d.holes = count;
         }
         if (d.type != "perforated") return;
+        if (!d.hole_positions_z.empty() || !d.pattern.empty()) return;  // round holes: check_plate, the distributor
         const double width = c_.bed.width;
         const double hole = d.hole_width > 0.0 ? d.hole_width : width / c_.grid.nx;
         const std::string at =
@@ -1279,13 +1319,101 @@ class CaseReader {
         }
         const std::string name = in_m_per_s ? "distributor.profile" : "distributor.profile_umf";
         const std::size_t n = in_m_per_s ? d.profile.size() : d.profile_umf.size();
-        if (n != static_cast<std::size_t>(c_.grid.nx)) {
+        const std::size_t plate = static_cast<std::size_t>(c_.grid.nx) * static_cast<std::size_t>(c_.grid.nz);
+        if (c_.grid.nz > 1 && n != static_cast<std::size_t>(c_.grid.nx) && n != plate) {
+            fail(where_given({name, "grid.nx", "grid.nz", "distributor.type"}),
+                 name + " must have grid.nx = " + std::to_string(c_.grid.nx) +
+                     " values (the same through the depth) or grid.nx grid.nz = " + std::to_string(plate) +
+                     " (one per bottom cell, index i + nx k), got " + std::to_string(n));
+        }
+        if (c_.grid.nz <= 1 && n != static_cast<std::size_t>(c_.grid.nx)) {
             fail(where_given({name, "grid.nx", "distributor.type"}),
                  name + " must have grid.nx = " + std::to_string(c_.grid.nx) +
                      " values (one per bottom cell), "
                      "got " +
                      std::to_string(n));
         }
+    }
+
+    // The keys of a 2-D plate: only with grid.nz > 1; round holes given one way, with what they need (their
+    // places on the plate are the distributor's check, gas/distributor.cpp, which has the cells' sizes).
+    void check_plate() const {
+        const DistributorSpec& d = c_.distributor;
+        const std::array<std::pair<const char*, bool>, 5> keys{{
+            {"distributor.hole_positions_z", !d.hole_positions_z.empty()},
+            {"distributor.pattern", !d.pattern.empty()},
+            {"distributor.pitch", d.pitch > 0.0},
+            {"distributor.hole_diameter", d.hole_diameter > 0.0},
+            {"distributor.blocked_regions", !d.blocked_regions.empty()},
+        }};
+        if (c_.grid.nz <= 1) {
+            for (const auto& [key, set] : keys)
+                if (set)
+                    fail(where_given({key, "grid.nz"}),
+                         std::string(key) + " shapes a 2-D distributor plate, which needs the gas resolved through "
+                                            "the depth: grid.nz > 1 (bed.dimension = 3); grid.nz is 1");
+            return;
+        }
+        if (d.type == "perforated") {
+            if (!d.pattern.empty() && !d.hole_positions.empty())
+                fail(where_given({"distributor.pattern", "distributor.hole_positions"}),
+                     "give distributor.pattern or distributor.hole_positions (with hole_positions_z), not both");
+            if (d.pattern.empty() && d.hole_positions_z.empty() && (d.hole_diameter > 0.0 || d.pitch > 0.0))
+                fail(where_given({"distributor.hole_diameter", "distributor.pitch"}),
+                     "distributor.hole_diameter and distributor.pitch are for round holes: give "
+                     "distributor.hole_positions_z (with hole_positions) or distributor.pattern");
+            if (!d.hole_positions_z.empty() && d.hole_positions_z.size() != d.hole_positions.size())
+                fail(where_given({"distributor.hole_positions_z", "distributor.hole_positions"}),
+                     "distributor.hole_positions_z has " + std::to_string(d.hole_positions_z.size()) +
+                         " values but distributor.hole_positions has " + std::to_string(d.hole_positions.size()) +
+                         ": give one z for each hole's x");
+            if (!d.pattern.empty() && !(d.pitch > 0.0))
+                fail(where_given({"distributor.pattern", "distributor.pitch"}),
+                     "distributor.pattern = \"" + d.pattern + "\" needs distributor.pitch > 0 (m), the spacing of "
+                                                             "its holes");
+        }
+        check_blocked_regions();
+    }
+
+    // distributor.blocked_regions: rectangles on the plate, not overlapping each other or the blocked x
+    // ranges (so that their areas add), leaving some of the plate open.
+    void check_blocked_regions() const {
+        const std::vector<double>& b = c_.distributor.blocked_regions;
+        const std::vector<double>& ranges = c_.distributor.blocked;
+        if (b.empty()) return;
+        const std::string at = where_given({"distributor.blocked_regions"});
+        if (b.size() % 4 != 0)
+            fail(at, "distributor.blocked_regions has " + std::to_string(b.size()) +
+                         " values: give rectangles [x0, x1, z0, z1, ...], m, four values each");
+        const double width = c_.bed.width, depth = c_.bed.depth;
+        if (!(depth > 0.0)) return;  // a 3-D gas needs bed.depth: the set-up checks say so
+        const double plate = width * depth;
+        double closed = 0.0;
+        for (std::size_t k = 0; k + 1 < ranges.size(); k += 2) closed += (ranges[k + 1] - ranges[k]) * depth;
+        for (std::size_t n = 0; n < b.size(); n += 4) {
+            const std::string rect = "[" + human(b[n]) + ", " + human(b[n + 1]) + "] x [" + human(b[n + 2]) + ", " +
+                                     human(b[n + 3]) + "]";
+            if (!(b[n] < b[n + 1]) || !(b[n + 2] < b[n + 3]) || b[n + 1] > width * (1.0 + 1e-12) ||
+                b[n + 3] > depth * (1.0 + 1e-12))
+                fail(at, "distributor.blocked_regions rectangle " + rect + " m must have x0 < x1, z0 < z1 and lie on "
+                         "the plate, [0, bed.width = " + human(width) + "] x [0, bed.depth = " + human(depth) + "] m");
+            for (std::size_t m = 0; m < n; m += 4) {
+                const double ox = std::min(b[n + 1], b[m + 1]) - std::max(b[n], b[m]);
+                const double oz = std::min(b[n + 3], b[m + 3]) - std::max(b[n + 2], b[m + 2]);
+                if (ox > 1e-12 * width && oz > 1e-12 * depth)
+                    fail(at, "distributor.blocked_regions rectangle " + rect + " m overlaps rectangle " +
+                                 std::to_string(m / 4) + ": give rectangles that do not overlap");
+            }
+            for (std::size_t k = 0; k + 1 < ranges.size(); k += 2)
+                if (std::min(b[n + 1], ranges[k + 1]) - std::max(b[n], ranges[k]) > 1e-12 * width)
+                    fail(at, "distributor.blocked_regions rectangle " + rect + " m overlaps the distributor.blocked "
+                             "x range [" + human(ranges[k]) + ", " + human(ranges[k + 1]) + "] m (which runs through "
+                             "the whole depth): give them apart");
+            closed += (b[n + 1] - b[n]) * (b[n + 3] - b[n + 2]);
+        }
+        if (closed >= plate * (1.0 - 1e-12))
+            fail(at, "distributor.blocked_regions with distributor.blocked close the whole plate (" + human(closed) +
+                         " of " + human(plate) + " m^2): no gas could enter the bed; leave part of it open");
     }
 
     void check_initial() const {
