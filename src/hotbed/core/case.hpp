@@ -84,8 +84,8 @@ struct DistributorSpec {
     // the flow they would have passed goes through the open part, each open cell in proportion to its own.
     std::vector<double> blocked;
     // A 2-D plate (grid.nz > 1; gas/distributor.hpp). perforated with round holes of hole_diameter (m; 0 =
-    // the smaller of a bottom cell's dx and dz): at (hole_positions[n], hole_positions_z[n]), m from the left
-    // and back walls, or filling the plate in a `pattern` ("square" or "triangular") of `pitch` (m).
+    // the smaller of a bottom cell's dx and dz): at (hole_positions[n], hole_positions_z[n]), m from the walls
+    // at x = 0 and z = 0, or filling the plate in a `pattern` ("square" or "triangular") of `pitch` (m).
     double hole_diameter = 0.0;
     std::vector<double> hole_positions_z;
     std::string pattern;  // "" = no pattern

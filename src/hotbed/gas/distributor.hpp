@@ -54,7 +54,7 @@ std::vector<double> inlet_superficial_velocities(const Case& c, const StaggeredG
 // One line describing the distributor on the 3-D grid, for `hotbed validate`.
 std::string describe_distributor(const Case& c, const StaggeredGrid3d& grid, double u_mf);
 
-// A round hole of a 2-D plate: its centre, m from the left (x) and back (z) walls.
+// A round hole of a 2-D plate: its centre, m from the walls at x = 0 and z = 0.
 struct PlateHole {
     double x = 0.0, z = 0.0;
 };

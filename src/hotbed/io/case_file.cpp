@@ -298,16 +298,18 @@ constexpr auto param_table = std::to_array<Param>({
         "= the length of hole_positions when that is given"),
     with_rule(real_list(HOTBED_FIELD(distributor, hole_positions), above(0), "m",
         "perforated: hole centres from the left wall; [] = evenly spaced"),
-        "strictly increasing; each hole inside (0, bed.width)"),
+        "strictly increasing (but for round holes); each hole inside (0, bed.width)"),
     with_rule(real(HOTBED_FIELD(distributor, hole_width), at_least(0), "m",
         "perforated: width of each hole; 0 = one bottom cell (bed.width / grid.nx)"),
         "the holes must fit across the bed without overlapping"),
     with_rule(real_list(HOTBED_FIELD(distributor, profile), at_least(0), "m/s",
         "profile: superficial velocity of each bottom cell, left to right"),
-        "grid.nx values when type = \"profile\"; not with profile_umf"),
+        "grid.nx values (a 2-D plate: or grid.nx grid.nz, index i + nx k) when type = \"profile\"; not with "
+        "profile_umf"),
     with_rule(real_list(HOTBED_FIELD(distributor, profile_umf), at_least(0), "u_mf",
         "profile: superficial velocity of each bottom cell as multiples of u_mf (Wen-Yu)"),
-        "grid.nx values when type = \"profile\"; not with profile"),
+        "grid.nx values (a 2-D plate: or grid.nx grid.nz, index i + nx k) when type = \"profile\"; not with "
+        "profile"),
     with_rule(real_list(HOTBED_FIELD(distributor, blocked), at_least(0), "m",
         "blocked plate (a fouled distributor, any type): x ranges [x0, x1, x2, x3, ...] that pass no gas; "
         "the open part carries the plate's whole flow"),
@@ -317,7 +319,7 @@ constexpr auto param_table = std::to_array<Param>({
         "dx and dz"),
         "only with round holes (hole_positions_z or pattern); grid.nz > 1"),
     with_rule(real_list(HOTBED_FIELD(distributor, hole_positions_z), at_least(0), "m",
-        "perforated, 2-D plate (grid.nz > 1): the round holes' centres from the back wall (z = 0), one for each "
+        "perforated, 2-D plate (grid.nz > 1): the round holes' centres from the wall at z = 0, one for each "
         "x in hole_positions"),
         "as many values as hole_positions; each hole inside the plate, no two overlapping; grid.nz > 1"),
     with_rule(choice(HOTBED_FIELD(distributor, pattern), hole_patterns,
@@ -608,7 +610,7 @@ constexpr auto section_table = std::to_array<SectionDoc>({
      "part), so the mean superficial velocity, the bed's gas flow and Eq. (6) are unchanged. A range outside "
      "the plate, or blocking all of its gas, is refused.\n\n"
      "On a 2-D plate (the gas resolved through the depth, `grid.nz` > 1; bottom cell (i, k) spans "
-     "x in [i dx, (i+1) dx] and z in [k dz, (k+1) dz], z = 0 the back wall): `porous` is uniform over the plate; "
+     "x in [i dx, (i+1) dx] and z in [k dz, (k+1) dz], z from 0 to bed.depth): `porous` is uniform over the plate; "
      "`profile` takes `grid.nx` values (the same through the depth) or `grid.nx` x `grid.nz` values, index "
      "i + nx k; `perforated` without z keys keeps its x holes, each a slot through the depth. Round holes of "
      "`hole_diameter` come from `hole_positions` (x) with `hole_positions_z` (z, one for each x: a separate "
