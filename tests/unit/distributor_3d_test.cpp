@@ -212,6 +212,9 @@ TEST(Distributor3d, TriangularPatternCountAndPositions) {
         }
     EXPECT_NEAR(std::hypot(h[8].x - h[0].x, h[8].z - h[0].z), 0.005, 1e-16);
     EXPECT_NEAR(std::hypot(h[8].x - h[1].x, h[8].z - h[1].z), 0.005, 1e-16);
+    const std::string line = describe_distributor(c, grid_of(c), kUmf);
+    EXPECT_NE(line.find("; 24 round holes 2 mm across (triangular pitch 5 mm); "), std::string::npos) << line;
+    EXPECT_NE(line.find(" of 30 bottom cells (10 x 3) open"), std::string::npos) << line;
 }
 
 // A blocked rectangle closes exactly the cells it covers (and half of one it half covers); the rest take the
