@@ -36,7 +36,9 @@ double mean_superficial_velocity(const Case& c, double u_mf);
 
 // The superficial velocity per bottom cell (grid.nx values), m/s, >= 0, blocked ranges closed; their sum
 // times dx is the plate's whole flow per unit depth. Throws hotbed::Error naming the key for holes outside
-// the bed or a blocked range that leaves no gas through the plate.
+// the bed or a blocked range that leaves no gas through the plate. A plate that varies through the depth
+// (the 2-D plate keys below, or a profile of nx nz values, with c.grid.nz > 1) gives the depth average of the
+// 3-D function's values (grid.depth / c.grid.nz deep cells); with c.grid.nz = 1 its keys are refused.
 std::vector<double> inlet_superficial_velocities(const Case& c, const StaggeredGrid& grid, double u_mf);
 
 // One line describing the distributor, for `hotbed validate`.
@@ -47,8 +49,6 @@ std::string describe_distributor(const Case& c, const StaggeredGrid& grid, doubl
 // Throws hotbed::Error naming the key for round holes outside the plate or overlapping, a pattern leaving no
 // hole or with a pitch below the hole diameter, a profile of neither nx nor nx nz values, blocking that
 // leaves no gas through the plate, and 2-D plate keys with grid.nz = 1 (they could not act).
-// (With c.grid.nz > 1 and a plate that varies through the depth, the x-only function above returns the depth
-// average of this one.)
 std::vector<double> inlet_superficial_velocities(const Case& c, const StaggeredGrid3d& grid, double u_mf);
 
 // One line describing the distributor on the 3-D grid, for `hotbed validate`.
