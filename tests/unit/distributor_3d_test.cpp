@@ -74,6 +74,9 @@ TEST(CircleRectangleArea, ClosedForms) {
     EXPECT_NEAR(corner, 0.25 * pi * r * r - 2 * band + a * a, 1e-16);
     EXPECT_NEAR(circle_rectangle_area(r, -0.2, 0.1, -0.25, 0.05), circle_rectangle_area(r, -0.25, 0.05, -0.2, 0.1),
                 1e-17);
+    // a side within round-off of the circle (an edge on a face): the sliver beyond it is below 1e-22 m^2 here
+    for (double eps : {2e-16, 1e-15, 1e-13})
+        EXPECT_NEAR(circle_rectangle_area(r, -1, r * (1 - eps), -r * (1 - eps), 1), pi * r * r, 2e-16) << eps;
 }
 
 TEST(Distributor3d, EveryTypeCarriesTheWholeFlow) {

@@ -178,11 +178,13 @@ namespace {
 // [0, x_s] x [0, b] plus the disc's part over [x_s, a], the integral of sqrt(r^2 - x^2):
 //   Q = x_s b + (1/2)[x sqrt(r^2 - x^2) + r^2 asin(x / r)] from x_s to a
 //     = (1/2)(x_s b + a sqrt(r^2 - a^2)) + (r^2 / 2)(asin(a / r) - asin(x_s / r)).
+// Written with sqrt((r - a)(r + a)) and asin(a / r) = atan2(a, sqrt(r^2 - a^2)) (asin(x_s / r) =
+// atan2(x_s, b)): well conditioned also for a side within round-off of r, where asin's slope is unbounded.
 double ordered_corner_area(double r, double a, double b) {
     if (a * a + b * b <= r * r) return a * b;
-    const double xs = std::sqrt(std::max(0.0, r * r - b * b));
-    return 0.5 * (xs * b + a * std::sqrt(std::max(0.0, r * r - a * a))) +
-           0.5 * r * r * (std::asin(std::min(1.0, a / r)) - std::asin(std::min(1.0, xs / r)));
+    const double xs = std::sqrt(std::max(0.0, (r - b) * (r + b)));
+    const double sa = std::sqrt(std::max(0.0, (r - a) * (r + a)));
+    return 0.5 * (xs * b + a * sa) + 0.5 * r * r * (std::atan2(a, sa) - std::atan2(xs, b));
 }
 
 // The disc's signed area in [0, X] x [0, Z] (by its symmetry: the sign of X Z times the area in
