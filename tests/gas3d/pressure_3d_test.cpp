@@ -299,6 +299,84 @@ TEST(Pressure3d, SetUpIsReusedWhileTheCoefficientsStayTheSame) {
     EXPECT_LE(norm(s.residual(p3)) / norm(s.b), 1.5 * solver.settings().tolerance);
 }
 
+// The manufactured system with every face's coefficient times the mean of its two cells' weights w (w of the
+// cell on a boundary face): symmetric still, a_P the sum again, the matrix of a voidage that has moved.
+System reweighted(const System& s, const std::vector<double>& w) {
+    System out = s;
+    const std::size_t step[3] = {1, std::size_t(s.nx), std::size_t(s.nx) * s.ny};
+    for (int k = 0; k < s.nz; ++k)
+        for (int j = 0; j < s.ny; ++j)
+            for (int i = 0; i < s.nx; ++i) {
+                const std::size_t c = s.cell(i, j, k);
+                const bool down[3] = {i > 0, j > 0, k > 0},
+                           up[3] = {i + 1 < s.nx, j + 1 < s.ny, k + 1 < s.nz};
+                out.a[6][c] = 0.0;
+                for (int d = 0; d < 3; ++d) {
+                    out.a[2 * d][c] *= down[d] ? 0.5 * (w[c] + w[c - step[d]]) : w[c];
+                    out.a[2 * d + 1][c] *= up[d] ? 0.5 * (w[c] + w[c + step[d]]) : w[c];
+                    out.a[6][c] += out.a[2 * d][c] + out.a[2 * d + 1][c];
+                }
+            }
+    return out;
+}
+
+// Set-up reuse (settings.reuse_setup): PFMG's hierarchy of an earlier matrix preconditions the solves of the
+// next ones, which still meet the tolerance (CG iterates with the new matrix); for a matrix far from the one
+// the hierarchy was set up on, the reused solve is abandoned at 1.5 times the set-up's iterations and
+// repeated after a fresh set-up.
+TEST(Pressure3d, ReusedSetUpStillMeetsTheTolerance) {
+    constexpr int kN = 16;
+    const System base = manufactured_system(kN);
+    Pressure3dSettings settings;
+    settings.reuse_setup = 3;
+    PressureSolver3d solver(kN, kN, kN, settings);
+    PressureSolver3d fresh(kN, kN, kN);  // sets up for every matrix
+    std::vector<double> w(base.b.size());
+    int reused = 0, iterations_reused = 0, iterations_fresh = 0;
+    for (int m = 0; m < 9; ++m) {  // a voidage-like weight drifting by a few per cent per matrix
+        for (int k = 0; k < kN; ++k)
+            for (int j = 0; j < kN; ++j)
+                for (int i = 0; i < kN; ++i)
+                    w[base.cell(i, j, k)] =
+                        1.0 + 0.3 * std::sin(0.4 * i + 0.3 * m) * std::cos(0.5 * j - 0.2 * k + 0.1 * m);
+        const System s = reweighted(base, w);
+        EXPECT_TRUE(solver.set_coefficients(s.coefficients()));
+        fresh.set_coefficients(s.coefficients());
+        std::vector<double> p(s.b.size(), 0.0), q(s.b.size(), 0.0);
+        const Pressure3dReport r = solver.solve(s.b, p);
+        const Pressure3dReport rf = fresh.solve(s.b, q);
+        EXPECT_TRUE(r.converged) << "matrix " << m;
+        EXPECT_LE(norm(s.residual(p)) / norm(s.b), 1.5 * settings.tolerance) << "matrix " << m;
+        reused += r.reused ? 1 : 0;
+        (r.reused ? iterations_reused : iterations_fresh) += r.iterations;
+        EXPECT_EQ(r.reused, m % 4 != 0) << "matrix " << m;  // set up on matrices 0, 4 and 8
+        EXPECT_LE(r.iterations, int(std::ceil(1.5 * rf.iterations)) + 1) << "matrix " << m;
+    }
+    std::printf(
+        "[ report ] set-up reuse: %d set-ups for 9 matrices; CG iterations %.1f per reused solve, %.1f "
+        "per solve after a set-up\n",
+        solver.setups(), double(iterations_reused) / std::max(reused, 1),
+        double(iterations_fresh) / std::max(9 - reused, 1));
+    EXPECT_EQ(solver.setups(), 3);
+    // A matrix far from the hierarchy's (a block a thousand times stiffer): the tolerance is still met.
+    for (int k = 0; k < kN; ++k)
+        for (int j = 0; j < kN; ++j)
+            for (int i = 0; i < kN; ++i) w[base.cell(i, j, k)] = (i < kN / 2 && j < kN / 2) ? 1e3 : 1.0;
+    const System far = reweighted(base, w);
+    solver.set_coefficients(far.coefficients());
+    std::vector<double> p(far.b.size(), 0.0);
+    const Pressure3dReport r = solver.solve(far.b, p);
+    std::printf(
+        "[ report ] a matrix far from the hierarchy's: %d CG iterations, reused %d, set up again %d\n",
+        r.iterations, int(r.reused), int(r.set_up));
+    EXPECT_TRUE(r.converged);
+    EXPECT_TRUE(r.reused);
+    EXPECT_TRUE(r.set_up);
+    EXPECT_EQ(solver.setups(), 4);
+    EXPECT_LT(r.iterations, 3 * 16);  // the abandoned try (<= 1.5 x ~11) and the fresh solve
+    EXPECT_LE(norm(far.residual(p)) / norm(far.b), 1.5 * settings.tolerance);
+}
+
 TEST(Pressure3d, NotConvergedIsReported) {
     const System s = manufactured_system(16);
     Pressure3dSettings settings;

@@ -278,6 +278,47 @@ TEST(SimpleSolver3d, GasVolumeBalanceClosesEveryStep) {
     EXPECT_GT(max_abs(f.uz), 1e-6);  // and the flow is 3-D
 }
 
+TEST(SimpleSolver3d, ReusedPressureSetUpGivesTheSameFlowToTheTolerance) {
+    // PFMG's hierarchy kept for 4 later steps (Pressure3dSettings::reuse_setup): every step still converges
+    // to the continuity tolerance, the flow is the one with a set-up every step to that tolerance, and the
+    // set-ups are fewer.
+    Bubbling3d b;
+    SimpleSettings3d reuse = tight_3d();
+    reuse.pressure.reuse_setup = 4;
+    SimpleSolver3d every(b.g, kRho, tight_3d()), kept(b.g, kRho, reuse);
+    GasFields3d f1 = GasFields3d::for_grid(b.g, 1.0);
+    b.set_voidage(f1, 0);
+    every.initialise_hydrostatic(f1, b.inlet, 900.0);
+    GasFields3d f2 = f1;
+    constexpr int kSteps = 20;
+    double du = 0.0;
+    int reused = 0;
+    for (int s = 1; s <= kSteps; ++s) {
+        b.set_voidage(f1, s);
+        b.set_voidage(f2, s);
+        const GasStepReport3d r1 = every.step(f1, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5);
+        const GasStepReport3d r2 = kept.step(f2, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5);
+        ASSERT_TRUE(r1.converged) << "step " << s;
+        ASSERT_TRUE(r2.converged) << "step " << s;
+        EXPECT_LT(r2.continuity_residual, reuse.continuity_tolerance) << "step " << s;
+        reused += r2.last_pressure.reused ? 1 : 0;
+        const double scale = std::max(max_abs(f1.ux), max_abs(f1.uy));
+        for (std::size_t q = 0; q < f1.uy.size(); ++q)
+            du = std::max(du, std::fabs(f2.uy[q] - f1.uy[q]) / scale);
+        for (std::size_t q = 0; q < f1.ux.size(); ++q)
+            du = std::max(du, std::fabs(f2.ux[q] - f1.ux[q]) / scale);
+        for (std::size_t q = 0; q < f1.uz.size(); ++q)
+            du = std::max(du, std::fabs(f2.uz[q] - f1.uz[q]) / scale);
+    }
+    std::printf(
+        "[ report ] pressure set-up reuse over %d steps: %d set-ups (%d with every step), %d steps "
+        "reused; max rel. difference of u %.2e\n",
+        kSteps, kept.pressure_solver().setups(), every.pressure_solver().setups(), reused, du);
+    EXPECT_LE(kept.pressure_solver().setups(), kSteps / 5 + 2);
+    EXPECT_GE(reused, kSteps / 2);
+    EXPECT_LT(du, 1e-10);
+}
+
 TEST(SimpleSolver3d, ExchangingXAndZExchangesTheVelocities) {
     // The front/back walls are gas walls as the side walls are: the 3-D problem above on its grid turned about
     // y (x and z exchanged, cell (i, j, k) -> (k, j, i), the solids' v_x and v_z exchanged) gives the same

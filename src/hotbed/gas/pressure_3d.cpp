@@ -78,6 +78,7 @@ PressureSolver3d::PressureSolver3d(int nx, int ny, int nz, Pressure3dSettings se
     HYPRE_StructVectorCreate(MPI_COMM_WORLD, h.grid, &h.solution);
     HYPRE_StructVectorInitialize(h.solution);
     plane_.resize(std::size_t(kEntries) * std::size_t(nx) * std::size_t(ny));
+    first_guess_.resize(cell_count());
 }
 
 PressureSolver3d::~PressureSolver3d() {
@@ -166,7 +167,13 @@ bool PressureSolver3d::set_coefficients(const PressureCoefficients3d& a) {
     fill_matrix(a);
     for (int e = 0; e < kEntries; ++e) last_[e].assign(coefficient(a, e).begin(), coefficient(a, e).end());
     have_matrix_ = true;
-    need_setup_ = true;
+    // Keep the hierarchy of an earlier matrix while the settings allow it and it has not grown costly.
+    if (hypre_->pcg && !need_setup_ && matrices_since_setup_ < settings_.reuse_setup) {
+        ++matrices_since_setup_;
+        matrix_newer_ = true;
+    } else {
+        need_setup_ = true;
+    }
     return true;
 }
 
@@ -197,6 +204,34 @@ void PressureSolver3d::set_up_solver() {
     check_hypre(HYPRE_StructPCGSetup(h.pcg, h.matrix, h.rhs, h.solution), "StructPCGSetup (PFMG's hierarchy)");
     ++setups_;
     need_setup_ = false;
+    matrices_since_setup_ = 0;
+    matrix_newer_ = false;
+}
+
+// One CG solve of at most max_iterations from the first guess in p (the hierarchy set up already); p' into p.
+Pressure3dReport PressureSolver3d::run_cg(std::span<const double> b, std::span<double> p, double rhs_norm,
+                                          int max_iterations) {
+    Hypre& h = *hypre_;
+    HYPRE_StructPCGSetMaxIter(h.pcg, max_iterations);
+    check_hypre(HYPRE_StructVectorSetBoxValues(h.rhs, h.lower, h.upper, const_cast<double*>(b.data())),
+                "StructVectorSetBoxValues");
+    check_hypre(HYPRE_StructVectorAssemble(h.rhs), "StructVectorAssemble");
+    check_hypre(HYPRE_StructVectorSetBoxValues(h.solution, h.lower, h.upper, p.data()), "StructVectorSetBoxValues");
+    check_hypre(HYPRE_StructVectorAssemble(h.solution), "StructVectorAssemble");
+    const HYPRE_Int code = HYPRE_StructPCGSolve(h.pcg, h.matrix, h.rhs, h.solution);
+    HYPRE_Int iterations = 0;
+    double relative = 0.0;
+    HYPRE_StructPCGGetNumIterations(h.pcg, &iterations);
+    HYPRE_StructPCGGetFinalRelativeResidualNorm(h.pcg, &relative);
+    if (code != 0) HYPRE_ClearAllErrors();  // not converged within max_iterations: reported, not thrown
+    check_hypre(HYPRE_StructVectorGetBoxValues(h.solution, h.lower, h.upper, p.data()), "StructVectorGetBoxValues");
+    Pressure3dReport report;
+    report.rhs_norm = rhs_norm;
+    report.iterations = int(iterations);
+    report.relative_residual = relative;
+    const double target = std::max(settings_.tolerance * rhs_norm, settings_.absolute_tolerance);
+    report.converged = std::isfinite(relative) && relative * rhs_norm <= target * (1.0 + 1e-12);
+    return report;
 }
 
 Pressure3dReport PressureSolver3d::solve(std::span<const double> b, std::span<double> p) {
@@ -205,36 +240,37 @@ Pressure3dReport PressureSolver3d::solve(std::span<const double> b, std::span<do
     if (b.size() != n || p.size() != n)
         throw Error("the 3-D pressure solve: " + std::to_string(b.size()) + " right-hand sides and " +
                     std::to_string(p.size()) + " unknowns given for " + std::to_string(n) + " cells");
-    Pressure3dReport report;
     double bb = 0.0;
     for (const double v : b) bb += v * v;
-    report.rhs_norm = std::sqrt(bb);
-    if (report.rhs_norm == 0.0) {  // p' = 0 solves it exactly
+    const double rhs_norm = std::sqrt(bb);
+    if (rhs_norm == 0.0) {  // p' = 0 solves it exactly
         std::fill(p.begin(), p.end(), 0.0);
+        Pressure3dReport report;
         report.converged = true;
         return report;
     }
-    Hypre& h = *hypre_;
-    check_hypre(HYPRE_StructVectorSetBoxValues(h.rhs, h.lower, h.upper, const_cast<double*>(b.data())),
-                "StructVectorSetBoxValues");
-    check_hypre(HYPRE_StructVectorAssemble(h.rhs), "StructVectorAssemble");
-    check_hypre(HYPRE_StructVectorSetBoxValues(h.solution, h.lower, h.upper, p.data()), "StructVectorSetBoxValues");
-    check_hypre(HYPRE_StructVectorAssemble(h.solution), "StructVectorAssemble");
-    if (need_setup_) {
+    const bool set_up = need_setup_;
+    if (set_up) set_up_solver();
+    const bool reused = matrix_newer_;
+    int limit = settings_.max_iterations;
+    if (reused) {  // while it pays: at most reuse_max_growth times the iterations after the set-up
+        std::copy(p.begin(), p.end(), first_guess_.begin());
+        limit = std::min(limit, std::max(1, int(std::ceil(settings_.reuse_max_growth * setup_iterations_))));
+    }
+    Pressure3dReport report = run_cg(b, p, rhs_norm, limit);
+    if (set_up) setup_iterations_ = report.iterations;
+    if (reused &&
+        !report.converged) {  // the old hierarchy no longer pays: set up on this matrix, solve again
+        const int spent = report.iterations;
+        std::copy(first_guess_.begin(), first_guess_.end(), p.begin());
         set_up_solver();
+        report = run_cg(b, p, rhs_norm, settings_.max_iterations);
+        setup_iterations_ = report.iterations;
+        report.iterations += spent;
         report.set_up = true;
     }
-    const HYPRE_Int code = HYPRE_StructPCGSolve(h.pcg, h.matrix, h.rhs, h.solution);
-    HYPRE_Int iterations = 0;
-    double relative = 0.0;
-    HYPRE_StructPCGGetNumIterations(h.pcg, &iterations);
-    HYPRE_StructPCGGetFinalRelativeResidualNorm(h.pcg, &relative);
-    if (code != 0) HYPRE_ClearAllErrors();  // not converged within max_iterations: reported, not thrown
-    check_hypre(HYPRE_StructVectorGetBoxValues(h.solution, h.lower, h.upper, p.data()), "StructVectorGetBoxValues");
-    report.iterations = int(iterations);
-    report.relative_residual = relative;
-    const double target = std::max(settings_.tolerance * report.rhs_norm, settings_.absolute_tolerance);
-    report.converged = std::isfinite(relative) && relative * report.rhs_norm <= target * (1.0 + 1e-12);
+    report.set_up = report.set_up || set_up;
+    report.reused = reused;
     return report;
 }
 

@@ -18,7 +18,14 @@
 //
 // Set-up reuse: set_coefficients() compares the new coefficients with the last ones; when they are the same
 // bits, nothing is done and the next solve reuses hypre's matrix and the PFMG hierarchy (its set-up costs a
-// few solves' worth). When they differ, the matrix is refilled and the next solve sets PFMG up again.
+// few solves' worth). When they differ, the matrix is refilled and, by default, the next solve sets PFMG up
+// again. With settings.reuse_setup = n > 0 (the 2-D solver's frozen factor, in 3-D) the hierarchy set up on
+// an earlier matrix stays the preconditioner for up to n later matrices while it pays: CG iterates with the
+// new matrix, so the solution meets the same tolerance, and only the preconditioner is older (symmetric
+// positive definite still: the smoothing on the finest level reads the new matrix, the coarse levels are the
+// old one's Galerkin operators). A solve with the old hierarchy may take at most reuse_max_growth times the
+// iterations of the first solve after its set-up; one that needs more is abandoned, PFMG set up on the new
+// matrix and the solve repeated from the same first guess (its iterations count in the report's).
 //
 // MPI: hypre needs MPI_COMM_WORLD; the constructor calls ensure_mpi() (core/mpi_session.hpp). One process:
 // the whole grid is this process's one box.
@@ -38,6 +45,9 @@ struct Pressure3dSettings {
     // Which costs least per solve is not measured yet.
     int pfmg_relax_type = 2;
     int pfmg_pre_relax = 2, pfmg_post_relax = 2;
+    // PFMG's hierarchy kept for this many later matrices (0: set up for every new matrix); see above.
+    int reuse_setup = 0;
+    double reuse_max_growth = 1.5;  // CG iterations of a reused solve, at most, / those after the set-up
 };
 
 // The coefficients of every cell, cell (i, j, k) at index i + nx (j + ny k); each span nx ny nz values.
@@ -51,6 +61,7 @@ struct Pressure3dReport {
     double rhs_norm = 0.0;           // ||b||_2
     bool converged = false;          // the tolerance was met within max_iterations
     bool set_up = false;             // this solve set PFMG up (the coefficients had changed)
+    bool reused = false;             // this solve's preconditioner is the hierarchy of an earlier matrix
 };
 
 class PressureSolver3d {
@@ -76,6 +87,8 @@ private:
     void check_coefficients(const PressureCoefficients3d& a) const;
     void fill_matrix(const PressureCoefficients3d& a);
     void set_up_solver();
+    Pressure3dReport run_cg(std::span<const double> b, std::span<double> p, double rhs_norm,
+                            int max_iterations);
 
     int nx_, ny_, nz_;
     Pressure3dSettings settings_;
@@ -83,7 +96,13 @@ private:
     std::vector<double> last_[7];  // the coefficients of the matrix, to see whether new ones differ
     bool have_matrix_ = false, need_setup_ = true;
     int setups_ = 0;
-    std::vector<double> plane_;  // scratch: one z plane's values for hypre's box calls
+    // Set-up reuse: matrices since the hierarchy's set-up, whether the current matrix is newer than it, the
+    // iterations of the first solve after the set-up.
+    int matrices_since_setup_ = 0;
+    bool matrix_newer_ = false;
+    int setup_iterations_ = 0;
+    std::vector<double> plane_;        // scratch: one z plane's values for hypre's box calls
+    std::vector<double> first_guess_;  // scratch: p' on entry, for a reused solve that must be repeated
 };
 
 }  // namespace hotbed
