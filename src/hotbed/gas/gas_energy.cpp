@@ -106,10 +106,7 @@ GasEnergyReport GasEnergySolver::step(const GasFields& f, std::span<const double
                             exchange_b.data() + c0,
                             temperature.data() + c0,
                             number_.data() + c0};
-        if (settings_.exchange == ExchangeTreatment::semi_implicit)
-            update_energy_row<true, false>(row, nx, k, sums);
-        else
-            update_energy_row<false, false>(row, nx, k, sums);
+        update_energy_row<false>(settings_.exchange, row, nx, k, sums);
     }
     GasEnergyReport rep;
     rep.continuity_residual = relative_continuity_residual(sums, q_in, grid_.width() * grid_.depth * 1e-6);
@@ -130,13 +127,17 @@ void GasEnergySolver::check_step_inputs(const GasFields& f, std::span<const doub
                                         std::span<const double> exchange_b, std::span<const double> inlet,
                                         double dt) const {
     const std::size_t nc = grid_.cell_count();
-    if (f.voidage.size() != nc || voidage_old.size() != nc || temperature.size() != nc ||
-        exchange_a.size() != nc || exchange_b.size() != nc || f.ux.size() != grid_.face_x_count() ||
-        f.uy.size() != grid_.face_y_count() || inlet.size() != std::size_t(grid_.nx))
-        throw Error(
-            "GasEnergySolver::step: wrong array sizes (per cell: voidage, voidage_old, temperature, "
-            "exchange_a, exchange_b; faces: ux, uy; nx values: the inlet)");
-    if (!(dt > 0.0)) throw Error("GasEnergySolver::step: dt must be positive");
+    gas_energy_detail::require_step_inputs(
+        "GasEnergySolver::step",
+        {{f.voidage.size(), nc, "voidage"},
+         {voidage_old.size(), nc, "voidage_old"},
+         {temperature.size(), nc, "temperature"},
+         {exchange_a.size(), nc, "exchange_a"},
+         {exchange_b.size(), nc, "exchange_b"},
+         {f.ux.size(), grid_.face_x_count(), "ux"},
+         {f.uy.size(), grid_.face_y_count(), "uy"},
+         {inlet.size(), std::size_t(grid_.nx), "inlet_superficial_velocity"}},
+        dt);
 }
 
 double outlet_temperature(const StaggeredGrid& grid, const GasFields& f,

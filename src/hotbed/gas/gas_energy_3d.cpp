@@ -86,10 +86,7 @@ GasEnergyReport GasEnergySolver3d::step(const GasFields3d& f, std::span<const do
                                 exchange_b.data() + c0,
                                 temperature.data() + c0,
                                 number_.data() + c0};
-            if (settings_.exchange == ExchangeTreatment::semi_implicit)
-                update_energy_row<true, true>(row, nx, k, sums);
-            else
-                update_energy_row<false, true>(row, nx, k, sums);
+            update_energy_row<true>(settings_.exchange, row, nx, k, sums);
         }
     GasEnergyReport rep;
     rep.continuity_residual = relative_continuity_residual(sums, q_in, g.width() * g.depth() * 1e-6);
@@ -117,23 +114,18 @@ void GasEnergySolver3d::check_step_inputs(const GasFields3d& f, std::span<const 
                                           std::span<const double> exchange_b, std::span<const double> inlet,
                                           double dt) const {
     const std::size_t nc = grid_.cell_count();
-    const struct {
-        std::size_t got, want;
-        const char* what;
-    } sizes[] = {{f.voidage.size(), nc, "voidage"},
-                 {voidage_old.size(), nc, "voidage_old"},
-                 {temperature.size(), nc, "temperature"},
-                 {exchange_a.size(), nc, "exchange_a"},
-                 {exchange_b.size(), nc, "exchange_b"},
-                 {f.ux.size(), grid_.face_x_count(), "ux"},
-                 {f.uy.size(), grid_.face_y_count(), "uy"},
-                 {f.uz.size(), grid_.face_z_count(), "uz"},
-                 {inlet.size(), std::size_t(grid_.nx) * grid_.nz, "inlet_superficial_velocity"}};
-    for (const auto& s : sizes)
-        if (s.got != s.want)
-            throw Error(std::string("GasEnergySolver3d::step: ") + s.what + " has " + std::to_string(s.got) +
-                        " values, the grid needs " + std::to_string(s.want));
-    if (!(dt > 0.0)) throw Error("GasEnergySolver3d::step: dt must be positive");
+    gas_energy_detail::require_step_inputs(
+        "GasEnergySolver3d::step",
+        {{f.voidage.size(), nc, "voidage"},
+         {voidage_old.size(), nc, "voidage_old"},
+         {temperature.size(), nc, "temperature"},
+         {exchange_a.size(), nc, "exchange_a"},
+         {exchange_b.size(), nc, "exchange_b"},
+         {f.ux.size(), grid_.face_x_count(), "ux"},
+         {f.uy.size(), grid_.face_y_count(), "uy"},
+         {f.uz.size(), grid_.face_z_count(), "uz"},
+         {inlet.size(), std::size_t(grid_.nx) * grid_.nz, "inlet_superficial_velocity"}},
+        dt);
 }
 
 // F_f = eps_f u_f A_f (m^3/s) as SimpleSolver3d's continuity: each layer's x and y faces as in 2-D (with

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
 #include <string>
 
 #include "hotbed/core/error.hpp"
@@ -20,6 +21,19 @@ struct CellSums {
     double exchange = 0.0, stored = 0.0, defect = 0.0, res_sq = 0.0, acc_abs = 0.0, t_sum = 0.0;
     double worst = 0.0;
 };
+
+// The step's inputs: each array's size (`what` names it) and dt > 0; `who` names the solver's step.
+struct InputSize {
+    std::size_t got, want;
+    const char* what;
+};
+inline void require_step_inputs(const char* who, std::initializer_list<InputSize> sizes, double dt) {
+    for (const InputSize& s : sizes)
+        if (s.got != s.want)
+            throw Error(std::string(who) + ": " + s.what + " has " + std::to_string(s.got) +
+                        " values, the grid needs " + std::to_string(s.want));
+    if (!(dt > 0.0)) throw Error(std::string(who) + ": dt must be positive, got " + std::to_string(dt));
+}
 
 // Face fluxes F = eps_f u_f A_f (m^3/s) of one layer of nx x ny cells, exactly as the continuity equation of
 // SimpleSolver / SimpleSolver3d: eps_f the mean of the two cells, the distributor faces U_in A_y, the top
@@ -144,6 +158,16 @@ inline void update_energy_row(const EnergyRow& r, int nx, const EnergyConstants&
         acc_abs += std::abs(deps_v_dt);
     }
     s = CellSums{exchange, stored, defect, res_sq, acc_abs, t_sum, worst};
+}
+
+// The row update with the settings' exchange treatment.
+template <bool kDepth>
+inline void update_energy_row(ExchangeTreatment treatment, const EnergyRow& r, int nx,
+                              const EnergyConstants& k, CellSums& s) {
+    if (treatment == ExchangeTreatment::semi_implicit)
+        update_energy_row<true, kDepth>(r, nx, k, s);
+    else
+        update_energy_row<false, kDepth>(r, nx, k, s);
 }
 
 // ||r||_2 / Q_ref of the step's fluxes: Q_ref = |inlet volume flow| + sum V |deps/dt| (at least the floor).
