@@ -297,6 +297,14 @@ TEST(Pressure3d, SetUpIsReusedWhileTheCoefficientsStayTheSame) {
     EXPECT_EQ(solver.setups(), 2);
     EXPECT_TRUE(third.converged);
     EXPECT_LE(norm(s.residual(p3)) / norm(s.b), 1.5 * solver.settings().tolerance);
+    EXPECT_FALSE(solver.set_up());  // set up already
+    // set_up() does ahead what the next solve would
+    for (auto& v : s.a[6]) v *= 1.0 + 1e-3;
+    EXPECT_TRUE(solver.set_coefficients(s.coefficients()));
+    EXPECT_TRUE(solver.set_up());
+    std::vector<double> p4(s.b.size(), 0.0);
+    EXPECT_FALSE(solver.solve(s.b, p4).set_up);
+    EXPECT_EQ(solver.setups(), 3);
 }
 
 // The manufactured system with every face's coefficient times the mean of its two cells' weights w (w of the

@@ -208,6 +208,13 @@ void PressureSolver3d::set_up_solver() {
     matrix_newer_ = false;
 }
 
+bool PressureSolver3d::set_up() {
+    if (!have_matrix_) throw Error("the 3-D pressure solve: set_up() before set_coefficients()");
+    if (!need_setup_) return false;
+    set_up_solver();
+    return true;
+}
+
 // One CG solve of at most max_iterations from the first guess in p (the hierarchy set up already); p' into p.
 Pressure3dReport PressureSolver3d::run_cg(std::span<const double> b, std::span<double> p, double rhs_norm,
                                           int max_iterations) {

@@ -76,6 +76,8 @@ public:
     // ones. Throws hotbed::Error naming the cell when a_P is not positive and finite, a neighbour coefficient
     // is negative or not finite, or the matrix is not symmetric (to 1e-12 of the face's coefficient).
     bool set_coefficients(const PressureCoefficients3d& a);
+    // Sets PFMG up now where the next solve() would (new coefficients, no reuse); returns whether it did.
+    bool set_up();
     // Solves A p' = b, p' (cell_count() values) holding the first guess on entry and the solution on return.
     Pressure3dReport solve(std::span<const double> b, std::span<double> p);
     // How many times PFMG has been set up (once per change of the coefficients that was solved with).
