@@ -15,11 +15,13 @@
 //                             reuse = Pressure3dSettings::reuse_setup (0: set up every matrix)
 //   bm_simple_step_3d/n/reuse one whole SimpleSolver3d::step on the moving bed (after a short spin-up)
 // Counters: s_per_cell (seconds per cell per iteration), its (CG iterations per solve), setups and outer
-// (SIMPLE corrections) per step. The pressure share of the step: (fill + set-up + outer x solve) / step.
+// (SIMPLE corrections) per step; for the whole step the shares of its wall-clock time spent in the pressure
+// correction's matrix (set_coefficients), PFMG's set-up and the CG solves (GasStepReport3d's timers).
 // Initializes MPI (hypre needs it) through core/mpi_session.hpp.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -260,13 +262,19 @@ void bm_simple_step_3d(benchmark::State& state) {
     long steps = 0, linear = 0, outer = 0;
     const int setups_before = solver.pressure_solver().setups();
     bool converged = true;
+    double step_s = 0.0, matrix_s = 0.0, setup_s = 0.0, solve_s = 0.0;  // wall clock, for the shares
     for (auto _ : state) {
         state.PauseTiming();
         t += kDt;
         scene.fill(t, f.voidage);
         state.ResumeTiming();
+        const auto t0 = std::chrono::steady_clock::now();
         const GasStepReport3d r = solver.step(f, scene.beta, scene.vx, scene.vy, scene.vz, scene.inlet, kDt);
+        step_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         benchmark::DoNotOptimize(f.pressure.data());
+        matrix_s += r.pressure_matrix_seconds;
+        setup_s += r.pressure_setup_seconds;
+        solve_s += r.pressure_solve_seconds;
         linear += r.linear_iterations;
         outer += r.outer_iterations;
         converged = converged && r.converged;
@@ -277,6 +285,10 @@ void bm_simple_step_3d(benchmark::State& state) {
     state.counters["outer"] = double(outer) / double(std::max(steps, 1L));
     state.counters["setups"] =
         double(solver.pressure_solver().setups() - setups_before) / double(std::max(steps, 1L));
+    // The pressure correction's parts as shares of the step's wall-clock time (GasStepReport3d's timers).
+    state.counters["matrix_share"] = matrix_s / step_s;
+    state.counters["setup_share"] = setup_s / step_s;
+    state.counters["solve_share"] = solve_s / step_s;
     if (!converged) state.SkipWithError("a step did not converge");
 }
 

@@ -302,6 +302,8 @@ TEST(SimpleSolver3d, ReusedPressureSetUpGivesTheSameFlowToTheTolerance) {
         ASSERT_TRUE(r2.converged) << "step " << s;
         EXPECT_LT(r2.continuity_residual, reuse.continuity_tolerance) << "step " << s;
         reused += r2.last_pressure.reused ? 1 : 0;
+        EXPECT_GT(r1.pressure_solve_seconds, 0.0) << "step " << s;  // the timers of the pressure's parts
+        EXPECT_GT(r1.pressure_matrix_seconds, 0.0) << "step " << s;
         const double scale = std::max(max_abs(f1.ux), max_abs(f1.uy));
         for (std::size_t q = 0; q < f1.uy.size(); ++q)
             du = std::max(du, std::fabs(f2.uy[q] - f1.uy[q]) / scale);

@@ -206,6 +206,7 @@ void PressureSolver3d::set_up_solver() {
     need_setup_ = false;
     matrices_since_setup_ = 0;
     matrix_newer_ = false;
+    baseline_pending_ = true;
 }
 
 bool PressureSolver3d::set_up() {
@@ -265,16 +266,19 @@ Pressure3dReport PressureSolver3d::solve(std::span<const double> b, std::span<do
         limit = std::min(limit, std::max(1, int(std::ceil(settings_.reuse_max_growth * setup_iterations_))));
     }
     Pressure3dReport report = run_cg(b, p, rhs_norm, limit);
-    if (set_up) setup_iterations_ = report.iterations;
-    if (reused &&
-        !report.converged) {  // the old hierarchy no longer pays: set up on this matrix, solve again
+    if (reused && !report.converged) {
+        // the old hierarchy no longer pays: set up on this matrix, solve again from the same first guess
         const int spent = report.iterations;
         std::copy(first_guess_.begin(), first_guess_.end(), p.begin());
         set_up_solver();
         report = run_cg(b, p, rhs_norm, settings_.max_iterations);
         setup_iterations_ = report.iterations;
+        baseline_pending_ = false;
         report.iterations += spent;
         report.set_up = true;
+    } else if (baseline_pending_) {  // the first solve since the set-up (here or in set_up())
+        setup_iterations_ = report.iterations;
+        baseline_pending_ = false;
     }
     report.set_up = report.set_up || set_up;
     report.reused = reused;

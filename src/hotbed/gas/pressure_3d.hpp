@@ -60,7 +60,7 @@ struct Pressure3dReport {
     double relative_residual = 0.0;  // ||b - A p'||_2 / ||b||_2 at the end (hypre's recursive residual; 0 for b = 0)
     double rhs_norm = 0.0;           // ||b||_2
     bool converged = false;          // the tolerance was met within max_iterations
-    bool set_up = false;             // this solve set PFMG up (the coefficients had changed)
+    bool set_up = false;             // this solve set PFMG up (new coefficients; not after set_up())
     bool reused = false;             // this solve's preconditioner is the hierarchy of an earlier matrix
 };
 
@@ -99,9 +99,9 @@ private:
     bool have_matrix_ = false, need_setup_ = true;
     int setups_ = 0;
     // Set-up reuse: matrices since the hierarchy's set-up, whether the current matrix is newer than it, the
-    // iterations of the first solve after the set-up.
+    // iterations of the first solve after the set-up (and whether that solve is still to come).
     int matrices_since_setup_ = 0;
-    bool matrix_newer_ = false;
+    bool matrix_newer_ = false, baseline_pending_ = false;
     int setup_iterations_ = 0;
     std::vector<double> plane_;        // scratch: one z plane's values for hypre's box calls
     std::vector<double> first_guess_;  // scratch: p' on entry, for a reused solve that must be repeated

@@ -5,6 +5,7 @@
 #include "hotbed/gas/gas_step_balance.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -389,7 +390,13 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
     y_face_momentum(f, beta, svy, inlet, dt);
     z_face_momentum(f, beta, svz, dt);
     pressure_correction_coefficients();
+    using Clock = std::chrono::steady_clock;
+    auto seconds_since = [](Clock::time_point t0) {
+        return std::chrono::duration<double>(Clock::now() - t0).count();
+    };
+    Clock::time_point t0 = Clock::now();
     pressure_.set_coefficients({a_w_, a_e_, a_s_, a_n_, a_b_, a_f_, a_p_});
+    rep.pressure_matrix_seconds = seconds_since(t0);
 
     // Warm start p*: the last pressure, extrapolated linearly in time when the previous step is known.
     const bool extrapolate = settings_.extrapolate_pressure && have_previous_pressure_ &&
@@ -404,7 +411,14 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
         ++rep.outer_iterations;
         for (std::size_t c = 0; c < nc; ++c) rhs_[c] = -residual_[c] / q_ref_;  // scaled: see the settings
         std::fill(correction_.begin(), correction_.end(), 0.0);
+        if (rep.outer_iterations == 1) {  // PFMG's set-up where the first solve would do it, timed apart
+            t0 = Clock::now();
+            pressure_.set_up();
+            rep.pressure_setup_seconds = seconds_since(t0);
+        }
+        t0 = Clock::now();
         rep.last_pressure = pressure_.solve(rhs_, correction_);
+        rep.pressure_solve_seconds += seconds_since(t0);
         rep.linear_iterations += rep.last_pressure.iterations;
         rep.pressure_converged = rep.pressure_converged && rep.last_pressure.converged;
         for (std::size_t c = 0; c < nc; ++c) {

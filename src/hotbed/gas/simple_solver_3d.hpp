@@ -56,6 +56,10 @@ struct GasStepReport3d {
     double mass_out = 0.0;             // m^3/s leaving through the top (negative: net back-flow)
     double mass_accumulation = 0.0;    // m^3/s: sum V (eps^{n+1} - eps^n)/dt
     double relative_mass_imbalance = 0.0;  // (in - out - accumulation) / in (or / Q_ref where in == 0)
+    // Wall-clock seconds of the pressure correction's parts (for the cost's share of the step; not physics):
+    double pressure_matrix_seconds = 0.0;  // set_coefficients: the checks and hypre's matrix
+    double pressure_setup_seconds = 0.0;   // PFMG's set-up (0 where reused or unchanged)
+    double pressure_solve_seconds = 0.0;  // the CG solves of all corrections (a reused set-up's redo in them)
 };
 
 class StateReader;
