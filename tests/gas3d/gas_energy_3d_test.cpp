@@ -106,11 +106,12 @@ StaggeredGrid3d bed_grid() {
 // ---------------------------------------------------------------------------------------------------------
 // A z-uniform problem: the 2-D SimpleSolver's flow through a blob varying in x, y and t, the same in every
 // layer of nz (u_z = 0), exchange terms varying in x and y (per 3-D cell 1/nz of the 2-D cell's): every
-// layer's temperature is the 2-D GasEnergySolver's on the x-y grid with depth nz dz, step after step.
+// layer's temperature is the 2-D GasEnergySolver's on the x-y grid with depth nz dz, step after step (one
+// layer, nz = 1: the same bits).
 TEST(GasEnergy3d, ZUniformFlowEqualsTheTwoDimensionalSolver) {
     constexpr int kNx = 8, kNy = 12, kSteps = 200;
     constexpr double kDt = 1e-4, kTin = 330.0;
-    for (int nz : {3, 4}) {
+    for (int nz : {1, 3, 4}) {
         const StaggeredGrid g2 = StaggeredGrid::over_bed(kNx, kNy, 0.032, 0.048, 3e-3);
         const StaggeredGrid3d g3 = StaggeredGrid3d::over_bed(kNx, kNy, nz, 0.032, 0.048, 3e-3);
         SimpleSettings tight;
