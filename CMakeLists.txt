@@ -42,12 +42,6 @@ endif()
 
 # The library: every .cpp under src/hotbed (one file per concept, see docs/architecture.md).
 file(GLOB_RECURSE HOTBED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/hotbed/*.cpp)
-# ... except the files that need MPI and hypre: they are the hotbed_gas3d library below, which the hotbed
-# binary does not link until the 3-D gas is part of the run.
-set(HOTBED_GAS3D_SOURCES ${PROJECT_SOURCE_DIR}/src/hotbed/core/mpi_session.cpp
-                         ${PROJECT_SOURCE_DIR}/src/hotbed/gas/pressure_3d.cpp
-                         ${PROJECT_SOURCE_DIR}/src/hotbed/gas/simple_solver_3d.cpp)
-list(REMOVE_ITEM HOTBED_SOURCES ${HOTBED_GAS3D_SOURCES})
 add_library(hotbed_lib STATIC ${HOTBED_SOURCES})
 # The particle phase's branch-free loops select between results (touching or not, sliding or not). With
 # the default -ftrapping-math GCC keeps a division or a product under such a select in a branch, which it
@@ -58,11 +52,14 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/hotbed/dem/dem_solver.cpp 
                             -fno-trapping-math)
 target_include_directories(hotbed_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(hotbed_lib PUBLIC HOTBED_VERSION="${PROJECT_VERSION}")
+# hotbed_hypre: the 3-D gas's pressure solve (gas/pressure_3d.hpp), with MPI, which core/mpi_session.hpp starts
+# when a run first builds a 3-D gas (a singleton process needs no mpirun).
 target_link_libraries(hotbed_lib PUBLIC fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-                                        Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::CAIRO)
+                                        Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::CAIRO hotbed_hypre)
 
-add_library(hotbed_gas3d STATIC ${HOTBED_GAS3D_SOURCES})
-target_link_libraries(hotbed_gas3d PUBLIC hotbed_lib hotbed_hypre)
+# The 3-D gas's tests and benchmarks name hotbed_gas3d: the library itself now (the 3-D gas is part of the run).
+add_library(hotbed_gas3d INTERFACE)
+target_link_libraries(hotbed_gas3d INTERFACE hotbed_lib)
 
 add_executable(hotbed ${PROJECT_SOURCE_DIR}/app/main.cpp)
 target_link_libraries(hotbed PRIVATE hotbed_lib CLI11::CLI11)
@@ -87,11 +84,16 @@ if(HOTBED_BUILD_TESTS)
                            DISCOVERY_TIMEOUT 60)
     endif()
   endforeach()
-  # The 3-D gas's hypre solve in its own executable, whose main initializes MPI (core/mpi_session.hpp).
+  # The 3-D gas in its own executable, whose main initializes MPI for hypre (core/mpi_session.hpp) and whose
+  # leak check is off under AddressSanitizer (OpenMPI's plugins; tests/gas3d/main.cpp): the solvers and the
+  # runs with grid.nz > 1. The other executables never start MPI (their cases keep grid.nz = 1).
   file(GLOB gas3d_test_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/gas3d/*.cpp)
   add_executable(hotbed_gas3d_tests ${gas3d_test_sources})
   target_include_directories(hotbed_gas3d_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(hotbed_gas3d_tests PRIVATE hotbed_gas3d GTest::gtest)
+  target_compile_definitions(hotbed_gas3d_tests PRIVATE
+    HOTBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOTBED_BINARY="$<TARGET_FILE:hotbed>")
+  add_dependencies(hotbed_gas3d_tests hotbed)
   gtest_discover_tests(hotbed_gas3d_tests PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
                        DISCOVERY_TIMEOUT 60)
   # the analysis tools' formulas against hand values (standard-library Python)

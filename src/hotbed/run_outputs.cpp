@@ -195,6 +195,8 @@ constexpr TimeSeriesColumn kColumns[] = {
      [](V v) { return v.bed.mass_withdrawn; }},
     {"feed_backlog", "-", "whole particles the feed owes and found no free place for", ColumnWhen::kFeed,
      [](V v) { return v.sim.feed_backlog(); }},
+    {"max_particle_z", "m", "z of the hottest particle (from the front wall)", ColumnWhen::kDepth,
+     [](V v) { return v.bed.max_particle_z; }},
 };
 }  // namespace
 
@@ -203,6 +205,7 @@ bool column_present(ColumnWhen when, const Simulation& sim) {
         case ColumnWhen::kAlways: return true;
         case ColumnWhen::kGrowth: return sim.has_growth();
         case ColumnWhen::kFeed: return sim.has_growth() && sim.config().feed.enabled;
+        case ColumnWhen::kDepth: return sim.has_gas() && sim.gas_part()->resolved_depth();
     }
     return false;
 }
@@ -212,6 +215,7 @@ std::string_view column_when_text(ColumnWhen when) {
         case ColumnWhen::kAlways: return "always";
         case ColumnWhen::kGrowth: return "with growth";
         case ColumnWhen::kFeed: return "with growth and a feed";
+        case ColumnWhen::kDepth: return "with the gas resolved through the depth (grid.nz > 1)";
     }
     return "";
 }
@@ -354,14 +358,18 @@ void RunOutputs::snapshot(const Simulation& sim) {
         pvd_particles_.write(dir_ / "particles.pvd");
         if (sim.has_gas()) {
             const StaggeredGrid& g = sim.grid();
-            cell_vx_.resize(g.cell_count());
-            cell_vy_.resize(g.cell_count());
-            cell_centre_velocity(g, sim.gas().ux, sim.gas().uy, cell_vx_, cell_vy_);
             VtrGridFields vg;
             vg.grid = g;
-            vg.cell_scalars = {{"voidage", sim.gas().voidage}, {"pressure", sim.gas().pressure},
-                               {"gas_temperature", sim.gas_temperature()}};
-            vg.cell_vectors = {{"gas_velocity", cell_vx_, cell_vy_}};
+            if (sim.gas_part()->resolved_depth()) {
+                resolved_grid_fields(sim, vg);
+            } else {
+                cell_vx_.resize(g.cell_count());
+                cell_vy_.resize(g.cell_count());
+                cell_centre_velocity(g, sim.gas().ux, sim.gas().uy, cell_vx_, cell_vy_);
+                vg.cell_scalars = {{"voidage", sim.gas().voidage}, {"pressure", sim.gas().pressure},
+                                   {"gas_temperature", sim.gas_temperature()}};
+                vg.cell_vectors = {{"gas_velocity", cell_vx_, cell_vy_}};
+            }
             const std::string gname = fmt::format("grid_{:05}.vtr", k);
             write_grid_vtr(dir_ / "snapshots" / gname, vg);
             pvd_grid_.add(t, "snapshots/" + gname);
@@ -430,8 +438,83 @@ void RunOutputs::snapshot(const Simulation& sim) {
             o.value_max = 1.0;
             render_cell_field_png(dir_ / "pictures" / fmt::format("voidage_{:05}.png", k), o, g.nx, g.ny,
                                   sim.gas().voidage);
+            if (sim.gas_part()->resolved_depth()) resolved_pictures(sim, k, title);
         }
     }
+}
+
+// The 3-D gas's grid for ParaView: every cell through the depth, the gas velocity at the centres in x, y, z.
+void RunOutputs::resolved_grid_fields(const Simulation& sim, VtrGridFields& vg) {
+    const GasPart& gas = *sim.gas_part();
+    const StaggeredGrid3d& g = gas.grid_3d();
+    const GasFields3d& f = gas.fields_3d();
+    for (auto* v : {&cell_vx_, &cell_vy_, &cell_vz_}) v->resize(g.cell_count());
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                const CellVelocity3d u = cell_gas_velocity(f, g, i, j, k);  // Eqs. (A.13)-(A.14)
+                const std::size_t c = std::size_t(g.cell(i, j, k));
+                cell_vx_[c] = u.x;
+                cell_vy_[c] = u.y;
+                cell_vz_[c] = u.z;
+            }
+    vg.layers = g.nz;
+    vg.dz = g.dz;
+    vg.cell_scalars = {{"voidage", f.voidage}, {"pressure", f.pressure},
+                       {"gas_temperature", sim.gas_energy_part()->temperature()}};
+    vg.cell_vectors = {{"gas_velocity", cell_vx_, cell_vy_, cell_vz_}};
+}
+
+// The 3-D gas's slices (the pictures above are its depth average): the vertical x-y slice at mid-depth (the
+// layer that holds z = depth / 2) and the horizontal x-z slice at output.slice_height (the row that holds it),
+// each of the gas temperature and the voidage.
+void RunOutputs::resolved_pictures(const Simulation& sim, int k, const std::string& title) {
+    const GasPart& gas = *sim.gas_part();
+    const StaggeredGrid3d& g = gas.grid_3d();
+    const std::span<const double> t_gas = sim.gas_energy_part()->temperature(), eps = gas.fields_3d().voidage;
+    // the default: half the height of the case's particles packed at a voidage of 0.4 (of the case's diameter)
+    const double packed = double(case_.particles.count) * particle_volume(case_) / (0.6 * g.width() * g.depth());
+    const double slice_height = case_.output.slice_height > 0 ? case_.output.slice_height : 0.5 * packed;
+    const int mid = g.layer_of(0.5 * g.depth()), row = g.row_of(slice_height);
+    const std::size_t layer = std::size_t(g.nx) * std::size_t(g.ny);
+    slice_.resize(std::max(layer, std::size_t(g.nx) * std::size_t(g.nz)));
+    auto vertical = [&](std::span<const double> f) {
+        std::copy_n(f.begin() + std::ptrdiff_t(layer * std::size_t(mid)), layer, slice_.begin());
+        return std::span<const double>(slice_.data(), layer);
+    };
+    auto horizontal = [&](std::span<const double> f) {
+        for (int l = 0; l < g.nz; ++l)
+            for (int i = 0; i < g.nx; ++i) slice_[std::size_t(i + g.nx * l)] = f[std::size_t(g.cell(i, row, l))];
+        return std::span<const double>(slice_.data(), std::size_t(g.nx) * std::size_t(g.nz));
+    };
+    BedPictureOptions o;
+    o.bed_width = g.width();
+    o.bed_height = g.height();
+    o.blocked_plate = case_.distributor.blocked;
+    const std::string at_mid = fmt::format("  (z = {:.4g} m, layer {} of {})", (mid + 0.5) * g.dz, mid + 1, g.nz);
+    o.title = title + "  gas temperature (K)" + at_mid;
+    o.value_label = "gas temperature (K)";
+    render_cell_field_png(dir_ / "pictures" / fmt::format("gas_T_mid_{:05}.png", k), o, g.nx, g.ny, vertical(t_gas));
+    o.title = title + "  voidage" + at_mid;
+    o.value_label = "voidage (-)";
+    o.colour_map = ColourMap::kViridis;
+    o.value_min = 0.35;
+    o.value_max = 1.0;
+    render_cell_field_png(dir_ / "pictures" / fmt::format("voidage_mid_{:05}.png", k), o, g.nx, g.ny, vertical(eps));
+    // x across, z up the picture: the plate seen from above at one height
+    BedPictureOptions h = o;
+    h.bed_height = g.depth();
+    h.vertical_axis_label = "z (m)";
+    h.bed_height_px = std::max(120, int(860.0 * g.depth() / g.width()));
+    h.blocked_plate.clear();
+    const std::string at_row = fmt::format("  (horizontal slice at y = {:.4g} m)", (row + 0.5) * g.dy);
+    h.title = title + "  voidage" + at_row;
+    render_cell_field_png(dir_ / "pictures" / fmt::format("voidage_xz_{:05}.png", k), h, g.nx, g.nz, horizontal(eps));
+    h.title = title + "  gas temperature (K)" + at_row;
+    h.value_label = "gas temperature (K)";
+    h.colour_map = ColourMap::kJet;
+    h.value_min = h.value_max = kAutoRange;
+    render_cell_field_png(dir_ / "pictures" / fmt::format("gas_T_xz_{:05}.png", k), h, g.nx, g.nz, horizontal(t_gas));
 }
 
 // snapshots/agglomerates_<k>.csv: every agglomerate now, heaviest first (the clusters of the row at this

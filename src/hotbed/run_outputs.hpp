@@ -51,7 +51,7 @@ struct RowValues {
 
 // When a column is in timeseries.csv: always (NaN or 0 where its model is off, so the paper's files keep
 // their columns), with growth on (the population), or with growth and a feed.
-enum class ColumnWhen { kAlways, kGrowth, kFeed };
+enum class ColumnWhen { kAlways, kGrowth, kFeed, kDepth };
 bool column_present(ColumnWhen when, const Simulation& sim);
 std::string_view column_when_text(ColumnWhen when);
 
@@ -111,6 +111,8 @@ private:
     void write_agglomerates(const Simulation& sim, int k);
     void sample_sizes(const Simulation& sim);
     void size_pictures(const Simulation& sim);
+    void resolved_grid_fields(const Simulation& sim, VtrGridFields& vg);  // the 3-D gas's grid.vtr
+    void resolved_pictures(const Simulation& sim, int k, const std::string& title);  // its slices
 
     std::filesystem::path dir_;
     Case case_;
@@ -137,7 +139,7 @@ private:
     DefluidizationWatch defluidization_;
     std::vector<double> agglomerate_rank_;  // pictures: per particle its agglomerate's rank, NaN for none
     std::vector<std::string> pictures_;
-    std::vector<double> cell_vx_, cell_vy_;
+    std::vector<double> cell_vx_, cell_vy_, cell_vz_, slice_;
     // Particles by diameter class: fixed edges (m; checkpointed), the classes of the last row, the file.
     bool sizes_vary_ = false;
     std::vector<double> size_edges_;

@@ -77,7 +77,6 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
     // The gas at t = 0 (parts/gas_part.hpp): voidage from the packed bed, hydrostatic pressure of a bed
     // carried by the gas, the distributor's flow up each column.
     gas_part_ = std::make_unique<GasPart>(c, particles_, case_wen_yu_umf(c), dem_.threads());
-    const StaggeredGrid& grid = gas_part_->grid();
 
     // Energy balances (Eqs. 1-7): with the gas phase (parts/gas_energy_part.hpp). The catalyst mass per
     // particle is the case's, or Eq. (6) for the design outlet temperature at the mean superficial velocity.
@@ -113,7 +112,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
     growth_part_ = std::make_unique<GrowthPart>(c, dt_);
     growth_part_->start(particles_, dem_, catalyst_mass_, catalyst_source_);
     exchange_on_ = growth_part_->has_exchange();
-    if (exchange_on_) growth_part_->start_exchange(particles_, grid, settle, setup_warnings_);
+    if (exchange_on_) growth_part_->start_exchange(particles_, *gas_part_, settle, setup_warnings_);
 }
 
 // A particle's catalyst is part of its mass (Eq. 6 spreads the bed's design heat over n_t particles: with one
@@ -147,16 +146,15 @@ void Simulation::fit_particle_count() {
 // The particle energy stage (parts/particle_energy_part.hpp: Eq. 7 with Eq. 5's heat and the growth's
 // polymer), then the cells' source for the gas (Eq. 1), the gas-wall convection, and the bookkeeping.
 void Simulation::particle_energy_update(double dt_energy) {
-    const ParticleEnergyResult e = particle_energy_->update(
-        particles_, gas_part_->grid(), gas_part_->fields(), gas_energy_->temperature(), gas_energy_->exchange_a(),
-        gas_energy_->cell_heat_b(), gas_part_->coupling().equal_sizes(), growth_part_.get(), dem_.threads(),
-        dt_energy);
+    const ParticleEnergyResult e =
+        particle_energy_->update(particles_, *gas_part_, gas_energy_->temperature(), gas_energy_->exchange_a(),
+                                 gas_energy_->cell_heat_b(), growth_part_.get(), dem_.threads(), dt_energy);
     if (growth_on_) growth_part_->polymer_added();
     const double heat = e.heat, generated = e.generated, polymer = e.polymer;
     // Deliver the heat as a constant source (explicit in the gas).
     gas_energy_->deliver_particle_heat();
     // Convection from the gas to the walls over the same interval, taken out of the cells' source.
-    const double to_walls = heat_ ? gas_energy_->wall_convection(*heat_, gas_part_->grid()) * dt_energy : 0.0;
+    const double to_walls = heat_ ? gas_energy_->wall_convection(*heat_, *gas_part_) * dt_energy : 0.0;
     heat_rate_generated_ = generated;
     energy_totals_.generated += generated * dt_energy;
     energy_totals_.particle_stored += e.stored_change;
@@ -269,7 +267,7 @@ std::span<const double> Simulation::inlet_superficial_velocity() const {
     return gas_part_ ? gas_part_->inlet_superficial_velocity() : std::span<const double>();
 }
 std::span<const double> Simulation::gas_temperature() const {
-    return gas_energy_ ? gas_energy_->temperature() : std::span<const double>();
+    return gas_energy_ ? gas_energy_->depth_averaged_temperature(*gas_part_) : std::span<const double>();
 }
 const GasEnergyReport& Simulation::last_energy_report() const {
     static const GasEnergyReport kNone{};
@@ -312,18 +310,18 @@ void Simulation::energy_stage() {
 
 // Sizes from the polymer the energy update added (the next begin_step sees them), then feed and withdrawal.
 void Simulation::growth_stage() {
-    growth_part_->grow(particles_, dem_, gas_part_->grid(), time_);
+    growth_part_->grow(particles_, dem_, *gas_part_, time_);
     if (!exchange_on_) return;
     // contact heat sees this step's rebuild before the exchange makes another (one rebuild at a time)
     if (heat_) heat_->follow_list(particles_, dem_);
-    if (!growth_part_->exchange(particles_, dem_, gas_part_->grid())) return;
+    if (!growth_part_->exchange(particles_, dem_, *gas_part_)) return;
     fit_particle_count();
     // The gas takes the exchange's own voidage change at once, in eps^n as in the next eps^{n+1} (a fed
     // particle's place is gas no more, a withdrawn one's gas at once): continuity (A.1) sees only the motion
     // and growth since the last deposit, not a volume source V_p / dt_gas that the gas would have to push
     // through the bed in one gas step (docs/physics.md). The gas energy's eps^n is the same field.
     gas_part_->take_exchanged_solid(growth_part_->exchanged_solid());
-    gas_energy_->remember_voidage(gas_part_->fields().voidage_old);
+    gas_energy_->remember_voidage(gas_part_->cell_voidage_old());
 }
 
 // Conduction through contacts and walls, every heat_interval_-th step over that many steps' time; the
@@ -424,17 +422,18 @@ BedObservations Simulation::observe() const {
         o.max_particle_temperature = hottest;
         o.max_particle_x = p.x[where];
         o.max_particle_y = p.y[where];
+        o.max_particle_z = p.dimension == 3 ? p.z[where] : 0.0;
         o.max_particle_id = p.id[where];
-        const GasFields& gas = gas_part_->fields();
+        const std::span<const double> voidage = gas_part_->cell_voidage();
         const GasStepReport& flow = gas_part_->last_report();
         double gas_volume = 0, gas_heat = 0;
         const std::span<const double> t_gas = gas_energy_->temperature();
         for (std::size_t cidx = 0; cidx < t_gas.size(); ++cidx) {
-            gas_volume += gas.voidage[cidx];
-            gas_heat += gas.voidage[cidx] * t_gas[cidx];
+            gas_volume += voidage[cidx];
+            gas_heat += voidage[cidx] * t_gas[cidx];
         }
         o.mean_gas_temperature = gas_heat / gas_volume;
-        o.outlet_gas_temperature = outlet_temperature(gas_part_->grid(), gas, t_gas);
+        o.outlet_gas_temperature = gas_energy_->outlet_temperature(*gas_part_);
         o.heat_generated = heat_rate_generated_;
         // Heat the gas carries away, relative to the inlet enthalpy (the reactor's cooling duty).
         o.heat_removed = gas_energy_->last_report().energy_out - gas_energy_->last_report().energy_in -
@@ -502,7 +501,7 @@ std::string Simulation::health_problem(double max_overlap_ratio) const {
     }
     // the gas the same way
     if (gas_energy_) {
-        std::string gas = gas_energy_->health_problem(gas_part_->grid(), time_, steps_);
+        std::string gas = gas_energy_->health_problem(*gas_part_, time_, steps_);
         if (!gas.empty()) return gas;
     }
     if (gas_part_) {

@@ -63,6 +63,7 @@ struct BedObservations {
     double mean_particle_temperature = 0;  // K
     double max_particle_temperature = 0;   // K, the hottest particle ...
     double max_particle_x = 0, max_particle_y = 0;  // ... and where it is, m
+    double max_particle_z = 0;                      // m (a 3-D bed; 0 in 2-D)
     std::int32_t max_particle_id = -1;
     double mean_gas_temperature = 0;    // K, weighted by the gas volume eps V of each cell
     double outlet_gas_temperature = 0;  // K, flux-weighted over the top faces

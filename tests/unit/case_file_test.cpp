@@ -487,7 +487,7 @@ TEST(CaseFile, JkrKeysAreRefusedNamingTheKey) {
 TEST(CaseFile, UnknownKeySuggestsTheClosest) {
     EXPECT_NE(parse_error("[particles]\nrestitutoin = 0.9\n").find("did you mean particles.restitution?"),
               std::string::npos);
-    EXPECT_NE(parse_error("[grid]\nnz = 3\n").find("did you mean grid.nx?"), std::string::npos);
+    EXPECT_NE(parse_error("[grid]\nmx = 3\n").find("did you mean grid.nx?"), std::string::npos);
 }
 
 TEST(ResolvedCase, RoundTripsTheDefaults) {

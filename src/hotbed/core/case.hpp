@@ -62,6 +62,7 @@ struct GasSpec {
 struct GridSpec {
     int nx = 41;   // fluid cells across, Table 1
     int ny = 105;  // fluid cells up, Table 1
+    int nz = 1;    // fluid cells through the depth (bed.dimension = 3): 1 = the depth-averaged gas of a slab
 };
 
 struct DistributorSpec {
@@ -161,6 +162,7 @@ struct OutputSpec {
     double average_start = 0.5;        // s: time averages (voidage histogram, profiles, solid velocity) from here
     bool vtk = true;                   // VTK snapshots (ParaView) at each snapshot
     bool pictures = true;              // PNG pictures at each snapshot
+    double slice_height = 0.0;         // m: the 3-D gas's horizontal (x-z) slice pictures; 0 = half the packed bed
     double checkpoint_interval = 0.0;  // s between checkpoints (DIR/checkpoints/); 0 = none
     int checkpoints_kept = 3;          // newest checkpoints kept
 };

@@ -3,7 +3,7 @@
 // (gas/gas_state.hpp) with u_z on the z faces.
 //   voidage, voidage_old, pressure:  per cell,   index grid.cell(i, j, k)
 //   ux, uy, uz:                      per x, y, z face, index grid.face_x / face_y / face_z(i, j, k)
-// ux, uy, uz are INTERSTITIAL gas velocities u (m/s, +x right, +y up, +z to the front); the superficial
+// ux, uy, uz are INTERSTITIAL gas velocities u (m/s, +x right, +y up, +z towards the back wall); the superficial
 // velocity is eps * u. pressure is GAUGE pressure (Pa) relative to the outlet at the top face y = height
 // (p = 0 there); it includes the gas's own hydrostatic head.
 #include <cstddef>
@@ -19,7 +19,7 @@ struct GasFields3d {
     std::vector<double> pressure;     // Pa, gauge, cell centres
     std::vector<double> ux;           // m/s, x faces; the side-wall faces i = 0 and i = nx stay 0
     std::vector<double> uy;           // m/s, y faces; j = 0 is the distributor, j = ny the outlet
-    std::vector<double> uz;           // m/s, z faces; the back and front wall faces k = 0 and k = nz stay 0
+    std::vector<double> uz;           // m/s, z faces; the front and back wall faces k = 0 and k = nz stay 0
 
     static GasFields3d for_grid(const StaggeredGrid3d& grid, double initial_voidage) {
         GasFields3d f;

@@ -15,7 +15,7 @@
 // pressure correction  sum_f k_f (p'_c - p'_nb) = -r_c,  k_f = eps_f^2 A_f/(a_f h_f), solved by
 // PressureSolver3d (hypre, PFMG-preconditioned CG; gas/pressure_3d.hpp).
 // Boundaries (the 2-D solver's, and the front and back walls as its side walls):
-//   - side walls x = 0, width and back/front walls z = 0, depth: impermeable, free slip (the paper's gas has no
+//   - side walls x = 0, width and front/back walls z = 0, depth: impermeable, free slip (the paper's gas has no
 //     viscous stress): the normal velocity 0 on the wall faces, no momentum flux through them;
 //   - top y = height: pressure outlet, p = 0 on the top face (gradient over dy/2), u_y there from a half
 //     control volume, outflowing momentum eps u u with the face's own u;

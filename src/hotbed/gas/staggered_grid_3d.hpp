@@ -4,9 +4,9 @@
 //   - cell centres (voidage, pressure):  index cell(i, j, k)   = i + nx (j + ny k),           0 <= k < nz
 //   - x faces (u_x): index face_x(i, j, k) = i + (nx + 1) (j + ny k), 0 <= i <= nx; face i is the LEFT face of cell i
 //   - y faces (u_y): index face_y(i, j, k) = i + nx (j + (ny + 1) k), 0 <= j <= ny; face j is the BOTTOM face of cell j
-//   - z faces (u_z): index face_z(i, j, k) = i + nx (j + ny k),       0 <= k <= nz; face k is the BACK face of cell k
+//   - z faces (u_z): index face_z(i, j, k) = i + nx (j + ny k),       0 <= k <= nz; face k is the face of cell k at the lower z
 // x is horizontal (side walls x = 0, width), y is up (distributor y = 0, outlet y = height), z is the depth
-// (back wall z = 0, front wall z = depth). A z layer k of cells has the 2-D grid's layout, offset by nx ny k.
+// (front wall z = 0, back wall z = depth, as dem/particles.hpp names them). A z layer k of cells has the 2-D grid's layout, offset by nx ny k.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>

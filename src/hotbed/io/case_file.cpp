@@ -279,6 +279,8 @@ constexpr auto param_table = std::to_array<Param>({
 
     integer(HOTBED_FIELD(grid, nx), at_least(1), "cells", "fluid cells across the bed, Table 1"),
     integer(HOTBED_FIELD(grid, ny), at_least(1), "cells", "fluid cells up the column, Table 1"),
+    integer(HOTBED_FIELD(grid, nz), at_least(1), "cells",
+            "fluid cells through the depth (bed.dimension = 3); 1 = the depth-averaged gas, > 1 the 3-D gas"),
 
     choice(HOTBED_FIELD(distributor, type), distributor_types,
         "gas distributor: none (closed bottom), porous plate, perforated plate, or a per-cell profile"),
@@ -422,6 +424,9 @@ constexpr auto param_table = std::to_array<Param>({
         "start of the time averages (voidage histogram, temperature profiles, solid velocity)"),
     boolean(HOTBED_FIELD(output, vtk), "write VTK snapshots (ParaView: particles.pvd, grid.pvd)"),
     boolean(HOTBED_FIELD(output, pictures), "write PNG pictures at each snapshot"),
+    real(HOTBED_FIELD(output, slice_height), at_least(0), "m",
+         "height of the horizontal (x-z) slice pictures of the 3-D gas (grid.nz > 1); 0 = half the height of "
+         "the case's particles packed at a voidage of 0.4"),
     real(HOTBED_FIELD(output, checkpoint_interval), at_least(0), "s",
         "simulated time between checkpoints (DIR/checkpoints/, for hotbed run --restart); 0 = none"),
     integer(HOTBED_FIELD(output, checkpoints_kept), at_least(1), "", "newest checkpoints kept in DIR/checkpoints/"),

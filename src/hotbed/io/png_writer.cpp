@@ -382,13 +382,15 @@ struct BedFigure {
     Figure figure;
     Axis x, y;
     Rect bed;
+    std::string vertical_label;
 
     BedFigure(const BedPictureOptions& o, bool colour_bar)
         : layout(bed_picture_layout(o, colour_bar)),
           figure(layout.width_px, layout.height_px, o.background),
           x{0.0, o.bed_width, layout.bed.x0, layout.bed.x1},
           y{0.0, o.bed_height, layout.bed.y1, layout.bed.y0},
-          bed{layout.bed.x0, layout.bed.y0, layout.bed.x1, layout.bed.y1} {
+          bed{layout.bed.x0, layout.bed.y0, layout.bed.x1, layout.bed.y1},
+          vertical_label(o.vertical_axis_label) {
         figure.title(o.title, 0.5 * layout.width_px, kMarginTopPad);
     }
 
@@ -403,7 +405,7 @@ struct BedFigure {
     void decorate_axes() {
         const int target_y = std::max(4, int(bed.h() / 110.0)), target_x = std::max(3, int(bed.w() / 100.0));
         const auto xt = linear_ticks(x.lo, x.hi, target_x), yt = linear_ticks(y.lo, y.hi, target_y);
-        figure.axes(bed, x, xt, "x (m)", y, yt, "y (m)", false);
+        figure.axes(bed, x, xt, "x (m)", y, yt, vertical_label, false);
     }
     // The blocked parts of the plate: a bar inside the bed's bottom edge, black and yellow stripes.
     void mark_blocked_plate(const BedPictureOptions& o) {

@@ -38,6 +38,7 @@ struct BedPictureOptions {
     std::string title;        // may hold '\n' for several lines, e.g. "fig8_pp_perforated  t = 6.20 s"
     std::string value_label;  // colour-bar label with units, e.g. "particle temperature (K)"
     double bed_width = 0.154, bed_height = 0.3825;  // m, the domain [0, bed_width] x [0, bed_height]
+    std::string vertical_axis_label = "y (m)";     // "z (m)" for a horizontal slice of the 3-D gas
     int bed_height_px = 860;  // picture height of the bed; the width follows (true aspect)
     ColourMap colour_map = ColourMap::kJet;
     double value_min = kAutoRange, value_max = kAutoRange;  // colour range; NaN = from the (finite) data

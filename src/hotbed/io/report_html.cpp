@@ -609,9 +609,12 @@ std::string hot_spot_headline(const RunFiles& f) {
     std::string h = fmt::format(
         "<p class=\"headline\">At the end (t = {:.3g} s) the hottest particle is at <b>{:.2f} K, {:.2f} K "
         "above the "
-        "bed's mean</b> ({:.2f} K), {}.",
+        "bed's mean</b> ({:.2f} K), {}{}.",
         t_end, t_max, t_max - t_mean, t_mean,
-        html_escape(place_in_words(at("max_particle_x"), at("max_particle_y"), width, 2 * d, 2 * d)));
+        html_escape(place_in_words(at("max_particle_x"), at("max_particle_y"), width, 2 * d, 2 * d)),
+        std::isfinite(at("max_particle_z"))  // the gas resolved through the depth
+            ? fmt::format(", {:.3g} mm from the front wall", 1e3 * at("max_particle_z"))
+            : std::string());
     const double cell = at("hottest_cell_mean_temperature");
     // a cell is near a wall when it is the one beside it
     const double columns = f.number("mixing.columns"), rows = f.number("mixing.rows");

@@ -293,14 +293,19 @@ std::string snapshot_kind_label(const std::string& kind) {
     if (kind == "gas_T") return "gas temperature";
     if (kind == "voidage") return "voidage";
     if (kind == "particles_d") return "particle diameter";
+    if (kind == "gas_T_mid") return "gas temperature, vertical slice at mid-depth";
+    if (kind == "voidage_mid") return "voidage, vertical slice at mid-depth";
+    if (kind == "gas_T_xz") return "gas temperature, horizontal slice";
+    if (kind == "voidage_xz") return "voidage, horizontal slice";
     return kind;
 }
 
 int snapshot_kind_rank(const std::string& kind) {
-    static const char* order[] = {"particles_T", "particles_vy", "gas_T", "voidage"};
-    for (int i = 0; i < 4; ++i)
+    static const char* order[] = {"particles_T", "particles_vy", "gas_T",    "voidage",
+                                  "gas_T_mid",   "voidage_mid",  "gas_T_xz", "voidage_xz"};
+    for (int i = 0; i < 8; ++i)
         if (kind == order[i]) return i;
-    return 4;
+    return 8;
 }
 
 RunPictures list_pictures(const fs::path& run_dir) {

@@ -73,7 +73,7 @@ struct RunPictures {
 };
 RunPictures list_pictures(const std::filesystem::path& run_dir);
 std::string snapshot_kind_label(const std::string& kind);
-int snapshot_kind_rank(const std::string& kind);  // particles, gas temperature, voidage, then the others
+int snapshot_kind_rank(const std::string& kind);  // particles, gas temperature, voidage, their slices, the others
 
 // <a><img></a> for a relative path, with onload/onerror handlers that set data-loaded="yes"/"no" (so a
 // headless browser can tell which pictures loaded).

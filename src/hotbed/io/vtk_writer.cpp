@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 #include <iterator>
 #include <type_traits>
@@ -164,7 +165,8 @@ std::string particles_vtp_string(const VtpParticles& p, VtkEncoding encoding) {
 
 std::string grid_vtr_string(const VtrGridFields& g, VtkEncoding encoding) {
     const StaggeredGrid& grid = g.grid;
-    const std::size_t n = grid.cell_count();
+    const int nz = g.layers;
+    const std::size_t n = grid.cell_count() * std::size_t(std::max(nz, 1));
     for (const auto& f : g.cell_scalars) check_size("cell", f.name, f.values.size(), n);
     for (const auto& f : g.cell_vectors) {
         check_size("cell", f.name, f.x.size(), n);
@@ -173,9 +175,9 @@ std::string grid_vtr_string(const VtrGridFields& g, VtkEncoding encoding) {
 
     VtkDocument doc(encoding, "RectilinearGrid");
     doc.xml(
-        "  <RectilinearGrid WholeExtent=\"0 {0} 0 {1} 0 0\">\n    <Piece Extent=\"0 {0} 0 {1} 0 0\">\n"
+        "  <RectilinearGrid WholeExtent=\"0 {0} 0 {1} 0 {2}\">\n    <Piece Extent=\"0 {0} 0 {1} 0 {2}\">\n"
         "      <CellData",
-        grid.nx, grid.ny);
+        grid.nx, grid.ny, nz);
     if (!g.cell_scalars.empty()) doc.xml(" Scalars=\"{}\"", markup_escape(g.cell_scalars.front().name));
     if (!g.cell_vectors.empty()) doc.xml(" Vectors=\"{}\"", markup_escape(g.cell_vectors.front().name));
     doc.xml(">\n");
@@ -186,7 +188,7 @@ std::string grid_vtr_string(const VtrGridFields& g, VtkEncoding encoding) {
                            [&](std::size_t i, int) { return g.x0 + double(i) * grid.dx; });
     doc.data_array<double>("y", 1, std::size_t(grid.ny) + 1,
                            [&](std::size_t j, int) { return g.y0 + double(j) * grid.dy; });
-    doc.data_array<double>("z", 1, 1, [](std::size_t, int) { return 0.0; });
+    doc.data_array<double>("z", 1, std::size_t(nz) + 1, [&](std::size_t k, int) { return double(k) * g.dz; });
     doc.xml("      </Coordinates>\n    </Piece>\n  </RectilinearGrid>\n");
     return doc.finish();
 }

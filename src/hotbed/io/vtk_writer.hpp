@@ -54,10 +54,14 @@ struct VtpParticles {
     std::vector<NamedIntField> integers;
 };
 
-// The gas grid of one snapshot: cell fields have grid.cell_count() values, index grid.cell(i, j).
+// The gas grid of one snapshot: cell fields have grid.cell_count() values, index grid.cell(i, j); with
+// layers > 0 (the 3-D gas) grid.cell_count() x layers values, index grid.cell(i, j) + nx ny k, layer k from z
+// = k dz to (k + 1) dz.
 struct VtrGridFields {
     StaggeredGrid grid;
     double x0 = 0.0, y0 = 0.0;  // m, lower-left corner of the bed
+    int layers = 0;             // 0: one sheet of cells at z = 0 (the x-y grid); > 0: cells through the depth
+    double dz = 0.0;            // m, the layers' depth
     std::vector<NamedField> cell_scalars;
     std::vector<NamedVectorField> cell_vectors;
 };

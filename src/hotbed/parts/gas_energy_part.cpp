@@ -18,14 +18,24 @@ GasEnergyPart::GasEnergyPart(const Case& c, const GasPart& gas)
         throw Error(fmt::format("{}: time.energy_interval ({}) must be a multiple of gas.step_interval ({})", c.source,
                                 c.time.energy_interval, c.gas.step_interval));
     every_gas_steps_ = c.time.energy_interval / c.gas.step_interval;
-    const std::size_t cells = gas.grid().cell_count();
+    const std::size_t cells = gas.cell_count();
     const double t_gas0 = c.gas.initial_temperature > 0 ? c.gas.initial_temperature : c.gas.inlet_temperature;
     temperature_.assign(cells, t_gas0);
     exchange_a_.assign(cells, 0.0);
     exchange_b_zero_.assign(cells, 0.0);
     cell_heat_b_.assign(cells, 0.0);
-    solver_ = std::make_unique<GasEnergySolver>(gas.grid(), c.gas.density, c.gas.specific_heat);
-    solver_->remember_voidage(gas.fields().voidage);
+    if (gas.resolved_depth())
+        solver_3d_ = std::make_unique<GasEnergySolver3d>(gas.grid_3d(), c.gas.density, c.gas.specific_heat);
+    else
+        solver_ = std::make_unique<GasEnergySolver>(gas.grid(), c.gas.density, c.gas.specific_heat);
+    remember_voidage(gas.cell_voidage());
+}
+
+void GasEnergyPart::remember_voidage(std::span<const double> voidage) {
+    if (solver_3d_)
+        solver_3d_->remember_voidage(voidage);
+    else
+        solver_->remember_voidage(voidage);
 }
 
 // The particles' heat as a constant source over the energy interval: A_c = heat_c / dt_energy, B = 0
@@ -38,31 +48,38 @@ void GasEnergyPart::deliver_particle_heat() {
 // Gas-wall convection, h_gw A (T_g - T_s) from each fixed or cooled wall's cells (the side walls' edge
 // columns, the plate's bottom row, the front and back walls' every cell), with the gas temperature at the
 // update and the wall surface's temperature, held over the energy interval like the particles' source.
-double GasEnergyPart::wall_convection(ContactHeat& heat, const StaggeredGrid& grid) {
+double GasEnergyPart::wall_convection(ContactHeat& heat, const GasPart& gas) {
     const double h = wall_coefficient_;
     const ContactHeatSettings& s = heat.settings();
-    const double depth = depth_;
+    const StaggeredGrid& grid = gas.grid();
+    // the 3-D gas: nz layers of cells dz deep; the front wall (z = 0) meets layer 0, the back wall the last
+    const bool resolved = gas.resolved_depth();
+    const int nz = resolved ? gas.grid_3d().nz : 1;
+    const double depth = resolved ? gas.grid_3d().dz : depth_;  // of one layer
+    const std::size_t layer = grid.cell_count();
     double total = 0;
     for (int w = 0; w < kHeatWalls; ++w) {
         wall_rate_[std::size_t(w)] = 0.0;
         if (s.walls[std::size_t(w)].kind == WallHeatKind::adiabatic || !(h > 0)) continue;
         const double ts = heat.surface_temperature(w);
         double ha = 0, hat = 0, rate = 0;
-        auto cell = [&](int i, int j, double area) {
-            const std::size_t c = std::size_t(grid.cell(i, j));
+        auto cell = [&](int i, int j, int k, double area) {
+            const std::size_t c = std::size_t(grid.cell(i, j)) + layer * std::size_t(k);
             const double q = h * area * (temperature_[c] - ts);
             exchange_a_[c] -= q;
             rate += q;
             ha += h * area;
             hat += h * area * temperature_[c];
         };
-        if (w == kWallLeft || w == kWallRight)
-            for (int j = 0; j < grid.ny; ++j) cell(w == kWallLeft ? 0 : grid.nx - 1, j, grid.dy * depth);
-        else if (w == kWallBottom)
-            for (int i = 0; i < grid.nx; ++i) cell(i, 0, grid.dx * depth);
-        else if (w == kWallFront || w == kWallBack)
-            for (int j = 0; j < grid.ny; ++j)
-                for (int i = 0; i < grid.nx; ++i) cell(i, j, grid.dx * grid.dy);
+        for (int k = 0; k < nz; ++k) {
+            if (w == kWallLeft || w == kWallRight)
+                for (int j = 0; j < grid.ny; ++j) cell(w == kWallLeft ? 0 : grid.nx - 1, j, k, grid.dy * depth);
+            else if (w == kWallBottom)
+                for (int i = 0; i < grid.nx; ++i) cell(i, 0, k, grid.dx * depth);
+            else if ((w == kWallFront && k == 0) || (w == kWallBack && k == nz - 1))
+                for (int j = 0; j < grid.ny; ++j)
+                    for (int i = 0; i < grid.nx; ++i) cell(i, j, k, grid.dx * grid.dy);
+        }
         wall_rate_[std::size_t(w)] = rate;
         heat.set_gas_convection(w, ha, hat);
         total += rate;
@@ -71,19 +88,54 @@ double GasEnergyPart::wall_convection(ContactHeat& heat, const StaggeredGrid& gr
 }
 
 const GasEnergyReport& GasEnergyPart::step(const GasPart& gas, double dt_gas) {
-    report_ = solver_->step(gas.fields(), temperature_, exchange_a_, exchange_b_zero_, gas.inlet_superficial_velocity(),
-                            inlet_temperature_, dt_gas);
+    if (solver_3d_)
+        report_ = solver_3d_->step(gas.fields_3d(), temperature_, exchange_a_, exchange_b_zero_,
+                                   gas.inlet_superficial_velocity(), inlet_temperature_, dt_gas);
+    else
+        report_ = solver_->step(gas.fields(), temperature_, exchange_a_, exchange_b_zero_,
+                                gas.inlet_superficial_velocity(), inlet_temperature_, dt_gas);
     return report_;
 }
 
-std::string GasEnergyPart::health_problem(const StaggeredGrid& grid, double time, std::int64_t step) const {
+std::span<const double> GasEnergyPart::depth_averaged_temperature(const GasPart& gas) const {
+    if (!solver_3d_) return temperature_;
+    const std::size_t layer = gas.grid().cell_count();
+    const int nz = gas.grid_3d().nz;
+    const std::span<const double> eps = gas.cell_voidage();
+    column_average_.assign(layer, 0.0);
+    for (std::size_t c = 0; c < layer; ++c) {
+        double gas_volume = 0.0, heat = 0.0;
+        for (int k = 0; k < nz; ++k) {
+            const std::size_t at = c + layer * std::size_t(k);
+            gas_volume += eps[at];
+            heat += eps[at] * temperature_[at];
+        }
+        column_average_[c] = heat / gas_volume;
+    }
+    return column_average_;
+}
+
+double GasEnergyPart::outlet_temperature(const GasPart& gas) const {
+    return solver_3d_ ? hotbed::outlet_temperature(gas.grid_3d(), gas.fields_3d(), temperature_)
+                      : hotbed::outlet_temperature(gas.grid(), gas.fields(), temperature_);
+}
+
+std::string GasEnergyPart::health_problem(const GasPart& gas, double time, std::int64_t step) const {
+    const StaggeredGrid& grid = gas.grid();
+    const int layer = int(grid.cell_count());
+    const double dz = gas.resolved_depth() ? gas.grid_3d().dz : 0.0;
     for (std::size_t cidx = 0; cidx < temperature_.size(); ++cidx)
         if (!(temperature_[cidx] > 0.0 && temperature_[cidx] <= kMaxTemperature)) {
-            const int i = int(cidx) % grid.nx, j = int(cidx) / grid.nx;
-            return fmt::format("the gas of cell ({}, {}) at ({:.6g}, {:.6g}) m has a temperature of {:.6g} K, outside "
-                               "(0, {:g}] K, at t = {:.6g} s (step {}): the heat steps are unstable",
-                               i, j, (i + 0.5) * grid.dx, (j + 0.5) * grid.dy, temperature_[cidx], kMaxTemperature,
-                               time, step);
+            const int in_layer = int(cidx) % layer, k = int(cidx) / layer;
+            const int i = in_layer % grid.nx, j = in_layer / grid.nx;
+            const std::string where =
+                gas.resolved_depth()
+                    ? fmt::format("({}, {}, {}) at ({:.6g}, {:.6g}, {:.6g}) m", i, j, k, (i + 0.5) * grid.dx,
+                                  (j + 0.5) * grid.dy, (k + 0.5) * dz)
+                    : fmt::format("({}, {}) at ({:.6g}, {:.6g}) m", i, j, (i + 0.5) * grid.dx, (j + 0.5) * grid.dy);
+            return fmt::format("the gas of cell {} has a temperature of {:.6g} K, outside (0, {:g}] K, at t = {:.6g} s "
+                               "(step {}): the heat steps are unstable",
+                               where, temperature_[cidx], kMaxTemperature, time, step);
         }
     return {};
 }
@@ -93,7 +145,10 @@ std::string GasEnergyPart::health_problem(const StaggeredGrid& grid, double time
 // gas-wall rates.
 void GasEnergyPart::save_state(StateWriter& w) const {
     w.tag("TGAS");
-    solver_->save_state(w);
+    if (solver_3d_)
+        solver_3d_->save_state(w);
+    else
+        solver_->save_state(w);
     for (const double v : {report_.energy_in, report_.energy_out, report_.exchange, report_.stored_change,
                            report_.continuity_defect, report_.imbalance, report_.max_cell_number,
                            report_.continuity_residual, report_.outlet_temperature})
@@ -104,7 +159,10 @@ void GasEnergyPart::save_state(StateWriter& w) const {
 
 void GasEnergyPart::load_state(StateReader& r) {
     r.expect_tag("TGAS");
-    solver_->load_state(r);
+    if (solver_3d_)
+        solver_3d_->load_state(r);
+    else
+        solver_->load_state(r);
     for (double* v : {&report_.energy_in, &report_.energy_out, &report_.exchange, &report_.stored_change,
                       &report_.continuity_defect, &report_.imbalance, &report_.max_cell_number,
                       &report_.continuity_residual, &report_.outlet_temperature})

@@ -50,43 +50,137 @@ GasPart::GasPart(const Case& c, const Particles& particles, double umf, int thre
     : interval_(c.gas.step_interval), gas_density_(c.gas.density), umf_(umf) {
     grid_ = StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, slab_depth(c));
     fields_ = GasFields::for_grid(grid_, 1.0);
+    inlet_ = inlet_superficial_velocities(c, grid_, umf_);
+    if (c.grid.nz > 1) {
+        resolved_ = std::make_unique<Resolved>();
+        Resolved& g = *resolved_;
+        g.grid = StaggeredGrid3d::over_bed(c.grid.nx, c.grid.ny, c.grid.nz, c.bed.width, c.bed.height, slab_depth(c));
+        g.fields = GasFields3d::for_grid(g.grid, 1.0);
+        g.solver = std::make_unique<SimpleSolver3d>(g.grid, c.gas.density);
+        g.coupling = std::make_unique<GasParticleCoupling3d>(g.grid, coupling_properties(c, threads), particles.size());
+        g.inlet.resize(g.grid.cell_count() / std::size_t(g.grid.ny));
+        set_inlet_superficial_velocity(inlet_);
+        g.coupling->deposit(particles, g.fields);
+        g.solver->initialise_hydrostatic(g.fields, g.inlet, c.particles.density);
+        depth_average();
+        return;
+    }
     SimpleSettings gas_settings;
     gas_settings.threads = threads;
     solver_ = std::make_unique<SimpleSolver>(grid_, c.gas.density, gas_settings);
     coupling_ = std::make_unique<GasParticleCoupling>(grid_, coupling_properties(c, threads), particles.size());
-    inlet_ = inlet_superficial_velocities(c, grid_, umf_);
     coupling_->deposit(particles, fields_);
     solver_->initialise_hydrostatic(fields_, inlet_, c.particles.density);
 }
 
 void GasPart::deposit(const Particles& p) {
+    if (resolved_) {
+        resolved_->coupling->deposit(p, resolved_->fields);
+        resolved_->coupling->exchange_coefficients(p, resolved_->fields);
+        return;
+    }
     coupling_->deposit(p, fields_);
     coupling_->exchange_coefficients(p, fields_);
 }
 
+namespace {
+// The 3-D step's report in the 2-D report's terms (the time series and the summary read those).
+GasStepReport report_of(const GasStepReport3d& g) {
+    GasStepReport r;
+    r.outer_iterations = g.outer_iterations;
+    r.linear_iterations = g.linear_iterations;
+    r.refactored = false;
+    r.converged = g.converged;
+    r.initial_residual = g.initial_residual;
+    r.continuity_residual = g.continuity_residual;
+    r.mass_in = g.mass_in;
+    r.mass_out = g.mass_out;
+    r.mass_accumulation = g.mass_accumulation;
+    r.relative_mass_imbalance = g.relative_mass_imbalance;
+    return r;
+}
+}  // namespace
+
 void GasPart::solve(double dt_particle) {
+    if (resolved_) {
+        Resolved& g = *resolved_;
+        const GasParticleCoupling3d& k = *g.coupling;
+        g.report = g.solver->step(g.fields, k.beta(), k.drag_solid_vx(), k.drag_solid_vy(), k.drag_solid_vz(),
+                                  g.inlet, dt_particle * interval_);
+        report_ = report_of(g.report);
+        depth_average();
+        return;
+    }
     report_ = solver_->step(fields_, coupling_->beta(), coupling_->drag_solid_vx(), coupling_->drag_solid_vy(), inlet_,
                             dt_particle * interval_);
 }
 
-void GasPart::gas_forces(Particles& p) { coupling_totals_ = coupling_->particle_forces(p, fields_); }
+void GasPart::gas_forces(Particles& p) {
+    coupling_totals_ = resolved_ ? resolved_->coupling->particle_forces(p, resolved_->fields)
+                                 : coupling_->particle_forces(p, fields_);
+}
 
-void GasPart::resize_particles(std::size_t particles) { coupling_->resize_particles(particles); }
+void GasPart::resize_particles(std::size_t particles) {
+    if (resolved_)
+        resolved_->coupling->resize_particles(particles);
+    else
+        coupling_->resize_particles(particles);
+}
+
+std::vector<double> GasPart::exchanged_solid_cells() const { return std::vector<double>(cell_count(), 0.0); }
+
+void GasPart::add_particle_volume(double x, double y, double z, double r, double sign, std::span<double> solid) const {
+    if (resolved_)
+        add_sphere_volume(x, y, z, r, sign, resolved_->grid, solid);
+    else
+        add_sphere_volume(x, y, r, sign, grid_, solid);
+}
 
 void GasPart::take_exchanged_solid(std::span<double> solid_change) {
-    coupling_->add_exchanged_voidage(solid_change, fields_.voidage_old);
+    if (!resolved_) {
+        coupling_->add_exchanged_voidage(solid_change, fields_.voidage_old);
+        return;
+    }
+    resolved_->coupling->add_exchanged_voidage(solid_change, resolved_->fields.voidage_old);
+    depth_average();
 }
 
 void GasPart::set_inlet_superficial_velocity(std::span<const double> u) {
     if (u.size() != inlet_.size())
-        throw Error(fmt::format("inlet profile has {} values, the grid has {} bottom cells", u.size(), inlet_.size()));
+        throw Error(fmt::format("inlet profile has {} values, the grid has {} bottom cells across", u.size(),
+                                inlet_.size()));
     std::copy(u.begin(), u.end(), inlet_.begin());
+    if (!resolved_) return;
+    const std::size_t nx = inlet_.size();
+    for (std::size_t k = 0; k < resolved_->inlet.size() / nx; ++k)
+        std::copy(u.begin(), u.end(), resolved_->inlet.begin() + std::ptrdiff_t(k * nx));
+}
+
+// The depth average of the 3-D fields onto the x-y grid: each cell and x or y face the mean of its nz.
+void GasPart::depth_average() {
+    const Resolved& g = *resolved_;
+    const int nz = g.grid.nz;
+    const double w = 1.0 / nz;
+    auto average = [&](const std::vector<double>& from, std::vector<double>& to) {
+        const std::size_t layer = to.size();
+        for (std::size_t c = 0; c < layer; ++c) {
+            double sum = 0.0;
+            for (int k = 0; k < nz; ++k) sum += from[c + layer * std::size_t(k)];
+            to[c] = sum * w;
+        }
+    };
+    average(g.fields.voidage, fields_.voidage);
+    average(g.fields.voidage_old, fields_.voidage_old);
+    average(g.fields.pressure, fields_.pressure);
+    average(g.fields.ux, fields_.ux);
+    average(g.fields.uy, fields_.uy);
 }
 
 double GasPart::pressure_drop() const { return distributor_pressure_drop(fields_, grid_, gas_density_); }
 
 std::string GasPart::health_problem(double time, std::int64_t step) const {
     if (steps_ == 0) return {};
+    if (resolved_) return resolved_health_problem(time, step);
     // The voidage 1 - V_s / V_cell of the last deposit, before its clamp at the case's minimum: more solid
     // than a cell holds (soft spheres pressed together, particles clamped into an edge cell) or not a
     // number leaves (0, 1]; the clamp would hide it from the gas.
@@ -107,9 +201,88 @@ std::string GasPart::health_problem(double time, std::int64_t step) const {
     return {};
 }
 
+// The 3-D gas's health_problem: the voidage as in 2-D, with the cell's (i, j, k); a pressure correction that
+// did not converge named with its residual.
+std::string GasPart::resolved_health_problem(double time, std::int64_t step) const {
+    const Resolved& g = *resolved_;
+    const std::span<const double> solid = g.coupling->solid_volume();
+    const int c = first_cell_without_voidage(solid, g.grid);
+    if (c >= 0) {
+        const int i = c % g.grid.nx, j = (c / g.grid.nx) % g.grid.ny, k = c / (g.grid.nx * g.grid.ny);
+        return fmt::format("the voidage of cell ({}, {}, {}) at ({:.6g}, {:.6g}, {:.6g}) m left (0, 1]: {:.6g} (solid "
+                           "volume {:.6g} m^3 in a cell of {:.6g} m^3) at t = {:.6g} s (step {})",
+                           i, j, k, (i + 0.5) * g.grid.dx, (j + 0.5) * g.grid.dy, (k + 0.5) * g.grid.dz,
+                           1.0 - solid[std::size_t(c)] / g.grid.cell_volume(), solid[std::size_t(c)],
+                           g.grid.cell_volume(), time, step);
+    }
+    if (!g.report.pressure_converged)
+        return fmt::format("the 3-D pressure correction did not converge in gas step {} at t = {:.6g} s (step {}): "
+                           "relative residual {:.3g} after {} iterations",
+                           steps_, time, step, g.report.last_pressure.relative_residual,
+                           g.report.last_pressure.iterations);
+    if (!g.report.converged)
+        return fmt::format("the gas solve did not converge in gas step {} at t = {:.6g} s (step {}): continuity "
+                           "residual {:.3g} after {} SIMPLE iterations",
+                           steps_, time, step, g.report.continuity_residual, g.report.outer_iterations);
+    return {};
+}
+
+// The GAS_ section of the 3-D gas: its fields, the solver's warm start, the inlet, the 3-D report, the
+// totals with their z parts, the gas-step counter.
+void GasPart::save_resolved(StateWriter& w) const {
+    const Resolved& g = *resolved_;
+    w.tag("GAS3");
+    for (const auto* f : {&g.fields.voidage, &g.fields.voidage_old, &g.fields.pressure, &g.fields.ux, &g.fields.uy,
+                          &g.fields.uz})
+        w.vec(*f);
+    g.solver->save_state(w);
+    w.vec(g.inlet);
+    w.vec(inlet_);
+    write_gas_report(w, report_);
+    w.boolean(g.report.pressure_converged);
+    w.i32(g.report.last_pressure.iterations);
+    w.f64(g.report.last_pressure.relative_residual);
+    for (const double v : {coupling_totals_.drag_x, coupling_totals_.drag_y, coupling_totals_.drag_z,
+                           coupling_totals_.pressure_x, coupling_totals_.pressure_y, coupling_totals_.pressure_z})
+        w.f64(v);
+    w.i64(steps_);
+}
+
+void GasPart::load_resolved(StateReader& r) {
+    Resolved& g = *resolved_;
+    r.expect_tag("GAS3");
+    const std::size_t cells = g.grid.cell_count();
+    r.vec_exact(g.fields.voidage, cells, "the voidage");
+    r.vec_exact(g.fields.voidage_old, cells, "the voidage");
+    r.vec_exact(g.fields.pressure, cells, "the pressure");
+    r.vec_exact(g.fields.ux, g.grid.face_x_count(), "the gas velocity");
+    r.vec_exact(g.fields.uy, g.grid.face_y_count(), "the gas velocity");
+    r.vec_exact(g.fields.uz, g.grid.face_z_count(), "the gas velocity");
+    g.solver->load_state(r);
+    r.vec_exact(g.inlet, g.inlet.size(), "the inlet velocity");
+    r.vec_exact(inlet_, inlet_.size(), "the inlet velocity");
+    read_gas_report(r, report_);
+    g.report = GasStepReport3d{};
+    g.report.converged = report_.converged;
+    g.report.continuity_residual = report_.continuity_residual;
+    g.report.outer_iterations = report_.outer_iterations;
+    g.report.pressure_converged = r.boolean();
+    g.report.last_pressure.iterations = r.i32();
+    g.report.last_pressure.relative_residual = r.f64();
+    for (double* v : {&coupling_totals_.drag_x, &coupling_totals_.drag_y, &coupling_totals_.drag_z,
+                      &coupling_totals_.pressure_x, &coupling_totals_.pressure_y, &coupling_totals_.pressure_z})
+        *v = r.f64();
+    steps_ = r.i64();
+    depth_average();
+}
+
 // The GAS_ section: the fields, the solver's warm start and frozen factor, the inlet, the last reports and
-// the gas-step counter.
+// the gas-step counter (GAS3 with the 3-D gas).
 void GasPart::save_state(StateWriter& w) const {
+    if (resolved_) {
+        save_resolved(w);
+        return;
+    }
     w.tag("GAS_");
     for (const auto* f : {&fields_.voidage, &fields_.voidage_old, &fields_.pressure, &fields_.ux, &fields_.uy})
         w.vec(*f);
@@ -123,6 +296,10 @@ void GasPart::save_state(StateWriter& w) const {
 }
 
 void GasPart::load_state(StateReader& r) {
+    if (resolved_) {
+        load_resolved(r);
+        return;
+    }
     r.expect_tag("GAS_");
     const std::size_t cells = grid_.cell_count();
     r.vec_exact(fields_.voidage, cells, "the voidage");

@@ -10,6 +10,14 @@
 //   gas_forces  the gas force on every particle (held by the DEM until the next gas step);
 // then count_step() once the gas energy of the same step (which reads steps() before it) is done.
 // The gas energy (Eq. 1) and the particle energy read its grid, fields and inlet through const accessors.
+//
+// With grid.nz > 1 (a 3-D bed, issue 27) the gas is resolved through the depth: the 3-D staggered grid, fields,
+// SIMPLE solver (gas/simple_solver_3d.hpp, hypre's pressure solve) and coupling (coupling/
+// gas_particle_coupling_3d.hpp) replace the depth-averaged ones, chosen once at construction. grid() and
+// fields() then give the x-y grid and the depth average of the 3-D fields (each cell's mean over its column of
+// nz cells; the u_x and u_y faces alike), refreshed after each solve: what the pictures, profiles, bubbles and
+// the pressure drop read. The 3-D grid and fields are grid_3d() and fields_3d(). The inlet is then nx nz
+// values (index i + nx k): the distributor's x pattern (nx values, gas/distributor.hpp) through the depth.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -18,10 +26,14 @@
 
 #include "hotbed/core/case.hpp"
 #include "hotbed/coupling/gas_particle_coupling.hpp"
+#include "hotbed/coupling/gas_particle_coupling_3d.hpp"
 #include "hotbed/dem/particles.hpp"
 #include "hotbed/gas/gas_state.hpp"
+#include "hotbed/gas/gas_state_3d.hpp"
 #include "hotbed/gas/simple_solver.hpp"
+#include "hotbed/gas/simple_solver_3d.hpp"
 #include "hotbed/gas/staggered_grid.hpp"
+#include "hotbed/gas/staggered_grid_3d.hpp"
 
 namespace hotbed {
 
@@ -51,13 +63,33 @@ public:
     // Feed and withdrawal after the last deposit: the exchanged particles' solid volume per cell (m^3, zeroed)
     // taken into eps^n (GasParticleCoupling::add_exchanged_voidage).
     void take_exchanged_solid(std::span<double> solid_change);
-    // Changes the distributor's superficial velocity per bottom cell (grid.nx values, m/s) from now on.
+    // The cells' solid volume (m^3 per cell, zeros) that take_exchanged_solid takes, and sign x a sphere's
+    // volume (centre x, y, z m, radius r m) split over them as the deposit splits it.
+    std::vector<double> exchanged_solid_cells() const;
+    void add_particle_volume(double x, double y, double z, double r, double sign, std::span<double> solid) const;
+    // Changes the distributor's superficial velocity per bottom cell from now on: grid.nx values (m/s), each
+    // through the depth with the 3-D gas.
     void set_inlet_superficial_velocity(std::span<const double> u);
 
+    // The gas resolved through the depth (grid.nz > 1).
+    bool resolved_depth() const { return resolved_ != nullptr; }
+    // The x-y grid and its fields; with the 3-D gas the depth average (see above).
     const StaggeredGrid& grid() const { return grid_; }
     const GasFields& fields() const { return fields_; }
+    // The 3-D grid and fields (resolved_depth() only).
+    const StaggeredGrid3d& grid_3d() const { return resolved_->grid; }
+    const GasFields3d& fields_3d() const { return resolved_->fields; }
+    // The cells of the gas that moves (the 3-D ones with resolved_depth()): their count and voidage.
+    std::size_t cell_count() const { return resolved_ ? resolved_->grid.cell_count() : grid_.cell_count(); }
+    std::span<const double> cell_voidage() const { return resolved_ ? resolved_->fields.voidage : fields_.voidage; }
+    std::span<const double> cell_voidage_old() const {
+        return resolved_ ? resolved_->fields.voidage_old : fields_.voidage_old;
+    }
+    // Whether the last deposit found every particle of the case's diameter.
+    bool equal_sizes() const { return resolved_ ? resolved_->coupling->equal_sizes() : coupling_->equal_sizes(); }
     const GasParticleCoupling& coupling() const { return *coupling_; }
-    std::span<const double> inlet_superficial_velocity() const { return inlet_; }
+    // Per bottom cell of the gas that moves: nx values, or nx nz (index i + nx k) with the 3-D gas.
+    std::span<const double> inlet_superficial_velocity() const { return resolved_ ? resolved_->inlet : inlet_; }
     const GasStepReport& last_report() const { return report_; }
     const CouplingTotals& last_coupling() const { return coupling_totals_; }
     double umf() const { return umf_; }
@@ -83,6 +115,20 @@ private:
     GasStepReport report_;
     CouplingTotals coupling_totals_;
     std::int64_t steps_ = 0;
+    // The gas through the depth (grid.nz > 1), null with the depth-averaged gas.
+    struct Resolved {
+        StaggeredGrid3d grid;
+        GasFields3d fields;
+        std::unique_ptr<SimpleSolver3d> solver;
+        std::unique_ptr<GasParticleCoupling3d> coupling;
+        std::vector<double> inlet;  // nx nz
+        GasStepReport3d report;
+    };
+    std::unique_ptr<Resolved> resolved_;
+    void depth_average();  // fields_ from resolved_->fields
+    std::string resolved_health_problem(double time, std::int64_t step) const;
+    void save_resolved(StateWriter& w) const;
+    void load_resolved(StateReader& r);
 };
 
 }  // namespace hotbed

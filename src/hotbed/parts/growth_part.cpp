@@ -93,11 +93,22 @@ void GrowthPart::start(Particles& p, DemSolver& dem, double& catalyst_mass, std:
     dem.sizes_changed(p, 0.0);
 }
 
+namespace {
+// The smallest size of a gas cell (m): dx, dy, and dz with the 3-D gas; and the depth for a message.
+double smallest_cell_size(const GasPart& gas) {
+    const double xy = std::min(gas.grid().dx, gas.grid().dy);
+    return gas.resolved_depth() ? std::min(xy, gas.grid_3d().dz) : xy;
+}
+std::string cell_depth_text(const GasPart& gas) {
+    return gas.resolved_depth() ? fmt::format(" x {:.4g} m deep", gas.grid_3d().dz) : std::string();
+}
+}  // namespace
+
 // Continuous operation at t = 0 (dem/particle_exchange.hpp): new ids from one past the largest, the feed's
 // own random stream, the bed-mass controller's reference at the bed's mass. Refused before the run, naming the
 // key: a fed particle that does not fit the slab or a gas cell, a withdrawal region that holds no particle of
 // the settled bed (`fresh`: not for a restart, whose state comes from the checkpoint).
-void GrowthPart::start_exchange(const Particles& p, const StaggeredGrid& grid, bool fresh,
+void GrowthPart::start_exchange(const Particles& p, const GasPart& gas, bool fresh,
                                 std::vector<std::string>& warnings) {
     const Case& c = case_;
     next_id_ = p.size() ? *std::max_element(p.id.begin(), p.id.end()) + 1 : 0;
@@ -106,16 +117,17 @@ void GrowthPart::start_exchange(const Particles& p, const StaggeredGrid& grid, b
     for (const double m : p.mass) bed += m;
     reference_mass_ = bed;
     target_mass_ = c.withdrawal.target_bed_mass.value_or(bed);
-    exchange_solid_.assign(grid.cell_count(), 0.0);
+    const StaggeredGrid& grid = gas.grid();
+    exchange_solid_ = gas.exchanged_solid_cells();
     if (c.feed.enabled) {
         const double d = c.feed.diameter, depth = slab_depth(c);
         if (d > depth)
             throw Error(fmt::format("{}: feed.diameter = {} m is thicker than the bed's depth {:.4g} m (bed.depth; 0 = "
                                     "the largest diameter at the start)",
                                     where_key(c, "feed.diameter"), d, depth));
-        if (d > std::min(grid.dx, grid.dy))
-            throw Error(fmt::format("{}: feed.diameter = {} m is larger than a gas cell ({:.4g} x {:.4g} m)",
-                                    where_key(c, "feed.diameter"), d, grid.dx, grid.dy));
+        if (d > smallest_cell_size(gas))
+            throw Error(fmt::format("{}: feed.diameter = {} m is larger than a gas cell ({:.4g} x {:.4g} m{})",
+                                    where_key(c, "feed.diameter"), d, grid.dx, grid.dy, cell_depth_text(gas)));
     }
     // (a region that no placed particle reaches is refused by check_case_physics; one that the settled bed
     // has sunk below takes nothing until the bed rises to it: said, not refused, since only the settling shows it)
@@ -137,7 +149,8 @@ void GrowthPart::start_exchange(const Particles& p, const StaggeredGrid& grid, b
 // of the skin in one energy update (the growth clock is too fast for the DEM), or that outgrows the
 // voidage depth or a gas cell. The time step's resolution of the smallest collision only improves as
 // particles grow (the smallest mass rises), so it is checked once, before the run (setup/case_checks.cpp).
-void GrowthPart::grow(Particles& p, DemSolver& dem, const StaggeredGrid& grid, double time) {
+void GrowthPart::grow(Particles& p, DemSolver& dem, const GasPart& gas, double time) {
+    const StaggeredGrid& grid = gas.grid();
     const std::size_t n = p.size();
     const GrowthLaw law = law_;
     // The new radii, from the last ones (chem/growth.hpp radius_near: a Halley step, exact to round-off while
@@ -194,10 +207,11 @@ void GrowthPart::grow(Particles& p, DemSolver& dem, const StaggeredGrid& grid, d
                                 "0 = the largest diameter at the start): set bed.depth to the largest size the run "
                                 "reaches",
                                 p.id[largest()], d_max, time, depth));
-    if (d_max > std::min(grid.dx, grid.dy))
-        throw Error(fmt::format("particle {} grew to {:.4g} m at t = {:.6g} s, larger than a gas cell ({:.4g} x {:.4g} m): "
-                                "the voidage needs cells of at least one diameter; lower grid.nx or grid.ny",
-                                p.id[largest()], d_max, time, grid.dx, grid.dy));
+    if (d_max > smallest_cell_size(gas))
+        throw Error(fmt::format("particle {} grew to {:.4g} m at t = {:.6g} s, larger than a gas cell ({:.4g} x {:.4g} "
+                                "m{}): the voidage needs cells of at least one diameter; lower {}",
+                                p.id[largest()], d_max, time, grid.dx, grid.dy, cell_depth_text(gas),
+                                gas.resolved_depth() ? "grid.nx, grid.ny or grid.nz" : "grid.nx or grid.ny"));
     double* __restrict radius = p.radius.data();
     double* __restrict mass = p.mass.data();
     double* __restrict inertia = p.inertia.data();
@@ -220,7 +234,7 @@ void GrowthPart::grow(Particles& p, DemSolver& dem, const StaggeredGrid& grid, d
 // of the feed disc. The DEM rebuilds its list for the new set at once (every pair history of the kept pairs
 // carried over: springs, sintering bonds, contact heat's times in touch); new particles get new ids. Nothing
 // allocates beyond the arrays' amortized growth.
-bool GrowthPart::exchange(Particles& p, DemSolver& dem, const StaggeredGrid& grid) {
+bool GrowthPart::exchange(Particles& p, DemSolver& dem, const GasPart& gas) {
     const Case& c = case_;
     const double dt_event = double(c.time.energy_interval) * dt_;
     const std::size_t n0 = p.size();
@@ -249,7 +263,8 @@ bool GrowthPart::exchange(Particles& p, DemSolver& dem, const StaggeredGrid& gri
                 exchange_.mass_withdrawn += p.mass[k];
                 exchange_.polymer_withdrawn += p.polymer_mass[k];
                 exchange_.withdrawn += 1;
-                add_sphere_volume(p.x[k], p.y[k], p.radius[k], -1.0, grid, exchange_solid_);
+                gas.add_particle_volume(p.x[k], p.y[k], p.dimension == 3 ? p.z[k] : 0.0, p.radius[k], -1.0,
+                                        exchange_solid_);
             }
             // the rate withdrawal carries what the next particle in line exceeds (less than one particle); what
             // an outlet that ran out (or held nothing) could not give is dropped, not owed: no burst when
@@ -298,7 +313,7 @@ bool GrowthPart::exchange(Particles& p, DemSolver& dem, const StaggeredGrid& gri
                 p.polymer_mass[k] = polymer;
                 p.age[k] = 0.0;
                 p.id[k] = next_id_++;
-                add_sphere_volume(at[0], at[1], r, 1.0, grid, exchange_solid_);
+                gas.add_particle_volume(at[0], at[1], p.dimension == 3 ? at[2] : 0.0, r, 1.0, exchange_solid_);
                 near_.push_back(std::int32_t(k));
                 from_.push_back(-1);
                 feed_owed_ -= 1.0;

@@ -19,7 +19,7 @@
 #include "hotbed/core/random.hpp"
 #include "hotbed/dem/dem_solver.hpp"
 #include "hotbed/dem/particles.hpp"
-#include "hotbed/gas/staggered_grid.hpp"
+#include "hotbed/parts/gas_part.hpp"
 
 namespace hotbed {
 
@@ -48,7 +48,7 @@ public:
     void start(Particles& p, DemSolver& dem, double& catalyst_mass, std::string& catalyst_source);
     // t = 0 of feed and withdrawal (`fresh`: not a restart): ids, the feed's stream, the controller's
     // reference; refused: a fed particle that does not fit the slab or a cell; said: an empty outlet.
-    void start_exchange(const Particles& p, const StaggeredGrid& grid, bool fresh, std::vector<std::string>& warnings);
+    void start_exchange(const Particles& p, const GasPart& gas, bool fresh, std::vector<std::string>& warnings);
 
     const GrowthLaw& law() const { return law_; }
     bool thiele() const { return thiele_; }
@@ -56,11 +56,11 @@ public:
     void polymer_added() { sizes_pending_ = true; }
     bool sizes_pending() const { return sizes_pending_; }
     // The growth stage (sizes from the polymer, at `time` for the refusals' messages).
-    void grow(Particles& p, DemSolver& dem, const StaggeredGrid& grid, double time);
+    void grow(Particles& p, DemSolver& dem, const GasPart& gas, double time);
     // Feed and withdrawal after grow(): true when the set of particles changed (the DEM has rebuilt for it);
     // then exchanged_solid() holds per cell the solid volume that came (+) and went (-), m^3, for the gas to
     // take (and clear: GasParticleCoupling::add_exchanged_voidage).
-    bool exchange(Particles& p, DemSolver& dem, const StaggeredGrid& grid);
+    bool exchange(Particles& p, DemSolver& dem, const GasPart& gas);
     std::vector<double>& exchanged_solid() { return exchange_solid_; }
 
     bool has_exchange() const { return exchange_on_; }

@@ -34,10 +34,46 @@ void ParticleEnergyPart::resize(std::size_t n) {
 // constant source over the same interval, so the two phases exchange exactly the same energy. Equal
 // particles of the case's diameter (the paper's beds) take the case's m (the DEM's) and d once; mixed sizes
 // each particle's p.mass and 2 r (one division more per particle).
-ParticleEnergyResult ParticleEnergyPart::update(Particles& particles, const StaggeredGrid& grid, const GasFields& fields,
+namespace {
+// A particle's gas: the cell of its centre (clamped into the grid; int() of a value >= 0 floors, no floor call)
+// and the gas velocity there (Eqs. A.13-A.14), on the x-y grid (uz = 0: no gas velocity through a slab's
+// depth) or the 3-D one.
+struct ParticleGas {
+    int cell;
+    double ux, uy, uz;
+};
+struct LocateInGrid {
+    const StaggeredGrid& grid;
+    const GasFields& fields;
+    const Particles& p;
+    const double inv_dx = 1.0 / grid.dx, inv_dy = 1.0 / grid.dy;
+    ParticleGas operator()(std::size_t k) const {
+        const int i = std::min(int(std::max(p.x[k] * inv_dx, 0.0)), grid.nx - 1);
+        const int j = std::min(int(std::max(p.y[k] * inv_dy, 0.0)), grid.ny - 1);
+        const CellVelocity u = cell_gas_velocity(fields, grid, i, j);
+        return {grid.cell(i, j), u.x, u.y, 0.0};
+    }
+};
+struct LocateInGrid3d {
+    const StaggeredGrid3d& grid;
+    const GasFields3d& fields;
+    const Particles& p;
+    const double inv_dx = 1.0 / grid.dx, inv_dy = 1.0 / grid.dy, inv_dz = 1.0 / grid.dz;
+    ParticleGas operator()(std::size_t k) const {
+        const int i = std::min(int(std::max(p.x[k] * inv_dx, 0.0)), grid.nx - 1);
+        const int j = std::min(int(std::max(p.y[k] * inv_dy, 0.0)), grid.ny - 1);
+        const int l = std::min(int(std::max(p.z[k] * inv_dz, 0.0)), grid.nz - 1);
+        const CellVelocity3d u = cell_gas_velocity(fields, grid, i, j, l);
+        return {grid.cell(i, j, l), u.x, u.y, u.z};
+    }
+};
+}  // namespace
+
+ParticleEnergyResult ParticleEnergyPart::update(Particles& particles, const GasPart& gas_part,
                                                 std::span<const double> gas_temperature, std::span<double> exchange_a,
-                                                std::span<double> cell_heat_b, bool deposit_equal_sizes,
-                                                const GrowthPart* growth, int threads, double dt_energy) {
+                                                std::span<double> cell_heat_b, const GrowthPart* growth, int threads,
+                                                double dt_energy) {
+    const bool deposit_equal_sizes = gas_part.equal_sizes();
     const Case& c = case_;
     const std::size_t n = particles.size();
     const double cp = c.particles.specific_heat;
@@ -66,14 +102,13 @@ ParticleEnergyResult ParticleEnergyPart::update(Particles& particles, const Stag
     const int chunks = int((n + chunk - 1) / chunk);
     double* partial = energy_partials_.data();  // per chunk: generated, polymer, sum (m c) T before, after
     const double inv_hr = react ? dt_energy / c.reaction.heat_of_polymerization : 0.0;
-    const double inv_dx = 1.0 / grid.dx, inv_dy = 1.0 / grid.dy;
     const bool slab = particles.dimension == 3;
     // particle k's part of the stored heat: T (equal particles: times m c below) or m_k c T (mixed)
     auto stored = [&](auto equal_sizes, std::size_t k) {
         if constexpr (decltype(equal_sizes)::value) return particles.temperature[k];
         else return heat_capacity_[k] * particles.temperature[k];
     };
-    auto exchange = [&](auto equal_sizes, auto growing) {
+    auto exchange = [&](auto equal_sizes, auto growing, const auto& locate) {
         constexpr bool kEqual = decltype(equal_sizes)::value;
         constexpr bool kGrowth = decltype(growing)::value;
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -81,14 +116,10 @@ ParticleEnergyResult ParticleEnergyPart::update(Particles& particles, const Stag
             const std::size_t begin = std::size_t(q) * chunk, end = std::min(n, begin + chunk);
             double generated = 0, polymer = 0, t_sum = 0;
             for (std::size_t k = begin; k < end; ++k) {
-                // the cell of the centre, clamped into the grid (int() of a value >= 0 floors; no floor call)
-                const int i = std::min(int(std::max(particles.x[k] * inv_dx, 0.0)), grid.nx - 1);
-                const int j = std::min(int(std::max(particles.y[k] * inv_dy, 0.0)), grid.ny - 1);
-                const int cell = grid.cell(i, j);
-                particle_cell_[k] = cell;
-                const CellVelocity u = cell_gas_velocity(fields, grid, i, j);
-                const double sx = u.x - particles.vx[k], sy = u.y - particles.vy[k];
-                const double sz = slab ? particles.vz[k] : 0.0;  // no gas velocity through a slab's depth
+                const ParticleGas u = locate(k);
+                particle_cell_[k] = u.cell;
+                const double sx = u.ux - particles.vx[k], sy = u.uy - particles.vy[k];
+                const double sz = slab ? particles.vz[k] - u.uz : 0.0;
                 if constexpr (!kEqual) heat_capacity_[k] = particles.mass[k] * cp;
                 const RanzMarshallParticle own =
                     kEqual ? case_particle : ranz_marshall_particle(gas, 2.0 * particles.radius[k]);
@@ -149,9 +180,14 @@ ParticleEnergyResult ParticleEnergyPart::update(Particles& particles, const Stag
         }
         return heat;
     };
-    const double heat = growth_on ? exchange(std::false_type{}, std::true_type{})
-                        : equal    ? exchange(std::true_type{}, std::false_type{})
-                                   : exchange(std::false_type{}, std::false_type{});
+    auto over = [&](const auto& locate) {
+        return growth_on ? exchange(std::false_type{}, std::true_type{}, locate)
+               : equal   ? exchange(std::true_type{}, std::false_type{}, locate)
+                         : exchange(std::false_type{}, std::false_type{}, locate);
+    };
+    const double heat = gas_part.resolved_depth()
+                            ? over(LocateInGrid3d{gas_part.grid_3d(), gas_part.fields_3d(), particles})
+                            : over(LocateInGrid{gas_part.grid(), gas_part.fields(), particles});
     double generated = 0, polymer = 0, stored_before = 0, stored_after = 0;
     for (int q = 0; q < chunks; ++q) {
         generated += partial[4 * q];

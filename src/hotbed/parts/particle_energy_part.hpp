@@ -1,7 +1,7 @@
 #pragma once
 // The particle energy balance as one part (issue 26): Eq. (7) for every particle over an energy interval,
 // with the gas temperature of its cell held, the Ranz-Marshall coefficient (Eqs. 3-4) from the particle's
-// own slip and diameter, the polymerization heat of Eq. (5) (with growth: the growth law's polymer, its
+// own slip and diameter (its cell's gas velocity: of the x-y grid, or of the 3-D grid with the 3-D gas), the polymerization heat of Eq. (5) (with growth: the growth law's polymer, its
 // activity and effectiveness, chem/growth.hpp), and the heat each particle gives off handed to its cell's gas
 // as the source of Eq. (1) (coupling/particle_energy.hpp does the exact exchange). It exists with the gas
 // phase's energy balance, owns the per-particle arrays of the update (conductances, heat release, heat to the
@@ -15,6 +15,7 @@
 #include "hotbed/dem/particles.hpp"
 #include "hotbed/gas/gas_state.hpp"
 #include "hotbed/gas/staggered_grid.hpp"
+#include "hotbed/parts/gas_part.hpp"
 #include "hotbed/parts/growth_part.hpp"
 
 namespace hotbed {
@@ -37,11 +38,10 @@ public:
     void resize(std::size_t particles);
     // One energy update over dt_energy: the particles' temperatures (and, with growth, their polymer and
     // age) advanced; the cells' exchange terms exchange_a (J per cell over the interval, then A of Eq. 1) and
-    // cell_heat_b (the implicit part) written. deposit_equal_sizes: the coupling's deposit found the case's
-    // equal spheres (the paper's beds: one m c and d for all).
-    ParticleEnergyResult update(Particles& particles, const StaggeredGrid& grid, const GasFields& fields,
-                                std::span<const double> gas_temperature, std::span<double> exchange_a,
-                                std::span<double> cell_heat_b, bool deposit_equal_sizes, const GrowthPart* growth,
+    // cell_heat_b (the implicit part) written, per cell of the gas that moves (GasPart::cell_count()). Where
+    // the gas's last deposit found the case's equal spheres (the paper's beds) one m c and d serve all.
+    ParticleEnergyResult update(Particles& particles, const GasPart& gas, std::span<const double> gas_temperature,
+                                std::span<double> exchange_a, std::span<double> cell_heat_b, const GrowthPart* growth,
                                 int threads, double dt_energy);
     std::span<const std::int32_t> particle_cells() const { return particle_cell_; }
 

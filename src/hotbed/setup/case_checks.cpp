@@ -346,6 +346,22 @@ void check_contact_law(const Case& c) {
     });
 }
 
+// grid.nz > 1, the gas resolved through the depth (issue 27): only a 3-D bed has a depth to resolve, and only
+// a gas phase uses the grid.
+namespace {
+void check_gas_depth(const Case& c) {
+    if (c.grid.nz == 1) return;
+    if (c.bed.dimension != 3)
+        throw Error(fmt::format("{}: grid.nz = {} resolves the gas through the depth, but bed.dimension = {} has "
+                                "none (its particles move in x and y only): set bed.dimension = 3 or grid.nz = 1",
+                                where_set(c, {"grid.nz", "bed.dimension"}), c.grid.nz, c.bed.dimension));
+    if (!c.gas.enabled)
+        throw Error(fmt::format("{}: grid.nz = {} but gas.enabled = false: there is no gas to resolve; set "
+                                "grid.nz = 1 or gas.enabled = true",
+                                where_set(c, {"grid.nz", "gas.enabled"}), c.grid.nz));
+}
+}  // namespace
+
 std::vector<std::string> check_case_physics(const Case& c) {
     check_count_fits(c);
     std::vector<std::string> warnings;
@@ -357,6 +373,7 @@ std::vector<std::string> check_case_physics(const Case& c) {
         warnings.push_back("distributor.blocked is set but no gas enters the bed (distributor.type = \"none\" or "
                            "gas.enabled = false): there is nothing to block");
     check_wall_paths(c, warnings);
+    check_gas_depth(c);
     if (c.bed.dimension != 3) {
         const ParticleSpec defaults;
         for (auto [given, key] : {std::pair{c.particles.front_back_friction != defaults.front_back_friction,
@@ -433,6 +450,13 @@ std::vector<std::string> check_case_physics(const Case& c) {
             throw Error(fmt::format("{}: a grid cell ({:.4g} x {:.4g} m from grid.nx = {}, grid.ny = {}) is smaller "
                                     "than {} ({} m); the voidage needs cells of at least one diameter",
                                     c.source, dx, dy, c.grid.nx, c.grid.ny, sizes, d));
+        const double dz = slab_depth(c) / c.grid.nz;
+        if (c.grid.nz > 1 && dz < d)
+            throw Error(fmt::format("{}: a grid cell is {:.4g} m deep (bed.depth {:.4g} m over grid.nz = {}), smaller "
+                                    "than {} ({} m); the voidage needs cells of at least one diameter: lower grid.nz "
+                                    "to at most {}",
+                                    where_key(c, "grid.nz"), dz, slab_depth(c), c.grid.nz, sizes, d,
+                                    std::max(1, int(slab_depth(c) / d))));
     }
     check_heat_stability(c, dt);
     if (c.time.end < dt)

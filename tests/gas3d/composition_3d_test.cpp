@@ -1,0 +1,45 @@
+// Every model runs with the gas resolved through the depth (issue 27: "contact heat, cooled walls, growth,
+// feed and withdrawal, and sintering run in 3-D"): the composition test's small reacting bed
+// (tests/support/composition_models.hpp) made a 3-D bed 4 mm deep with two layers of gas cells (grid.nz = 2),
+// each model of the 2-D pairs' list switched on in turn, 0.05 s: the gas mass and the energy balances close to
+// 1e-9, the bed's mass balance to round-off, 1 and 2 threads give the same bits, and a restart from half time
+// gives the same bits as the straight run.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "hotbed/core/case.hpp"
+#include "hotbed/simulation.hpp"
+#include "support/composition_models.hpp"
+
+namespace hotbed::test {
+namespace {
+
+Case resolved_bed() {
+    Case c = composition_bed();
+    c.bed.dimension = 3;
+    c.bed.depth = 4.0e-3;  // four diameters: two layers of 2 mm gas cells
+    c.particles.count = 900;
+    c.grid.nz = 2;
+    return c;
+}
+
+class Composition3d : public ::testing::TestWithParam<int> {};
+
+TEST_P(Composition3d, ModelRunsWithTheGasThroughTheDepth) {
+    const Model& m = models()[std::size_t(GetParam())];
+    Case c = resolved_bed();
+    m.apply(c);
+    c.name = std::string(m.name) + "+gas3d";
+    ASSERT_EQ(c.grid.nz, 2);
+    ASSERT_NO_THROW((void)Simulation::check_before_run(c)) << c.name;
+    expect_composed_run(c);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryModel, Composition3d, ::testing::Range(0, int(models().size())),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                             return std::string(models()[std::size_t(info.param)].name);
+                         });
+
+}  // namespace
+}  // namespace hotbed::test
