@@ -172,6 +172,7 @@ struct OutputSpec {
     double average_start = 0.5;        // s: time averages (voidage histogram, profiles, solid velocity) from here
     bool vtk = true;                   // VTK snapshots (ParaView) at each snapshot
     bool pictures = true;              // PNG pictures at each snapshot
+    double slice_height = 0.0;         // m: the 3-D gas's horizontal (x-z) slice pictures; 0 = half the packed bed
     double checkpoint_interval = 0.0;  // s between checkpoints (DIR/checkpoints/); 0 = none
     int checkpoints_kept = 3;          // newest checkpoints kept
 };

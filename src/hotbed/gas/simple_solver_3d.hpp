@@ -15,7 +15,7 @@
 // pressure correction  sum_f k_f (p'_c - p'_nb) = -r_c,  k_f = eps_f^2 A_f/(a_f h_f), solved by
 // PressureSolver3d (hypre, PFMG-preconditioned CG; gas/pressure_3d.hpp).
 // Boundaries (the 2-D solver's, and the front and back walls as its side walls):
-//   - side walls x = 0, width and back/front walls z = 0, depth: impermeable, free slip (the paper's gas has no
+//   - side walls x = 0, width and front/back walls z = 0, depth: impermeable, free slip (the paper's gas has no
 //     viscous stress): the normal velocity 0 on the wall faces, no momentum flux through them;
 //   - top y = height: pressure outlet, p = 0 on the top face (gradient over dy/2), u_y there from a half
 //     control volume, outflowing momentum eps u u with the face's own u;
@@ -56,6 +56,10 @@ struct GasStepReport3d {
     double mass_out = 0.0;             // m^3/s leaving through the top (negative: net back-flow)
     double mass_accumulation = 0.0;    // m^3/s: sum V (eps^{n+1} - eps^n)/dt
     double relative_mass_imbalance = 0.0;  // (in - out - accumulation) / in (or / Q_ref where in == 0)
+    // Wall-clock seconds of the pressure correction's parts (for the cost's share of the step; not physics):
+    double pressure_matrix_seconds = 0.0;  // set_coefficients: the checks and hypre's matrix
+    double pressure_setup_seconds = 0.0;   // PFMG's set-up (0 where reused or unchanged)
+    double pressure_solve_seconds = 0.0;  // the CG solves of all corrections (a reused set-up's redo in them)
 };
 
 class StateReader;
