@@ -57,23 +57,27 @@ std::string refusal(const Case& c) {
 
 TEST(CircleRectangleArea, ClosedForms) {
     const double r = 0.3, pi = std::numbers::pi;
-    EXPECT_NEAR(circle_rectangle_area(r, -1, 1, -1, 1), pi * r * r, 1e-16);        // the whole disc
-    EXPECT_NEAR(circle_rectangle_area(r, 0, 1, -1, 1), 0.5 * pi * r * r, 1e-16);   // a half
-    EXPECT_NEAR(circle_rectangle_area(r, 0, 1, 0, 1), 0.25 * pi * r * r, 1e-16);   // a quarter
-    EXPECT_NEAR(circle_rectangle_area(r, 0.1, 0.2, -0.05, 0.1), 0.1 * 0.15, 1e-17);  // a rectangle in the disc
-    EXPECT_EQ(circle_rectangle_area(r, 0.4, 1, -1, 1), 0.0);                       // beyond the disc
+    EXPECT_NEAR(circle_rectangle_area(r, -1, 1, -1, 1), pi * r * r, 1e-16);       // the whole disc
+    EXPECT_NEAR(circle_rectangle_area(r, 0, 1, -1, 1), 0.5 * pi * r * r, 1e-16);  // a half
+    EXPECT_NEAR(circle_rectangle_area(r, 0, 1, 0, 1), 0.25 * pi * r * r, 1e-16);  // a quarter
+    EXPECT_NEAR(circle_rectangle_area(r, 0.1, 0.2, -0.05, 0.1), 0.1 * 0.15,
+                1e-17);                                       // a rectangle in the disc
+    EXPECT_EQ(circle_rectangle_area(r, 0.4, 1, -1, 1), 0.0);  // beyond the disc
     // the band 0 <= z <= h across the disc: r^2 asin(h / r) + h sqrt(r^2 - h^2)
     const double h = 0.1;
-    EXPECT_NEAR(circle_rectangle_area(r, -1, 1, 0, h), r * r * std::asin(h / r) + h * std::sqrt(r * r - h * h), 1e-16);
+    EXPECT_NEAR(circle_rectangle_area(r, -1, 1, 0, h),
+                r * r * std::asin(h / r) + h * std::sqrt(r * r - h * h), 1e-16);
     // a segment x >= a: r^2 acos(a / r) - a sqrt(r^2 - a^2)
     const double a = 0.2;
-    EXPECT_NEAR(circle_rectangle_area(r, a, 1, -1, 1), r * r * std::acos(a / r) - a * std::sqrt(r * r - a * a), 1e-16);
-    // the quarter's part beyond x = a and z = a: the quarter less the two strips below a, plus their a x a overlap
+    EXPECT_NEAR(circle_rectangle_area(r, a, 1, -1, 1),
+                r * r * std::acos(a / r) - a * std::sqrt(r * r - a * a), 1e-16);
+    // the quarter's part beyond x = a and z = a: the quarter less the two strips below a, plus their a x a
+    // overlap
     const double corner = circle_rectangle_area(r, a, 1, a, 1);
     const double band = circle_rectangle_area(r, 0, a, 0, 1);  // [0, a] x [0, r] in the first quadrant
     EXPECT_NEAR(corner, 0.25 * pi * r * r - 2 * band + a * a, 1e-16);
-    EXPECT_NEAR(circle_rectangle_area(r, -0.2, 0.1, -0.25, 0.05), circle_rectangle_area(r, -0.25, 0.05, -0.2, 0.1),
-                1e-17);
+    EXPECT_NEAR(circle_rectangle_area(r, -0.2, 0.1, -0.25, 0.05),
+                circle_rectangle_area(r, -0.25, 0.05, -0.2, 0.1), 1e-17);
     // a side within round-off of the circle (an edge on a face): the sliver beyond it is below 1e-22 m^2 here
     for (double eps : {2e-16, 1e-15, 1e-13})
         EXPECT_NEAR(circle_rectangle_area(r, -1, r * (1 - eps), -r * (1 - eps), 1), pi * r * r, 2e-16) << eps;
@@ -252,8 +256,10 @@ TEST(Distributor3d, OneLayerIsTheXOnlyDistributor) {
     profile.distributor.profile_umf.assign(41, 2.5);
     profile.distributor.profile_umf[20] = 9.0;
     for (const Case& c : {porous, holes, profile}) {
-        const StaggeredGrid g2 = StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, 3e-4);
-        const StaggeredGrid3d g3 = StaggeredGrid3d::over_bed(c.grid.nx, c.grid.ny, 1, c.bed.width, c.bed.height, 3e-4);
+        const StaggeredGrid g2 =
+            StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, 3e-4);
+        const StaggeredGrid3d g3 =
+            StaggeredGrid3d::over_bed(c.grid.nx, c.grid.ny, 1, c.bed.width, c.bed.height, 3e-4);
         EXPECT_EQ(inlet_superficial_velocities(c, g3, kUmf), inlet_superficial_velocities(c, g2, kUmf));
         EXPECT_EQ(describe_distributor(c, g3, kUmf), describe_distributor(c, g2, kUmf));
     }
@@ -289,7 +295,8 @@ TEST(Distributor3d, MirroredHolesGiveTheMirroredField) {
     const std::vector<double> w = inlet_superficial_velocities(m, g, kUmf);
     const double peak = *std::max_element(u.begin(), u.end());
     for (int k = 0; k < 5; ++k)
-        for (int i = 0; i < 5; ++i) EXPECT_NEAR(at(w, g, k, i), at(u, g, i, k), 1e-15 * peak) << i << " " << k;
+        for (int i = 0; i < 5; ++i)
+            EXPECT_NEAR(at(w, g, k, i), at(u, g, i, k), 1e-15 * peak) << i << " " << k;
     EXPECT_GT(std::count_if(u.begin(), u.end(), [](double v) { return v > 0; }), 8);
 }
 
@@ -304,12 +311,14 @@ TEST(Distributor3d, RefusesWhatCannotBeBuilt) {
     c.given["distributor.blocked_regions"] = "plate.toml:11:1";
     c.distributor.hole_positions = {0.004};  // its circle beyond the left wall
     c.distributor.hole_positions_z = {0.03};
-    EXPECT_EQ(refusal(c).rfind("plate.toml:7:1: distributor hole 0 at (x, z) = (0.004, 0.03) m", 0), 0u) << refusal(c);
+    EXPECT_EQ(refusal(c).rfind("plate.toml:7:1: distributor hole 0 at (x, z) = (0.004, 0.03) m", 0), 0u)
+        << refusal(c);
     c.distributor.hole_positions = {0.03, 0.04};  // 10 mm holes 10 mm apart touch, 9.9 mm apart overlap
     c.distributor.hole_positions_z = {0.03, 0.03};
     EXPECT_EQ(refusal(c), "");
     c.distributor.hole_positions = {0.03, 0.0399};
-    EXPECT_NE(refusal(c).find("plate.toml:7:1: distributor holes 0 at (0.03, 0.03) m and 1 at (0.0399, 0.03) m overlap"),
+    EXPECT_NE(refusal(c).find(
+                  "plate.toml:7:1: distributor holes 0 at (0.03, 0.03) m and 1 at (0.0399, 0.03) m overlap"),
               std::string::npos)
         << refusal(c);
     c.distributor.hole_positions = {0.03};
@@ -322,23 +331,29 @@ TEST(Distributor3d, RefusesWhatCannotBeBuilt) {
     p.distributor.pattern = "square";
     p.distributor.hole_diameter = 0.07;  // wider than the plate
     p.distributor.pitch = 0.08;
-    EXPECT_EQ(refusal(p).rfind("plate.toml:8:1: distributor.pattern = \"square\" leaves no hole", 0), 0u) << refusal(p);
+    EXPECT_EQ(refusal(p).rfind("plate.toml:8:1: distributor.pattern = \"square\" leaves no hole", 0), 0u)
+        << refusal(p);
     p.distributor.hole_diameter = 0.01;
     p.distributor.pitch = 0.009;
-    EXPECT_EQ(refusal(p).rfind("plate.toml:9:1: distributor.pitch = 0.009 m is smaller than the hole diameter", 0), 0u)
+    EXPECT_EQ(
+        refusal(p).rfind("plate.toml:9:1: distributor.pitch = 0.009 m is smaller than the hole diameter", 0),
+        0u)
         << refusal(p);
     p.distributor.pitch = 0.0;
     EXPECT_NE(refusal(p).find("needs distributor.pitch > 0"), std::string::npos);
     p.distributor.pitch = 0.02;
     p.distributor.hole_positions_z = {0.01};
-    EXPECT_NE(refusal(p).find("give distributor.pattern or distributor.hole_positions_z, not both"), std::string::npos);
+    EXPECT_NE(refusal(p).find("give distributor.pattern or distributor.hole_positions_z, not both"),
+              std::string::npos);
     p.distributor.hole_positions_z.clear();
     // the 3 x 3 holes, 20 mm apart about the centre, all under blocked rectangles: no gas through the plate
     EXPECT_EQ(round_hole_centres(p, grid_of(p)).size(), 9u);
     p.distributor.blocked_regions = {0.0, 0.0625, 0.0, 0.0625};
-    EXPECT_EQ(refusal(p).rfind("plate.toml:11:1: distributor.blocked_regions closes every part of the perforated "
-                               "plate that passes gas", 0),
-              0u)
+    EXPECT_EQ(
+        refusal(p).rfind("plate.toml:11:1: distributor.blocked_regions closes every part of the perforated "
+                         "plate that passes gas",
+                         0),
+        0u)
         << refusal(p);
 
     Case f = dyadic_case();
@@ -352,17 +367,20 @@ TEST(Distributor3d, RefusesWhatCannotBeBuilt) {
     Case one;
     one.given = c.given;
     one.distributor.blocked_regions = {0.0, 0.01, 0.0, 0.0001};
-    const StaggeredGrid3d g1 = StaggeredGrid3d::over_bed(one.grid.nx, one.grid.ny, 1, one.bed.width, one.bed.height, 3e-4);
-    const StaggeredGrid g2 = StaggeredGrid::over_bed(one.grid.nx, one.grid.ny, one.bed.width, one.bed.height, 3e-4);
+    const StaggeredGrid3d g1 =
+        StaggeredGrid3d::over_bed(one.grid.nx, one.grid.ny, 1, one.bed.width, one.bed.height, 3e-4);
+    const StaggeredGrid g2 =
+        StaggeredGrid::over_bed(one.grid.nx, one.grid.ny, one.bed.width, one.bed.height, 3e-4);
     for (int n = 0; n < 2; ++n) {
         try {
             if (n == 0) (void)inlet_superficial_velocities(one, g1, kUmf);
             if (n == 1) (void)inlet_superficial_velocities(one, g2, kUmf);
             ADD_FAILURE() << "accepted";
         } catch (const Error& e) {
-            EXPECT_EQ(std::string(e.what()).rfind("plate.toml:11:1: distributor.blocked_regions shapes a 2-D "
-                                                  "distributor plate, which needs the gas resolved through the depth",
-                                                  0),
+            EXPECT_EQ(std::string(e.what()).rfind(
+                          "plate.toml:11:1: distributor.blocked_regions shapes a 2-D "
+                          "distributor plate, which needs the gas resolved through the depth",
+                          0),
                       0u)
                 << e.what();
         }

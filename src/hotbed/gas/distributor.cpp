@@ -199,8 +199,8 @@ double corner_area(double r, double X, double Z) {
 
 double circle_rectangle_area(double r, double x0, double x1, double z0, double z1) {
     // inclusion-exclusion over the rectangle's four corners
-    const double area = corner_area(r, x1, z1) - corner_area(r, x0, z1) - corner_area(r, x1, z0) +
-                        corner_area(r, x0, z0);
+    const double area =
+        corner_area(r, x1, z1) - corner_area(r, x0, z1) - corner_area(r, x1, z0) + corner_area(r, x0, z0);
     return std::max(0.0, area);
 }
 
@@ -230,15 +230,19 @@ std::vector<PlateHole> pattern_centres(const Case& c, const StaggeredGrid3d& gri
     const DistributorSpec& dist = c.distributor;
     const double p = dist.pitch;
     if (!(p > 0.0))
-        throw Error(fmt::format("{}: distributor.pattern = \"{}\" needs distributor.pitch > 0 (m), the spacing of its "
-                                "holes", where_key(c, "distributor.pattern"), dist.pattern));
+        throw Error(fmt::format(
+            "{}: distributor.pattern = \"{}\" needs distributor.pitch > 0 (m), the spacing of its "
+            "holes",
+            where_key(c, "distributor.pattern"), dist.pattern));
     if (p < d * (1.0 - 1e-12))
-        throw Error(fmt::format("{}: distributor.pitch = {} m is smaller than the hole diameter {} m "
-                                "(distributor.hole_diameter; 0 = the smaller of dx and dz): the holes would overlap",
-                                where_key(c, "distributor.pitch"), p, d));
+        throw Error(
+            fmt::format("{}: distributor.pitch = {} m is smaller than the hole diameter {} m "
+                        "(distributor.hole_diameter; 0 = the smaller of dx and dz): the holes would overlap",
+                        where_key(c, "distributor.pitch"), p, d));
     std::vector<PlateHole> holes;
     if (dist.pattern == "square") {
-        const std::vector<double> xs = centred_sites(grid.width(), d, p), zs = centred_sites(grid.depth(), d, p);
+        const std::vector<double> xs = centred_sites(grid.width(), d, p),
+                                  zs = centred_sites(grid.depth(), d, p);
         for (double z : zs)
             for (double x : xs) holes.push_back({x, z});
     } else if (dist.pattern == "triangular") {
@@ -252,9 +256,10 @@ std::vector<PlateHole> pattern_centres(const Case& c, const StaggeredGrid3d& gri
                                 where_key(c, "distributor.pattern"), dist.pattern));
     }
     if (holes.empty())
-        throw Error(fmt::format("{}: distributor.pattern = \"{}\" leaves no hole: a hole {} m across does not fit "
-                                "on the plate, {} m by {} m",
-                                where_key(c, "distributor.pattern"), dist.pattern, d, grid.width(), grid.depth()));
+        throw Error(
+            fmt::format("{}: distributor.pattern = \"{}\" leaves no hole: a hole {} m across does not fit "
+                        "on the plate, {} m by {} m",
+                        where_key(c, "distributor.pattern"), dist.pattern, d, grid.width(), grid.depth()));
     return holes;
 }
 
@@ -263,22 +268,26 @@ std::vector<PlateHole> given_centres(const Case& c, const StaggeredGrid3d& grid,
     const DistributorSpec& dist = c.distributor;
     const std::string at = where_key(c, "distributor.hole_positions_z");
     if (dist.hole_positions.size() != dist.hole_positions_z.size())
-        throw Error(fmt::format("{}: distributor.hole_positions_z has {} values, distributor.hole_positions {}: give "
-                                "one z for each hole's x", at, dist.hole_positions_z.size(),
-                                dist.hole_positions.size()));
+        throw Error(
+            fmt::format("{}: distributor.hole_positions_z has {} values, distributor.hole_positions {}: give "
+                        "one z for each hole's x",
+                        at, dist.hole_positions_z.size(), dist.hole_positions.size()));
     const double r = 0.5 * d, slack = 1e-12 * std::max(grid.width(), grid.depth());
     std::vector<PlateHole> holes;
     for (std::size_t n = 0; n < dist.hole_positions.size(); ++n) {
         const PlateHole h{dist.hole_positions[n], dist.hole_positions_z[n]};
-        if (h.x - r < -slack || h.x + r > grid.width() + slack || h.z - r < -slack || h.z + r > grid.depth() + slack)
-            throw Error(fmt::format("{}: distributor hole {} at (x, z) = ({}, {}) m, {} m across, reaches outside the "
-                                    "plate [0, {}] x [0, {}] m",
-                                    at, n, h.x, h.z, d, grid.width(), grid.depth()));
+        if (h.x - r < -slack || h.x + r > grid.width() + slack || h.z - r < -slack ||
+            h.z + r > grid.depth() + slack)
+            throw Error(fmt::format(
+                "{}: distributor hole {} at (x, z) = ({}, {}) m, {} m across, reaches outside the "
+                "plate [0, {}] x [0, {}] m",
+                at, n, h.x, h.z, d, grid.width(), grid.depth()));
         for (std::size_t m = 0; m < holes.size(); ++m)
             if (std::hypot(h.x - holes[m].x, h.z - holes[m].z) < d * (1.0 - 1e-12))
-                throw Error(fmt::format("{}: distributor holes {} at ({}, {}) m and {} at ({}, {}) m overlap: their "
-                                        "centres are closer than the hole diameter {} m",
-                                        at, m, holes[m].x, holes[m].z, n, h.x, h.z, d));
+                throw Error(
+                    fmt::format("{}: distributor holes {} at ({}, {}) m and {} at ({}, {}) m overlap: their "
+                                "centres are closer than the hole diameter {} m",
+                                at, m, holes[m].x, holes[m].z, n, h.x, h.z, d));
         holes.push_back(h);
     }
     return holes;
@@ -314,9 +323,10 @@ void add_round_holes(const Case& c, const StaggeredGrid3d& grid, double u_mf, st
         double whole = 0.0;
         for (int k = k0; k <= k1; ++k)
             for (int i = i0; i <= i1; ++i) {
-                double a = circle_rectangle_area(r, i * grid.dx - h.x, (i + 1) * grid.dx - h.x, k * grid.dz - h.z,
-                                                 (k + 1) * grid.dz - h.z);
-                if (a < 1e-12 * r * r) a = 0.0;  // a sliver of round-off size (an edge on a face) opens no cell
+                double a = circle_rectangle_area(r, i * grid.dx - h.x, (i + 1) * grid.dx - h.x,
+                                                 k * grid.dz - h.z, (k + 1) * grid.dz - h.z);
+                if (a < 1e-12 * r * r)
+                    a = 0.0;  // a sliver of round-off size (an edge on a face) opens no cell
                 piece[std::size_t(i - i0) + std::size_t(i1 - i0 + 1) * std::size_t(k - k0)] = a;
                 whole += a;
             }
@@ -324,7 +334,8 @@ void add_round_holes(const Case& c, const StaggeredGrid3d& grid, double u_mf, st
         for (int k = k0; k <= k1; ++k)
             for (int i = i0; i <= i1; ++i) {
                 const double a = piece[std::size_t(i - i0) + std::size_t(i1 - i0 + 1) * std::size_t(k - k0)];
-                if (a > 0.0) u[std::size_t(i) + std::size_t(grid.nx) * k] += hole_flow * (a / whole) / cell_area;
+                if (a > 0.0)
+                    u[std::size_t(i) + std::size_t(grid.nx) * k] += hole_flow * (a / whole) / cell_area;
             }
     }
 }
@@ -349,10 +360,11 @@ std::vector<double> plate_velocities_3d(const Case& c, const StaggeredGrid3d& gr
             return u;
         }
         if (v.size() != nx)
-            throw Error(fmt::format("{}: distributor.profile{} has {} values: give grid.nx = {} (the same through "
-                                    "the depth) or grid.nx grid.nz = {} (index i + nx k)",
-                                    where_key(c, umf ? "distributor.profile_umf" : "distributor.profile"),
-                                    umf ? "_umf" : "", v.size(), nx, cells));
+            throw Error(
+                fmt::format("{}: distributor.profile{} has {} values: give grid.nx = {} (the same through "
+                            "the depth) or grid.nx grid.nz = {} (index i + nx k)",
+                            where_key(c, umf ? "distributor.profile_umf" : "distributor.profile"),
+                            umf ? "_umf" : "", v.size(), nx, cells));
     }
     const StaggeredGrid g2{grid.nx, grid.ny, grid.dx, grid.dy, grid.depth()};
     row = plate_velocities(c, g2, u_mf);  // porous, profile of nx values, slots
@@ -367,7 +379,8 @@ std::vector<double> blocked_rectangles(const Case& c, const StaggeredGrid3d& gri
     for (std::size_t k = 0; k + 1 < d.blocked.size(); k += 2)
         r.insert(r.end(), {d.blocked[k], d.blocked[k + 1], 0.0, grid.depth()});
     for (std::size_t k = 0; k + 3 < d.blocked_regions.size(); k += 4)
-        r.insert(r.end(), d.blocked_regions.begin() + std::ptrdiff_t(k), d.blocked_regions.begin() + std::ptrdiff_t(k + 4));
+        r.insert(r.end(), d.blocked_regions.begin() + std::ptrdiff_t(k),
+                 d.blocked_regions.begin() + std::ptrdiff_t(k + 4));
     return r;
 }
 
@@ -392,10 +405,12 @@ void close_blocked_3d(const Case& c, const StaggeredGrid3d& grid, std::vector<do
         }
     if (!(before > 0.0)) return;
     if (!(after > 0.0)) {
-        const char* key = c.distributor.blocked_regions.empty() ? "distributor.blocked" : "distributor.blocked_regions";
-        throw Error(fmt::format("{}: {} closes every part of the {} plate that passes gas (its holes or open cells): "
-                                "no gas could enter the bed; leave part of it open",
-                                where_key(c, key), key, c.distributor.type));
+        const char* key =
+            c.distributor.blocked_regions.empty() ? "distributor.blocked" : "distributor.blocked_regions";
+        throw Error(
+            fmt::format("{}: {} closes every part of the {} plate that passes gas (its holes or open cells): "
+                        "no gas could enter the bed; leave part of it open",
+                        where_key(c, key), key, c.distributor.type));
     }
     const double scale = before / after;
     for (double& v : u) v *= scale;
@@ -406,34 +421,40 @@ void close_blocked_3d(const Case& c, const StaggeredGrid3d& grid, std::vector<do
 std::vector<double> inlet_superficial_velocities(const Case& c, const StaggeredGrid3d& grid, double u_mf) {
     if (grid.nz <= 1) {
         if (const char* key = first_plate_key(c))
-            throw Error(fmt::format("{}: {} shapes a 2-D distributor plate, which needs the gas resolved through the "
-                                    "depth (grid.nz > 1, bed.dimension = 3); grid.nz is 1",
-                                    where_key(c, key), key));
+            throw Error(
+                fmt::format("{}: {} shapes a 2-D distributor plate, which needs the gas resolved through the "
+                            "depth (grid.nz > 1, bed.dimension = 3); grid.nz is 1",
+                            where_key(c, key), key));
         return inlet_x_only(c, StaggeredGrid{grid.nx, grid.ny, grid.dx, grid.dy, grid.dz}, u_mf);
     }
     std::vector<double> u = plate_velocities_3d(c, grid, u_mf);
-    if (!c.distributor.blocked.empty() || !c.distributor.blocked_regions.empty()) close_blocked_3d(c, grid, u);
+    if (!c.distributor.blocked.empty() || !c.distributor.blocked_regions.empty())
+        close_blocked_3d(c, grid, u);
     return u;
 }
 
 std::string describe_distributor(const Case& c, const StaggeredGrid3d& grid, double u_mf) {
-    if (grid.nz <= 1) return describe_distributor(c, StaggeredGrid{grid.nx, grid.ny, grid.dx, grid.dy, grid.dz}, u_mf);
+    if (grid.nz <= 1)
+        return describe_distributor(c, StaggeredGrid{grid.nx, grid.ny, grid.dx, grid.dy, grid.dz}, u_mf);
     const double mean = mean_superficial_velocity(c, u_mf);
-    std::string s = fmt::format("{}, mean superficial velocity {:.4g} m/s = {:.3g} u_mf (Wen-Yu u_mf {:.4g} m/s)",
-                                c.distributor.type, mean, u_mf > 0 ? mean / u_mf : 0.0, u_mf);
+    std::string s =
+        fmt::format("{}, mean superficial velocity {:.4g} m/s = {:.3g} u_mf (Wen-Yu u_mf {:.4g} m/s)",
+                    c.distributor.type, mean, u_mf > 0 ? mean / u_mf : 0.0, u_mf);
     if (has_round_holes(c)) {
         const std::size_t n = round_hole_centres(c, grid).size();
-        s += fmt::format("; {} round holes {:.4g} mm across{}", n, 1e3 * round_hole_diameter(c, grid),
-                         c.distributor.pattern.empty() ? "" : fmt::format(" ({} pitch {:.4g} mm)", c.distributor.pattern,
-                                                                          1e3 * c.distributor.pitch));
+        s += fmt::format(
+            "; {} round holes {:.4g} mm across{}", n, 1e3 * round_hole_diameter(c, grid),
+            c.distributor.pattern.empty()
+                ? ""
+                : fmt::format(" ({} pitch {:.4g} mm)", c.distributor.pattern, 1e3 * c.distributor.pitch));
     }
-    if (c.distributor.type == "perforated" || c.distributor.type == "profile" || !c.distributor.blocked.empty() ||
-        !c.distributor.blocked_regions.empty()) {
+    if (c.distributor.type == "perforated" || c.distributor.type == "profile" ||
+        !c.distributor.blocked.empty() || !c.distributor.blocked_regions.empty()) {
         const std::vector<double> u = inlet_superficial_velocities(c, grid, u_mf);
         const double peak = *std::max_element(u.begin(), u.end());
         const auto open = std::count_if(u.begin(), u.end(), [](double v) { return v > 0; });
-        s += fmt::format("; {} of {} bottom cells ({} x {}) open, peak {:.4g} m/s = {:.3g} u_mf", open, u.size(),
-                         grid.nx, grid.nz, peak, u_mf > 0 ? peak / u_mf : 0.0);
+        s += fmt::format("; {} of {} bottom cells ({} x {}) open, peak {:.4g} m/s = {:.3g} u_mf", open,
+                         u.size(), grid.nx, grid.nz, peak, u_mf > 0 ? peak / u_mf : 0.0);
     }
     return s;
 }

@@ -1355,14 +1355,16 @@ class CaseReader {
             for (const auto& [key, set] : keys)
                 if (set)
                     fail(where_given({key, "grid.nz"}),
-                         std::string(key) + " shapes a 2-D distributor plate, which needs the gas resolved through "
-                                            "the depth: grid.nz > 1 (bed.dimension = 3); grid.nz is 1");
+                         std::string(key) +
+                             " shapes a 2-D distributor plate, which needs the gas resolved through "
+                             "the depth: grid.nz > 1 (bed.dimension = 3); grid.nz is 1");
             return;
         }
         if (d.type == "perforated") {
             if (!d.pattern.empty() && !d.hole_positions.empty())
                 fail(where_given({"distributor.pattern", "distributor.hole_positions"}),
-                     "give distributor.pattern or distributor.hole_positions (with hole_positions_z), not both");
+                     "give distributor.pattern or distributor.hole_positions (with hole_positions_z), not "
+                     "both");
             if (d.pattern.empty() && d.hole_positions_z.empty() && (d.hole_diameter > 0.0 || d.pitch > 0.0))
                 fail(where_given({"distributor.hole_diameter", "distributor.pitch"}),
                      "distributor.hole_diameter and distributor.pitch are for round holes: give "
@@ -1370,12 +1372,13 @@ class CaseReader {
             if (!d.hole_positions_z.empty() && d.hole_positions_z.size() != d.hole_positions.size())
                 fail(where_given({"distributor.hole_positions_z", "distributor.hole_positions"}),
                      "distributor.hole_positions_z has " + std::to_string(d.hole_positions_z.size()) +
-                         " values but distributor.hole_positions has " + std::to_string(d.hole_positions.size()) +
-                         ": give one z for each hole's x");
+                         " values but distributor.hole_positions has " +
+                         std::to_string(d.hole_positions.size()) + ": give one z for each hole's x");
             if (!d.pattern.empty() && !(d.pitch > 0.0))
                 fail(where_given({"distributor.pattern", "distributor.pitch"}),
-                     "distributor.pattern = \"" + d.pattern + "\" needs distributor.pitch > 0 (m), the spacing of "
-                                                             "its holes");
+                     "distributor.pattern = \"" + d.pattern +
+                         "\" needs distributor.pitch > 0 (m), the spacing of "
+                         "its holes");
         }
         check_blocked_regions();
     }
@@ -1396,12 +1399,14 @@ class CaseReader {
         double closed = 0.0;
         for (std::size_t k = 0; k + 1 < ranges.size(); k += 2) closed += (ranges[k + 1] - ranges[k]) * depth;
         for (std::size_t n = 0; n < b.size(); n += 4) {
-            const std::string rect = "[" + human(b[n]) + ", " + human(b[n + 1]) + "] x [" + human(b[n + 2]) + ", " +
-                                     human(b[n + 3]) + "]";
+            const std::string rect = "[" + human(b[n]) + ", " + human(b[n + 1]) + "] x [" + human(b[n + 2]) +
+                                     ", " + human(b[n + 3]) + "]";
             if (!(b[n] < b[n + 1]) || !(b[n + 2] < b[n + 3]) || b[n + 1] > width * (1.0 + 1e-12) ||
                 b[n + 3] > depth * (1.0 + 1e-12))
-                fail(at, "distributor.blocked_regions rectangle " + rect + " m must have x0 < x1, z0 < z1 and lie on "
-                         "the plate, [0, bed.width = " + human(width) + "] x [0, bed.depth = " + human(depth) + "] m");
+                fail(at, "distributor.blocked_regions rectangle " + rect +
+                             " m must have x0 < x1, z0 < z1 and lie on "
+                             "the plate, [0, bed.width = " +
+                             human(width) + "] x [0, bed.depth = " + human(depth) + "] m");
             for (std::size_t m = 0; m < n; m += 4) {
                 const double ox = std::min(b[n + 1], b[m + 1]) - std::max(b[n], b[m]);
                 const double oz = std::min(b[n + 3], b[m + 3]) - std::max(b[n + 2], b[m + 2]);
@@ -1411,14 +1416,18 @@ class CaseReader {
             }
             for (std::size_t k = 0; k + 1 < ranges.size(); k += 2)
                 if (std::min(b[n + 1], ranges[k + 1]) - std::max(b[n], ranges[k]) > 1e-12 * width)
-                    fail(at, "distributor.blocked_regions rectangle " + rect + " m overlaps the distributor.blocked "
-                             "x range [" + human(ranges[k]) + ", " + human(ranges[k + 1]) + "] m (which runs through "
-                             "the whole depth): give them apart");
+                    fail(at, "distributor.blocked_regions rectangle " + rect +
+                                 " m overlaps the distributor.blocked "
+                                 "x range [" +
+                                 human(ranges[k]) + ", " + human(ranges[k + 1]) +
+                                 "] m (which runs through "
+                                 "the whole depth): give them apart");
             closed += (b[n + 1] - b[n]) * (b[n + 3] - b[n + 2]);
         }
         if (closed >= plate * (1.0 - 1e-12))
-            fail(at, "distributor.blocked_regions with distributor.blocked close the whole plate (" + human(closed) +
-                         " of " + human(plate) + " m^2): no gas could enter the bed; leave part of it open");
+            fail(at, "distributor.blocked_regions with distributor.blocked close the whole plate (" +
+                         human(closed) + " of " + human(plate) +
+                         " m^2): no gas could enter the bed; leave part of it open");
     }
 
     void check_initial() const {
