@@ -156,8 +156,14 @@ std::string describe_case(const Case& c) {
     s += fmt::format("  steps to the end   {} ({} s)\n", std::llround(std::ceil(c.time.end / dt)), c.time.end);
     if (c.gas.enabled) {
         const StaggeredGrid grid = StaggeredGrid::over_bed(c.grid.nx, c.grid.ny, c.bed.width, c.bed.height, slab_depth(c));
-        s += fmt::format("  gas grid           {} x {} cells of {:.4g} x {:.4g} m, gas every {} particle step(s)\n",
-                         c.grid.nx, c.grid.ny, grid.dx, grid.dy, c.gas.step_interval);
+        if (c.grid.nz > 1)
+            s += fmt::format("  gas grid           {} x {} x {} cells of {:.4g} x {:.4g} x {:.4g} m (the gas through the "
+                             "depth, hypre's pressure solve), gas every {} particle step(s)\n",
+                             c.grid.nx, c.grid.ny, c.grid.nz, grid.dx, grid.dy, slab_depth(c) / c.grid.nz,
+                             c.gas.step_interval);
+        else
+            s += fmt::format("  gas grid           {} x {} cells of {:.4g} x {:.4g} m, gas every {} particle step(s)\n",
+                             c.grid.nx, c.grid.ny, grid.dx, grid.dy, c.gas.step_interval);
         s += fmt::format("  u_mf (Wen-Yu)      {:.4g} m/s\n", case_wen_yu_umf(c));
         s += fmt::format("  distributor        {}\n", describe_distributor(c, grid, case_wen_yu_umf(c)));
         s += fmt::format("  bed weight         {:.4g} Pa per distributor area, {:.4g} Pa less buoyancy\n",
