@@ -25,6 +25,7 @@
 #include "hotbed/dem/size_distribution.hpp"
 #include "hotbed/coupling/umf.hpp"
 #include "hotbed/gas/distributor.hpp"
+#include "hotbed/gas/staggered_grid_3d.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/io/checkpoint.hpp"
 #include "hotbed/io/output_files.hpp"
@@ -165,7 +166,12 @@ std::string describe_case(const Case& c) {
             s += fmt::format("  gas grid           {} x {} cells of {:.4g} x {:.4g} m, gas every {} particle step(s)\n",
                              c.grid.nx, c.grid.ny, grid.dx, grid.dy, c.gas.step_interval);
         s += fmt::format("  u_mf (Wen-Yu)      {:.4g} m/s\n", case_wen_yu_umf(c));
-        s += fmt::format("  distributor        {}\n", describe_distributor(c, grid, case_wen_yu_umf(c)));
+        const std::string plate =
+            c.grid.nz > 1 ? describe_distributor(c, StaggeredGrid3d::over_bed(c.grid.nx, c.grid.ny, c.grid.nz, c.bed.width,
+                                                                              c.bed.height, slab_depth(c)),
+                                                 case_wen_yu_umf(c))
+                          : describe_distributor(c, grid, case_wen_yu_umf(c));
+        s += fmt::format("  distributor        {}\n", plate);
         s += fmt::format("  bed weight         {:.4g} Pa per distributor area, {:.4g} Pa less buoyancy\n",
                          sizes.bed_mass * kGravity / (c.bed.width * slab_depth(c)),
                          sizes.bed_mass * (1 - c.gas.density / c.particles.density) * kGravity /

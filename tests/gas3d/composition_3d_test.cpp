@@ -1,9 +1,9 @@
 // Every model runs with the gas resolved through the depth (issue 27: "contact heat, cooled walls, growth,
 // feed and withdrawal, and sintering run in 3-D"): the composition test's small reacting bed
 // (tests/support/composition_models.hpp) made a 3-D bed 4 mm deep with two layers of gas cells (grid.nz = 2),
-// each model of the 2-D pairs' list switched on in turn, 0.05 s: the gas mass and the energy balances close to
-// 1e-9, the bed's mass balance to round-off, 1 and 2 threads give the same bits, and a restart from half time
-// gives the same bits as the straight run.
+// each model of the 2-D pairs' list switched on in turn, 0.05 s: the gas volume balance closes to 1e-12 at
+// every row, the energy balance to 1e-9, the bed's mass balance to round-off, 1 and 2 threads give the same
+// bits, and a restart from half time gives the same bits as the straight run.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -33,7 +33,7 @@ TEST_P(Composition3d, ModelRunsWithTheGasThroughTheDepth) {
     c.name = std::string(m.name) + "+gas3d";
     ASSERT_EQ(c.grid.nz, 2);
     ASSERT_NO_THROW((void)Simulation::check_before_run(c)) << c.name;
-    expect_composed_run(c);
+    expect_composed_run(c, 1e-12);  // the gas volume balance of each row: issue 27's target
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryModel, Composition3d, ::testing::Range(0, int(models().size())),

@@ -10,6 +10,7 @@
 #include "hotbed/core/case.hpp"
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
+#include "hotbed/gas/distributor.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "hotbed/simulation.hpp"
 #include "support/test_files.hpp"
@@ -87,6 +88,30 @@ TEST(Run3d, StartUpOfASlabAsTheDepthAveragedGasGivesIt) {
                 averaged.bed_height);
     EXPECT_NEAR(resolved.pressure_over_weight / averaged.pressure_over_weight, 1.0, 0.02);
     EXPECT_NEAR(resolved.bed_height / averaged.bed_height, 1.0, 0.02);
+}
+
+// The 2-D plate reaches the run: a slab 8 mm deep on round holes in a triangular pattern; the gas part's inlet
+// is the distributor's nx nz values, and the gas entering each gas step is the porous plate's flow U W D.
+TEST(Run3d, PerforatedTwoDimensionalPlateFeedsTheGasItsHoles) {
+    Case c = load_case(kSlab3d);
+    c.particles.count = 2000;
+    c.initial.settle_time = 0.01;
+    c.distributor.type = "perforated";
+    c.distributor.pattern = "triangular";
+    c.distributor.pitch = 0.006;
+    c.distributor.hole_diameter = 0.002;
+    Simulation sim(c, 1);
+    const GasPart& gas = *sim.gas_part();
+    const std::vector<double> plate = inlet_superficial_velocities(c, gas.grid_3d(), sim.wen_yu_umf());
+    const std::span<const double> inlet = gas.inlet_superficial_velocity();
+    ASSERT_EQ(inlet.size(), std::size_t(c.grid.nx * c.grid.nz));
+    for (std::size_t q = 0; q < plate.size(); ++q) EXPECT_EQ(inlet[q], plate[q]) << q;
+    int closed = 0;
+    for (const double u : inlet) closed += u == 0.0;
+    EXPECT_GT(closed, 0);  // cells between the holes pass no gas
+    sim.run_until(0.005);
+    const double U = sim.wen_yu_umf() * *c.distributor.superficial_velocity_umf;
+    EXPECT_NEAR(sim.last_gas_report().mass_in / (U * c.bed.width * c.bed.depth), 1.0, 1e-12);
 }
 
 }  // namespace

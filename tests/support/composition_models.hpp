@@ -139,7 +139,8 @@ inline double bed_mass(const Particles& p) {
 // One composed case run 0.05 s (time.end): the gas mass and the energy balances close to 1e-9, the bed's mass
 // balance to round-off (bed mass = placed + polymer made + fed - withdrawn), 1 and 2 threads give the same
 // bits, and a run restarted from its state at half time gives the same bits as the straight run.
-inline void expect_composed_run(const Case& c) {
+// gas_balance: the limit of the gas volume balance at each row (the 3-D gas's solver closes it to 1e-12).
+inline void expect_composed_run(const Case& c, double gas_balance = 1e-9) {
     Simulation one(c, 1);
     const double m0 = bed_mass(one.particles());
     one.run_until(0.5 * c.time.end);
@@ -152,7 +153,7 @@ inline void expect_composed_run(const Case& c) {
     }
     one.run_until(c.time.end);
     const BedObservations o = one.observe();
-    EXPECT_LT(worst_mass, 1e-9) << c.name;
+    EXPECT_LT(worst_mass, gas_balance) << c.name;
     EXPECT_LT(std::fabs(o.energy_imbalance), 1e-9) << c.name;
     // every model that changes the bed's mass says by how much (growth: polymer; feed; withdrawal)
     const double polymer = c.growth.enabled ? o.polymer_produced : 0.0;

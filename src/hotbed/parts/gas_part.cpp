@@ -56,10 +56,13 @@ GasPart::GasPart(const Case& c, const Particles& particles, double umf, int thre
         Resolved& g = *resolved_;
         g.grid = StaggeredGrid3d::over_bed(c.grid.nx, c.grid.ny, c.grid.nz, c.bed.width, c.bed.height, slab_depth(c));
         g.fields = GasFields3d::for_grid(g.grid, 1.0);
-        g.solver = std::make_unique<SimpleSolver3d>(g.grid, c.gas.density);
+        // The continuity residual to 1e-13 of the flow scale: the gas volume balance of each step then closes
+        // to 1e-12 (issue 27's target; the 2-D solver's 1e-10 leaves ~1e-11), at a CG iteration or two more.
+        SimpleSettings3d settings;
+        settings.continuity_tolerance = 1e-13;
+        g.solver = std::make_unique<SimpleSolver3d>(g.grid, c.gas.density, settings);
         g.coupling = std::make_unique<GasParticleCoupling3d>(g.grid, coupling_properties(c, threads), particles.size());
-        g.inlet.resize(g.grid.cell_count() / std::size_t(g.grid.ny));
-        set_inlet_superficial_velocity(inlet_);
+        g.inlet = inlet_superficial_velocities(c, g.grid, umf_);  // the 2-D plate: nx nz values
         g.coupling->deposit(particles, g.fields);
         g.solver->initialise_hydrostatic(g.fields, g.inlet, c.particles.density);
         depth_average();
@@ -145,6 +148,7 @@ void GasPart::take_exchanged_solid(std::span<double> solid_change) {
     depth_average();
 }
 
+// With the 3-D gas: each of the nx values through the depth (the plate's pattern in z is replaced).
 void GasPart::set_inlet_superficial_velocity(std::span<const double> u) {
     if (u.size() != inlet_.size())
         throw Error(fmt::format("inlet profile has {} values, the grid has {} bottom cells across", u.size(),

@@ -17,7 +17,8 @@
 // fields() then give the x-y grid and the depth average of the 3-D fields (each cell's mean over its column of
 // nz cells; the u_x and u_y faces alike), refreshed after each solve: what the pictures, profiles, bubbles and
 // the pressure drop read. The 3-D grid and fields are grid_3d() and fields_3d(). The inlet is then nx nz
-// values (index i + nx k): the distributor's x pattern (nx values, gas/distributor.hpp) through the depth.
+// values (index i + nx k): the distributor on the 2-D plate (gas/distributor.hpp); inlet_ keeps its depth
+// average per column.
 #include <cstdint>
 #include <memory>
 #include <span>
