@@ -88,7 +88,6 @@ public:
     }
     // Whether the last deposit found every particle of the case's diameter.
     bool equal_sizes() const { return resolved_ ? resolved_->coupling->equal_sizes() : coupling_->equal_sizes(); }
-    const GasParticleCoupling& coupling() const { return *coupling_; }
     // Per bottom cell of the gas that moves: nx values, or nx nz (index i + nx k) with the 3-D gas.
     std::span<const double> inlet_superficial_velocity() const { return resolved_ ? resolved_->inlet : inlet_; }
     const GasStepReport& last_report() const { return report_; }
