@@ -10,7 +10,9 @@
 
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
+#include "hotbed/coupling/drag.hpp"
 #include "hotbed/gas/cut_cells_3d.hpp"
+#include "hotbed/gas/simple_solver_3d.hpp"
 
 namespace hotbed {
 namespace {
@@ -108,6 +110,224 @@ TEST(CutCells3d, TheInletCarriesTheFlowOfTheCircularPlate) {
 TEST(CutCells3d, AGridThatIsNotTheBoundingBoxIsRefused) {
     const StaggeredGrid3d g = StaggeredGrid3d::over_bed(4, 4, 4, kD, 0.04, 0.5 * kD);
     EXPECT_THROW(cylinder_open_fractions(g, kD), Error);
+}
+
+constexpr double kRho = 74.84, kMu = 1e-5, kDiameter = 1e-3;  // PP's gas at 3.1 MPa (Table 2), 1 mm particles
+
+SimpleSettings3d tight() {
+    SimpleSettings3d s;
+    s.continuity_tolerance = 1e-13;
+    s.pressure.tolerance = 1e-14;
+    s.pressure.max_iterations = 500;
+    return s;
+}
+
+// The gas in a cylinder of diameter kD on an n x ny x n grid of height h.
+struct Cylinder {
+    StaggeredGrid3d g;
+    OpenFractions3d open;
+    Cylinder(int n, int ny, double h, double min_fraction = 0.0)
+        : g(StaggeredGrid3d::over_bed(n, ny, n, kD, h, kD)), open(cylinder_open_fractions(g, kD, min_fraction)) {}
+    double phi(int i, int k) const { return open.cell[g.cell(i, 0, k)]; }
+    // the outflow sum psi eps u_y A through the top faces, m^3/s
+    double outflow(const GasFields3d& f) const {
+        double q = 0.0;
+        for (int k = 0; k < g.nz; ++k)
+            for (int i = 0; i < g.nx; ++i) {
+                const int fc = g.face_y(i, g.ny, k);
+                q += open.face_y[fc] * f.voidage[g.cell(i, g.ny - 1, k)] * f.uy[fc] * g.dx * g.dz;
+            }
+        return q;
+    }
+};
+
+TEST(CutCells3d, PlugFlowUpAnEmptyCylinder) {
+    // eps = 1, no drag, the circular plate's inlet: u_y = U in every open column, no lateral flow, the
+    // outflow U pi R^2 and the gas head p = rho_g g (H - y) in every open cell.
+    Cylinder cyl(9, 6, 0.06);
+    const StaggeredGrid3d& g = cyl.g;
+    SimpleSolver3d solver(g, kRho, tight());
+    solver.set_open_fractions(cyl.open);
+    GasFields3d f = GasFields3d::for_grid(g, 1.0);
+    constexpr double kU = 0.3;
+    const std::vector<double> inlet = cylinder_inlet(g, cyl.open, kD, kU), zeros(g.cell_count(), 0.0);
+    solver.initialise_hydrostatic(f, inlet);
+    for (int s = 0; s < 20; ++s) ASSERT_TRUE(solver.step(f, zeros, zeros, zeros, zeros, inlet, 1e-4).converged);
+    double dp = 0.0, du = 0.0, lateral = 0.0;
+    const double head = kRho * kGravity * g.height();
+    int open_cells = 0;
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                if (cyl.phi(i, k) == 0.0) {
+                    EXPECT_EQ(f.uy[g.face_y(i, j + 1, k)], 0.0);
+                    continue;
+                }
+                ++open_cells;
+                const double y = (j + 0.5) * g.dy;
+                dp = std::max(dp, std::fabs(f.pressure[g.cell(i, j, k)] - kRho * kGravity * (g.height() - y)) / head);
+                du = std::max(du, std::fabs(f.uy[g.face_y(i, j + 1, k)] - kU) / kU);
+            }
+    for (const double u : f.ux) lateral = std::max(lateral, std::fabs(u));
+    for (const double u : f.uz) lateral = std::max(lateral, std::fabs(u));
+    const double q_expected = kU * 0.25 * kPi * kD * kD, q = cyl.outflow(f);
+    std::printf("[ report ] plug flow up a 9 x 9 cylinder (%d open cells): max rel. error p %.2e, u_y %.2e, outflow "
+                "%.2e; max lateral |u| %.1e\n",
+                open_cells, dp, du, q / q_expected - 1.0, lateral);
+    EXPECT_LT(dp, 1e-12);
+    EXPECT_LT(du, 1e-12);
+    EXPECT_NEAR(q / q_expected, 1.0, 1e-12);
+    EXPECT_LT(lateral, 1e-12 * kU);
+}
+
+double ergun_gradient(double eps, double d, double rho, double mu, double u) {
+    return 150 * (1 - eps) * (1 - eps) * mu * u / (eps * eps * eps * d * d) +
+           1.75 * (1 - eps) * rho * u * u / (eps * eps * eps * d);
+}
+
+TEST(CutCells3d, FixedPackedBedInACylinderGivesErgun) {
+    // eps = 0.4 in the lower 10 of 20 rows, 0.1 m/s superficial over the plate, Ergun's beta per cell at its
+    // own gas velocity: the pressure gradient in the bed less the gas head is Ergun's.
+    constexpr int kRows = 10;
+    constexpr double kEps = 0.4, kU = 0.1;
+    Cylinder cyl(7, 20, 0.08);
+    const StaggeredGrid3d& g = cyl.g;
+    SimpleSolver3d solver(g, kRho, tight());
+    solver.set_open_fractions(cyl.open);
+    GasFields3d f = GasFields3d::for_grid(g, 1.0);
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < kRows; ++j)
+            for (int i = 0; i < g.nx; ++i) f.voidage[g.cell(i, j, k)] = kEps;
+    const std::vector<double> inlet = cylinder_inlet(g, cyl.open, kD, kU);
+    std::vector<double> beta(g.cell_count(), 0.0), zeros(g.cell_count(), 0.0);
+    solver.initialise_hydrostatic(f, inlet);
+    for (int s = 0; s < 50; ++s) {
+        for (int k = 0; k < g.nz; ++k)
+            for (int j = 0; j < kRows; ++j)
+                for (int i = 0; i < g.nx; ++i) {
+                    const CellVelocity3d u = cell_gas_velocity(f, g, i, j, k);
+                    beta[g.cell(i, j, k)] = ergun_beta(kEps, std::sqrt(u.x * u.x + u.y * u.y + u.z * u.z), kRho, kMu, kDiameter);
+                }
+        ASSERT_TRUE(solver.step(f, beta, zeros, zeros, zeros, inlet, 1e-4).converged) << "step " << s;
+    }
+    auto layer_mean = [&](int j) {  // over the open area
+        double sum = 0, area = 0;
+        for (int k = 0; k < g.nz; ++k)
+            for (int i = 0; i < g.nx; ++i) {
+                sum += cyl.phi(i, k) * f.pressure[g.cell(i, j, k)];
+                area += cyl.phi(i, k);
+            }
+        return sum / area;
+    };
+    const double measured = (layer_mean(1) - layer_mean(8)) / (7 * g.dy) - kRho * kGravity;
+    const double expected = ergun_gradient(kEps, kDiameter, kRho, kMu, kU);
+    std::printf("[ report ] packed bed in a 7 x 7 cylinder: gradient %.6f Pa/m, Ergun %.6f Pa/m, relative error %.2e\n",
+                measured, expected, measured / expected - 1.0);
+    EXPECT_NEAR(measured / expected, 1.0, 1e-6);
+}
+
+// A voidage varying in x, y, z and time in the cylinder (a dip moving up and to the front), moving solids.
+struct BubblingCylinder : Cylinder {
+    std::vector<double> beta, vx, vy, vz, inlet;
+    explicit BubblingCylinder(double min_fraction = 0.0) : Cylinder(8, 10, 0.1, min_fraction) {
+        const std::size_t n = g.cell_count();
+        beta.assign(n, 0.0);
+        vx.assign(n, 0.001);
+        vy.assign(n, -0.002);
+        vz.assign(n, 0.0015);
+        inlet = cylinder_inlet(g, open, kD, 0.08);
+    }
+    void set_voidage(GasFields3d& f, int step) {
+        for (int k = 0; k < g.nz; ++k)
+            for (int j = 0; j < g.ny; ++j)
+                for (int i = 0; i < g.nx; ++i) {
+                    const double x = (i + 0.5) / g.nx, y = (j + 0.5) / g.ny, z = (k + 0.5) / g.nz;
+                    const double yc = 0.3 + 0.01 * step, zc = 0.4 + 0.005 * step;
+                    const double r2 = (x - 0.5) * (x - 0.5) + (y - yc) * (y - yc) + (z - zc) * (z - zc);
+                    const double e = y > 0.8 ? 1.0 : 0.45 + 0.5 * std::exp(-r2 / 0.03);
+                    const int c = g.cell(i, j, k);
+                    f.voidage[c] = open.cell[c] > 0.0 ? e : 1.0;
+                    beta[c] = f.voidage[c] < 1.0 ? ergun_beta(e, 0.2, kRho, kMu, kDiameter) : 0.0;
+                }
+    }
+};
+
+TEST(CutCells3d, GasVolumeBalanceInACylinderClosesEveryStep) {
+    for (double min_fraction : {0.0, 0.2}) {
+        BubblingCylinder b(min_fraction);
+        SimpleSolver3d solver(b.g, kRho, tight());
+        solver.set_open_fractions(b.open);
+        GasFields3d f = GasFields3d::for_grid(b.g, 1.0);
+        b.set_voidage(f, 0);
+        solver.initialise_hydrostatic(f, b.inlet, 900.0);
+        double worst = 0.0, worst_storage = 0.0, max_w = 0.0;
+        for (int s = 1; s <= 30; ++s) {
+            const std::vector<double> eps_old = f.voidage;
+            b.set_voidage(f, s);
+            const GasStepReport3d r = solver.step(f, b.beta, b.vx, b.vy, b.vz, b.inlet, 5e-5);
+            ASSERT_TRUE(r.converged) << "step " << s;
+            // independently of the report: the plate's flow in, the top's out, the open volume's storage
+            // relative to the solver's flow scale Q_ref = Q_in + sum |phi V deps/dt| (its residual's)
+            double storage = 0.0, storage_abs = 0.0;
+            for (std::size_t c = 0; c < eps_old.size(); ++c) {
+                const double d = b.open.cell[c] * b.g.cell_volume() * (f.voidage[c] - eps_old[c]) / 5e-5;
+                storage += d;
+                storage_abs += std::fabs(d);
+            }
+            const double q_in = 0.08 * 0.25 * kPi * kD * kD;
+            const double imbalance = (q_in - b.outflow(f) - storage) / (q_in + storage_abs);
+            worst = std::max(worst, std::fabs(imbalance));
+            worst_storage = std::max(worst_storage, std::fabs(storage / q_in));
+            EXPECT_LT(std::fabs(imbalance), 1e-12) << "step " << s;
+            EXPECT_NEAR(r.mass_in / q_in, 1.0, 1e-13);
+            for (const double w : f.uz) max_w = std::max(max_w, std::fabs(w));
+        }
+        const int open_columns = int(std::count_if(b.open.cell.begin(), b.open.cell.end(), [](double phi) { return phi > 0.0; })) / b.g.ny;
+        std::printf("[ report ] gas volume balance in an 8 x 8 cylinder (%d open columns, slivers < %.2f blocked): worst |in - out - "
+                    "storage| / Q_ref %.2e (storage up to %.2f of in), max |w| %.2e m/s\n",
+                    open_columns, min_fraction, worst, worst_storage, max_w);
+        EXPECT_GT(worst_storage, 0.01);
+        EXPECT_GT(max_w, 1e-6);
+    }
+}
+
+TEST(CutCells3d, AllOnesFractionsGiveTheBoxsBits) {
+    BubblingCylinder b;  // its grid and problem, as a box
+    OpenFractions3d ones{std::vector<double>(b.g.cell_count(), 1.0), std::vector<double>(b.g.face_x_count(), 1.0),
+                         std::vector<double>(b.g.face_y_count(), 1.0), std::vector<double>(b.g.face_z_count(), 1.0)};
+    SimpleSolver3d box(b.g, kRho), cut(b.g, kRho);
+    cut.set_open_fractions(ones);
+    GasFields3d f1 = GasFields3d::for_grid(b.g, 1.0), f2 = f1;
+    std::vector<double> inlet(std::size_t(b.g.nx) * b.g.nz, 0.08);
+    b.set_voidage(f1, 0);
+    b.set_voidage(f2, 0);
+    box.initialise_hydrostatic(f1, inlet, 900.0);
+    cut.initialise_hydrostatic(f2, inlet, 900.0);
+    for (int s = 1; s <= 10; ++s) {
+        b.set_voidage(f1, s);
+        b.set_voidage(f2, s);
+        const GasStepReport3d r1 = box.step(f1, b.beta, b.vx, b.vy, b.vz, inlet, 5e-5);
+        const GasStepReport3d r2 = cut.step(f2, b.beta, b.vx, b.vy, b.vz, inlet, 5e-5);
+        EXPECT_EQ(r1.linear_iterations, r2.linear_iterations);
+        EXPECT_EQ(r1.relative_mass_imbalance, r2.relative_mass_imbalance);
+    }
+    EXPECT_TRUE(f1.pressure == f2.pressure);
+    EXPECT_TRUE(f1.ux == f2.ux);
+    EXPECT_TRUE(f1.uy == f2.uy);
+    EXPECT_TRUE(f1.uz == f2.uz);
+}
+
+TEST(CutCells3d, InconsistentFractionsAreRefused) {
+    Cylinder cyl(8, 2, 0.02);
+    SimpleSolver3d solver(cyl.g, kRho);
+    OpenFractions3d bad = cyl.open;
+    bad.face_x[cyl.g.face_x(1, 0, 0)] = 0.5;  // beside the blocked corner cell (0, 0, 0)
+    EXPECT_THROW(solver.set_open_fractions(bad), Error);
+    bad = cyl.open;
+    bad.cell[3] = 1.5;
+    EXPECT_THROW(solver.set_open_fractions(bad), Error);
+    bad.cell.pop_back();
+    EXPECT_THROW(solver.set_open_fractions(bad), Error);
 }
 
 }  // namespace

@@ -57,9 +57,51 @@ SimpleSolver3d::SimpleSolver3d(const StaggeredGrid3d& grid, double gas_density, 
     for (auto* v : {&eps_y_, &source_y_, &inv_a_y_, &k_y_, &flux_y_}) v->assign(nfy, 0.0);
     for (auto* v : {&eps_z_, &source_z_, &inv_a_z_, &k_z_, &flux_z_}) v->assign(nfz, 0.0);
     inlet_u_.assign(std::size_t(grid.nx) * grid.nz, 0.0);
+    phi_.assign(nc, 1.0);
+    psi_x_.assign(nfx, 1.0);
+    psi_y_.assign(nfy, 1.0);
+    psi_z_.assign(nfz, 1.0);
     for (auto* v : {&a_w_, &a_e_, &a_s_, &a_n_, &a_b_, &a_f_, &a_p_, &residual_, &rhs_, &correction_, &p_previous_,
                     &p_last_})
         v->assign(nc, 0.0);
+}
+
+void SimpleSolver3d::set_open_fractions(const OpenFractions3d& fr) {
+    const StaggeredGrid3d& g = grid_;
+    if (fr.empty()) {
+        open_ = fr;
+        for (auto* v : {&phi_, &psi_x_, &psi_y_, &psi_z_}) std::fill(v->begin(), v->end(), 1.0);
+        return;
+    }
+    auto check = [](const std::vector<double>& v, std::size_t n, const char* what) {
+        if (v.size() != n)
+            throw Error(std::string("SimpleSolver3d::set_open_fractions: ") + what + " has " + std::to_string(v.size()) +
+                        " values, the grid needs " + std::to_string(n));
+        for (const double x : v)
+            if (!(x >= 0.0 && x <= 1.0))
+                throw Error(std::string("SimpleSolver3d::set_open_fractions: ") + what + " holds " + std::to_string(x) +
+                            ", expected a fraction in [0, 1]");
+    };
+    check(fr.cell, g.cell_count(), "cell");
+    check(fr.face_x, g.face_x_count(), "face_x");
+    check(fr.face_y, g.face_y_count(), "face_y");
+    check(fr.face_z, g.face_z_count(), "face_z");
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                if (fr.cell[g.cell(i, j, k)] > 0.0) continue;
+                const double open_faces = fr.face_x[g.face_x(i, j, k)] + fr.face_x[g.face_x(i + 1, j, k)] +
+                                          fr.face_y[g.face_y(i, j, k)] + fr.face_y[g.face_y(i, j + 1, k)] +
+                                          fr.face_z[g.face_z(i, j, k)] + fr.face_z[g.face_z(i, j, k + 1)];
+                if (open_faces > 0.0)
+                    throw Error("SimpleSolver3d::set_open_fractions: the blocked cell (" + std::to_string(i) + ", " +
+                                std::to_string(j) + ", " + std::to_string(k) + ") has an open face");
+            }
+    open_ = fr;
+    phi_ = fr.cell;
+    psi_x_ = fr.face_x;
+    psi_y_ = fr.face_y;
+    psi_z_ = fr.face_z;
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -164,7 +206,7 @@ void SimpleSolver3d::y_face_momentum(const GasFields3d& f, std::span<const doubl
     for (int k = 0; k < nz; ++k)
         for (int i = 0; i < nx; ++i) {
             const int f0 = g.face_y(i, 0, k);
-            inlet_u_[i + nx * k] = inlet[i + nx * k] / eps_y_[f0];
+            inlet_u_[i + nx * k] = psi_y_[f0] > 0.0 ? inlet[i + nx * k] / eps_y_[f0] : 0.0;
             source_y_[f0] = inv_a_y_[f0] = 0.0;
             for (int j = 1; j <= ny; ++j) {
                 const bool top = j == ny;
@@ -245,21 +287,34 @@ void SimpleSolver3d::z_face_momentum(const GasFields3d& f, std::span<const doubl
         }
 }
 
+// Cut cells: a closed face (psi = 0) is out of the momentum equation, u = 0 there, as on a wall.
+void SimpleSolver3d::close_blocked_faces() {
+    if (open_.empty()) return;
+    auto close = [](const std::vector<double>& psi, std::vector<double>& source, std::vector<double>& a) {
+        for (std::size_t q = 0; q < psi.size(); ++q)
+            if (psi[q] == 0.0) source[q] = a[q] = 0.0;
+    };
+    close(psi_x_, source_x_, inv_a_x_);
+    close(psi_y_, source_y_, inv_a_y_);
+    close(psi_z_, source_z_, inv_a_z_);
+}
+
 // 1/a_f (wall and distributor faces keep 0: nothing to solve there), k_f = eps_f^2 A_f / (a_f h_f), and per
 // cell the coefficients of the 7-point pressure correction a_P p'_P = sum_nb a_nb p'_nb + b: a_nb the k of
 // the face towards nb, a_P their sum (the outlet's k, doubled for p = 0 at dy/2, in a_P only).
 void SimpleSolver3d::pressure_correction_coefficients() {
     const StaggeredGrid3d& g = grid_;
+    // k_f = eps_f^2 A_f / (a_f h_f), times psi_f (1 in the box: the same bits)
     auto invert_and_couple = [](std::vector<double>& inv_a, std::vector<double>& k, const std::vector<double>& eps,
-                                double factor) {
+                                const std::vector<double>& psi, double factor) {
         for (std::size_t q = 0; q < inv_a.size(); ++q) {
             inv_a[q] = inv_a[q] > 0.0 ? 1.0 / inv_a[q] : 0.0;
-            k[q] = eps[q] * eps[q] * inv_a[q] * factor;
+            k[q] = eps[q] * eps[q] * inv_a[q] * factor * psi[q];
         }
     };
-    invert_and_couple(inv_a_x_, k_x_, eps_x_, g.dy * g.dz / g.dx);
-    invert_and_couple(inv_a_y_, k_y_, eps_y_, g.dx * g.dz / g.dy);
-    invert_and_couple(inv_a_z_, k_z_, eps_z_, g.dx * g.dy / g.dz);
+    invert_and_couple(inv_a_x_, k_x_, eps_x_, psi_x_, g.dy * g.dz / g.dx);
+    invert_and_couple(inv_a_y_, k_y_, eps_y_, psi_y_, g.dx * g.dz / g.dy);
+    invert_and_couple(inv_a_z_, k_z_, eps_z_, psi_z_, g.dx * g.dy / g.dz);
     for (int k = 0; k < g.nz; ++k)
         for (int i = 0; i < g.nx; ++i) k_y_[g.face_y(i, g.ny, k)] *= 2.0;  // outlet: p = 0 at dy/2
     for (int k = 0; k < g.nz; ++k)
@@ -273,6 +328,7 @@ void SimpleSolver3d::pressure_correction_coefficients() {
                 a_b_[c] = k_z_[g.face_z(i, j, k)];
                 a_f_[c] = k_z_[g.face_z(i, j, k + 1)];
                 a_p_[c] = a_w_[c] + a_e_[c] + a_s_[c] + a_n_[c] + a_b_[c] + a_f_[c];
+                if (phi_[c] == 0.0) a_p_[c] = 1.0;  // a blocked cell: the identity row, p' = 0 (its r is 0)
             }
 }
 
@@ -336,7 +392,8 @@ void SimpleSolver3d::correct_velocities(GasFields3d& f) const {
             }
 }
 
-// Continuity (A.1) per cell: r = V (eps^{n+1} - eps^n)/dt + sum of outward fluxes eps_f u_f A_f (m^3/s).
+// Continuity (A.1) per cell: r = phi V (eps^{n+1} - eps^n)/dt + sum of outward fluxes psi_f eps_f u_f A_f
+// (m^3/s; phi = psi = 1 in the box, the same bits).
 double SimpleSolver3d::continuity_residual(const GasFields3d& f, double dt) {
     const StaggeredGrid3d& g = grid_;
     const double area_x = g.dy * g.dz, area_y = g.dx * g.dz, area_z = g.dx * g.dy;
@@ -348,14 +405,33 @@ double SimpleSolver3d::continuity_residual(const GasFields3d& f, double dt) {
                 const int c = g.cell(i, j, k);
                 const int xw = g.face_x(i, j, k), ys = g.face_y(i, j, k), zb = g.face_z(i, j, k);
                 const int yn = g.face_y(i, j + 1, k), zf = g.face_z(i, j, k + 1);
-                const double r = v_dt * (f.voidage[c] - f.voidage_old[c]) +
-                                 area_x * (eps_x_[xw + 1] * f.ux[xw + 1] - eps_x_[xw] * f.ux[xw]) +
-                                 area_y * (eps_y_[yn] * f.uy[yn] - eps_y_[ys] * f.uy[ys]) +
-                                 area_z * (eps_z_[zf] * f.uz[zf] - eps_z_[zb] * f.uz[zb]);
+                const double r =
+                    v_dt * phi_[c] * (f.voidage[c] - f.voidage_old[c]) +
+                    area_x * (psi_x_[xw + 1] * eps_x_[xw + 1] * f.ux[xw + 1] - psi_x_[xw] * eps_x_[xw] * f.ux[xw]) +
+                    area_y * (psi_y_[yn] * eps_y_[yn] * f.uy[yn] - psi_y_[ys] * eps_y_[ys] * f.uy[ys]) +
+                    area_z * (psi_z_[zf] * eps_z_[zf] * f.uz[zf] - psi_z_[zb] * eps_z_[zb] * f.uz[zb]);
                 residual_[c] = r;
                 sum_sq += r * r;
             }
     return std::sqrt(sum_sq);
+}
+
+GasFlowScale SimpleSolver3d::open_flow_scale(const GasFields3d& f, std::span<const double> inlet, double v_dt,
+                                             std::span<const double> beta) const {
+    const StaggeredGrid3d& g = grid_;
+    GasFlowScale s;
+    double acc_abs = 0.0;
+    const double area_y = g.dx * g.dz;
+    for (int k = 0; k < g.nz; ++k)  // (psi U) A: with psi = 1 the box's U A, bit for bit
+        for (int i = 0; i < g.nx; ++i) s.q_in += psi_y_[g.face_y(i, 0, k)] * inlet[i + g.nx * k] * area_y;
+    for (std::size_t c = 0; c < f.voidage.size(); ++c) {
+        const double d = v_dt * phi_[c] * (f.voidage[c] - f.voidage_old[c]);
+        s.accumulation += d;
+        acc_abs += std::abs(d);
+        if (!(beta[c] >= 0.0)) throw Error("SimpleSolver3d::step: beta_cell must be >= 0 and finite");
+    }
+    s.q_ref = std::max(std::abs(s.q_in) + acc_abs, g.width() * g.depth() * 1e-6);
+    return s;
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -380,8 +456,9 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
     GasStepReport3d rep;
     const double area_y = g.dx * g.dz, v_dt = g.cell_volume() / dt;
     // flow scale for the relative residual (m^3/s)
-    const GasFlowScale scale = gas_flow_scale(inlet, area_y, f.voidage, f.voidage_old, v_dt, beta,
-                                              g.width() * g.depth() * 1e-6, "SimpleSolver3d::step");
+    const GasFlowScale scale = open_.empty() ? gas_flow_scale(inlet, area_y, f.voidage, f.voidage_old, v_dt, beta,
+                                                              g.width() * g.depth() * 1e-6, "SimpleSolver3d::step")
+                                             : open_flow_scale(f, inlet, v_dt, beta);
     q_ref_ = scale.q_ref;
     const double tol_abs = settings_.continuity_tolerance * q_ref_;
 
@@ -389,6 +466,7 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
     x_face_momentum(f, beta, svx, dt);
     y_face_momentum(f, beta, svy, inlet, dt);
     z_face_momentum(f, beta, svz, dt);
+    close_blocked_faces();
     pressure_correction_coefficients();
     using Clock = std::chrono::steady_clock;
     auto seconds_since = [](Clock::time_point t0) {
@@ -435,7 +513,7 @@ GasStepReport3d SimpleSolver3d::step(GasFields3d& f, std::span<const double> bet
     for (int k = 0; k < g.nz; ++k)
         for (int i = 0; i < g.nx; ++i) {
             const int fc = g.face_y(i, g.ny, k);
-            q_out += eps_y_[fc] * f.uy[fc] * area_y;
+            q_out += psi_y_[fc] * eps_y_[fc] * f.uy[fc] * area_y;
         }
     close_gas_balance(rep, scale, q_out, res, f.pressure, dt, "SimpleSolver3d::step");
 
@@ -485,7 +563,7 @@ void SimpleSolver3d::initialise_hydrostatic(GasFields3d& f, std::span<const doub
                 if (j == 0) e = f.voidage[g.cell(i, 0, k)];
                 else if (j == g.ny) e = f.voidage[g.cell(i, g.ny - 1, k)];
                 else e = 0.5 * (f.voidage[g.cell(i, j - 1, k)] + f.voidage[g.cell(i, j, k)]);
-                f.uy[g.face_y(i, j, k)] = inlet[i + g.nx * k] / e;
+                f.uy[g.face_y(i, j, k)] = psi_y_[g.face_y(i, j, k)] > 0.0 ? inlet[i + g.nx * k] / e : 0.0;
             }
             // Mixture density per cell; p = 0 on the top face, integrated down to the cell centres.
             auto mix = [&](int j) {
@@ -510,6 +588,19 @@ double bed_pressure_drop(const GasFields3d& f, const StaggeredGrid3d& g) {
             top += f.pressure[g.cell(i, g.ny - 1, k)];
         }
     return (bottom - top) / (double(g.nx) * g.nz);
+}
+
+double bed_pressure_drop(const GasFields3d& f, const StaggeredGrid3d& g, const OpenFractions3d& fr) {
+    if (fr.empty()) return bed_pressure_drop(f, g);
+    double bottom = 0.0, top = 0.0, area = 0.0;
+    for (int k = 0; k < g.nz; ++k)
+        for (int i = 0; i < g.nx; ++i) {
+            const double phi = fr.cell[g.cell(i, 0, k)];
+            bottom += phi * f.pressure[g.cell(i, 0, k)];
+            top += phi * f.pressure[g.cell(i, g.ny - 1, k)];
+            area += phi;
+        }
+    return (bottom - top) / area;
 }
 
 }  // namespace hotbed

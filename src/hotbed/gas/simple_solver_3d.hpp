@@ -23,10 +23,18 @@
 //     (0 = wall); the gas enters with u_x = u_z = 0.
 // A z-uniform problem (every layer the same voidage, drag and inlet) has w = 0 and every layer equal to the
 // 2-D solver's result on the x-y grid with depth = nz dz (tests/gas3d/simple_solver_3d_test.cpp).
+// Cut cells (set_open_fractions, gas/cut_cells_3d.hpp; docs/physics.md "The gas in a cylinder"): continuity
+// (A.1) and its pressure correction count the open parts, phi_c V deps/dt + sum_f psi_f A_f eps_f u_f = 0 and
+// k_f = psi_f eps_f^2 A_f/(a_f h_f); the inlet of a bottom cell is the flow psi U_in A_y; a closed face
+// (psi = 0) keeps u = 0; a blocked cell (phi = 0) has the identity row in the pressure correction (p' = 0)
+// and no residual. The momentum equation (A.2) stays per unit volume with the box's convection on the open
+// faces (the fluxes per open area; a closed face carries none). Without fractions: the box, bit for bit.
 #include <span>
 #include <vector>
 
+#include "hotbed/gas/cut_cells_3d.hpp"
 #include "hotbed/gas/gas_state_3d.hpp"
+#include "hotbed/gas/gas_step_balance.hpp"
 #include "hotbed/gas/pressure_3d.hpp"
 #include "hotbed/gas/staggered_grid_3d.hpp"
 
@@ -88,6 +96,11 @@ public:
     void initialise_hydrostatic(GasFields3d& fields, std::span<const double> inlet_superficial_velocity,
                                 double solid_density = 0.0);
 
+    // The open fractions of the cells and faces (gas/cut_cells_3d.hpp); an empty one gives back the box. Throws
+    // hotbed::Error on wrong sizes, a fraction outside [0, 1], or an open face beside a blocked cell.
+    void set_open_fractions(const OpenFractions3d& fractions);
+    const OpenFractions3d& open_fractions() const { return open_; }
+
     const StaggeredGrid3d& grid() const { return grid_; }
     double gas_density() const { return rho_; }
     const SimpleSettings3d& settings() const { return settings_; }
@@ -111,6 +124,11 @@ private:
     void predict(GasFields3d& f) const;                 // u_f = (S_f - eps_f dp/dn)/a_f from f.pressure
     void correct_velocities(GasFields3d& f) const;      // u_f -= (eps_f/a_f) dp'/dn, p' = correction_
     double continuity_residual(const GasFields3d& f, double dt);  // fills residual_, returns ||r||_2
+    void close_blocked_faces();  // S_f = 1/a_f = 0 on the faces with psi = 0 (cut cells only)
+    // gas_flow_scale (gas/gas_step_balance.hpp) over the open parts: Q_in = sum psi U_in A_y, the storage
+    // sum phi V deps/dt (cut cells only).
+    GasFlowScale open_flow_scale(const GasFields3d& f, std::span<const double> inlet, double v_dt,
+                                 std::span<const double> beta) const;
 
     StaggeredGrid3d grid_;
     double rho_;
@@ -131,10 +149,16 @@ private:
     double dt_last_ = 0.0;
     bool have_previous_pressure_ = false;
     double q_ref_ = 1.0;
+    // Cut cells: the fractions as given, and per cell / face phi and psi (all 1 for the box).
+    OpenFractions3d open_;
+    std::vector<double> phi_, psi_x_, psi_y_, psi_z_;
 };
 
 // Mean pressure of the bottom layer of cells minus that of the top layer (cell centres), Pa; it includes the
 // gas head rho_g g (ny-1) dy (bed_pressure_drop in 3-D).
 double bed_pressure_drop(const GasFields3d& fields, const StaggeredGrid3d& grid);
+// The same with the open fractions: each layer's mean weighted by the open area phi of its cells (blocked
+// cells out); the box's value for empty fractions.
+double bed_pressure_drop(const GasFields3d& fields, const StaggeredGrid3d& grid, const OpenFractions3d& fractions);
 
 }  // namespace hotbed
