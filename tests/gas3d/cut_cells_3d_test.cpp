@@ -12,6 +12,7 @@
 #include "hotbed/core/error.hpp"
 #include "hotbed/coupling/drag.hpp"
 #include "hotbed/gas/cut_cells_3d.hpp"
+#include "hotbed/gas/gas_energy_3d.hpp"
 #include "hotbed/gas/simple_solver_3d.hpp"
 
 namespace hotbed {
@@ -315,6 +316,128 @@ TEST(CutCells3d, AllOnesFractionsGiveTheBoxsBits) {
     EXPECT_TRUE(f1.ux == f2.ux);
     EXPECT_TRUE(f1.uy == f2.uy);
     EXPECT_TRUE(f1.uz == f2.uz);
+}
+
+// The bubbling cylinder's gas flow step by step (eps^n kept in eps_old) for the energy tests; `cut` false:
+// the same problem run as a box without fractions.
+struct BubblingFlow : BubblingCylinder {
+    SimpleSolver3d gas;
+    GasFields3d fields;
+    std::vector<double> eps_old, a, b_exchange;
+    explicit BubblingFlow(bool cut = true)
+        : gas(g, kRho, tight()), fields(GasFields3d::for_grid(g, 1.0)), a(g.cell_count()), b_exchange(g.cell_count()) {
+        if (cut) gas.set_open_fractions(open);
+        set_voidage(fields, 0);
+        gas.initialise_hydrostatic(fields, inlet, 900.0);
+    }
+    void advance(int step) {
+        eps_old = fields.voidage;
+        set_voidage(fields, step);
+        ASSERT_TRUE(gas.step(fields, beta, vx, vy, vz, inlet, 5e-5).converged) << "step " << step;
+        for (int k = 0; k < g.nz; ++k)  // (1 - eps) V / V_p particles per cell at T_p(x, y, z), 30 h S each
+            for (int j = 0; j < g.ny; ++j)
+                for (int i = 0; i < g.nx; ++i) {
+                    const int c = g.cell(i, j, k);
+                    const double particles = open.cell[c] * (1.0 - fields.voidage[c]) * g.cell_volume() /
+                                             (kPi * kDiameter * kDiameter * kDiameter / 6);
+                    b_exchange[c] = 30.0 * particles * 1.38e-3;
+                    a[c] = b_exchange[c] * (350.0 + 150.0 * i * g.dx - 80.0 * k * g.dz);
+                }
+    }
+};
+
+TEST(CutCells3d, UniformGasTemperatureInACylinderStaysUniform) {
+    constexpr double kT0 = 343.0;
+    BubblingFlow bed;
+    GasEnergySolver3d energy(bed.g, kRho, 1.67e3);
+    energy.set_open_fractions(bed.open);
+    const std::size_t n = bed.g.cell_count();
+    std::vector<double> t(n, kT0), a(n), zero(n, 0.0);
+    double worst = 0.0, residual = 0.0;
+    for (int s = 1; s <= 30; ++s) {
+        bed.advance(s);
+        for (std::size_t c = 0; c < n; ++c) a[c] = bed.b_exchange[c] * kT0;
+        const GasEnergyReport r = energy.step(bed.fields, bed.eps_old, t, a, bed.b_exchange, bed.inlet, kT0, 5e-5);
+        residual = std::max(residual, r.continuity_residual);
+        for (const double x : t) worst = std::max(worst, std::fabs(x - kT0));
+    }
+    std::printf("[ report ] uniform T in a cylinder: max |T - T0| %.3g K over 30 steps, continuity residual %.2e\n",
+                worst, residual);
+    EXPECT_EQ(worst, 0.0);
+    EXPECT_LT(residual, 1e-12);
+}
+
+TEST(CutCells3d, GasEnergyBalanceInACylinderCloses) {
+    constexpr double kT0 = 343.0, kTin = 330.0, kDt = 5e-5;
+    for (ExchangeTreatment treatment : {ExchangeTreatment::explicit_gas, ExchangeTreatment::semi_implicit}) {
+        BubblingFlow bed;
+        const StaggeredGrid3d& g = bed.g;
+        GasEnergySettings settings;
+        settings.exchange = treatment;
+        GasEnergySolver3d energy(g, kRho, 1.67e3, settings);
+        energy.set_open_fractions(bed.open);
+        std::vector<double> t(g.cell_count());
+        for (int k = 0; k < g.nz; ++k)
+            for (int j = 0; j < g.ny; ++j)
+                for (int i = 0; i < g.nx; ++i)
+                    t[g.cell(i, j, k)] = (i > 1 && i < 6 && j > 2 && j < 7 && k > 0 && k < 5) ? 370.0 : kT0;
+        auto content = [&] {  // J: rho c sum phi V eps T over the open cells
+            double e = 0.0;
+            for (std::size_t c = 0; c < t.size(); ++c)
+                e += 1.67e3 * kRho * bed.open.cell[c] * g.cell_volume() * bed.fields.voidage[c] * t[c];
+            return e;
+        };
+        const double e_start = content();
+        double sum_in = 0, sum_out = 0, sum_ex = 0, sum_def = 0, sum_stored = 0, scale = 0, worst_rel = 0;
+        for (int s = 1; s <= 30; ++s) {
+            bed.advance(s);
+            const GasEnergyReport r = energy.step(bed.fields, bed.eps_old, t, bed.a, bed.b_exchange, bed.inlet, kTin, kDt);
+            const double step_scale = std::abs(r.energy_in) + std::abs(r.energy_out) + std::abs(r.exchange);
+            worst_rel = std::max(worst_rel, std::abs(r.imbalance) / step_scale);
+            // the inflow is the plate's: rho c U pi R^2 T_in
+            EXPECT_NEAR(r.energy_in / (kRho * 1.67e3 * 0.08 * 0.25 * kPi * kD * kD * kTin), 1.0, 1e-12);
+            sum_in += r.energy_in * kDt;
+            sum_out += r.energy_out * kDt;
+            sum_ex += r.exchange * kDt;
+            sum_def += r.continuity_defect * kDt;
+            sum_stored += r.stored_change * kDt;
+            scale += step_scale * kDt;
+        }
+        for (std::size_t c = 0; c < t.size(); ++c)
+            if (bed.open.cell[c] == 0.0) {
+                EXPECT_EQ(t[c], kTin);
+            }
+        const double e_end = content();
+        std::printf("[ report ] cylinder energy balance, %s: in %.6g J, out %.6g J, exchange %.6g J, stored %.6g J; "
+                    "worst step |imbalance|/scale %.3g, (content change - stored)/scale %.3g\n",
+                    treatment == ExchangeTreatment::explicit_gas ? "explicit" : "semi-implicit", sum_in, sum_out,
+                    sum_ex, sum_stored, worst_rel, (e_end - e_start - sum_stored) / scale);
+        EXPECT_LT(worst_rel, 1e-12);
+        EXPECT_NEAR(sum_stored, sum_in - sum_out + sum_ex + sum_def, 1e-12 * scale);
+        EXPECT_NEAR(e_end - e_start, sum_stored, 1e-9 * scale);
+        EXPECT_GT(std::abs(sum_ex), 1e-3 * scale);
+    }
+}
+
+TEST(CutCells3d, AllOnesFractionsGiveTheBoxsEnergyBits) {
+    BubblingFlow bed(false);  // the cylinder's problem as a box: no fractions in the flow
+    const StaggeredGrid3d& g = bed.g;
+    OpenFractions3d ones{std::vector<double>(g.cell_count(), 1.0), std::vector<double>(g.face_x_count(), 1.0),
+                         std::vector<double>(g.face_y_count(), 1.0), std::vector<double>(g.face_z_count(), 1.0)};
+    GasEnergySolver3d box(g, kRho, 1.67e3), cut(g, kRho, 1.67e3);
+    cut.set_open_fractions(ones);
+    std::vector<double> t1(g.cell_count()), inlet(std::size_t(g.nx) * g.nz, 0.08);
+    for (std::size_t c = 0; c < t1.size(); ++c) t1[c] = 330.0 + double(c % 17);
+    std::vector<double> t2 = t1;
+    bed.inlet = inlet;
+    for (int s = 1; s <= 10; ++s) {
+        bed.advance(s);
+        const GasEnergyReport r1 = box.step(bed.fields, bed.eps_old, t1, bed.a, bed.b_exchange, inlet, 320.0, 5e-5);
+        const GasEnergyReport r2 = cut.step(bed.fields, bed.eps_old, t2, bed.a, bed.b_exchange, inlet, 320.0, 5e-5);
+        EXPECT_EQ(r1.imbalance, r2.imbalance);
+        EXPECT_EQ(r1.outlet_temperature, r2.outlet_temperature);
+    }
+    EXPECT_TRUE(t1 == t2);
 }
 
 TEST(CutCells3d, InconsistentFractionsAreRefused) {

@@ -63,7 +63,13 @@ GasEnergyReport GasEnergySolver3d::step(const GasFields3d& f, std::span<const do
     check_step_inputs(f, voidage_old, temperature, exchange_a, exchange_b, inlet, dt);
     const StaggeredGrid3d& g = grid_;
     const int nx = g.nx, ny = g.ny, nz = g.nz;
-    const double q_in = face_fluxes(f, inlet);
+    double q_in = face_fluxes(f, inlet);
+    const bool cut = !open_.empty();
+    if (cut) q_in = open_parts(f, voidage_old, temperature, exchange_a, exchange_b, inlet_temperature);
+    const double* eps_new = cut ? eps_open_.data() : f.voidage.data();  // phi eps on cut cells
+    const double* eps_old = cut ? eps0_open_.data() : voidage_old.data();
+    const double* a_in = cut ? a_open_.data() : exchange_a.data();
+    const double* b_in = cut ? b_open_.data() : exchange_b.data();
     pad_temperature(temperature, inlet_temperature);
     const double volume = g.cell_volume();  // m^3
     const EnergyConstants k{volume, 1.0 / (rho_ * cp_), volume / dt,
@@ -80,10 +86,10 @@ GasEnergyReport GasEnergySolver3d::step(const GasFields3d& f, std::span<const do
                                 flux_y_.data() + g.face_y(0, j, l),
                                 flux_z_.data() + g.face_z(0, j, l),
                                 nx * ny,
-                                f.voidage.data() + c0,
-                                voidage_old.data() + c0,
-                                exchange_a.data() + c0,
-                                exchange_b.data() + c0,
+                                eps_new + c0,
+                                eps_old + c0,
+                                a_in + c0,
+                                b_in + c0,
                                 temperature.data() + c0,
                                 number_.data() + c0};
             update_energy_row<true>(settings_.exchange, row, nx, k, sums);
@@ -104,8 +110,40 @@ GasEnergyReport GasEnergySolver3d::step(const GasFields3d& f, std::span<const do
         add_layer_boundary_flows(flux_y_.data() + g.face_y(0, 0, l), t_pad_.data() + pz * (l + 1), nx, ny,
                                  inlet_temperature, e_in, e_out);
     report_energy_flows(rep, sums, e_in, e_out, rho_ * cp_, dt);
-    rep.outlet_temperature = outlet_temperature(g, f, temperature);
+    rep.outlet_temperature = outlet_temperature(g, f, temperature, open_);
     return rep;
+}
+
+void GasEnergySolver3d::set_open_fractions(const OpenFractions3d& fr) {
+    const StaggeredGrid3d& g = grid_;
+    if (!fr.empty() && (fr.cell.size() != g.cell_count() || fr.face_x.size() != g.face_x_count() ||
+                        fr.face_y.size() != g.face_y_count() || fr.face_z.size() != g.face_z_count()))
+        throw Error("GasEnergySolver3d::set_open_fractions: the fractions are not of this grid (" +
+                    std::to_string(fr.cell.size()) + " cells, the grid has " + std::to_string(g.cell_count()) + ")");
+    open_ = fr;
+    for (auto* v : {&eps_open_, &eps0_open_, &a_open_, &b_open_}) v->assign(fr.empty() ? 0 : g.cell_count(), 0.0);
+}
+
+double GasEnergySolver3d::open_parts(const GasFields3d& f, std::span<const double> voidage_old,
+                                     std::span<double> temperature, std::span<const double> exchange_a,
+                                     std::span<const double> exchange_b, double inlet_temperature) {
+    const StaggeredGrid3d& g = grid_;
+    for (std::size_t q = 0; q < flux_x_.size(); ++q) flux_x_[q] *= open_.face_x[q];
+    for (std::size_t q = 0; q < flux_y_.size(); ++q) flux_y_[q] *= open_.face_y[q];
+    for (std::size_t q = 0; q < flux_z_.size(); ++q) flux_z_[q] *= open_.face_z[q];
+    double q_in = 0.0;
+    for (int k = 0; k < g.nz; ++k)
+        for (int i = 0; i < g.nx; ++i) q_in += flux_y_[g.face_y(i, 0, k)];
+    for (std::size_t c = 0; c < eps_open_.size(); ++c) {
+        const double phi = open_.cell[c];
+        const bool open = phi > 0.0;
+        eps_open_[c] = open ? phi * f.voidage[c] : 1.0;
+        eps0_open_[c] = open ? phi * voidage_old[c] : 1.0;
+        a_open_[c] = open ? exchange_a[c] : 0.0;
+        b_open_[c] = open ? exchange_b[c] : 0.0;
+        if (!open) temperature[c] = inlet_temperature;
+    }
+    return q_in;
 }
 
 void GasEnergySolver3d::check_step_inputs(const GasFields3d& f, std::span<const double> voidage_old,
@@ -185,6 +223,26 @@ void GasEnergySolver3d::load_state(StateReader& r) {
     const int nx = r.i32(), ny = r.i32(), nz = r.i32();
     if (nx != grid_.nx || ny != grid_.ny || nz != grid_.nz) r.fail("the 3-D gas energy grid differs");
     voidage_prev_.load(r);
+}
+
+double outlet_temperature(const StaggeredGrid3d& g, const GasFields3d& f, std::span<const double> temperature,
+                          const OpenFractions3d& fr) {
+    if (fr.empty()) return outlet_temperature(g, f, temperature);
+    double flux = 0.0, flux_t = 0.0, t_sum = 0.0;
+    int open_cells = 0;
+    for (int k = 0; k < g.nz; ++k)
+        for (int i = 0; i < g.nx; ++i) {
+            const int c = g.cell(i, g.ny - 1, k), ft = g.face_y(i, g.ny, k);
+            if (!(fr.face_y[ft] > 0.0)) continue;
+            const double fo = fr.face_y[ft] * f.voidage[c] * f.uy[ft];  // per unit area: A_y is common
+            t_sum += temperature[c];
+            ++open_cells;
+            if (fo > 0.0) {
+                flux += fo;
+                flux_t += fo * temperature[c];
+            }
+        }
+    return flux > 0.0 ? flux_t / flux : t_sum / std::max(open_cells, 1);
 }
 
 }  // namespace hotbed

@@ -16,11 +16,17 @@
 // and a uniform temperature stays exactly uniform with Q = 0 whatever the voidage does.
 // A z-uniform problem (every layer the same, u_z = 0) gives every layer the 2-D solver's temperatures on the
 // x-y grid with depth = nz dz (tests/gas3d/gas_energy_3d_test.cpp).
+// Cut cells (set_open_fractions, gas/cut_cells_3d.hpp; docs/physics.md "The gas in a cylinder"): the fluxes
+// are psi_f F_f (the inlet psi U_in A_y), the same as SimpleSolver3d's continuity, and a cell's capacity is
+// phi eps V: the update above with eps -> phi eps. A blocked cell (phi = 0) holds the inlet temperature (set
+// on entry), has no flux, no exchange (A = B = 0 there, whatever is given) and adds exact zeros to every sum.
+// Without fractions: the box, bit for bit.
 // Wiring in a coupled step: as in 2-D, after SimpleSolver3d::step, with eps^n (the overload without
 // voidage_old remembers it: call remember_voidage(fields.voidage) once before the first gas step).
 #include <span>
 #include <vector>
 
+#include "hotbed/gas/cut_cells_3d.hpp"
 #include "hotbed/gas/gas_energy.hpp"
 #include "hotbed/gas/gas_state_3d.hpp"
 #include "hotbed/gas/staggered_grid_3d.hpp"
@@ -61,6 +67,11 @@ class GasEnergySolver3d {
     // Set eps^n for the next step() without voidage_old (e.g. fields.voidage before the first gas step).
     void remember_voidage(std::span<const double> voidage);
 
+    // The open fractions (gas/cut_cells_3d.hpp), as SimpleSolver3d::set_open_fractions; empty: the box.
+    // Throws hotbed::Error on wrong sizes.
+    void set_open_fractions(const OpenFractions3d& fractions);
+    const OpenFractions3d& open_fractions() const { return open_; }
+
     const StaggeredGrid3d& grid() const { return grid_; }
     double gas_density() const { return rho_; }
     double gas_specific_heat() const { return cp_; }
@@ -80,6 +91,11 @@ class GasEnergySolver3d {
                            double dt) const;
     double face_fluxes(const GasFields3d& f, std::span<const double> inlet);
     void pad_temperature(std::span<const double> temperature, double inlet_temperature);
+    // Cut cells: the fluxes times psi (returns the inlet flow sum psi U A); phi eps^{n+1}, phi eps^n and the
+    // exchange into the *_open_ arrays (blocked cells: 1, 1, 0, 0), T = T_in in the blocked cells.
+    double open_parts(const GasFields3d& f, std::span<const double> voidage_old, std::span<double> temperature,
+                      std::span<const double> exchange_a, std::span<const double> exchange_b,
+                      double inlet_temperature);
 
     StaggeredGrid3d grid_;
     double rho_, cp_;
@@ -90,11 +106,17 @@ class GasEnergySolver3d {
     std::vector<double> t_pad_;
     std::vector<double> number_;      // stability number N_c per cell
     RememberedVoidage voidage_prev_;  // eps^n for the overload without voidage_old
+    OpenFractions3d open_;            // empty: the box
+    std::vector<double> eps_open_, eps0_open_, a_open_, b_open_;  // per cell, cut cells only
 };
 
 // Flux-weighted mean temperature (K) of the gas leaving through the top faces: sum F T / sum F over the top
 // faces with F = eps u_y A_y > 0 (eps of the top cell). With no outflow: the mean of the nx nz top cells.
 double outlet_temperature(const StaggeredGrid3d& grid, const GasFields3d& fields,
                           std::span<const double> temperature);
+// The same over the open parts of the top faces (F = psi eps u_y A_y; the mean of the open top cells without
+// outflow); the box's value for empty fractions.
+double outlet_temperature(const StaggeredGrid3d& grid, const GasFields3d& fields,
+                          std::span<const double> temperature, const OpenFractions3d& fractions);
 
 }  // namespace hotbed
