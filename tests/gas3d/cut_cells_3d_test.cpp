@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "hotbed/core/constants.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/coupling/drag.hpp"
+#include "hotbed/coupling/gas_particle_coupling_3d.hpp"
 #include "hotbed/gas/cut_cells_3d.hpp"
 #include "hotbed/gas/gas_energy_3d.hpp"
 #include "hotbed/gas/simple_solver_3d.hpp"
@@ -438,6 +440,102 @@ TEST(CutCells3d, AllOnesFractionsGiveTheBoxsEnergyBits) {
         EXPECT_EQ(r1.outlet_temperature, r2.outlet_temperature);
     }
     EXPECT_TRUE(t1 == t2);
+}
+
+// Spheres along the cylinder's wall pressed 20 % of their radius past it (a soft contact) at 97 angles and
+// 5 heights, and 300 inside; radius 2 mm on a 20 x 6 x 20 grid of 5 mm cells.
+Particles wall_spheres(const StaggeredGrid3d& g, double r) {
+    Particles p;
+    p.dimension = 3;
+    std::vector<std::array<double, 3>> at;
+    for (int q = 0; q < 97; ++q)
+        for (int h = 0; h < 5; ++h) {
+            const double angle = 2.0 * kPi * q / 97.0, d = 0.5 * kD - 0.8 * r;
+            at.push_back({0.5 * kD + d * std::cos(angle), (h + 0.5) * g.height() / 5, 0.5 * kD + d * std::sin(angle)});
+        }
+    for (int q = 0; q < 300; ++q) {  // inside, on a spiral
+        const double rad = 0.4 * kD * std::sqrt((q + 0.5) / 300.0), angle = 2.4 * q;
+        at.push_back({0.5 * kD + rad * std::cos(angle), g.height() * (q % 50 + 0.5) / 50.0, 0.5 * kD + rad * std::sin(angle)});
+    }
+    std::sort(at.begin(), at.end(), [](const auto& a, const auto& b) { return a[1] < b[1]; });  // by height, as the DEM
+    p.resize(at.size());
+    for (std::size_t l = 0; l < at.size(); ++l) {
+        p.x[l] = at[l][0];
+        p.y[l] = at[l][1];
+        p.z[l] = at[l][2];
+        p.vx[l] = 0.01;
+        p.vy[l] = -0.02 + 0.001 * double(l % 7);
+        p.vz[l] = 0.005;
+        p.set_sphere(l, r, 900.0);
+    }
+    return p;
+}
+
+TEST(CutCells3d, TheCouplingKeepsTheSolidVolumeOfSpheresReachingIntoBlockedCells) {
+  for (double min_fraction : {0.0, 0.1}) {
+    constexpr double kR = 2e-3;
+    Cylinder cyl(20, 6, 0.03, min_fraction);
+    const StaggeredGrid3d& g = cyl.g;
+    const Particles p = wall_spheres(g, kR);
+    const double v_p = 4.0 / 3.0 * kPi * kR * kR * kR, total = double(p.size()) * v_p;
+    // the box's split puts some of their volume in blocked cells
+    std::vector<double> plain(g.cell_count(), 0.0);
+    for (std::size_t l = 0; l < p.size(); ++l) add_sphere_volume(p.x[l], p.y[l], p.z[l], kR, 1.0, g, plain);
+    double in_blocked = 0.0;
+    for (std::size_t c = 0; c < plain.size(); ++c)
+        if (cyl.open.cell[c] == 0.0) in_blocked += plain[c];
+    GasParticleCoupling3d coupling(g, CouplingProperties{kRho, kMu, 2 * kR, DragLaw::gidaspow, 0.2, 1}, p.size());
+    coupling.set_open_fractions(cyl.open);
+    GasFields3d f = GasFields3d::for_grid(g, 1.0);
+    coupling.deposit(p, f);
+    double sum = 0.0, worst_eps = 0.0;
+    for (std::size_t c = 0; c < g.cell_count(); ++c) {
+        const double vs = coupling.solid_volume()[c], phi = cyl.open.cell[c];
+        sum += vs;
+        if (phi == 0.0) {
+            EXPECT_EQ(vs, 0.0);
+            EXPECT_EQ(f.voidage[c], 1.0);
+        } else {
+            worst_eps = std::max(worst_eps, std::fabs(f.voidage[c] - std::max(0.2, 1.0 - vs / (phi * g.cell_volume()))));
+        }
+    }
+    std::printf("[ report ] %zu spheres, %.2e of their volume in blocked cells moved: total solid / particles' "
+                "volume - 1 = %.1e\n",
+                p.size(), in_blocked / total, sum / total - 1.0);
+    EXPECT_GT(in_blocked, 1e-4 * total);  // the case is exercised
+    EXPECT_NEAR(sum / total, 1.0, 1e-12);
+    EXPECT_LT(worst_eps, 1e-15);
+    const int overfull = first_cell_without_voidage(coupling.solid_volume(), g, cyl.open);
+    std::printf("[ report ] cells under %.2f open blocked: first cell with more solid than its open part: %d "
+                "(phi %.3f)\n", min_fraction, overfull, overfull < 0 ? 0.0 : cyl.open.cell[overfull]);
+    if (min_fraction > 0.0) {  // slivers under 10 % blocked: no cell overfull, even with 20 % overlaps at the wall
+        EXPECT_EQ(overfull, -1);
+    }
+    // a sphere fed at the wall: add_exchanged_voidage moves its blocked pieces as the deposit does
+    Particles more = p;
+    more.resize(p.size() + 1);
+    const std::size_t l = p.size();
+    more.x[l] = 0.5 * kD + (0.5 * kD - 0.8 * kR) * std::cos(0.25 * kPi);
+    more.y[l] = 0.5 * g.height();
+    more.z[l] = 0.5 * kD + (0.5 * kD - 0.8 * kR) * std::sin(0.25 * kPi);
+    more.set_sphere(l, kR, 900.0);
+    std::vector<double> change(g.cell_count(), 0.0), eps = f.voidage;
+    add_sphere_volume(more.x[l], more.y[l], more.z[l], kR, 1.0, g, change);
+    coupling.add_exchanged_voidage(change, eps);
+    GasParticleCoupling3d again(g, CouplingProperties{kRho, kMu, 2 * kR, DragLaw::gidaspow, 0.2, 1}, more.size());
+    again.set_open_fractions(cyl.open);
+    GasFields3d f2 = GasFields3d::for_grid(g, 1.0);
+    again.deposit(more, f2);
+    double worst = 0.0;
+    for (std::size_t c = 0; c < eps.size(); ++c) worst = std::max(worst, std::fabs(eps[c] - f2.voidage[c]));
+    EXPECT_LT(worst, 1e-14);
+    // drag and forces: the gas at rest, the particles' drag is the gas's
+    coupling.exchange_coefficients(p, f);
+    for (std::size_t c = 0; c < g.cell_count(); ++c)
+        if (cyl.open.cell[c] == 0.0) {
+            EXPECT_EQ(coupling.beta()[c], 0.0);
+        }
+  }
 }
 
 TEST(CutCells3d, InconsistentFractionsAreRefused) {

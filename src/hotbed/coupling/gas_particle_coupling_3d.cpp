@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <string>
 
 #include "hotbed/core/constants.hpp"
+#include "hotbed/core/error.hpp"
 #include "hotbed/coupling/sphere_box_volume.hpp"
 #include "hotbed/coupling/voidage.hpp"
 
@@ -196,6 +198,44 @@ void GasParticleCoupling3d::resize_particles(std::size_t particles) {
     chunk_totals_.resize(chunk_count(particles));
 }
 
+void GasParticleCoupling3d::set_open_fractions(const OpenFractions3d& fr) {
+    const StaggeredGrid3d& g = grid_;
+    if (fr.empty()) {
+        open_volume_.clear();
+        redirect_.clear();
+        return;
+    }
+    if (fr.cell.size() != g.cell_count())
+        throw Error("GasParticleCoupling3d::set_open_fractions: " + std::to_string(fr.cell.size()) +
+                    " cell fractions, the grid has " + std::to_string(g.cell_count()) + " cells");
+    open_volume_.assign(g.cell_count(), 0.0);
+    redirect_.assign(g.cell_count(), -1);
+    for (std::size_t c = 0; c < fr.cell.size(); ++c) open_volume_[c] = fr.cell[c] * g.cell_volume();
+    for (int j = 0; j < g.ny; ++j)
+        for (int k = 0; k < g.nz; ++k)
+            for (int i = 0; i < g.nx; ++i) {
+                const int c = g.cell(i, j, k);
+                if (fr.cell[std::size_t(c)] > 0.0) {
+                    redirect_[std::size_t(c)] = c;
+                    continue;
+                }
+                double best = 1e300;  // the nearest open cell of row j (x-z distance of the centres)
+                for (int kk = 0; kk < g.nz; ++kk)
+                    for (int ii = 0; ii < g.nx; ++ii) {
+                        const int o = g.cell(ii, j, kk);
+                        if (!(fr.cell[std::size_t(o)] > 0.0)) continue;
+                        const double dx = (ii - i) * g.dx, dz = (kk - k) * g.dz, d2 = dx * dx + dz * dz;
+                        if (d2 < best || (d2 == best && o < redirect_[std::size_t(c)])) {
+                            best = d2;
+                            redirect_[std::size_t(c)] = o;
+                        }
+                    }
+                if (redirect_[std::size_t(c)] < 0)
+                    throw Error("GasParticleCoupling3d::set_open_fractions: no cell of row " + std::to_string(j) +
+                                " is open");
+            }
+}
+
 void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
     const std::size_t n = p.size();
     assert(p.dimension == 3 && pieces_.size() == n && sums_.chunks() == chunk_count(n));
@@ -215,6 +255,8 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
         for (std::size_t l = begin; l < end; ++l) {
             CellPieces3d& s = pieces_[l];
             const int count = split_sphere(p.x[l], p.y[l], p.z[l], p.radius[l], grid_, s);
+            if (!redirect_.empty())  // cut cells: a blocked cell's piece to its receiving cell (same row)
+                for (int q = 0; q < 8; ++q) s.cell[q] = redirect_[std::size_t(s.cell[q])];
             const double vx = p.vx[l], vy = p.vy[l], vz = p.vz[l];
             for (int k = 0; k < count; ++k) {
                 assert(sums_.in_window(std::size_t(q), slot[s.cell[k]]));
@@ -237,7 +279,12 @@ void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
         solid_vx_[c] *= inv;
         solid_vy_[c] *= inv;
         solid_vz_[c] *= inv;
-        fields.voidage[c] = voidage_of_solid(solid_volume_[c], inv_cell_volume, props_.min_voidage);
+        if (open_volume_.empty())
+            fields.voidage[c] = voidage_of_solid(solid_volume_[c], inv_cell_volume, props_.min_voidage);
+        else  // cut cells: of the open part (blocked: 1, no solid)
+            fields.voidage[c] = open_volume_[c] > 0.0
+                                    ? voidage_of_solid(solid_volume_[c], 1.0 / open_volume_[c], props_.min_voidage)
+                                    : 1.0;
     }
     equal_sizes_ = equal;
     if (!equal_sizes_) sauter_diameters(p);
@@ -268,11 +315,17 @@ void GasParticleCoupling3d::sauter_diameters(const Particles& p) {
 
 void GasParticleCoupling3d::add_exchanged_voidage(std::span<double> solid_change, std::span<double> voidage) const {
     const double inv_cell_volume = 1.0 / grid_.cell_volume(), lowest = props_.min_voidage;
+    if (!redirect_.empty())  // cut cells: the blocked cells' change to their receiving cells first
+        for (std::size_t c = 0; c < solid_change.size(); ++c)
+            if (redirect_[c] != int(c) && solid_change[c] != 0.0) {
+                solid_change[std::size_t(redirect_[c])] += solid_change[c];
+                solid_change[c] = 0.0;
+            }
     for (std::size_t c = 0; c < solid_change.size(); ++c) {
         if (solid_change[c] == 0.0) continue;
         const double s = solid_volume_[c];
-        voidage[c] += voidage_of_solid(s + solid_change[c], inv_cell_volume, lowest) -
-                      voidage_of_solid(s, inv_cell_volume, lowest);
+        const double inv_v = open_volume_.empty() ? inv_cell_volume : 1.0 / open_volume_[c];
+        voidage[c] += voidage_of_solid(s + solid_change[c], inv_v, lowest) - voidage_of_solid(s, inv_v, lowest);
         solid_change[c] = 0.0;
     }
 }
@@ -304,7 +357,8 @@ void GasParticleCoupling3d::cell_laws(const GasFields3d& fields) {
                     drag_vx_[c] = solid_vx_[c];
                     drag_vy_[c] = solid_vy_[c];
                     drag_vz_[c] = solid_vz_[c];
-                    ergun_share_[c] = solid_volume_[c] > 0 ? beta_[c] * cell_volume / solid_volume_[c] : 0.0;
+                    const double v = open_volume_.empty() ? cell_volume : open_volume_[c];  // phi V: cut cells
+                    ergun_share_[c] = solid_volume_[c] > 0 ? beta_[c] * v / solid_volume_[c] : 0.0;
                     wen_yu_[c] = WenYuCellFactors{};
                 } else {
                     ergun_share_[c] = 0.0;
@@ -395,7 +449,10 @@ void GasParticleCoupling3d::exchange_coefficients(const Particles& p, const GasF
     for (int c = 0; c < cells; ++c) {  // the gas sees beta = sum w gamma / V, v_s its mean
         if (ergun_[c]) continue;
         const double g = gamma_sum_[c];
-        beta_[c] = g * inv_v;
+        if (open_volume_.empty())
+            beta_[c] = g * inv_v;
+        else  // cut cells: over the open volume (a blocked cell has no pieces)
+            beta_[c] = open_volume_[c] > 0.0 ? g / open_volume_[c] : 0.0;
         drag_vx_[c] = g > 0 ? gamma_vx_[c] / g : 0.0;
         drag_vy_[c] = g > 0 ? gamma_vy_[c] / g : 0.0;
         drag_vz_[c] = g > 0 ? gamma_vz_[c] / g : 0.0;
@@ -493,6 +550,17 @@ int first_cell_without_voidage(std::span<const double> solid_volume, const Stagg
     const double inv_cell_volume = 1.0 / g.cell_volume();
     for (std::size_t c = 0; c < solid_volume.size(); ++c) {
         const double eps = 1.0 - solid_volume[c] * inv_cell_volume;
+        if (!(eps > 0.0 && eps <= 1.0)) return int(c);
+    }
+    return -1;
+}
+
+int first_cell_without_voidage(std::span<const double> solid_volume, const StaggeredGrid3d& g,
+                               const OpenFractions3d& fr) {
+    if (fr.empty()) return first_cell_without_voidage(solid_volume, g);
+    for (std::size_t c = 0; c < solid_volume.size(); ++c) {
+        const double v = fr.cell[c] * g.cell_volume();
+        const double eps = v > 0.0 ? 1.0 - solid_volume[c] / v : (solid_volume[c] == 0.0 ? 1.0 : -1.0);
         if (!(eps > 0.0 && eps <= 1.0)) return int(c);
     }
     return -1;

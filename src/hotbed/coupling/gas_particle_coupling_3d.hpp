@@ -17,6 +17,12 @@
 //   3. after the gas step, the force on every particle: its share of the drag at the new gas velocity (the
 //      opposite of what the gas received) plus Eq. (A.16), -V_p grad p = V_p (f / eps - rho_g g), now with
 //      a z component; buoyancy on y.
+// Cut cells (set_open_fractions, gas/cut_cells_3d.hpp; docs/physics.md "The gas in a cylinder"): a cell's
+// volume is its open part phi V, so eps = 1 - V_s/(phi V) and beta = sum w gamma/(phi V); a blocked cell
+// (phi = 0) has eps = 1 and no drag: a sphere's piece there (the particles' wall is the true circle, and a
+// soft sphere presses a little past it) goes whole to the nearest open cell of the same row (the least x-z
+// distance between the cell centres, the lowest index on a tie), in the deposit, the forces and
+// add_exchanged_voidage alike, so the total solid volume stays the particles'. Without fractions: the box.
 // Equal particles of the case's diameter use V_p = pi d^3 / 6 computed once; otherwise each particle's own.
 // The per-cell sums are made in fixed chunks of particles (ChunkedCellSums3d): independent of the number of
 // threads. Nothing is allocated per step once the windows have grown to the bed's extent.
@@ -28,6 +34,7 @@
 #include "hotbed/coupling/drag.hpp"
 #include "hotbed/coupling/gas_particle_coupling.hpp"
 #include "hotbed/dem/particles.hpp"
+#include "hotbed/gas/cut_cells_3d.hpp"
 #include "hotbed/gas/gas_state_3d.hpp"
 #include "hotbed/gas/staggered_grid_3d.hpp"
 
@@ -85,6 +92,11 @@ public:
     GasParticleCoupling3d(const StaggeredGrid3d& grid, const CouplingProperties& props, std::size_t particles);
     // The per-particle arrays for another number of particles (continuous operation).
     void resize_particles(std::size_t particles);
+    // The open fractions of the gas grid's cells (gas/cut_cells_3d.hpp); empty: the box. Throws
+    // hotbed::Error on wrong sizes or where no cell is open.
+    void set_open_fractions(const OpenFractions3d& fractions);
+    // The open cell that takes a cell's pieces: c itself when open (always, for the box).
+    int receiving_cell(int c) const { return redirect_.empty() ? c : redirect_[std::size_t(c)]; }
 
     // Step 1: fields.voidage from p.x, p.y, p.z, p.radius (clamped at props.min_voidage); keeps the pieces.
     void deposit(const Particles& p, GasFields3d& fields);
@@ -144,6 +156,9 @@ private:
     ChunkedCellSums3d sums_;
     std::vector<std::array<double, 8>> coefficient_;  // per particle and piece: Wen-Yu / Beetstra, kg/s (else 0)
     std::vector<CouplingTotals> chunk_totals_;
+    // Cut cells (empty for the box): per cell its open volume phi V (m^3) and the cell taking its pieces.
+    std::vector<double> open_volume_;
+    std::vector<int> redirect_;
 };
 
 // sign x the sphere's volume (centre x, y, z m, radius r m) split as the deposit splits it, added to
@@ -154,5 +169,8 @@ void add_sphere_volume(double x, double y, double z, double r, double sign, cons
 // The first cell (lowest index) whose 1 - V_s / V_cell is not in (0, 1] (more solid than it holds, or not
 // a number), or -1: what the voidage clamp hides; the run's health check reads it.
 int first_cell_without_voidage(std::span<const double> solid_volume, const StaggeredGrid3d& g);
+// The same with the cells' open volumes phi V (blocked cells: no solid expected); empty fractions: the box's.
+int first_cell_without_voidage(std::span<const double> solid_volume, const StaggeredGrid3d& g,
+                               const OpenFractions3d& fractions);
 
 }  // namespace hotbed
