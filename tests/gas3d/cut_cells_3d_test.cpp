@@ -25,7 +25,7 @@ constexpr double kD = 0.1;  // m
 TEST(CutCells3d, FractionsSumToTheCylindersVolume) {
     for (int n : {1, 2, 3, 7, 20, 33}) {
         const StaggeredGrid3d g = StaggeredGrid3d::over_bed(n, 3, n, kD, 0.06, kD);
-        const OpenFractions3d f = cylinder_open_fractions(g, kD);
+        const OpenFractions3d f = cylinder_open_fractions(g, kD, 0.0);
         double sum = 0.0;
         for (const double phi : f.cell) sum += phi;
         const double expected = kPi * 0.25 * kD * kD * g.height() / g.cell_volume();
@@ -39,13 +39,13 @@ TEST(CutCells3d, FractionsSumToTheCylindersVolume) {
 TEST(CutCells3d, InsideOutsideAndSymmetricCells) {
     // 2 x 2: each cell holds a quarter of the disc, pi/4 of its square.
     const StaggeredGrid3d g2 = StaggeredGrid3d::over_bed(2, 1, 2, kD, 0.01, kD);
-    const OpenFractions3d f2 = cylinder_open_fractions(g2, kD);
+    const OpenFractions3d f2 = cylinder_open_fractions(g2, kD, 0.0);
     for (const double phi : f2.cell) EXPECT_NEAR(phi, 0.25 * kPi, 1e-14);
     // 3 x 3: the centre cell wholly inside (1 exactly), the four edge cells equal, the four corners equal,
     // and an edge cell's area the segment of the circle beyond the chord at h/2 from the centre, clipped to
     // the cell's width: int_{-h/2}^{h/2} (sqrt(R^2 - t^2) - h/2) dt.
     const StaggeredGrid3d g3 = StaggeredGrid3d::over_bed(3, 1, 3, kD, 0.01, kD);
-    const OpenFractions3d f3 = cylinder_open_fractions(g3, kD);
+    const OpenFractions3d f3 = cylinder_open_fractions(g3, kD, 0.0);
     const double h = kD / 3, r = 0.5 * kD;
     auto prim = [&](double t) { return 0.5 * (t * std::sqrt(r * r - t * t) + r * r * std::asin(t / r)); };
     const double edge = (prim(0.5 * h) - prim(-0.5 * h) - 0.5 * h * h) / (h * h);
@@ -67,7 +67,7 @@ TEST(CutCells3d, InsideOutsideAndSymmetricCells) {
     EXPECT_NEAR(disc_rectangle_area(1.0, 0.5, 1.5, -0.5, 0.5), numeric, 1e-8);  // the rule: O(h^1.5) at x = 1
     // 20 x 20: a cell wholly outside (the corner) 0, wholly inside 1, the faces on the walls closed.
     const StaggeredGrid3d g = StaggeredGrid3d::over_bed(20, 2, 20, kD, 0.01, kD);
-    const OpenFractions3d f = cylinder_open_fractions(g, kD);
+    const OpenFractions3d f = cylinder_open_fractions(g, kD, 0.0);
     EXPECT_EQ(f.cell[g.cell(0, 1, 0)], 0.0);
     EXPECT_EQ(f.cell[g.cell(10, 1, 10)], 1.0);
     for (int k = 0; k < 20; ++k) {
@@ -107,6 +107,28 @@ TEST(CutCells3d, TheInletCarriesTheFlowOfTheCircularPlate) {
             EXPECT_GT(lost, 0.0);
             EXPECT_LT(lost, 0.01);
         }
+    }
+}
+
+TEST(CutCells3d, SliversAreBlockedAndTheirVolumeIsSmall) {
+    // The default blocks the cells under 10 % open; with 0 only the round-off cells (touching at a corner:
+    // the 20 x 20 grid's corner (6, 8) h lies on the circle) under kRoundOffFraction go.
+    for (int n : {16, 20, 32, 50}) {
+        const StaggeredGrid3d g = StaggeredGrid3d::over_bed(n, 2, n, kD, 0.01, kD);
+        const OpenFractions3d exact = cylinder_open_fractions(g, kD, 0.0), run = cylinder_open_fractions(g, kD);
+        const double cylinder = 0.25 * kPi * kD * kD * g.height();
+        double smallest = 1.0;
+        for (const double phi : exact.cell)
+            if (phi > 0.0) smallest = std::min(smallest, phi);
+        int blocked = 0;
+        for (std::size_t c = 0; c < run.cell.size(); ++c) blocked += exact.cell[c] > 0.0 && run.cell[c] == 0.0;
+        const double lost = blocked_volume(g, run, kD) / cylinder;
+        std::printf("[ report ] %d x %d: smallest open fraction %.3g; the default blocks %d cells, %.2e of the "
+                    "volume\n", n, n, smallest, blocked / g.ny, lost);
+        EXPECT_GE(smallest, kRoundOffFraction);
+        EXPECT_NEAR(blocked_volume(g, exact, kD) / cylinder, 0.0, 1e-12);
+        EXPECT_LT(lost, 2e-3);
+        for (const double phi : run.cell) EXPECT_TRUE(phi == 0.0 || phi >= kDefaultMinCellFraction);
     }
 }
 

@@ -70,7 +70,7 @@ OpenFractions3d cylinder_open_fractions(const StaggeredGrid3d& g, double diamete
             const double x0 = i * g.dx - r, z0 = k * g.dz - r, x1 = x0 + g.dx, z1 = z0 + g.dz;
             // over the same rectangle's area: exactly 1 wholly inside
             const double phi = disc_rectangle_area(r, x0, x1, z0, z1) / ((x1 - x0) * (z1 - z0));
-            column[std::size_t(i + nx * k)] = phi < min_cell_fraction ? 0.0 : phi;
+            column[std::size_t(i + nx * k)] = phi < std::max(min_cell_fraction, kRoundOffFraction) ? 0.0 : phi;
         }
     auto blocked = [&](int i, int k) { return i < 0 || i >= nx || k < 0 || k >= nz || column[std::size_t(i + nx * k)] == 0.0; };
     for (int k = 0; k < nz; ++k)

@@ -30,10 +30,17 @@ struct OpenFractions3d {
 double disc_rectangle_area(double r, double x0, double x1, double z0, double z1);
 
 // The fractions of the cylinder of diameter D (m) on g (whose width and depth must be D). Cells whose
-// fraction is below min_cell_fraction are blocked together with their faces (0: only the cells wholly
-// outside; the volume so lost is blocked_volume()). Throws hotbed::Error naming the mismatch where
-// g.width() or g.depth() differs from D by more than 1e-9 D, or D <= 0.
-OpenFractions3d cylinder_open_fractions(const StaggeredGrid3d& g, double diameter, double min_cell_fraction = 0.0);
+// fraction is below min_cell_fraction are blocked together with their faces (the volume so lost is
+// blocked_volume(): about 1e-3 of the cylinder at 0.1 on 16 to 50 cells across, docs/physics.md). Below
+// kRoundOffFraction always: a cell that touches the circle only at a corner gets an area of round-off
+// (~1e-14) from the closed form. The default 0.1 keeps slivers out of the coupled run: a sphere pressed a
+// little past the wall would overfill a cell with a percent of its volume open, and its explicit gas energy
+// step would need dt ~ phi. Throws hotbed::Error naming the mismatch where g.width() or g.depth() differs
+// from D by more than 1e-9 D, or D <= 0.
+inline constexpr double kRoundOffFraction = 1e-9;
+inline constexpr double kDefaultMinCellFraction = 0.1;
+OpenFractions3d cylinder_open_fractions(const StaggeredGrid3d& g, double diameter,
+                                        double min_cell_fraction = kDefaultMinCellFraction);
 
 // The open volume sum phi_c V (m^3), and the volume of the cylinder (pi D^2/4 H) minus it: what blocking
 // slivers has taken away (0 up to round-off with min_cell_fraction = 0).
