@@ -14,6 +14,7 @@
 #include "hotbed/coupling/drag.hpp"
 #include "hotbed/coupling/gas_particle_coupling_3d.hpp"
 #include "hotbed/gas/cut_cells_3d.hpp"
+#include "hotbed/gas/distributor.hpp"
 #include "hotbed/gas/gas_energy_3d.hpp"
 #include "hotbed/gas/simple_solver_3d.hpp"
 
@@ -84,6 +85,22 @@ TEST(CutCells3d, InsideOutsideAndSymmetricCells) {
     chord = 0.0;
     for (int k = 0; k < 20; ++k) chord += f.face_x[g.face_x(5, 0, k)] * g.dz;
     EXPECT_NEAR(chord, std::sqrt(3.0) * 0.5 * kD, 1e-15);
+}
+
+TEST(CutCells3d, TheCellAreaAgreesWithTheDistributorsHoleArea) {
+    // two closed forms of the same area (the plate's holes, gas/distributor.hpp): over rectangles inside,
+    // across and outside the unit circle, with sides within round-off of it
+    double worst = 0.0;
+    for (int q = 0; q < 2000; ++q) {
+        const double x0 = -1.3 + 2.6 * std::fmod(0.618034 * q, 1.0), z0 = -1.3 + 2.6 * std::fmod(0.414214 * q, 1.0);
+        const double w = 0.05 + 0.9 * std::fmod(0.7548777 * q, 1.0), h = 0.05 + 0.9 * std::fmod(0.5698403 * q, 1.0);
+        worst = std::max(worst, std::fabs(disc_rectangle_area(1.0, x0, x0 + w, z0, z0 + h) -
+                                          circle_rectangle_area(1.0, x0, x0 + w, z0, z0 + h)));
+    }
+    worst = std::max(worst, std::fabs(disc_rectangle_area(1.0, 0.0, 1.0 - 1e-16, -0.5, 0.5) -
+                                      circle_rectangle_area(1.0, 0.0, 1.0 - 1e-16, -0.5, 0.5)));
+    std::printf("[ report ] cut-cell area vs the distributor's hole area: max difference %.1e (unit circle)\n", worst);
+    EXPECT_LT(worst, 1e-14);
 }
 
 TEST(CutCells3d, TheInletCarriesTheFlowOfTheCircularPlate) {

@@ -211,7 +211,22 @@ void GasParticleCoupling3d::set_open_fractions(const OpenFractions3d& fr) {
     open_volume_.assign(g.cell_count(), 0.0);
     redirect_.assign(g.cell_count(), -1);
     for (std::size_t c = 0; c < fr.cell.size(); ++c) open_volume_[c] = fr.cell[c] * g.cell_volume();
-    for (int j = 0; j < g.ny; ++j)
+    auto same_as_row_below = [&](int j) {  // a cylinder's rows are all alike: search one, shift the rest
+        if (j == 0) return false;
+        for (int k = 0; k < g.nz; ++k)
+            for (int i = 0; i < g.nx; ++i)
+                if (fr.cell[std::size_t(g.cell(i, j, k))] != fr.cell[std::size_t(g.cell(i, j - 1, k))]) return false;
+        return true;
+    };
+    for (int j = 0; j < g.ny; ++j) {
+        if (same_as_row_below(j)) {
+            for (int k = 0; k < g.nz; ++k)
+                for (int i = 0; i < g.nx; ++i) {
+                    const int c = g.cell(i, j, k);
+                    redirect_[std::size_t(c)] = redirect_[std::size_t(c - g.nx)] + g.nx;  // cell(i, j-1, k) + nx
+                }
+            continue;
+        }
         for (int k = 0; k < g.nz; ++k)
             for (int i = 0; i < g.nx; ++i) {
                 const int c = g.cell(i, j, k);
@@ -234,6 +249,7 @@ void GasParticleCoupling3d::set_open_fractions(const OpenFractions3d& fr) {
                     throw Error("GasParticleCoupling3d::set_open_fractions: no cell of row " + std::to_string(j) +
                                 " is open");
             }
+    }
 }
 
 void GasParticleCoupling3d::deposit(const Particles& p, GasFields3d& fields) {
