@@ -15,6 +15,11 @@ struct BedSpec {
     double height = 0.3825;  // m (y), Table 1, 14,000 particles
     double depth = 0.0;      // m, slab depth; 0 = one (the largest) particle diameter (assumption 3)
     int dimension = 2;       // 2: the paper's bed one particle thick (x-y motion); 3: a slab of bed.depth
+    // 3-D only: "box" (walls at x = 0, width and z = 0, depth) or "cylinder" (a vertical cylinder of
+    // `diameter`, axis along y at x = z = D/2; width and depth are then its bounding box, D, filled in by the
+    // case reader: the gas grid and the pictures cover [0, D] x [0, D])
+    std::string shape = "box";
+    std::optional<double> diameter{};  // m, the cylinder's inner diameter (bed.shape = "cylinder")
 };
 
 struct ParticleSpec {

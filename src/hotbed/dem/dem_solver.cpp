@@ -48,13 +48,18 @@ void DemSolver::choose_kernel(const Particles& p) {
         rolling_stop_time_ =
             dt_ * rolling_stop_steps(p.dimension, p.min_radius(), p.max_radius(), *i_min, *i_max);
     }
-    // [pair part][dimension 3][normal law][uniform][rolling], generated from the list of laws (NormalLaws)
-    static constexpr std::array<std::array<KernelRows, 2>, 2> kernels{
-        {{kernel_rows<false, 2>(NormalLaws{}), kernel_rows<false, 3>(NormalLaws{})},
-         {kernel_rows<true, 2>(NormalLaws{}), kernel_rows<true, 3>(NormalLaws{})}}};
+    // [pair part][2-D, 3-D box, 3-D cylinder][normal law][uniform][rolling], generated from the list of laws
+    // (NormalLaws)
+    static constexpr std::array<std::array<KernelRows, 3>, 2> kernels{
+        {{kernel_rows<false, 2>(NormalLaws{}), kernel_rows<false, 3>(NormalLaws{}),
+          kernel_rows<false, kCylinderDim>(NormalLaws{})},
+         {kernel_rows<true, 2>(NormalLaws{}), kernel_rows<true, 3>(NormalLaws{}),
+          kernel_rows<true, kCylinderDim>(NormalLaws{})}}};
     dimension_ = p.dimension;
-    forces_ = kernels[0][dimension_ == 3][std::size_t(model_.normal)][uniform_][model_.rolling];
-    forces_part_ = kernels[1][dimension_ == 3][std::size_t(model_.normal)][uniform_][model_.rolling];
+    if (box_.cylinder && dimension_ != 3) throw Error("a cylindrical bed is 3-D (bed.dimension = 3)");
+    const std::size_t space = dimension_ == 3 ? (box_.cylinder ? 2 : 1) : 0;
+    forces_ = kernels[0][space][std::size_t(model_.normal)][uniform_][model_.rolling];
+    forces_part_ = kernels[1][space][std::size_t(model_.normal)][uniform_][model_.rolling];
 }
 
 double DemSolver::held_reach(double r_max) const {
@@ -172,6 +177,11 @@ void DemSolver::particles_replaced(Particles& p, std::span<const std::int32_t> f
 
 int DemSolver::wall_flags(double x, double y, double z, double r) const {
     const double reach = r + skin_;  // > r + skin/2, the farthest a particle can get before a rebuild
+    if (box_.cylinder) {  // the round wall (bit kWallLeft) where rho > R - (r + skin), the plate and the top
+        const double radius = 0.5 * box_.width, dx = x - radius, dz = z - radius;
+        return (dx * dx + dz * dz > (radius - reach) * (radius - reach) || radius < reach ? 1 << kWallLeft : 0) |
+               (y < reach ? 1 << kWallBottom : 0) | (y > box_.height - reach ? 1 << kWallTop : 0);
+    }
     const int slab = dimension_ == 3 ? (z < reach ? 1 << kWallFront : 0) | (z > box_.depth - reach ? 1 << kWallBack : 0)
                                      : 0;
     return (x < reach ? 1 << kWallLeft : 0) | (x > box_.width - reach ? 1 << kWallRight : 0) |
@@ -921,6 +931,51 @@ template <class Normal, bool kRolling, int kAxis, int kSign, int kFirstSign>
     }
 }
 
+// A 3-D particle's contact with the wall of a vertical cylinder of radius R (axis along y through (c, c) in
+// x-z), a body of infinite mass: the particle's centre at radial distance rho touches it when rho + r > R,
+// overlap rho + r - R, normal n = ((x - c) / rho, 0, (z - c) / rho) outward from the axis; the law is the
+// plane walls' (Normal, the walls' restitution and friction). The spring lies in the wall's tangent plane,
+// kept as its components along e_theta = n x e_y = (-n_z, 0, n_x) (s1) and e_y (s2): carried in the frame of
+// the contact point, it turns with it about the axis as the particle moves round the wall, so its length
+// (the stored elastic energy) is not changed by the motion along the wall, only by the tangential law. The
+// contact point moves with v + r omega x n; force -F_n n + F_t, torque r n x F_t (n x e_theta = -e_y, n x e_y
+// = e_theta). Adds them to f and t; returns the overlap (<= 0: not touching, s1 = s2 = 0, nothing added).
+template <class Normal, bool kRolling>
+[[gnu::always_inline]] inline double cylinder_wall_contact(const ContactCoefficients& k, double centre,
+                                                           double radius, double x, double z, const Vec3& v,
+                                                           const Vec3& w, double r, double m, double inertia,
+                                                           double dt, double stop_time, double& s1, double& s2,
+                                                           Vec3& f, Vec3& t) {
+    const double dx = x - centre, dz = z - centre;
+    const double rho = std::sqrt(dx * dx + dz * dz);
+    const double overlap = rho + r - radius;
+    if (!(overlap > 0.0) || !(rho > 0.0)) {
+        s1 = s2 = 0.0;
+        return overlap;
+    }
+    const double nx = dx / rho, nz = dz / rho;
+    const double v_n = v.x * nx + v.z * nz;
+    // (v + r omega x n) . e_theta = v . e_theta - r w_y; . e_y = v_y + r (w_z n_x - w_x n_z)
+    const Vec3 v_t{-v.x * nz + v.z * nx - r * w.y, v.y + r * (w.z * nx - w.x * nz), 0.0};
+    Vec3 xi{s1, s2, 0.0};
+    const NormalForce normal = Normal::evaluate(k, overlap, v_n, m, r);
+    const Vec3 f_t = tangential_force(xi, v_t, normal.f_n, normal.k_t, normal.c_t, k.friction, dt);
+    s1 = xi.x, s2 = xi.y;
+    // F_t = f_theta e_theta + f_y e_y
+    f.x += -normal.f_n * nx - f_t.x * nz;
+    f.y += f_t.y;
+    f.z += -normal.f_n * nz + f_t.x * nx;
+    // r n x F_t = r (f_y e_theta - f_theta e_y)
+    t.x += r * -(f_t.y * nz);
+    t.y += r * -f_t.x;
+    t.z += r * (f_t.y * nx);
+    if constexpr (kRolling) {
+        const Vec3 roll = rolling_torque(w, Vec3{nx, 0.0, nz}, normal.f_n, r, k.rolling_friction, inertia, stop_time);
+        t = {t.x + roll.x, t.y + roll.y, t.z + roll.z};
+    }
+    return overlap;
+}
+
 // The front and back walls of a 3-D slab for the particles [begin, end), then the gas force and the second
 // half kick: the end of pass 2, after each particle's pair sums, gravity and side walls (left in fx.. and
 // tqx..). Branch-free over every particle, so that the loop vectorizes: a particle away from both walls
@@ -954,7 +1009,7 @@ template <class Normal, bool kRolling, int kSign>
     t = {touching ? t2.x : t.x, touching ? t2.y : t.y, touching ? t2.z : t.z};
     return touching ? overlap : 0.0;
 }
-template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
+template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick, bool kSlab>
 [[gnu::always_inline]] inline double slab_walls_3d(
     std::size_t begin, std::size_t end, const PairConstants& c, double depth, const double* __restrict z,
     const double* __restrict radius, const double* __restrict mass, const double* __restrict inertia,
@@ -971,13 +1026,15 @@ template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
         const double mi = kUniform ? c.mass : mass[i], ii = kUniform ? c.inertia : inertia[i];
         Vec3 f{fx[i], fy[i], fz[i]}, t{tqx[i], tqy[i], tq[i]};
         const Vec3 v{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], w[i]};
-        const double front = slab_wall_where_touching<Normal, kRolling, -1>(
-            c.k, ri - z[i], v, wi, ri, mi, ii, c.dt, c.stop_time, front_x[i], front_y[i], f, t);
-        const double back = slab_wall_where_touching<Normal, kRolling, 1>(
-            c.k, z[i] + ri - depth, v, wi, ri, mi, ii, c.dt, c.stop_time, back_x[i], back_y[i], f, t);
-        const double o = front > back ? front : back;
-        const double ratio = kUniform ? o : o / (2.0 * ri);
-        max_overlap = ratio > max_overlap ? ratio : max_overlap;
+        if constexpr (kSlab) {  // (a cylinder has no front and back walls: its round wall is in gather_3d)
+            const double front = slab_wall_where_touching<Normal, kRolling, -1>(
+                c.k, ri - z[i], v, wi, ri, mi, ii, c.dt, c.stop_time, front_x[i], front_y[i], f, t);
+            const double back = slab_wall_where_touching<Normal, kRolling, 1>(
+                c.k, z[i] + ri - depth, v, wi, ri, mi, ii, c.dt, c.stop_time, back_x[i], back_y[i], f, t);
+            const double o = front > back ? front : back;
+            const double ratio = kUniform ? o : o / (2.0 * ri);
+            max_overlap = ratio > max_overlap ? ratio : max_overlap;
+        }
         if constexpr (kGas) f = {f.x + gfx[i], f.y + gfy[i], f.z + gfz[i]};
         fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
         tqx[i] = t.x, tqy[i] = t.y, tq[i] = t.z;
@@ -989,11 +1046,11 @@ template <class Normal, bool kUniform, bool kRolling, bool kGas, bool kKick>
     }
     return max_overlap;
 }
-template <class Normal, bool kUniform, bool kRolling>
+template <class Normal, bool kUniform, bool kRolling, bool kSlab>
 [[gnu::always_inline]] inline double slab_walls_body(std::size_t begin, std::size_t end, const PairConstants& c,
                                                      double depth, const SlabArrays& a, bool gas, bool kick) {
     auto run = [&]<bool kGas, bool kKick>() __attribute__((always_inline)) {
-        return slab_walls_3d<Normal, kUniform, kRolling, kGas, kKick>(
+        return slab_walls_3d<Normal, kUniform, kRolling, kGas, kKick, kSlab>(
             begin, end, c, depth, a.z, a.radius, a.mass, a.inertia, a.gfx, a.gfy, a.gfz, a.vx, a.vy, a.vz, a.wx, a.wy,
             a.w, a.fx, a.fy, a.fz, a.tqx, a.tqy, a.tq, a.front_x, a.front_y, a.back_x, a.back_y);
     };
@@ -1034,11 +1091,12 @@ HOTBED_SIMD_CLONES double pair_kernel(std::size_t begin, std::size_t end, const 
 // c: the front and back walls' coefficients (c.k), the step and the uniform sizes; depth: the slab's, m
 using SlabWallKernel = double (*)(std::size_t, std::size_t, const PairConstants&, double, const SlabArrays&, bool,
                                   bool);
-// instantiated for the walls' laws (Normal::WallLaw: linear and Hertz)
-template <class Normal, bool kUniform, bool kRolling>
+// instantiated for the walls' laws (Normal::WallLaw: linear and Hertz); kSlab false: a cylinder's (the gas
+// force and the kick only)
+template <class Normal, bool kUniform, bool kRolling, bool kSlab>
 HOTBED_SIMD_CLONES double slab_wall_kernel(std::size_t begin, std::size_t end, const PairConstants& c, double depth,
                                            const SlabArrays& a, bool gas, bool kick) {
-    return slab_walls_body<Normal, kUniform, kRolling>(begin, end, c, depth, a, gas, kick);
+    return slab_walls_body<Normal, kUniform, kRolling, kSlab>(begin, end, c, depth, a, gas, kick);
 }
 
 }  // namespace
@@ -1145,7 +1203,7 @@ PairStep DemSolver::pair_step() const {
 template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 [[gnu::always_inline]] inline void DemSolver::pair_pass(Particles& p, const ForceArrays& a, int me, int team,
                                                         double& max_overlap) {
-    constexpr PairKernel kernel = &pair_kernel<Normal, kUniform, kRolling, kDim>;
+    constexpr PairKernel kernel = &pair_kernel<Normal, kUniform, kRolling, kDim == kCylinderDim ? 3 : kDim>;
     const std::int32_t* first = a.first;
     const int parts = a.parts;
     const std::int32_t* __restrict row = a.row;
@@ -1211,10 +1269,19 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
             slab_wall_contact<WallLaw, kRolling, kAxis, kSign, kFirstSign>(
                 k, overlap, v, wi, ri, mi, ii, dt, stop_time, s1[i], s2[i], f, t);
         };
-        wall.template operator()<0, -1, -1>(kWallLeft, ri - x[i], p.wall_spring[kWallLeft].data(),
-                                            p.wall_spring_z[kWallLeft].data(), wall_k);
-        wall.template operator()<0, 1, 1>(kWallRight, x[i] + ri - width, p.wall_spring[kWallRight].data(),
-                                          p.wall_spring_z[kWallRight].data(), wall_k);
+        if constexpr (kDim == kCylinderDim) {  // the round wall in place of the four vertical walls
+            if (near_wall[i] & (1 << kWallLeft)) {
+                const double overlap = cylinder_wall_contact<WallLaw, kRolling>(
+                    wall_k, 0.5 * width, 0.5 * width, x[i], a.z[i], v, wi, ri, mi, ii, dt, stop_time,
+                    p.wall_spring[kWallLeft][i], p.wall_spring_z[kWallLeft][i], f, t);
+                if (overlap > 0.0) max_overlap = std::max(max_overlap, kUniform ? overlap : overlap / (2.0 * ri));
+            }
+        } else {
+            wall.template operator()<0, -1, -1>(kWallLeft, ri - x[i], p.wall_spring[kWallLeft].data(),
+                                                p.wall_spring_z[kWallLeft].data(), wall_k);
+            wall.template operator()<0, 1, 1>(kWallRight, x[i] + ri - width, p.wall_spring[kWallRight].data(),
+                                              p.wall_spring_z[kWallRight].data(), wall_k);
+        }
         wall.template operator()<1, -1, 1>(kWallBottom, ri - y[i], p.wall_spring[kWallBottom].data(),
                                            p.wall_spring_z[kWallBottom].data(), wall_k);
         wall.template operator()<1, 1, -1>(kWallTop, y[i] + ri - height, p.wall_spring[kWallTop].data(),
@@ -1230,7 +1297,8 @@ template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 template <class Normal, bool kUniform, bool kRolling, int kDim, bool kPart>
 [[gnu::noinline]] void DemSolver::finish_3d(Particles& p, const ForceArrays& a, std::size_t lo, std::size_t hi, bool kick,
                           double& max_overlap) {
-    constexpr SlabWallKernel slab_kernel = &slab_wall_kernel<typename Normal::WallLaw, kUniform, kRolling>;
+    constexpr SlabWallKernel slab_kernel =
+        &slab_wall_kernel<typename Normal::WallLaw, kUniform, kRolling, kDim != kCylinderDim>;
     constexpr std::size_t kSlabChunk = 256;  // particles: 2 KiB of each of the 24 arrays slab_walls_3d touches
     const PairConstants& slab_constants = a.slab_constants;
     const double depth = a.depth;
@@ -1364,7 +1432,7 @@ void DemSolver::forces_of(Particles& p, bool kick) {
         const double pass2_start = omp_get_wtime();
         // Pass 2: each particle sums its pairs in a fixed order, then walls (the same model, a wall of
         // infinite radius and mass), gravity, the gas force, and the second half kick.
-        if constexpr (kDim == 3)
+        if constexpr (kDim == 3 || kDim == kCylinderDim)
             for (int part = me; part < parts; part += team)
                 finish_3d<Normal, kUniform, kRolling, kDim, kPart>(
                     p, a, std::size_t(first[part]), std::size_t(first[part + 1]), kick, max_overlap);

@@ -24,7 +24,8 @@
 //
 // Walls. Only particles that were within r_i + skin of a wall when the list was built can touch it before
 // the next rebuild (none moves more than skin/2 in between); they are flagged at the rebuild, and the
-// others skip the wall law.
+// others skip the wall law. A 3-D cylinder (Box::cylinder) is its own kernel (kDim = kCylinderDim): its
+// round wall replaces the four vertical walls, so the box kernels are the same code as without it.
 //
 // One step touches every particle array three times: begin_step (half kick, drift and the displacement
 // check in one pass), the pair loop, and finish_step (gather, walls, gravity, the gas force if set, and the
@@ -49,6 +50,10 @@ struct Box {
     double width = 0;   // m, walls at x = 0 and x = width
     double height = 0;  // m, bottom plate at y = 0, top at y = height
     double depth = 0;   // m, a 3-D slab's front (z = 0) and back (z = depth) walls; unused in 2-D
+    // 3-D only: a vertical cylinder of diameter `width` (= depth), axis along y at x = z = width / 2, in place
+    // of the side, front and back walls (its wall's contacts take wall_spring[kWallLeft] and
+    // wall_spring_z[kWallLeft], and the near-wall bit kWallLeft)
+    bool cylinder = false;
 };
 
 struct DemStepStats {
@@ -60,6 +65,9 @@ struct DemStepStats {
 inline std::span<const double> row_values(const std::vector<double>* row) {
     return row ? std::span<const double>(*row) : std::span<const double>();
 }
+
+// The kernels' dimension argument for a 3-D bed in a cylinder (the pair loop is the 3-D one).
+inline constexpr int kCylinderDim = 4;
 
 class DemSolver {
 public:

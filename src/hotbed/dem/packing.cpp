@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "hotbed/core/derived.hpp"
@@ -14,6 +15,20 @@
 namespace hotbed {
 
 namespace {
+
+// A cylinder's sites in a row (bed.shape = "cylinder"): the (column, layer) of the box lattice f whose
+// particle of diameter d lies wholly inside the circle, rho + d / 2 <= D / 2, in the box's order (columns, then
+// layers within each).
+std::vector<std::pair<int, int>> cylinder_sites(const Case& c, const LatticeFit& f, double d) {
+    std::vector<std::pair<int, int>> sites;
+    const double radius = 0.5 * c.bed.width, r = 0.5 * d;
+    for (int col = 0; col < f.columns; ++col)
+        for (int layer = 0; layer < f.layers; ++layer) {
+            const double dx = r + col * f.pitch_x - radius, dz = r + layer * f.pitch_z - radius;
+            if (std::sqrt(dx * dx + dz * dz) + r <= radius) sites.emplace_back(col, layer);
+        }
+    return sites;
+}
 
 // The lattice for particles of up to d_max: pitch initial.lattice_spacing d_max, the outer columns one radius
 // from the walls.
@@ -36,9 +51,23 @@ LatticeFit fit_lattice_for(const Case& c, double d) {
         f.layers = layers >= 1.0 ? int(std::min(layers, double(std::max(1, c.particles.count)))) : 1;
         f.pitch_z = f.layers > 1 ? (depth - d) / (f.layers - 1) : pitch;
     }
-    const std::int64_t per_row = std::int64_t(f.columns) * f.layers;
+    const bool cylinder = c.bed.shape == "cylinder";
+    const std::int64_t per_row = cylinder ? std::int64_t(cylinder_sites(c, f, d).size())
+                                          : std::int64_t(f.columns) * f.layers;
+    if (per_row == 0)
+        throw Error(fmt::format("{}: the cylinder (bed.diameter = {} m) holds no particle of {}{} m on the lattice",
+                                where_key(c, "bed.diameter"), c.bed.width,
+                                c.particles.size_distribution == "mono" ? "" : "up to ", d));
+    f.per_row = int(std::min<std::int64_t>(per_row, std::max(1, c.particles.count)));
     f.rows = int((std::int64_t(c.particles.count) + per_row - 1) / per_row);
     f.fill_height = d + (f.rows - 1) * f.pitch_y;
+    if (f.fill_height > c.bed.height && cylinder)
+        throw Error(fmt::format(
+            "{}: particles.count = {} particles of {}{} m do not fit the cylinder of bed.diameter = {} m: {} rows of "
+            "{} at a pitch of {} m reach {:.4g} m, above the bed height {} m (widen or heighten the bed, or lower "
+            "initial.lattice_spacing)",
+            where_key(c, "particles.count"), c.particles.count, c.particles.size_distribution == "mono" ? "" : "up to ",
+            d, c.bed.width, f.rows, per_row, pitch, f.fill_height, c.bed.height));
     if (f.fill_height > c.bed.height)
         throw Error(fmt::format(
             "{}: {} particles of {}{} m do not fit the bed: {} rows of {} at a pitch of {} m reach {:.4g} m, "
@@ -49,6 +78,30 @@ LatticeFit fit_lattice_for(const Case& c, double d) {
 }
 
 double largest_of(const std::vector<double>& d) { return *std::max_element(d.begin(), d.end()); }
+
+// A cylinder's placement: particle n on site n % per_row of row n / per_row (cylinder_sites). The jitter (the
+// same three draws per particle as in a box) is dropped in x-z where it would take a particle across the
+// round wall, so that every particle starts wholly inside.
+void place_in_cylinder(const Case& c, Random& rng, Particles& p, const LatticeFit& f,
+                       const std::vector<double>& diameters, double d, double jitter) {
+    const std::vector<std::pair<int, int>> sites = cylinder_sites(c, f, d);
+    const double radius = 0.5 * c.bed.width, r = 0.5 * d;
+    const int per_row = int(sites.size());
+    for (int n = 0; n < c.particles.count; ++n) {
+        const double ri = 0.5 * diameters[std::size_t(n)];
+        p.set_sphere(std::size_t(n), ri, c.particles.density);
+        const auto [col, layer] = sites[std::size_t(n % per_row)];
+        const double x = r + col * f.pitch_x, y = r + (n / per_row) * f.pitch_y, z = r + layer * f.pitch_z;
+        const double jx = rng.uniform(-jitter, jitter), jy = rng.uniform(-jitter, jitter);
+        const double jz = rng.uniform(-jitter, jitter);
+        const double dx = x + jx - radius, dz = z + jz - radius;
+        const bool inside = std::sqrt(dx * dx + dz * dz) + ri <= radius;
+        p.x[n] = inside ? x + jx : x;
+        p.z[n] = inside ? z + jz : z;
+        p.y[n] = std::max(ri, y + jy);
+        p.temperature[n] = c.particles.initial_temperature;
+    }
+}
 
 }  // namespace
 
@@ -64,6 +117,10 @@ void place_particles(const Case& c, Random& rng, Particles& p) {
     const double jitter = std::min(c.initial.jitter * d, 0.49 * std::max(0.0, closest - d));
     p.dimension = c.bed.dimension;
     p.resize(std::size_t(c.particles.count));
+    if (c.bed.shape == "cylinder") {
+        place_in_cylinder(c, rng, p, f, diameters, d, jitter);
+        return;
+    }
     for (int n = 0; n < c.particles.count; ++n) {
         const double ri = 0.5 * diameters[std::size_t(n)];
         p.set_sphere(std::size_t(n), ri, c.particles.density);

@@ -182,6 +182,7 @@ constexpr Param with_default_doc(Param p, std::string_view default_doc) {
 
 constexpr std::array<std::string_view, 4> distributor_types{"none", "porous", "perforated", "profile"};
 constexpr std::array<std::string_view, 3> drag_laws{"gidaspow", "paper", "beetstra"};
+constexpr std::array<std::string_view, 2> bed_shapes{"box", "cylinder"};
 constexpr std::array<std::string_view, 5> size_distributions{"mono", "normal", "lognormal", "discrete", "file"};
 constexpr std::array<std::string_view, 3> wall_heat_kinds{"adiabatic", "fixed", "cooled"};
 constexpr std::array<std::string_view, 4> wall_heat_overrides{"", "adiabatic", "fixed", "cooled"};
@@ -190,6 +191,7 @@ constexpr std::array<std::string_view, 2> effectiveness_models{"none", "thiele"}
 constexpr std::array<std::string_view, 2> withdrawal_modes{"rate", "bed_mass"};
 constexpr std::array<std::string_view, 2> residence_models{"cstr", "fixed"};
 
+bool bed_is_cylinder(const Case& c) { return c.bed.shape == "cylinder"; }
 bool feed_position_is_unset(const Case& c) { return c.feed.position.empty(); }
 bool withdrawal_region_is_unset(const Case& c) { return c.withdrawal.region.empty(); }
 
@@ -205,14 +207,21 @@ constexpr auto param_table = std::to_array<Param>({
     with_default_doc(text("case", "name", [](Case& c) -> std::string& { return c.name; },
         "run name, used in titles"), "the case file's stem"),
 
-    real(HOTBED_FIELD(bed, width), above(0), "m", "inner width of the bed (x), Table 1"),
+    with_unset(real(HOTBED_FIELD(bed, width), above(0), "m", "inner width of the bed (x), Table 1; not with a cylinder"),
+        bed_is_cylinder, "a cylinder: its diameter"),
     real(HOTBED_FIELD(bed, height), above(0), "m", "height of the column (y), Table 1"),
-    real(HOTBED_FIELD(bed, depth), at_least(0), "m",
+    with_unset(real(HOTBED_FIELD(bed, depth), at_least(0), "m",
         "slab depth (z): in 2-D the depth of the voidage (0 = one particle diameter, the largest for mixed "
-        "sizes; assumption 3); with dimension = 3 the slab's depth, at least the largest diameter"),
+        "sizes; assumption 3); with dimension = 3 the slab's depth, at least the largest diameter; not with a "
+        "cylinder"), bed_is_cylinder, "a cylinder: its diameter"),
     integer(HOTBED_FIELD(bed, dimension), Range{Bound{2, true}, Bound{3, true}}, "",
         "2: the paper's bed one particle thick, motion in the x-y plane; 3: particles move in 3-D in a slab "
         "bed.depth deep (front and back walls at z = 0 and z = depth; one gas cell through the depth)"),
+    choice(HOTBED_FIELD(bed, shape), bed_shapes,
+        "bed.dimension = 3: a box (side walls at x = 0, width; front and back at z = 0, depth) or a vertical "
+        "cylinder of bed.diameter (axis along y at x = z = diameter / 2; the particles meet its round wall)"),
+    optional_real(HOTBED_FIELD(bed, diameter), above(0), "m",
+        "inner diameter of a cylinder (bed.shape = \"cylinder\", required; not with a box)", "a box"),
 
     integer(HOTBED_FIELD(particles, count), at_least(1), "", "number of particles n_t, Table 1"),
     real(HOTBED_FIELD(particles, diameter), above(0), "m",
@@ -1039,6 +1048,7 @@ class CaseReader {
         } else {
             d.superficial_velocity = DistributorSpec{}.superficial_velocity;
         }
+        check_shape();
         check_holes();
         check_blocked();
         check_profile();
@@ -1337,6 +1347,30 @@ class CaseReader {
             fail(where_given({"growth.enabled", "reaction.enabled", "gas.enabled"}),
                  "growth.enabled = true needs reaction.enabled = true and gas.enabled = true (the polymer is made by "
                  "Eq. (5) in the energy step)");
+    }
+
+    // A cylinder (3-D only) is given by its diameter alone; its bounding box [0, D] x [0, D] becomes the bed's
+    // width and depth (read by the gas grid, the pictures and the checks below), so that no other part needs
+    // to know the shape to size itself.
+    void check_shape() {
+        BedSpec& b = c_.bed;
+        if (b.shape != "cylinder") {
+            if (is_given("bed.diameter"))
+                fail(where_given({"bed.diameter"}), "bed.diameter is given but bed.shape = \"box\": a box has "
+                     "bed.width and bed.depth; set bed.shape = \"cylinder\" for a round bed");
+            return;
+        }
+        if (b.dimension != 3)
+            fail(where_given({"bed.shape"}), "bed.shape = \"cylinder\" needs bed.dimension = 3 (got " +
+                 std::to_string(b.dimension) + "): a 2-D bed has no round wall");
+        for (const std::string_view key : {"bed.width", "bed.depth"})
+            if (is_given(key))
+                fail(where_given({key}), std::string(key) + " is given with bed.shape = \"cylinder\": a cylinder "
+                     "is sized by bed.diameter alone (its width and depth are the diameter)");
+        if (!b.diameter)
+            fail(where_given({"bed.shape"}), "bed.shape = \"cylinder\" needs bed.diameter (m, > 0), the inner "
+                 "diameter of the cylinder");
+        b.width = b.depth = *b.diameter;
     }
 
     // A 2-D bed's voidage depth defaults to the largest diameter at the start, which the first growth update
