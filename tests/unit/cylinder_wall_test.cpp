@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "hotbed/core/random.hpp"
+#include "hotbed/dem/contact_heat.hpp"
 #include "hotbed/dem/packing.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "support/dem_fixtures.hpp"
@@ -217,6 +218,41 @@ TEST(CylinderWall, SettledBedLiesInsideAndTheWallCarriesThePush) {
     EXPECT_NEAR(wall_x, -push, 1e-3 * push);
     EXPECT_NEAR(wall_z, 0.0, 1e-3 * push);
     EXPECT_NEAR(elastic_x, -push, 1e-2 * push);
+}
+
+
+// The round wall is the jacket: a particle held against it at a fixed contact radius a, the wall "fixed" at
+// T_w (heat.side_walls), takes H = contact_conductance(a, k_p, k_w) from it, as from a plane side wall:
+// explicit steps give T_k = T_w - (T_w - T_0) (1 - H dt / (m c))^k, and the heat leaving through the side
+// walls' rate (kWallLeft) is -H (T_w - T).
+TEST(CylinderWall, HeldParticleTakesTheJacketsContactHeat) {
+    const double r = 0.5 * kDiameter, a = 50e-6, kp = 0.2, kw = 16.0, cp = 1670.0, t_wall = 350.0, t0 = 340.0;
+    const double angle = 2.0, rho = kR - r + 1e-9;
+    Particles p = one_particle(kR + rho * std::cos(angle), 0.5 * kHeight, kR + rho * std::sin(angle), 0.0, 0.0, 0.0);
+    p.temperature[0] = t0;
+    const PpLaw law = pp_law();
+    DemSolver dem(law, cylinder(), 1e-6, 0.0, 0.2e-3, 1);
+    dem.initialise(p);
+    ContactHeatSettings s;
+    s.conduction = true;
+    s.particle_conductivity = kp, s.wall_conductivity = kw, s.specific_heat = cp;
+    s.pair = {law.model.normal, law.model.pair.stiffness, 1e9};
+    s.wall = {law.model.normal, law.model.wall.stiffness, 1e9};
+    s.contact_radius = a;
+    for (int w : {int(kWallLeft), int(kWallRight), int(kWallFront), int(kWallBack)})
+        s.walls[std::size_t(w)] = {WallHeatKind::fixed, t_wall, 0, 0};
+    ContactHeat heat(s, dem);
+    const double h = contact_conductance(a, kp, kw), m = p.mass[0], dt = 1e-2;
+    const int steps = 2000;
+    for (int k = 0; k < steps; ++k) heat.step(p, dem, dt);
+    const double expected = t_wall - (t_wall - t0) * std::pow(1.0 - h * dt / (m * cp), steps);
+    std::printf("[ report ] particle on the jacket: T = %.9f K, closed form %.9f K; side walls' rate %.6e W\n",
+                p.temperature[0], expected, heat.wall_heat_rate()[kWallLeft]);
+    EXPECT_NEAR(p.temperature[0], expected, 1e-9);
+    // the rate of the last step, at the temperature before it
+    const double before = t_wall - (t_wall - t0) * std::pow(1.0 - h * dt / (m * cp), steps - 1);
+    EXPECT_NEAR(heat.wall_heat_rate()[kWallLeft], -h * (t_wall - before), 1e-9 * h * (t_wall - before));
+    for (int w : {int(kWallRight), int(kWallFront), int(kWallBack)}) EXPECT_EQ(heat.wall_heat_rate()[std::size_t(w)], 0.0);
 }
 
 }  // namespace

@@ -453,6 +453,7 @@ struct ContactHeat::HeatPass {
     const double* neck;  // with sintering and conduction, the bonded pairs' necks (the DEM's list)
     std::size_t chunks;  // of kChunk particles
     double width, height, depth;
+    bool cylinder;  // a cylinder's round wall (Box::cylinder) is wall kWallLeft, the side walls' jacket
     std::array<bool, kHeatWalls> conducting;
     int wall_bits;  // the walls that exchange heat
     bool all_near;
@@ -462,7 +463,14 @@ struct ContactHeat::HeatPass {
 };
 
 namespace {
-constexpr std::size_t kChunk = 1024;  // particles of one chunk of the per-wall sums
+constexpr std::size_t kChunk = 1024;
+// A particle at (x, z) in a vertical cylinder of radius R about (R, R): the distance from its centre to the
+// wall, R - rho, and its speed towards it, v . n (n outward from the axis).
+inline void cylinder_gap(double radius, double x, double z, double vx, double vz, double& gap, double& toward) {
+    const double dx = x - radius, dz = z - radius, rho = std::sqrt(dx * dx + dz * dz);
+    gap = radius - rho;
+    toward = rho > 0.0 ? (vx * dx + vz * dz) / rho : 0.0;
+}  // particles of one chunk of the per-wall sums
 constexpr int kSums = 3;              // heat out, sum H, sum H T
 }  // namespace
 
@@ -508,10 +516,13 @@ ContactHeat::HeatPass ContactHeat::heat_pass(Particles& p, const DemSolver& dem,
     pass.chunks = (n + kChunk - 1) / kChunk;
     partials_.resize(pass.chunks * kHeatWalls * kSums);
     pass.width = dem.box().width, pass.height = dem.box().height, pass.depth = dem.box().depth;
+    pass.cylinder = dem.box().cylinder;
     pass.wall_bits = 0;
     for (int w = 0; w < kHeatWalls; ++w) {
+        // a cylinder: its round wall takes the side walls' place (kWallLeft); no right, front or back wall
+        const bool absent = pass.cylinder && (w == kWallRight || w == kWallFront || w == kWallBack);
         const bool on = s_.walls[std::size_t(w)].kind != WallHeatKind::adiabatic && w != kWallTop &&
-                        (slab || w < kWallFront);
+                        (slab || w < kWallFront) && !absent;
         pass.conducting[std::size_t(w)] = on;
         pass.wall_bits |= on ? 1 << w : 0;
     }
@@ -574,9 +585,12 @@ ContactHeat::HeatPass ContactHeat::heat_pass(Particles& p, const DemSolver& dem,
         if (wall_bits & (all_near ? 0xff : near_wall[i])) {
             const double ri = rad[i];
             // the distance from the centre to each wall and the particle's speed towards it
-            const double gap[kHeatWalls] = {x[i], width - x[i], y[i], height - y[i], slab ? z[i] : 0.0,
+            // (a cylinder's round wall in the left wall's place: R - rho, and the speed along the outward n)
+            double side_gap = x[i], side_toward = -vx[i];
+            if (pass.cylinder) cylinder_gap(0.5 * width, x[i], z[i], vx[i], vz[i], side_gap, side_toward);
+            const double gap[kHeatWalls] = {side_gap, width - x[i], y[i], height - y[i], slab ? z[i] : 0.0,
                                             slab ? depth - z[i] : 0.0};
-            const double toward[kHeatWalls] = {-vx[i], vx[i], -vy[i], vy[i], slab ? -vz[i] : 0.0,
+            const double toward[kHeatWalls] = {side_toward, vx[i], -vy[i], vy[i], slab ? -vz[i] : 0.0,
                                                slab ? vz[i] : 0.0};
             for (int w = 0; w < kHeatWalls; ++w) {
                 if (!conducting[std::size_t(w)]) continue;

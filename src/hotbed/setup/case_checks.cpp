@@ -82,6 +82,18 @@ void check_heat(const Case& c, std::vector<std::string>& warnings) {
         throw Error(fmt::format("{}: heat.walls, heat.side_walls, heat.plate or heat.front_back makes a wall \"cooled\" "
                                 "but heat.coolant_coefficient (W/m^2/K, wall to coolant) is not given",
                                 where_set(c, {"heat.walls", "heat.side_walls", "heat.plate", "heat.front_back"})));
+    // A cylinder's round wall is the side walls' jacket (heat.side_walls, or heat.walls): "fixed" conducts to
+    // it; "cooled" would need the jacket's area (pi D H) and the gas side's convection to it, not in yet.
+    if (c.bed.shape == "cylinder") {
+        if (kind(h.side_walls) == "cooled")
+            throw Error(fmt::format("{}: heat.side_walls (or heat.walls) = \"cooled\" with bed.shape = \"cylinder\": "
+                                    "a cylinder's wall (its jacket) can be \"fixed\" or \"adiabatic\", not yet "
+                                    "\"cooled\"", where_set(c, {"heat.side_walls", "heat.walls", "bed.shape"})));
+        if (!h.front_back.empty() && h.front_back != "adiabatic")
+            throw Error(fmt::format("{}: heat.front_back = \"{}\" with bed.shape = \"cylinder\": a cylinder has no "
+                                    "front and back walls (its round wall is heat.side_walls)",
+                                    where_set(c, {"heat.front_back"}), h.front_back));
+    }
     if (h.gas_lens && c.particles.neighbour_skin < h.lens_thickness)
         throw Error(fmt::format("{}: heat.gas_lens needs particles.neighbour_skin ({} diameters) at least "
                                 "heat.lens_thickness ({}): the neighbour list must hold every pair whose lenses meet",
