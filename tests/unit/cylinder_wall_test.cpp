@@ -10,6 +10,7 @@
 #include "hotbed/core/random.hpp"
 #include "hotbed/dem/contact_heat.hpp"
 #include "hotbed/dem/packing.hpp"
+#include "hotbed/dem/particle_exchange.hpp"
 #include "hotbed/io/case_file.hpp"
 #include "support/dem_fixtures.hpp"
 
@@ -253,6 +254,24 @@ TEST(CylinderWall, HeldParticleTakesTheJacketsContactHeat) {
     const double before = t_wall - (t_wall - t0) * std::pow(1.0 - h * dt / (m * cp), steps - 1);
     EXPECT_NEAR(heat.wall_heat_rate()[kWallLeft], -h * (t_wall - before), 1e-9 * h * (t_wall - before));
     for (int w : {int(kWallRight), int(kWallFront), int(kWallBack)}) EXPECT_EQ(heat.wall_heat_rate()[std::size_t(w)], 0.0);
+}
+
+// The feed's places in a cylinder lie wholly inside the round wall, even for a disc wider than the bed.
+TEST(CylinderWall, FeedPlacesLieInsideTheCircle) {
+    Particles p = one_particle(kR, 0.5 * kHeight, kR, 0.0, 0.0, 0.0);
+    FeedPoint f;
+    f.x = 0.3 * kD, f.y = 0.5 * kHeight, f.z = kR, f.spread = kD;
+    const double r = 0.1e-3;
+    Random rng(3);
+    const std::vector<std::int32_t> near{0};
+    int placed = 0;
+    for (int k = 0; k < 2000; ++k) {
+        double at[3];
+        if (!find_feed_place(p, near, f, r, cylinder(), rng, 10, at)) continue;
+        ++placed;
+        ASSERT_LE(std::hypot(at[0] - kR, at[2] - kR) + r, kR * (1.0 + 1e-15)) << k;
+    }
+    EXPECT_GT(placed, 1000);
 }
 
 }  // namespace

@@ -26,6 +26,10 @@ bool find_feed_place(const Particles& p, std::span<const std::int32_t> near, con
         const double x = f.x + rho * std::cos(angle), y = f.y + rho * std::sin(angle);
         const double z = slab ? rng.uniform(r, box.depth - r) : 0.0;
         if (x < r || x > box.width - r || y < r || y > box.height - r) continue;
+        if (box.cylinder) {  // wholly inside the round wall: rho + r <= R (the box's x and z are its bounding box)
+            const double radius = 0.5 * box.width, dx = x - radius, dz = z - radius;
+            if (dx * dx + dz * dz > (radius - r) * (radius - r)) continue;
+        }
         bool free = true;
         for (const std::int32_t k : near) {
             const double dx = p.x[std::size_t(k)] - x, dy = p.y[std::size_t(k)] - y;
