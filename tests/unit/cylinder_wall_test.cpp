@@ -274,5 +274,20 @@ TEST(CylinderWall, FeedPlacesLieInsideTheCircle) {
     EXPECT_GT(placed, 1000);
 }
 
+// The resolved case of a cylinder reads back: width and depth are written as comments (the diameter's).
+TEST(CylinderWall, ResolvedCaseReadsBack) {
+    const Case c = parse_case_string("[bed]\ndimension = 3\nshape = \"cylinder\"\ndiameter = 0.05\n", "c.toml", {});
+    EXPECT_EQ(c.bed.width, 0.05);
+    EXPECT_EQ(c.bed.depth, 0.05);
+    const Case back = parse_case_string(resolved_case_toml(c), "resolved.toml", {});
+    EXPECT_EQ(back.bed.shape, "cylinder");
+    EXPECT_EQ(back.bed.diameter, 0.05);
+    EXPECT_EQ(back.bed.width, 0.05);
+    EXPECT_EQ(back.bed.depth, 0.05);
+    const Case box = parse_case_string(resolved_case_toml(Case{}), "box.toml", {});
+    EXPECT_EQ(box.bed.shape, "box");
+    EXPECT_FALSE(box.bed.diameter.has_value());
+}
+
 }  // namespace
 }  // namespace hotbed::test

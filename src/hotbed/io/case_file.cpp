@@ -217,11 +217,6 @@ constexpr auto param_table = std::to_array<Param>({
     integer(HOTBED_FIELD(bed, dimension), Range{Bound{2, true}, Bound{3, true}}, "",
         "2: the paper's bed one particle thick, motion in the x-y plane; 3: particles move in 3-D in a slab "
         "bed.depth deep (front and back walls at z = 0 and z = depth; one gas cell through the depth)"),
-    choice(HOTBED_FIELD(bed, shape), bed_shapes,
-        "bed.dimension = 3: a box (side walls at x = 0, width; front and back at z = 0, depth) or a vertical "
-        "cylinder of bed.diameter (axis along y at x = z = diameter / 2; the particles meet its round wall)"),
-    optional_real(HOTBED_FIELD(bed, diameter), above(0), "m",
-        "inner diameter of a cylinder (bed.shape = \"cylinder\", required; not with a box)", "a box"),
 
     integer(HOTBED_FIELD(particles, count), at_least(1), "", "number of particles n_t, Table 1"),
     real(HOTBED_FIELD(particles, diameter), above(0), "m",
@@ -269,6 +264,13 @@ constexpr auto param_table = std::to_array<Param>({
     real(HOTBED_FIELD(particles, specific_heat), above(0), "J/kg/K", "particle specific heat c_p,p, Table 2"),
     real(HOTBED_FIELD(particles, initial_temperature), temperature_range(), "K",
         "initial particle temperature T_p,0, Table 2"),
+
+    // [bed]'s shape keys, listed after [particles] so that a bare `diameter` suggests particles.diameter
+    choice(HOTBED_FIELD(bed, shape), bed_shapes,
+        "bed.dimension = 3: a box (side walls at x = 0, width; front and back at z = 0, depth) or a vertical "
+        "cylinder of bed.diameter (axis along y at x = z = diameter / 2; the particles meet its round wall)"),
+    optional_real(HOTBED_FIELD(bed, diameter), above(0), "m",
+        "inner diameter of a cylinder (bed.shape = \"cylinder\", required; not with a box)", "a box"),
 
     boolean(HOTBED_FIELD(gas, enabled), "false = particles only: no gas phase, no drag, no buoyancy"),
     real(HOTBED_FIELD(gas, density), above(0), "kg/m^3", "gas density rho_g (constant), Table 2"),
