@@ -83,7 +83,7 @@ std::string population_line(const Case& c) {
     for (std::size_t k = 0; k < s.age.size(); ++k)
         active += s.catalyst_mass[k] * catalyst_activity(law.growth.deactivation_rate, s.age[k]);
     const double heat = law.rate_factor * active * c.reaction.heat_of_polymerization;
-    const double gas_flow = c.gas.enabled ? mean_superficial_velocity(c, case_wen_yu_umf(c)) * c.bed.width * slab_depth(c) : 0.0;
+    const double gas_flow = c.gas.enabled ? plate_flow(c, mean_superficial_velocity(c, case_wen_yu_umf(c))) : 0.0;
     const double inlet = c.particles.initial_temperature - heat / (c.gas.density * c.gas.specific_heat * gas_flow);
     // the catalyst feed that holds this bed at steady state, and the bed's mass (dem/population.hpp)
     const PopulationFeed f = population_feed(law, s);
@@ -116,8 +116,11 @@ std::string describe_case(const Case& c) {
     const LatticeFit fit = fit_lattice(c);
     std::string s;
     s += fmt::format("case {} ({})\n", c.name, c.source);
-    s += fmt::format("  bed                {} m x {} m, {} {} m\n", c.bed.width, c.bed.height,
-                     c.bed.dimension == 3 ? "a 3-D slab" : "2-D, voidage depth", slab_depth(c));
+    if (c.bed.shape == "cylinder")
+        s += fmt::format("  bed                a vertical cylinder {} m across, {} m tall\n", c.bed.width, c.bed.height);
+    else
+        s += fmt::format("  bed                {} m x {} m, {} {} m\n", c.bed.width, c.bed.height,
+                         c.bed.dimension == 3 ? "a 3-D slab" : "2-D, voidage depth", slab_depth(c));
     std::string law_keys;  // the chosen normal law's keys and values
     with_normal_law(c.contact.normal, [&]<class Law>() {
         for (const NormalLawKey& k : Law::kKeys)
@@ -173,9 +176,9 @@ std::string describe_case(const Case& c) {
                           : describe_distributor(c, grid, case_wen_yu_umf(c));
         s += fmt::format("  distributor        {}\n", plate);
         s += fmt::format("  bed weight         {:.4g} Pa per distributor area, {:.4g} Pa less buoyancy\n",
-                         sizes.bed_mass * kGravity / (c.bed.width * slab_depth(c)),
+                         sizes.bed_mass * kGravity / plate_area(c),
                          sizes.bed_mass * (1 - c.gas.density / c.particles.density) * kGravity /
-                             (c.bed.width * slab_depth(c)));
+                             plate_area(c));
     }
     if (c.population.enabled) s += "  " + population_line(c) + "\n";
     if (c.sintering.enabled) {
@@ -713,7 +716,7 @@ UmfResult run_umf(const Case& c, const RunOptions& options, const UmfOptions& u,
     const double umf_wy = sim.wen_yu_umf();
     const double m = particle_mass(c);
     const double weight = c.particles.count * m * (1 - c.gas.density / c.particles.density) * kGravity /
-                          (c.bed.width * slab_depth(c));
+                          plate_area(c);
     std::string csv = "superficial_velocity,pressure_drop,pressure_drop_std,bed_height\n";
     std::vector<double> velocity, drop;
     for (int k = 0; k < u.levels; ++k) {

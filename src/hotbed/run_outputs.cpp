@@ -249,7 +249,7 @@ double buoyant_weight(const Simulation& sim) {
     double w = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i)
         w += p.mass[i] - c.gas.density * (4.0 / 3.0) * kPi * p.radius[i] * p.radius[i] * p.radius[i];
-    return w * kGravity / (c.bed.width * slab_depth(c));
+    return w * kGravity / plate_area(c);
 }
 }  // namespace
 
@@ -473,7 +473,7 @@ void RunOutputs::resolved_pictures(const Simulation& sim, int k, const std::stri
     const StaggeredGrid3d& g = gas.grid_3d();
     const std::span<const double> t_gas = sim.gas_energy_part()->temperature(), eps = gas.fields_3d().voidage;
     // the default: half the height of the case's particles packed at a voidage of 0.4 (of the case's diameter)
-    const double packed = double(case_.particles.count) * particle_volume(case_) / (0.6 * g.width() * g.depth());
+    const double packed = double(case_.particles.count) * particle_volume(case_) / (0.6 * plate_area(case_));
     const double slice_height = case_.output.slice_height > 0 ? case_.output.slice_height : 0.5 * packed;
     const int mid = g.layer_of(0.5 * g.depth()), row = g.row_of(slice_height);
     const std::size_t layer = std::size_t(g.nx) * std::size_t(g.ny);

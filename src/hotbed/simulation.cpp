@@ -26,7 +26,11 @@
 namespace hotbed {
 
 namespace {
-Box box_for(const Case& c) { return Box{c.bed.width, c.bed.height, c.bed.dimension == 3 ? slab_depth(c) : 0.0}; }
+Box box_for(const Case& c) {
+    Box b{c.bed.width, c.bed.height, c.bed.dimension == 3 ? slab_depth(c) : 0.0};
+    b.cylinder = c.bed.shape == "cylinder";  // the round wall instead of the four vertical walls
+    return b;
+}
 
 
 Particles placed(const Case& c) {
@@ -86,7 +90,7 @@ Simulation::Simulation(const Case& c, int threads, bool settle, const SettlingPr
             catalyst_mass_ = *c.reaction.catalyst_mass;
             catalyst_source_ = "case file (reaction.catalyst_mass)";
         } else {
-            const double gas_flow = mean_superficial_velocity(c, gas_part_->umf()) * c.bed.width * slab_depth(c);  // V_g, m^3/s
+            const double gas_flow = plate_flow(c, mean_superficial_velocity(c, gas_part_->umf()));  // V_g, m^3/s
             catalyst_mass_ = design_catalyst_mass(c.particles.count, gas_flow, c.gas.density, c.gas.specific_heat,
                                                   c.reaction.design_outlet_temperature, c.gas.inlet_temperature,
                                                   c.reaction.rate_constant, c.reaction.activation_energy,
@@ -428,9 +432,12 @@ BedObservations Simulation::observe() const {
         const GasStepReport& flow = gas_part_->last_report();
         double gas_volume = 0, gas_heat = 0;
         const std::span<const double> t_gas = gas_energy_->temperature();
+        const bool cut = gas_part_->resolved_depth() && !gas_part_->open_fractions().empty();
         for (std::size_t cidx = 0; cidx < t_gas.size(); ++cidx) {
-            gas_volume += voidage[cidx];
-            gas_heat += voidage[cidx] * t_gas[cidx];
+            // a cylinder's cells count their open part (phi eps V)
+            const double v = cut ? gas_part_->open_fractions().cell[cidx] * voidage[cidx] : voidage[cidx];
+            gas_volume += v;
+            gas_heat += v * t_gas[cidx];
         }
         o.mean_gas_temperature = gas_heat / gas_volume;
         o.outlet_gas_temperature = gas_energy_->outlet_temperature(*gas_part_);

@@ -26,6 +26,15 @@ inline double particle_mass(const Case& c) { return sphere_mass(c.particles.diam
 inline double smallest_particle_mass(const Case& c) { return sphere_mass(smallest_diameter(c), c.particles.density); }
 // Slab depth: one particle diameter (the largest, for mixed sizes) unless given (assumption 3).
 inline double slab_depth(const Case& c) { return c.bed.depth > 0 ? c.bed.depth : largest_diameter(c); }
+// The distributor's area, m^2: width x depth (the slab's), or a cylinder's pi D^2 / 4.
+inline double plate_area(const Case& c) {
+    return c.bed.shape == "cylinder" ? 0.25 * kPi * c.bed.width * c.bed.width : c.bed.width * slab_depth(c);
+}
+// The gas volume flow through the plate at superficial velocity u, m^3/s (u W D as the box's runs have always
+// multiplied it, left to right: the paper's cases keep their bits).
+inline double plate_flow(const Case& c, double u) {
+    return c.bed.shape == "cylinder" ? u * plate_area(c) : u * c.bed.width * slab_depth(c);
+}
 // Verlet skin, m (particles.neighbour_skin counts in largest diameters): the list is rebuilt when a particle
 // has moved half of it.
 inline double neighbour_skin(const Case& c) { return c.particles.neighbour_skin * largest_diameter(c); }

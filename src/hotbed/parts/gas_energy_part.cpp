@@ -24,9 +24,10 @@ GasEnergyPart::GasEnergyPart(const Case& c, const GasPart& gas)
     exchange_a_.assign(cells, 0.0);
     exchange_b_zero_.assign(cells, 0.0);
     cell_heat_b_.assign(cells, 0.0);
-    if (gas.resolved_depth())
+    if (gas.resolved_depth()) {
         solver_3d_ = std::make_unique<GasEnergySolver3d>(gas.grid_3d(), c.gas.density, c.gas.specific_heat);
-    else
+        solver_3d_->set_open_fractions(gas.open_fractions());  // a cylinder's cut cells (empty: the box)
+    } else
         solver_ = std::make_unique<GasEnergySolver>(gas.grid(), c.gas.density, c.gas.specific_heat);
     remember_voidage(gas.cell_voidage());
 }
@@ -102,22 +103,26 @@ std::span<const double> GasEnergyPart::depth_averaged_temperature(const GasPart&
     const std::size_t layer = gas.grid().cell_count();
     const int nz = gas.grid_3d().nz;
     const std::span<const double> eps = gas.cell_voidage();
+    const std::vector<double>& open = gas.open_fractions().cell;  // a cylinder's: its gas volume phi eps V
     column_average_.assign(layer, 0.0);
     for (std::size_t c = 0; c < layer; ++c) {
         double gas_volume = 0.0, heat = 0.0;
         for (int k = 0; k < nz; ++k) {
             const std::size_t at = c + layer * std::size_t(k);
-            gas_volume += eps[at];
-            heat += eps[at] * temperature_[at];
+            const double v = open.empty() ? eps[at] : open[at] * eps[at];
+            gas_volume += v;
+            heat += v * temperature_[at];
         }
-        column_average_[c] = heat / gas_volume;
+        column_average_[c] = gas_volume > 0.0 ? heat / gas_volume : inlet_temperature_;
     }
     return column_average_;
 }
 
 double GasEnergyPart::outlet_temperature(const GasPart& gas) const {
-    return solver_3d_ ? hotbed::outlet_temperature(gas.grid_3d(), gas.fields_3d(), temperature_)
-                      : hotbed::outlet_temperature(gas.grid(), gas.fields(), temperature_);
+    if (!solver_3d_) return hotbed::outlet_temperature(gas.grid(), gas.fields(), temperature_);
+    return gas.open_fractions().empty()
+               ? hotbed::outlet_temperature(gas.grid_3d(), gas.fields_3d(), temperature_)
+               : hotbed::outlet_temperature(gas.grid_3d(), gas.fields_3d(), temperature_, gas.open_fractions());
 }
 
 std::string GasEnergyPart::health_problem(const GasPart& gas, double time, std::int64_t step) const {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/core/state_io.hpp"
@@ -63,6 +64,7 @@ GasPart::GasPart(const Case& c, const Particles& particles, double umf, int thre
         g.solver = std::make_unique<SimpleSolver3d>(g.grid, c.gas.density, settings);
         g.coupling = std::make_unique<GasParticleCoupling3d>(g.grid, coupling_properties(c, threads), particles.size());
         g.inlet = inlet_superficial_velocities(c, g.grid, umf_);  // the 2-D plate: nx nz values
+        if (c.bed.shape == "cylinder") cut_to_cylinder(c);
         g.coupling->deposit(particles, g.fields);
         g.solver->initialise_hydrostatic(g.fields, g.inlet, c.particles.density);
         depth_average();
@@ -74,6 +76,35 @@ GasPart::GasPart(const Case& c, const Particles& particles, double umf, int thre
     coupling_ = std::make_unique<GasParticleCoupling>(grid_, coupling_properties(c, threads), particles.size());
     coupling_->deposit(particles, fields_);
     solver_->initialise_hydrostatic(fields_, inlet_, c.particles.density);
+}
+
+// A cylinder's cut cells on the solver and the coupling (before the first deposit and solve), and its plate:
+// the square plate's velocities (gas/distributor.hpp) under the circle's open bottom faces, scaled so that
+// sum psi u dx dz is U pi R^2, the porous plate's flow through the circle (a hole outside it passes nothing;
+// its share goes through the others).
+void GasPart::cut_to_cylinder(const Case& c) {
+    Resolved& g = *resolved_;
+    const double diameter = c.bed.diameter.value_or(c.bed.width);
+    g.open = cylinder_open_fractions(g.grid, diameter);
+    g.solver->set_open_fractions(g.open);
+    g.coupling->set_open_fractions(g.open);
+    const double area = g.grid.dx * g.grid.dz;
+    double flow = 0.0;
+    for (int k = 0; k < g.grid.nz; ++k)
+        for (int i = 0; i < g.grid.nx; ++i) {
+            const std::size_t q = std::size_t(i + g.grid.nx * k);
+            flow += g.open.face_y[std::size_t(g.grid.face_y(i, 0, k))] * g.inlet[q] * area;
+        }
+    const double wanted = mean_superficial_velocity(c, umf_) * kPi * 0.25 * diameter * diameter;
+    if (!(flow > 0.0))
+        throw Error(fmt::format("{}: the distributor passes no gas through the cylinder's plate (every open part of "
+                                "the plate lies outside the circle of bed.diameter = {} m)",
+                                where_key(c, "distributor.type"), diameter));
+    for (int k = 0; k < g.grid.nz; ++k)
+        for (int i = 0; i < g.grid.nx; ++i) {
+            const std::size_t q = std::size_t(i + g.grid.nx * k);
+            g.inlet[q] = g.open.face_y[std::size_t(g.grid.face_y(i, 0, k))] > 0.0 ? g.inlet[q] * (wanted / flow) : 0.0;
+        }
 }
 
 void GasPart::deposit(const Particles& p) {
@@ -161,6 +192,8 @@ void GasPart::set_inlet_superficial_velocity(std::span<const double> u) {
 }
 
 // The depth average of the 3-D fields onto the x-y grid: each cell and x or y face the mean of its nz.
+// In a cylinder each column's mean over its open part, weighted by the open fractions (a column wholly
+// outside keeps the plain mean: voidage 1, no flow).
 void GasPart::depth_average() {
     const Resolved& g = *resolved_;
     const int nz = g.grid.nz;
@@ -173,6 +206,31 @@ void GasPart::depth_average() {
             to[c] = sum * w;
         }
     };
+    auto weighted = [&](const std::vector<double>& from, const std::vector<double>& open, std::vector<double>& to) {
+        const std::size_t layer = to.size();
+        for (std::size_t c = 0; c < layer; ++c) {
+            double sum = 0.0, weight = 0.0;
+            for (int k = 0; k < nz; ++k) {
+                sum += open[c + layer * std::size_t(k)] * from[c + layer * std::size_t(k)];
+                weight += open[c + layer * std::size_t(k)];
+            }
+            if (weight > 0.0) {
+                to[c] = sum / weight;
+            } else {
+                double plain = 0.0;
+                for (int k = 0; k < nz; ++k) plain += from[c + layer * std::size_t(k)];
+                to[c] = plain * w;
+            }
+        }
+    };
+    if (!g.open.empty()) {
+        weighted(g.fields.voidage, g.open.cell, fields_.voidage);
+        weighted(g.fields.voidage_old, g.open.cell, fields_.voidage_old);
+        weighted(g.fields.pressure, g.open.cell, fields_.pressure);
+        weighted(g.fields.ux, g.open.face_x, fields_.ux);
+        weighted(g.fields.uy, g.open.face_y, fields_.uy);
+        return;
+    }
     average(g.fields.voidage, fields_.voidage);
     average(g.fields.voidage_old, fields_.voidage_old);
     average(g.fields.pressure, fields_.pressure);
@@ -210,7 +268,8 @@ std::string GasPart::health_problem(double time, std::int64_t step) const {
 std::string GasPart::resolved_health_problem(double time, std::int64_t step) const {
     const Resolved& g = *resolved_;
     const std::span<const double> solid = g.coupling->solid_volume();
-    const int c = first_cell_without_voidage(solid, g.grid);
+    const int c = g.open.empty() ? first_cell_without_voidage(solid, g.grid)
+                                 : first_cell_without_voidage(solid, g.grid, g.open);
     if (c >= 0) {
         const int i = c % g.grid.nx, j = (c / g.grid.nx) % g.grid.ny, k = c / (g.grid.nx * g.grid.ny);
         return fmt::format("the voidage of cell ({}, {}, {}) at ({:.6g}, {:.6g}, {:.6g}) m left (0, 1]: {:.6g} (solid "

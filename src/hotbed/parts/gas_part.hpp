@@ -18,7 +18,9 @@
 // nz cells; the u_x and u_y faces alike), refreshed after each solve: what the pictures, profiles, bubbles and
 // the pressure drop read. The 3-D grid and fields are grid_3d() and fields_3d(). The inlet is then nx nz
 // values (index i + nx k): the distributor on the 2-D plate (gas/distributor.hpp); inlet_ keeps its depth
-// average per column.
+// average per column. A cylinder (bed.shape = "cylinder") is the 3-D gas over its bounding box with cut cells:
+// each cell and face counts its part inside the circle, the plate's flow goes through the circle, and the
+// x-y view averages each column over its open part.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -30,6 +32,7 @@
 #include "hotbed/coupling/gas_particle_coupling_3d.hpp"
 #include "hotbed/dem/particles.hpp"
 #include "hotbed/gas/gas_state.hpp"
+#include "hotbed/gas/cut_cells_3d.hpp"
 #include "hotbed/gas/gas_state_3d.hpp"
 #include "hotbed/gas/simple_solver.hpp"
 #include "hotbed/gas/simple_solver_3d.hpp"
@@ -80,6 +83,8 @@ public:
     // The 3-D grid and fields (resolved_depth() only).
     const StaggeredGrid3d& grid_3d() const { return resolved_->grid; }
     const GasFields3d& fields_3d() const { return resolved_->fields; }
+    // A cylinder's open fractions of the 3-D cells and faces (gas/cut_cells_3d.hpp); empty for a box.
+    const OpenFractions3d& open_fractions() const { return resolved_->open; }
     // The cells of the gas that moves (the 3-D ones with resolved_depth()): their count and voidage.
     std::size_t cell_count() const { return resolved_ ? resolved_->grid.cell_count() : grid_.cell_count(); }
     std::span<const double> cell_voidage() const { return resolved_ ? resolved_->fields.voidage : fields_.voidage; }
@@ -123,9 +128,11 @@ private:
         std::unique_ptr<GasParticleCoupling3d> coupling;
         std::vector<double> inlet;  // nx nz
         GasStepReport3d report;
+        OpenFractions3d open;  // a cylinder's cut cells (bed.shape = "cylinder"); empty for a box
     };
     std::unique_ptr<Resolved> resolved_;
     void depth_average();  // fields_ from resolved_->fields
+    void cut_to_cylinder(const Case& c);
     std::string resolved_health_problem(double time, std::int64_t step) const;
     void save_resolved(StateWriter& w) const;
     void load_resolved(StateReader& r);

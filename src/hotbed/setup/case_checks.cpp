@@ -362,6 +362,16 @@ void check_contact_law(const Case& c) {
 // a gas phase uses the grid.
 namespace {
 void check_gas_depth(const Case& c) {
+    if (c.bed.shape == "cylinder" && c.gas.enabled && c.grid.nz == 1)
+        throw Error(fmt::format("{}: a cylinder's gas needs cells through the depth (its circle is cut into the 3-D "
+                                "grid's cells), but grid.nz = 1 averages the gas over the whole depth: set grid.nz "
+                                "to 2 or more (cells at least one particle diameter deep)",
+                                where_set(c, {"grid.nz", "bed.shape"})));
+    if (c.bed.shape == "cylinder" && c.gas.enabled && c.heat.gas_wall_coefficient > 0.0)
+        throw Error(fmt::format("{}: heat.gas_wall_coefficient = {} W/m^2/K: the gas's convection to a cylinder's "
+                                "round wall (the jacket's gas side, through the cut cells) is not built yet; set it to "
+                                "0 (the particles' contacts still conduct to a fixed wall)",
+                                where_set(c, {"heat.gas_wall_coefficient", "bed.shape"}), c.heat.gas_wall_coefficient));
     if (c.grid.nz == 1) return;
     if (c.bed.dimension != 3)
         throw Error(fmt::format("{}: grid.nz = {} resolves the gas through the depth, but bed.dimension = {} has "
