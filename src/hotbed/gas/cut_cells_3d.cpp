@@ -115,18 +115,28 @@ double blocked_volume(const StaggeredGrid3d& g, const OpenFractions3d& f, double
     return 0.25 * kPi * diameter * diameter * g.height() - open_volume(g, f);
 }
 
+bool put_plate_through_circle(const StaggeredGrid3d& g, const OpenFractions3d& f, double diameter,
+                              double mean_superficial_velocity, std::span<double> plate) {
+    if (f.empty()) return true;
+    double flow = 0.0;  // sum psi u dx dz over the bottom faces, m^3/s
+    for (int k = 0; k < g.nz; ++k)
+        for (int i = 0; i < g.nx; ++i)
+            flow += f.face_y[std::size_t(g.face_y(i, 0, k))] * plate[std::size_t(i + g.nx * k)] * g.dx * g.dz;
+    if (!(flow > 0.0)) return false;
+    const double scale = mean_superficial_velocity * (0.25 * kPi * diameter * diameter) / flow;
+    for (int k = 0; k < g.nz; ++k)
+        for (int i = 0; i < g.nx; ++i) {
+            double& u = plate[std::size_t(i + g.nx * k)];
+            u = f.face_y[std::size_t(g.face_y(i, 0, k))] > 0.0 ? u * scale : 0.0;
+        }
+    return true;
+}
+
 std::vector<double> cylinder_inlet(const StaggeredGrid3d& g, const OpenFractions3d& f, double diameter,
                                    double mean_superficial_velocity) {
     std::vector<double> inlet(std::size_t(g.nx) * g.nz, mean_superficial_velocity);
-    if (f.empty()) return inlet;
-    double open_area = 0.0;  // sum psi dx dz over the bottom faces
-    for (int k = 0; k < g.nz; ++k)
-        for (int i = 0; i < g.nx; ++i) open_area += f.face_y[std::size_t(g.face_y(i, 0, k))] * g.dx * g.dz;
-    if (!(open_area > 0.0)) throw Error("cylinder_inlet: no bottom face is open");
-    const double u = mean_superficial_velocity * (0.25 * kPi * diameter * diameter) / open_area;
-    for (int k = 0; k < g.nz; ++k)
-        for (int i = 0; i < g.nx; ++i)
-            inlet[std::size_t(i + g.nx * k)] = f.face_y[std::size_t(g.face_y(i, 0, k))] > 0.0 ? u : 0.0;
+    if (!put_plate_through_circle(g, f, diameter, mean_superficial_velocity, inlet))
+        throw Error("cylinder_inlet: no bottom face is open");
     return inlet;
 }
 

@@ -10,6 +10,7 @@
 // A cell or face with fraction 0 is blocked. The same fractions in every row j.
 // An empty OpenFractions3d (no values) means the whole box is open: the solvers then run the box's exact bits.
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "hotbed/gas/staggered_grid_3d.hpp"
@@ -53,5 +54,11 @@ double blocked_volume(const StaggeredGrid3d& g, const OpenFractions3d& f, double
 // round-off unless slivers were blocked, where the same flow goes through the rest of the plate).
 std::vector<double> cylinder_inlet(const StaggeredGrid3d& g, const OpenFractions3d& f, double diameter,
                                    double mean_superficial_velocity);
+// Any plate (nx nz superficial velocities, e.g. gas/distributor.hpp's for the square plate) put through the
+// circle: 0 under blocked bottom faces, the rest scaled so that sum psi u dx dz is U pi R^2 (a hole outside the
+// circle passes nothing, its share goes through the others). False, the plate untouched, when no open face
+// passes gas; empty fractions (the box) leave the plate as it is.
+bool put_plate_through_circle(const StaggeredGrid3d& g, const OpenFractions3d& f, double diameter,
+                              double mean_superficial_velocity, std::span<double> plate);
 
 }  // namespace hotbed

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 
-#include "hotbed/core/constants.hpp"
 #include "hotbed/core/derived.hpp"
 #include "hotbed/core/error.hpp"
 #include "hotbed/core/state_io.hpp"
@@ -78,33 +77,18 @@ GasPart::GasPart(const Case& c, const Particles& particles, double umf, int thre
     solver_->initialise_hydrostatic(fields_, inlet_, c.particles.density);
 }
 
-// A cylinder's cut cells on the solver and the coupling (before the first deposit and solve), and its plate:
-// the square plate's velocities (gas/distributor.hpp) under the circle's open bottom faces, scaled so that
-// sum psi u dx dz is U pi R^2, the porous plate's flow through the circle (a hole outside it passes nothing;
-// its share goes through the others).
+// A cylinder's cut cells on the solver and the coupling (before the first deposit and solve), and its plate
+// put through the circle at the case's mean superficial velocity.
 void GasPart::cut_to_cylinder(const Case& c) {
     Resolved& g = *resolved_;
-    const double diameter = c.bed.diameter.value_or(c.bed.width);
-    g.open = cylinder_open_fractions(g.grid, diameter);
+    g.diameter = c.bed.diameter.value_or(c.bed.width);
+    g.open = cylinder_open_fractions(g.grid, g.diameter);
     g.solver->set_open_fractions(g.open);
     g.coupling->set_open_fractions(g.open);
-    const double area = g.grid.dx * g.grid.dz;
-    double flow = 0.0;
-    for (int k = 0; k < g.grid.nz; ++k)
-        for (int i = 0; i < g.grid.nx; ++i) {
-            const std::size_t q = std::size_t(i + g.grid.nx * k);
-            flow += g.open.face_y[std::size_t(g.grid.face_y(i, 0, k))] * g.inlet[q] * area;
-        }
-    const double wanted = mean_superficial_velocity(c, umf_) * kPi * 0.25 * diameter * diameter;
-    if (!(flow > 0.0))
+    if (!put_plate_through_circle(g.grid, g.open, g.diameter, mean_superficial_velocity(c, umf_), g.inlet))
         throw Error(fmt::format("{}: the distributor passes no gas through the cylinder's plate (every open part of "
                                 "the plate lies outside the circle of bed.diameter = {} m)",
-                                where_key(c, "distributor.type"), diameter));
-    for (int k = 0; k < g.grid.nz; ++k)
-        for (int i = 0; i < g.grid.nx; ++i) {
-            const std::size_t q = std::size_t(i + g.grid.nx * k);
-            g.inlet[q] = g.open.face_y[std::size_t(g.grid.face_y(i, 0, k))] > 0.0 ? g.inlet[q] * (wanted / flow) : 0.0;
-        }
+                                where_key(c, "distributor.type"), g.diameter));
 }
 
 void GasPart::deposit(const Particles& p) {
@@ -179,63 +163,50 @@ void GasPart::take_exchanged_solid(std::span<double> solid_change) {
     depth_average();
 }
 
-// With the 3-D gas: each of the nx values through the depth (the plate's pattern in z is replaced).
+// With the 3-D gas: each of the nx values through the depth (the plate's pattern in z is replaced), through
+// the circle in a cylinder.
 void GasPart::set_inlet_superficial_velocity(std::span<const double> u) {
     if (u.size() != inlet_.size())
         throw Error(fmt::format("inlet profile has {} values, the grid has {} bottom cells across", u.size(),
                                 inlet_.size()));
     std::copy(u.begin(), u.end(), inlet_.begin());
     if (!resolved_) return;
+    Resolved& g = *resolved_;
     const std::size_t nx = inlet_.size();
-    for (std::size_t k = 0; k < resolved_->inlet.size() / nx; ++k)
-        std::copy(u.begin(), u.end(), resolved_->inlet.begin() + std::ptrdiff_t(k * nx));
+    for (std::size_t k = 0; k < g.inlet.size() / nx; ++k)
+        std::copy(u.begin(), u.end(), g.inlet.begin() + std::ptrdiff_t(k * nx));
+    // a cylinder: through the circle at the profile's mean (the u_mf sweep's uniform U: U pi R^2)
+    double mean = 0.0;
+    for (const double v : u) mean += v;
+    if (!put_plate_through_circle(g.grid, g.open, g.diameter, mean / double(nx), g.inlet))
+        throw Error("the inlet profile passes no gas through the cylinder's plate");
 }
 
-// The depth average of the 3-D fields onto the x-y grid: each cell and x or y face the mean of its nz.
-// In a cylinder each column's mean over its open part, weighted by the open fractions (a column wholly
-// outside keeps the plain mean: voidage 1, no flow).
+// The depth average of the 3-D fields onto the x-y grid: each cell and x or y face the mean of its nz; in a
+// cylinder the mean over the column's open part, weighted by the open fractions (a column wholly outside keeps
+// the plain mean: voidage 1, no flow).
 void GasPart::depth_average() {
     const Resolved& g = *resolved_;
     const int nz = g.grid.nz;
-    const double w = 1.0 / nz;
-    auto average = [&](const std::vector<double>& from, std::vector<double>& to) {
+    auto average = [&](const std::vector<double>& from, const std::vector<double>& open, std::vector<double>& to) {
         const std::size_t layer = to.size();
         for (std::size_t c = 0; c < layer; ++c) {
-            double sum = 0.0;
-            for (int k = 0; k < nz; ++k) sum += from[c + layer * std::size_t(k)];
-            to[c] = sum * w;
-        }
-    };
-    auto weighted = [&](const std::vector<double>& from, const std::vector<double>& open, std::vector<double>& to) {
-        const std::size_t layer = to.size();
-        for (std::size_t c = 0; c < layer; ++c) {
-            double sum = 0.0, weight = 0.0;
+            double sum = 0.0, weight = 0.0, plain = 0.0;
             for (int k = 0; k < nz; ++k) {
-                sum += open[c + layer * std::size_t(k)] * from[c + layer * std::size_t(k)];
-                weight += open[c + layer * std::size_t(k)];
+                const std::size_t at = c + layer * std::size_t(k);
+                const double w = open.empty() ? 1.0 : open[at];
+                sum += w * from[at];
+                weight += w;
+                plain += from[at];
             }
-            if (weight > 0.0) {
-                to[c] = sum / weight;
-            } else {
-                double plain = 0.0;
-                for (int k = 0; k < nz; ++k) plain += from[c + layer * std::size_t(k)];
-                to[c] = plain * w;
-            }
+            to[c] = weight > 0.0 ? sum / weight : plain / nz;
         }
     };
-    if (!g.open.empty()) {
-        weighted(g.fields.voidage, g.open.cell, fields_.voidage);
-        weighted(g.fields.voidage_old, g.open.cell, fields_.voidage_old);
-        weighted(g.fields.pressure, g.open.cell, fields_.pressure);
-        weighted(g.fields.ux, g.open.face_x, fields_.ux);
-        weighted(g.fields.uy, g.open.face_y, fields_.uy);
-        return;
-    }
-    average(g.fields.voidage, fields_.voidage);
-    average(g.fields.voidage_old, fields_.voidage_old);
-    average(g.fields.pressure, fields_.pressure);
-    average(g.fields.ux, fields_.ux);
-    average(g.fields.uy, fields_.uy);
+    average(g.fields.voidage, g.open.cell, fields_.voidage);
+    average(g.fields.voidage_old, g.open.cell, fields_.voidage_old);
+    average(g.fields.pressure, g.open.cell, fields_.pressure);
+    average(g.fields.ux, g.open.face_x, fields_.ux);
+    average(g.fields.uy, g.open.face_y, fields_.uy);
 }
 
 double GasPart::pressure_drop() const { return distributor_pressure_drop(fields_, grid_, gas_density_); }
@@ -272,11 +243,12 @@ std::string GasPart::resolved_health_problem(double time, std::int64_t step) con
                                  : first_cell_without_voidage(solid, g.grid, g.open);
     if (c >= 0) {
         const int i = c % g.grid.nx, j = (c / g.grid.nx) % g.grid.ny, k = c / (g.grid.nx * g.grid.ny);
+        // the gas's volume of the cell: phi V in a cylinder's cut cell
+        const double volume = (g.open.empty() ? 1.0 : g.open.cell[std::size_t(c)]) * g.grid.cell_volume();
         return fmt::format("the voidage of cell ({}, {}, {}) at ({:.6g}, {:.6g}, {:.6g}) m left (0, 1]: {:.6g} (solid "
-                           "volume {:.6g} m^3 in a cell of {:.6g} m^3) at t = {:.6g} s (step {})",
+                           "volume {:.6g} m^3 in {:.6g} m^3 of the cell) at t = {:.6g} s (step {})",
                            i, j, k, (i + 0.5) * g.grid.dx, (j + 0.5) * g.grid.dy, (k + 0.5) * g.grid.dz,
-                           1.0 - solid[std::size_t(c)] / g.grid.cell_volume(), solid[std::size_t(c)],
-                           g.grid.cell_volume(), time, step);
+                           1.0 - solid[std::size_t(c)] / volume, solid[std::size_t(c)], volume, time, step);
     }
     if (!g.report.pressure_converged)
         return fmt::format("the 3-D pressure correction did not converge in gas step {} at t = {:.6g} s (step {}): "

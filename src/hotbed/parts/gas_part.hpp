@@ -129,6 +129,7 @@ private:
         std::vector<double> inlet;  // nx nz
         GasStepReport3d report;
         OpenFractions3d open;  // a cylinder's cut cells (bed.shape = "cylinder"); empty for a box
+        double diameter = 0;   // m, the cylinder's
     };
     std::unique_ptr<Resolved> resolved_;
     void depth_average();  // fields_ from resolved_->fields
